@@ -1,0 +1,283 @@
+"""The plan checker (CONTRACT §2) and the one path by which every method finishes a plan.
+
+:func:`check_plan` applies every rule of CONTRACT §2 and lists each violation with the agent,
+the place and the numbers; :func:`finalize_plan` runs it and the metrics of
+:mod:`feint.metrics` on a method's plan and sets ``feasible`` and ``metrics`` from them, so no
+method can mark an invalid plan feasible.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from feint._kernels.geometry import EPS_S, spacing_conflicts
+from feint.graph import EnvironmentGraph, build_graph
+from feint.plan import Plan
+from feint.scenario import Scenario
+
+#: Waypoint coordinates may differ from their node's by this much (metres, JSON round-off).
+POSITION_TOL_M = 1e-3
+
+
+@dataclass(frozen=True)
+class Violation:
+    """One broken rule: ``kind`` is one of ``scenario``, ``node``, ``position``, ``source``,
+    ``target``, ``order``, ``speed``, ``endurance``, ``reference``, ``area``, ``spacing``,
+    ``flag``."""
+
+    kind: str
+    agent: str | None
+    message: str
+
+    def __str__(self) -> str:
+        who = f"{self.agent}: " if self.agent else ""
+        return f"{self.kind}: {who}{self.message}"
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """What :func:`check_plan` found."""
+
+    violations: tuple[Violation, ...]
+    #: smallest time gap at any shared non-exempt point between two agents (inf if none)
+    spacing_margin: float
+    airborne: tuple[float, ...]
+
+    @property
+    def rules_hold(self) -> bool:
+        """All rules of CONTRACT §2 hold (the ``feasible`` flag aside)."""
+        return not any(v.kind != "flag" for v in self.violations)
+
+    @property
+    def valid(self) -> bool:
+        """No violation at all, the ``feasible`` flag included: ``feint check`` exits 0."""
+        return not self.violations
+
+
+@dataclass(frozen=True)
+class PlanArrays:
+    """A plan on plain arrays for the kernels of :mod:`feint._kernels.geometry`."""
+
+    node: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    arrive: np.ndarray
+    depart: np.ndarray
+    start: np.ndarray
+
+
+def plan_arrays(graph: EnvironmentGraph, plan: Plan) -> PlanArrays:
+    """Flatten a plan; unknown nodes get index -1."""
+    wps = [w for a in plan.agents for w in a.waypoints]
+    start = np.zeros(len(plan.agents) + 1, dtype=np.int64)
+    for k, a in enumerate(plan.agents):
+        start[k + 1] = start[k] + len(a.waypoints)
+    return PlanArrays(
+        node=np.array([graph.index.get(w.node, -1) for w in wps], dtype=np.int64),
+        x=np.array([w.x for w in wps], dtype=np.float64),
+        y=np.array([w.y for w in wps], dtype=np.float64),
+        arrive=np.array([w.arrive for w in wps], dtype=np.float64),
+        depart=np.array([w.depart for w in wps], dtype=np.float64),
+        start=start,
+    )
+
+
+def _piece_name(plan: Plan, agent: int, piece: int) -> str:
+    wps = plan.agents[agent].waypoints
+    j = piece // 2
+    if piece % 2 == 0:
+        return f"wait at {wps[j].node}"
+    return f"leg {wps[j].node}->{wps[j + 1].node}"
+
+
+def check_plan(scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None) -> CheckReport:
+    """Validate a plan against every rule of CONTRACT §2.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The mission the plan claims to fly.
+    plan : Plan
+        The plan; its ``feasible`` flag is checked too (``flag`` violation).
+    graph : EnvironmentGraph, optional
+        The scenario's graph, when the caller has it already.
+
+    Returns
+    -------
+    CheckReport
+        Every violation, the spacing margin and each agent's airborne time.
+
+    Examples
+    --------
+    >>> from feint.scenario import load_scenario
+    >>> from feint.plan import Plan
+    >>> sc = load_scenario("toy-game")
+    >>> report = check_plan(sc, Plan(sc.name, "manual", agents=()))
+    >>> sorted({v.kind for v in report.violations})
+    ['reference']
+    """
+    g = graph if graph is not None else build_graph(scenario)
+    out: list[Violation] = []
+    if plan.scenario != scenario.name:
+        out.append(
+            Violation("scenario", None, f"plan is for {plan.scenario!r}, not {scenario.name!r}")
+        )
+    fleet = scenario.agents
+    airborne: list[float] = []
+    geometry_ok = True
+    for k, ap in enumerate(plan.agents):
+        agent = fleet[k] if k < len(fleet) else fleet[0]
+        wps = ap.waypoints
+        if not wps:
+            out.append(Violation("source", ap.name, "has no waypoints"))
+            airborne.append(0.0)
+            continue
+        known = True
+        for j, w in enumerate(wps):
+            if w.node not in g.index:
+                out.append(Violation("node", ap.name, f"waypoint {j}: unknown node {w.node!r}"))
+                known = False
+                continue
+            nx_, ny_ = scenario.nodes[w.node]
+            off = math.hypot(w.x - nx_, w.y - ny_)
+            if off > POSITION_TOL_M:
+                out.append(
+                    Violation(
+                        "position",
+                        ap.name,
+                        f"waypoint {j} at ({w.x:.3f}, {w.y:.3f}) is {off:.3f} m from node "
+                        f"{w.node} ({nx_:.3f}, {ny_:.3f})",
+                    )
+                )
+            if w.depart < w.arrive - EPS_S:
+                out.append(
+                    Violation(
+                        "order",
+                        ap.name,
+                        f"waypoint {j} ({w.node}) departs at {w.depart:.3f} s before it "
+                        f"arrives at {w.arrive:.3f} s",
+                    )
+                )
+        geometry_ok &= known
+        if wps[0].node != scenario.source:
+            out.append(
+                Violation("source", ap.name, f"starts at {wps[0].node}, not at {scenario.source}")
+            )
+        if wps[-1].node != scenario.target:
+            out.append(
+                Violation("target", ap.name, f"ends at {wps[-1].node}, not at {scenario.target}")
+            )
+        for j in range(len(wps) - 1):
+            a, b = wps[j], wps[j + 1]
+            d = math.hypot(b.x - a.x, b.y - a.y)
+            dt = b.arrive - a.depart
+            # allowed: d <= speed * dt, with round-off slack on both sides
+            if d > agent.speed * dt + 1e-6 * (1.0 + d) + agent.speed * EPS_S:
+                v = math.inf if dt <= 0 else d / dt
+                out.append(
+                    Violation(
+                        "speed",
+                        ap.name,
+                        f"leg {a.node}->{b.node}: {d:.3f} m from {a.depart:.3f} s to "
+                        f"{b.arrive:.3f} s needs {v:.3f} m/s > speed {agent.speed:g} m/s",
+                    )
+                )
+        t_air = ap.airborne
+        airborne.append(t_air)
+        if t_air > agent.endurance + EPS_S:
+            out.append(
+                Violation(
+                    "endurance",
+                    ap.name,
+                    f"airborne {t_air:.3f} s > endurance {agent.endurance:g} s",
+                )
+            )
+
+    flown: set[frozenset[str]] = set()
+    loitered: dict[str, float] = {}
+    for ap in plan.agents:
+        for a, b in zip(ap.waypoints, ap.waypoints[1:]):
+            flown.add(frozenset((a.node, b.node)))
+        for w in ap.waypoints:
+            loitered[w.node] = max(loitered.get(w.node, -math.inf), w.depart - w.arrive)
+    for u, v in scenario.reference_edges:
+        if frozenset((u, v)) not in flown:
+            out.append(Violation("reference", None, f"reference edge {u}-{v} is not flown"))
+    for area in scenario.areas_of_interest:
+        got = loitered.get(area.node)
+        if got is None:
+            out.append(Violation("area", None, f"area of interest {area.node} is not visited"))
+        elif got < area.loiter - EPS_S:
+            out.append(
+                Violation(
+                    "area",
+                    None,
+                    f"area of interest {area.node}: longest wait {got:.3f} s < loiter "
+                    f"{area.loiter:g} s",
+                )
+            )
+
+    margin = math.inf
+    if geometry_ok and len(plan.agents) > 1:
+        arr = plan_arrays(g, plan)
+        margin, conflicts = spacing_conflicts(
+            arr.x, arr.y, arr.arrive, arr.depart, arr.start, scenario.spacing,
+            g.exempt_points(),
+        )
+        for a, pa, b, pb, gap, px, py in conflicts:
+            out.append(
+                Violation(
+                    "spacing",
+                    plan.agents[a].name,
+                    f"and {plan.agents[b].name} share ({px:.2f}, {py:.2f}) only {gap:.3f} s "
+                    f"apart < spacing {scenario.spacing:g} s ({_piece_name(plan, a, pa)}; "
+                    f"{_piece_name(plan, b, pb)})",
+                )
+            )
+
+    rules_hold = not out
+    if plan.feasible != rules_hold:
+        out.append(
+            Violation(
+                "flag",
+                None,
+                "feasible is true but rules are broken"
+                if plan.feasible
+                else "feasible is false but every rule holds",
+            )
+        )
+    return CheckReport(tuple(out), float(margin), tuple(airborne))
+
+
+def finalize_plan(
+    scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
+) -> tuple[Plan, CheckReport]:
+    """Check a method's plan, score it, and set ``feasible`` and ``metrics`` from the results.
+
+    Every method returns its plan through here (one checker, one metric).
+    """
+    from feint.metrics import plan_metrics
+
+    g = graph if graph is not None else build_graph(scenario)
+    report = check_plan(scenario, replace(plan, feasible=True), g)
+    feasible = report.rules_hold
+    metrics = {**plan.metrics, **plan_metrics(scenario, plan, g)}
+    if math.isfinite(report.spacing_margin):
+        metrics["spacing_margin"] = report.spacing_margin
+    final = replace(plan, feasible=feasible, metrics=metrics)
+    # with the flag now matching the rules, the report is the same minus the flag violation
+    kept = tuple(v for v in report.violations if v.kind != "flag")
+    return final, replace(report, violations=kept)
+
+
+__all__ = [
+    "CheckReport",
+    "PlanArrays",
+    "Violation",
+    "check_plan",
+    "finalize_plan",
+    "plan_arrays",
+]

@@ -1,0 +1,22 @@
+"""The one exception type users can cause, and the exit codes of CONTRACT §4."""
+
+from __future__ import annotations
+
+EXIT_OK = 0
+EXIT_VIOLATIONS = 1
+EXIT_BAD_INPUT = 2
+EXIT_NOT_FOUND = 3
+EXIT_INFEASIBLE = 4
+
+
+class FeintError(Exception):
+    """Bad input a user can cause: a malformed scenario or plan, an unknown node, a bad option.
+
+    The message is one line that starts with the field path at fault, e.g.
+    ``deception_routes[2][4]: unknown node 'd9'``. The command line prints it and exits 2.
+    """
+
+    def __init__(self, field: str, message: str) -> None:
+        self.field = field
+        self.detail = message
+        super().__init__(f"{field}: {message}" if field else message)

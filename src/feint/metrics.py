@@ -1,0 +1,56 @@
+"""Metrics of a plan (CONTRACT §3): the eq. 3.1 correlation score and the airborne times.
+
+Observers record ``(s(u), depart_u)`` and ``(s(v), arrive_v)`` whenever an agent flies a route
+edge; ρ_r is the Pearson correlation of a route's observations (thesis eq. 3.1, §3.3.3) and the
+plan's ``correlation`` is Σ L_r·|ρ_r| / Σ L_r over the routes that qualify. The computation is the
+kernel :func:`feint._kernels.geometry.route_correlations`, the same one the randomized planner
+scores candidates with.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from feint._kernels.geometry import route_correlations
+from feint.graph import EnvironmentGraph, build_graph
+from feint.plan import Plan
+from feint.scenario import Scenario
+
+
+def correlations(
+    scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
+) -> tuple[float, dict[str, float]]:
+    """The plan's ``correlation`` and ρ_r of every qualifying route (signed).
+
+    Examples
+    --------
+    >>> from feint.scenario import load_scenario
+    >>> sc = load_scenario("toy-game")
+    >>> correlations(sc, Plan(sc.name, "manual", agents=()))
+    (1.0, {})
+    """
+    from feint.check import plan_arrays
+
+    g = graph if graph is not None else build_graph(scenario)
+    pos, s, length, names = g.route_arrays()
+    arr = plan_arrays(g, plan)
+    if (arr.node < 0).any() or not names:
+        return 1.0, {}
+    total, rho = route_correlations(arr.node, arr.arrive, arr.depart, arr.start, pos, s, length)
+    per_route = {name: float(r) for name, r in zip(names, rho) if not math.isnan(r)}
+    return float(total), per_route
+
+
+def plan_metrics(
+    scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
+) -> dict[str, Any]:
+    """``max_flight_time``, ``correlation`` and ``route_correlation`` of CONTRACT §2–3."""
+    total, per_route = correlations(scenario, plan, graph)
+    airborne = [a.airborne for a in plan.agents]
+    return {
+        "max_flight_time": max(airborne, default=0.0),
+        "flight_times": airborne,
+        "correlation": total,
+        "route_correlation": per_route,
+    }

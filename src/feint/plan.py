@@ -1,0 +1,252 @@
+"""Plans (CONTRACT §2): timed waypoints per agent, the one output type of every method.
+
+A method builds walks (node sequences), turns them into timed waypoints with
+:func:`schedule_walk`, and hands the :class:`Plan` to :func:`feint.check.finalize_plan`, which
+runs the one checker and the one metric and sets ``feasible`` and ``metrics``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from feint.errors import FeintError
+from feint.graph import EnvironmentGraph
+from feint.scenario import Agent
+
+FORMAT = "feint-plan/1"
+
+
+@dataclass(frozen=True)
+class Waypoint:
+    """A visit to a node: the agent arrives at ``arrive`` and leaves at ``depart`` (seconds)."""
+
+    node: str
+    x: float
+    y: float
+    arrive: float
+    depart: float
+
+    @property
+    def wait(self) -> float:
+        return self.depart - self.arrive
+
+
+@dataclass(frozen=True)
+class AgentPath:
+    """One agent's timed walk from the source to the target."""
+
+    name: str
+    waypoints: tuple[Waypoint, ...]
+
+    @property
+    def nodes(self) -> tuple[str, ...]:
+        return tuple(w.node for w in self.waypoints)
+
+    @property
+    def airborne(self) -> float:
+        """Last arrival minus first departure (CONTRACT §2)."""
+        if not self.waypoints:
+            return 0.0
+        return self.waypoints[-1].arrive - self.waypoints[0].depart
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A plan file (CONTRACT §2). ``feasible`` and ``metrics`` are set by the checker."""
+
+    scenario: str
+    method: str
+    agents: tuple[AgentPath, ...]
+    feasible: bool = False
+    seed: int | None = None
+    metrics: dict[str, Any] = field(default_factory=dict)
+    solver: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "format": FORMAT,
+            "scenario": self.scenario,
+            "method": self.method,
+            "seed": self.seed,
+            "feasible": self.feasible,
+            "agents": [
+                {
+                    "name": a.name,
+                    "waypoints": [
+                        {
+                            "node": w.node,
+                            "x": w.x,
+                            "y": w.y,
+                            "arrive": w.arrive,
+                            "depart": w.depart,
+                        }
+                        for w in a.waypoints
+                    ],
+                }
+                for a in self.agents
+            ],
+            "metrics": self.metrics,
+            "solver": self.solver,
+        }
+
+    def to_json(self) -> str:
+        return json.dumps(_json_safe(self.to_dict()), indent=2, allow_nan=False) + "\n"
+
+
+def _json_safe(obj: Any) -> Any:
+    """Non-finite floats become null: JSON has no NaN or infinity."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json_safe(v) for v in obj]
+    if isinstance(obj, np.generic):
+        return _json_safe(obj.item())
+    return obj
+
+
+class _Raw(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+
+
+class _RawWaypoint(_Raw):
+    node: str
+    x: float
+    y: float
+    arrive: float
+    depart: float
+
+
+class _RawAgent(_Raw):
+    name: str
+    waypoints: list[_RawWaypoint]
+
+
+class _RawPlan(BaseModel):
+    model_config = ConfigDict(extra="allow", strict=True, allow_inf_nan=False)
+    format: Literal["feint-plan/1"]
+    scenario: str
+    method: str
+    seed: int | None = None
+    feasible: bool
+    agents: list[_RawAgent]
+    metrics: dict[str, Any] = {}
+    solver: dict[str, Any] = {}
+
+
+def plan_from_dict(data: Any) -> Plan:
+    """Validate a plan given as the mapping its JSON holds."""
+    from feint.scenario import _pydantic_error
+
+    if not isinstance(data, dict):
+        raise FeintError("plan", f"expected a JSON object, got {type(data).__name__}")
+    try:
+        raw = _RawPlan.model_validate(data)
+    except ValidationError as exc:
+        err = _pydantic_error(exc)
+        raise FeintError(f"plan.{err.field}", err.detail) from None
+    agents = tuple(
+        AgentPath(
+            a.name,
+            tuple(Waypoint(w.node, w.x, w.y, w.arrive, w.depart) for w in a.waypoints),
+        )
+        for a in raw.agents
+    )
+    return Plan(
+        scenario=raw.scenario,
+        method=raw.method,
+        agents=agents,
+        feasible=raw.feasible,
+        seed=raw.seed,
+        metrics=dict(raw.metrics),
+        solver=dict(raw.solver),
+    )
+
+
+def read_plan(path: str | Path) -> Plan:
+    """Read a plan file; bad JSON or fields raise :class:`FeintError` naming the field."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise FeintError("plan", f"file not found: {str(path)!r}") from None
+    except (IsADirectoryError, UnicodeDecodeError, PermissionError) as exc:
+        raise FeintError("plan", f"cannot read {str(path)!r}: {exc}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise FeintError("plan", f"JSON syntax error at line {exc.lineno}: {exc.msg}") from None
+    return plan_from_dict(data)
+
+
+def write_text_atomic(path: str | Path, text: str) -> None:
+    """Write a file through a temporary name in the same folder: never half a file."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or Path("."))
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_plan(plan: Plan, path: str | Path) -> None:
+    """Write a plan as JSON, atomically."""
+    write_text_atomic(path, plan.to_json())
+
+
+def schedule_walk(
+    graph: EnvironmentGraph,
+    agent: Agent,
+    name: str,
+    walk: Sequence[int],
+    loiter: Sequence[float] | None = None,
+    launch: float = 0.0,
+) -> AgentPath:
+    """Time a walk at full speed: leave the first node at ``launch``, wait ``loiter[k]`` at the
+    k-th node, fly straight between consecutive nodes. Consecutive repeats of a node are merged
+    (their waits add up)."""
+    waits = list(loiter) if loiter is not None else [0.0] * len(walk)
+    merged: list[list[float]] = []  # [node, wait]
+    for node, wait in zip(walk, waits, strict=True):
+        if merged and int(merged[-1][0]) == int(node):
+            merged[-1][1] += wait
+        else:
+            merged.append([float(node), float(wait)])
+    out: list[Waypoint] = []
+    t = launch
+    prev: int | None = None
+    for node_f, wait in merged:
+        node = int(node_f)
+        if prev is not None:
+            t += float(graph.distance[prev, node]) / agent.speed
+        arrive = t
+        depart = arrive + wait
+        x, y = graph.xy[node]
+        out.append(Waypoint(graph.ids[node], float(x), float(y), arrive, depart))
+        t = depart
+        prev = node
+    return AgentPath(name, tuple(out))
+
+
+def shift_agent(path: AgentPath, delay: float) -> AgentPath:
+    """The same path launched ``delay`` seconds later."""
+    return replace(
+        path,
+        waypoints=tuple(
+            replace(w, arrive=w.arrive + delay, depart=w.depart + delay) for w in path.waypoints
+        ),
+    )

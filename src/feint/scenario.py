@@ -1,0 +1,731 @@
+"""Scenario files (CONTRACT §1): the environment graph of thesis §2.2 and the mission on it.
+
+A scenario is read from YAML, checked against every rule of the contract and the extra rules
+below, and held as an immutable :class:`Scenario`. Errors name the field path and the value at
+fault (``deception_routes[2][4]: unknown node 'd9'``) and raise :class:`~feint.errors.FeintError`.
+
+Rules checked beyond the contract's (thesis §2.2, §3.2):
+
+* consecutive reference nodes are street edges (E1) and the reference is a simple path, so that
+  the distance ``s`` along it (CONTRACT §3) is well defined;
+* deception routes (E_d ⊂ Em \\ p_r) are simple paths over military streets that share no edge
+  with the reference;
+* areas of interest are distinct nodes with loiter ≥ 0;
+* speed and endurance > 0, spacing ≥ 0, a_r ≥ 1, a_d ≤ 0, adjacency_radius > 0 or null;
+* ``stages`` name each node at most once;
+* unknown keys are rejected at every level, duplicate YAML keys too.
+
+Two optional fields extend the contract without changing it: ``edge_costs`` (explicit Problem 2
+costs c_ij of some edges, used for the three-stage example of thesis Fig 2-13) and, inside
+``agents``, nothing new yet: agents are held one by one internally (:class:`Agent`) so that mixed
+fleets can be added later.
+"""
+
+from __future__ import annotations
+
+import io
+import re
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from importlib import resources
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from feint.errors import FeintError
+
+FORMAT = "feint-scenario/1"
+_NAME_RE = re.compile(r"^[a-z0-9-]+$")
+
+Edge = tuple[str, str]
+
+
+def edge_key(u: str, v: str) -> frozenset[str]:
+    """The undirected edge {u, v} as a hashable key."""
+    return frozenset((u, v))
+
+
+# ---------------------------------------------------------------------------------------------
+# The immutable scenario
+
+
+@dataclass(frozen=True)
+class Street:
+    """A street polyline of E1 (thesis §2.2): consecutive nodes are street edges."""
+
+    nodes: tuple[str, ...]
+    military: bool = False
+    name: str | None = None
+
+
+@dataclass(frozen=True)
+class AreaOfInterest:
+    """A vertex of V_A with its loiter time t_v in seconds (thesis §2.2)."""
+
+    node: str
+    loiter: float
+
+
+@dataclass(frozen=True)
+class Agent:
+    """One UAV: cruise speed (m/s) and endurance T_max (airborne seconds)."""
+
+    name: str
+    speed: float
+    endurance: float
+
+
+@dataclass(frozen=True)
+class FragmentLengths:
+    """A distribution over fragment edge counts (P_r or P_d of thesis §3.3.2)."""
+
+    lengths: tuple[int, ...]
+    probabilities: tuple[float, ...]
+
+    @classmethod
+    def uniform(cls, low: int, high: int) -> FragmentLengths:
+        n = high - low + 1
+        return cls(tuple(range(low, high + 1)), tuple([1.0 / n] * n))
+
+    def to_yaml(self) -> Any:
+        lo, hi = self.lengths[0], self.lengths[-1]
+        if self == FragmentLengths.uniform(lo, hi):
+            return [lo, hi]
+        return {k: p for k, p in zip(self.lengths, self.probabilities, strict=True)}
+
+
+@dataclass(frozen=True)
+class RandomizedParams:
+    """Parameters of Algorithm 3.1 (thesis §3.3.2); defaults are those of §3.4."""
+
+    reference_fragment_edges: FragmentLengths = field(
+        default_factory=lambda: FragmentLengths.uniform(4, 6)
+    )
+    deception_fragment_edges: FragmentLengths = field(
+        default_factory=lambda: FragmentLengths.uniform(4, 6)
+    )
+    deception_probability: float = 0.6
+    budget_seconds: float | None = 10.0
+    budget_iterations: int | None = None
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """An immutable mission on an environment graph (CONTRACT §1, thesis §2.2).
+
+    Build one with :func:`load_scenario`, :func:`parse_scenario` or
+    :func:`feint.environment.build_environment`; all three validate.
+    """
+
+    name: str
+    nodes: Mapping[str, tuple[float, float]]
+    agents: tuple[Agent, ...]
+    source: str
+    target: str
+    description: str | None = None
+    origin: tuple[float, float] | None = None
+    streets: tuple[Street, ...] = ()
+    reference_route: tuple[str, ...] = ()
+    deception_routes: tuple[tuple[str, ...], ...] = ()
+    areas_of_interest: tuple[AreaOfInterest, ...] = ()
+    spacing: float = 0.0
+    cost_reference: float = 1.0
+    cost_deception: float = 0.0
+    adjacency_radius: float | None = None
+    stages: tuple[tuple[str, ...], ...] | None = None
+    randomized: RandomizedParams = field(default_factory=RandomizedParams)
+    edge_costs: Mapping[frozenset[str], float] = field(
+        default_factory=lambda: MappingProxyType({})
+    )
+
+    # --- derived views (cheap; computed on demand) ---
+    @property
+    def node_ids(self) -> tuple[str, ...]:
+        return tuple(self.nodes)
+
+    @property
+    def street_edges(self) -> frozenset[frozenset[str]]:
+        """E1 as undirected node pairs."""
+        return frozenset(
+            edge_key(a, b) for st in self.streets for a, b in zip(st.nodes, st.nodes[1:])
+        )
+
+    @property
+    def military_edges(self) -> frozenset[frozenset[str]]:
+        """Em ⊂ E1."""
+        return frozenset(
+            edge_key(a, b)
+            for st in self.streets
+            if st.military
+            for a, b in zip(st.nodes, st.nodes[1:])
+        )
+
+    @property
+    def reference_edges(self) -> tuple[Edge, ...]:
+        """The edges of p_r in route order."""
+        r = self.reference_route
+        return tuple(zip(r, r[1:]))
+
+    @property
+    def agent_count(self) -> int:
+        return len(self.agents)
+
+    def with_agent_count(self, count: int) -> Scenario:
+        """The same mission flown by ``count`` agents like the first one (``--agents N``)."""
+        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+            raise FeintError("agents.count", f"must be an integer >= 1, got {count!r}")
+        template = self.agents[0]
+        agents = tuple(replace(template, name=f"uav{i + 1}") for i in range(count))
+        return replace(self, agents=agents)
+
+    def routes(self) -> list[tuple[str, tuple[str, ...]]]:
+        """Observed routes of CONTRACT §3: ``reference`` then ``deception-1``, … in file order."""
+        out: list[tuple[str, tuple[str, ...]]] = []
+        if self.reference_route:
+            out.append(("reference", self.reference_route))
+        out.extend((f"deception-{i + 1}", r) for i, r in enumerate(self.deception_routes))
+        return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Raw schema (structure and types); semantic rules follow in _build
+
+
+class _Raw(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+
+
+class _RawStreet(_Raw):
+    nodes: list[str] = Field(min_length=2)
+    military: bool = False
+    name: str | None = None
+
+
+class _RawArea(_Raw):
+    node: str
+    loiter: float
+
+
+class _RawAgents(_Raw):
+    count: int
+    speed: float
+    endurance: float
+
+
+class _RawCosts(_Raw):
+    reference: float = 1.0
+    deception: float = 0.0
+
+
+class _RawOrigin(_Raw):
+    lat: float
+    lon: float
+
+
+class _RawBudget(_Raw):
+    seconds: float | None = None
+    iterations: int | None = None
+
+
+class _RawRandomized(_Raw):
+    reference_fragment_edges: Any = None
+    deception_fragment_edges: Any = None
+    deception_probability: float = 0.6
+    budget: _RawBudget | None = None
+
+
+class _RawEdgeCost(_Raw):
+    edge: list[str] = Field(min_length=2, max_length=2)
+    cost: float
+
+
+class _RawScenario(_Raw):
+    format: Literal["feint-scenario/1"]
+    name: str
+    description: str | None = None
+    origin: _RawOrigin | None = None
+    nodes: dict[str, list[float]] = Field(min_length=1)
+    streets: list[_RawStreet] = []
+    reference: list[str] | None = None
+    deception_routes: list[list[str]] = []
+    areas_of_interest: list[_RawArea] = []
+    source: str | None = None
+    target: str | None = None
+    agents: _RawAgents
+    spacing: float = 0.0
+    costs: _RawCosts = _RawCosts()
+    adjacency_radius: float | None = None
+    stages: list[list[str]] | None = None
+    randomized: _RawRandomized = _RawRandomized()
+    edge_costs: list[_RawEdgeCost] = []
+
+
+def _path(loc: Sequence[int | str]) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += f".{part}" if out else str(part)
+    return out or "scenario"
+
+
+def _pydantic_error(err: ValidationError) -> FeintError:
+    e = err.errors(include_url=False)[0]
+    loc = [p for p in e["loc"] if p not in ("[key]",)]
+    kind = e["type"]
+    if kind == "missing":
+        return FeintError(_path(loc), "required field is missing")
+    if kind == "extra_forbidden":
+        return FeintError(_path(loc), "unknown field")
+    if kind == "literal_error" and loc == ["format"]:
+        return FeintError("format", f"expected '{FORMAT}', got {e['input']!r}")
+    msg = str(e["msg"]).rstrip(".")
+    msg = msg[0].lower() + msg[1:]
+    if "[key]" in e["loc"]:
+        msg = "node ids must be strings (quote them in YAML): " + msg
+    return FeintError(_path(loc), f"{msg}, got {e['input']!r}")
+
+
+# ---------------------------------------------------------------------------------------------
+# Semantic validation
+
+
+def _fragment_lengths(value: Any, where: str) -> FragmentLengths | None:
+    if value is None:
+        return None
+    if isinstance(value, list):
+        if len(value) != 2 or not all(type(v) is int for v in value):
+            raise FeintError(where, f"expected [low, high] integers or a map, got {value!r}")
+        lo, hi = value
+        if lo < 1 or hi < lo:
+            raise FeintError(where, f"need 1 <= low <= high, got {value!r}")
+        return FragmentLengths.uniform(lo, hi)
+    if isinstance(value, dict) and value:
+        lengths: list[int] = []
+        probs: list[float] = []
+        for k, p in sorted(value.items(), key=lambda kv: str(kv[0])):
+            if type(k) is not int or k < 1:
+                raise FeintError(f"{where}.{k}", "fragment lengths must be integers >= 1")
+            if isinstance(p, bool) or not isinstance(p, (int, float)) or not 0 <= p <= 1:
+                raise FeintError(f"{where}.{k}", f"probability must be in [0, 1], got {p!r}")
+            lengths.append(k)
+            probs.append(float(p))
+        order = sorted(range(len(lengths)), key=lambda i: lengths[i])
+        if abs(sum(probs) - 1.0) > 1e-9:
+            raise FeintError(where, f"probabilities must sum to 1, got {sum(probs):g}")
+        return FragmentLengths(
+            tuple(lengths[i] for i in order), tuple(probs[i] for i in order)
+        )
+    raise FeintError(where, f"expected [low, high] integers or a map, got {value!r}")
+
+
+def _check_known(nodes: Mapping[str, Any], ids: Iterable[str], where: str) -> None:
+    for j, n in enumerate(ids):
+        if n not in nodes:
+            raise FeintError(f"{where}[{j}]", f"unknown node {n!r}")
+
+
+def _build(raw: _RawScenario) -> Scenario:
+    if not _NAME_RE.match(raw.name):
+        raise FeintError("name", f"must match [a-z0-9-]+, got {raw.name!r}")
+    nodes: dict[str, tuple[float, float]] = {}
+    for nid, xy in raw.nodes.items():
+        if nid == "":
+            raise FeintError("nodes", "node ids must be non-empty strings")
+        if len(xy) != 2:
+            raise FeintError(f"nodes.{nid}", f"expected [east, north], got {xy!r}")
+        nodes[nid] = (float(xy[0]), float(xy[1]))
+
+    streets: list[Street] = []
+    for i, st in enumerate(raw.streets):
+        where = f"streets[{i}].nodes"
+        _check_known(nodes, st.nodes, where)
+        for j in range(1, len(st.nodes)):
+            if st.nodes[j] == st.nodes[j - 1]:
+                raise FeintError(f"{where}[{j}]", f"repeats the previous node {st.nodes[j]!r}")
+        streets.append(Street(tuple(st.nodes), st.military, st.name))
+    street_edges = {edge_key(a, b) for s in streets for a, b in zip(s.nodes, s.nodes[1:])}
+    military = {
+        edge_key(a, b) for s in streets if s.military for a, b in zip(s.nodes, s.nodes[1:])
+    }
+
+    reference: tuple[str, ...] = ()
+    if raw.reference is not None:
+        ref = raw.reference
+        if len(ref) < 2:
+            raise FeintError("reference", f"needs at least two nodes, got {ref!r}")
+        _check_known(nodes, ref, "reference")
+        seen: dict[str, int] = {}
+        for j, n in enumerate(ref):
+            if n in seen:
+                raise FeintError(
+                    f"reference[{j}]", f"node {n!r} already at reference[{seen[n]}]"
+                )
+            seen[n] = j
+            if j and edge_key(ref[j - 1], n) not in street_edges:
+                raise FeintError(f"reference[{j}]", f"{ref[j - 1]!r}-{n!r} is not a street edge")
+        reference = tuple(ref)
+    ref_edges = {edge_key(a, b) for a, b in zip(reference, reference[1:])}
+
+    deception: list[tuple[str, ...]] = []
+    for i, route in enumerate(raw.deception_routes):
+        where = f"deception_routes[{i}]"
+        if len(route) < 2:
+            raise FeintError(where, f"needs at least two nodes, got {route!r}")
+        _check_known(nodes, route, where)
+        seen_d: dict[str, int] = {}
+        for j, n in enumerate(route):
+            if n in seen_d:
+                raise FeintError(f"{where}[{j}]", f"node {n!r} repeats {where}[{seen_d[n]}]")
+            seen_d[n] = j
+            if j:
+                e = edge_key(route[j - 1], n)
+                if e not in military:
+                    raise FeintError(
+                        f"{where}[{j}]", f"{route[j - 1]!r}-{n!r} is not a military street edge"
+                    )
+                if e in ref_edges:
+                    raise FeintError(
+                        f"{where}[{j}]", f"{route[j - 1]!r}-{n!r} is an edge of the reference"
+                    )
+        deception.append(tuple(route))
+
+    areas: list[AreaOfInterest] = []
+    seen_a: dict[str, int] = {}
+    for i, a in enumerate(raw.areas_of_interest):
+        if a.node not in nodes:
+            raise FeintError(f"areas_of_interest[{i}].node", f"unknown node {a.node!r}")
+        if a.node in seen_a:
+            raise FeintError(
+                f"areas_of_interest[{i}].node",
+                f"{a.node!r} is already areas_of_interest[{seen_a[a.node]}]",
+            )
+        seen_a[a.node] = i
+        if a.loiter < 0:
+            raise FeintError(f"areas_of_interest[{i}].loiter", f"must be >= 0, got {a.loiter!r}")
+        areas.append(AreaOfInterest(a.node, float(a.loiter)))
+
+    if not reference and not areas:
+        raise FeintError(
+            "reference", "a mission needs a reference route or at least one area of interest"
+        )
+    source = raw.source if raw.source is not None else (reference[0] if reference else None)
+    target = raw.target if raw.target is not None else (reference[-1] if reference else None)
+    for key, val in (("source", source), ("target", target)):
+        if val is None:
+            raise FeintError(key, "required when there is no reference")
+        if val not in nodes:
+            raise FeintError(key, f"unknown node {val!r}")
+    assert source is not None and target is not None
+
+    ag = raw.agents
+    if ag.count < 1:
+        raise FeintError("agents.count", f"must be >= 1, got {ag.count!r}")
+    if ag.speed <= 0:
+        raise FeintError("agents.speed", f"must be > 0, got {ag.speed!r}")
+    if ag.endurance <= 0:
+        raise FeintError("agents.endurance", f"must be > 0, got {ag.endurance!r}")
+    agents = tuple(
+        Agent(f"uav{i + 1}", float(ag.speed), float(ag.endurance)) for i in range(ag.count)
+    )
+    if raw.spacing < 0:
+        raise FeintError("spacing", f"must be >= 0, got {raw.spacing!r}")
+    if raw.costs.reference < 1:
+        raise FeintError("costs.reference", f"a_r must be >= 1, got {raw.costs.reference!r}")
+    if raw.costs.deception > 0:
+        raise FeintError("costs.deception", f"a_d must be <= 0, got {raw.costs.deception!r}")
+    if raw.adjacency_radius is not None and raw.adjacency_radius <= 0:
+        raise FeintError(
+            "adjacency_radius", f"must be > 0 or null, got {raw.adjacency_radius!r}"
+        )
+
+    stages: tuple[tuple[str, ...], ...] | None = None
+    if raw.stages is not None:
+        placed: dict[str, str] = {}
+        for d, stage in enumerate(raw.stages):
+            if not stage:
+                raise FeintError(f"stages[{d}]", "a stage needs at least one node")
+            _check_known(nodes, stage, f"stages[{d}]")
+            for j, n in enumerate(stage):
+                if n in placed:
+                    raise FeintError(f"stages[{d}][{j}]", f"node {n!r} already in {placed[n]}")
+                placed[n] = f"stages[{d}]"
+        stages = tuple(tuple(s) for s in raw.stages)
+
+    rz = raw.randomized
+    if not 0 <= rz.deception_probability <= 1:
+        raise FeintError(
+            "randomized.deception_probability",
+            f"must be in [0, 1], got {rz.deception_probability!r}",
+        )
+    ref_frag = _fragment_lengths(
+        rz.reference_fragment_edges, "randomized.reference_fragment_edges"
+    )
+    dec_frag = _fragment_lengths(
+        rz.deception_fragment_edges, "randomized.deception_fragment_edges"
+    )
+    seconds: float | None = 10.0
+    iterations: int | None = None
+    if rz.budget is not None:
+        b = rz.budget
+        if (b.seconds is None) == (b.iterations is None):
+            raise FeintError("randomized.budget", "give exactly one of seconds or iterations")
+        if b.seconds is not None and b.seconds <= 0:
+            raise FeintError("randomized.budget.seconds", f"must be > 0, got {b.seconds!r}")
+        if b.iterations is not None and b.iterations < 1:
+            raise FeintError(
+                "randomized.budget.iterations", f"must be >= 1, got {b.iterations!r}"
+            )
+        seconds, iterations = b.seconds, b.iterations
+    defaults = RandomizedParams()
+    randomized = RandomizedParams(
+        reference_fragment_edges=ref_frag or defaults.reference_fragment_edges,
+        deception_fragment_edges=dec_frag or defaults.deception_fragment_edges,
+        deception_probability=float(rz.deception_probability),
+        budget_seconds=seconds,
+        budget_iterations=iterations,
+    )
+
+    edge_costs: dict[frozenset[str], float] = {}
+    for i, ec in enumerate(raw.edge_costs):
+        _check_known(nodes, ec.edge, f"edge_costs[{i}].edge")
+        if ec.edge[0] == ec.edge[1]:
+            raise FeintError(f"edge_costs[{i}].edge", f"a loop {ec.edge!r} has no cost")
+        key = edge_key(*ec.edge)
+        if key in edge_costs:
+            raise FeintError(f"edge_costs[{i}].edge", f"edge {ec.edge!r} given twice")
+        edge_costs[key] = float(ec.cost)
+
+    origin = (raw.origin.lat, raw.origin.lon) if raw.origin is not None else None
+    return Scenario(
+        name=raw.name,
+        description=raw.description,
+        origin=origin,
+        nodes=MappingProxyType(nodes),
+        streets=tuple(streets),
+        reference_route=reference,
+        deception_routes=tuple(deception),
+        areas_of_interest=tuple(areas),
+        source=source,
+        target=target,
+        agents=agents,
+        spacing=float(raw.spacing),
+        cost_reference=float(raw.costs.reference),
+        cost_deception=float(raw.costs.deception),
+        adjacency_radius=None if raw.adjacency_radius is None else float(raw.adjacency_radius),
+        stages=stages,
+        randomized=randomized,
+        edge_costs=MappingProxyType(edge_costs),
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# YAML in and out
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """A safe loader that refuses duplicate keys instead of keeping the last silently."""
+
+
+def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode) -> dict[Any, Any]:
+    loader.flatten_mapping(node)
+    out: dict[Any, Any] = {}
+    for key_node, value_node in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        if key in out:
+            mark = key_node.start_mark
+            raise FeintError(
+                str(key), f"duplicate key at line {mark.line + 1}, column {mark.column + 1}"
+            )
+        out[key] = loader.construct_object(value_node, deep=True)
+    return out
+
+
+_StrictLoader.add_constructor(
+    yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
+    _construct_mapping,  # type: ignore[arg-type]
+)
+
+
+def parse_scenario(text: str, *, where: str = "scenario") -> Scenario:
+    """Validate a scenario given as YAML text.
+
+    Raises
+    ------
+    FeintError
+        Naming the field and the value at fault.
+    """
+    try:
+        data = yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - a SafeLoader subclass
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark
+        pos = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown position"
+        raise FeintError(where, f"YAML syntax error at {pos}: {exc.problem}") from None
+    except yaml.YAMLError as exc:
+        raise FeintError(where, f"YAML error: {exc}") from None
+    if data is None:
+        raise FeintError(where, "the scenario file is empty")
+    return scenario_from_dict(data, where=where)
+
+
+def scenario_from_dict(data: Any, *, where: str = "scenario") -> Scenario:
+    """Validate a scenario given as the mapping a YAML file holds."""
+    if not isinstance(data, dict):
+        raise FeintError(where, f"expected a mapping at the top level, got {type(data).__name__}")
+    try:
+        raw = _RawScenario.model_validate(data)
+    except ValidationError as exc:
+        raise _pydantic_error(exc) from None
+    return _build(raw)
+
+
+def bundled_dir() -> Path:
+    """Where the bundled scenarios live (inside the wheel, or the source tree's ``scenarios/``)."""
+    packaged = Path(str(resources.files("feint"))) / "_scenarios"
+    if packaged.is_dir():
+        return packaged
+    return Path(__file__).resolve().parents[2] / "scenarios"
+
+
+def bundled_scenarios() -> dict[str, str]:
+    """Bundled scenario names with their one-line descriptions."""
+    out: dict[str, str] = {}
+    for path in sorted(bundled_dir().glob("*.yaml")):
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        desc = str(data.get("description") or "").strip().splitlines()
+        out[path.stem] = desc[0] if desc else ""
+    return out
+
+
+def load_scenario(source: str | Path) -> Scenario:
+    """Load a scenario from a YAML path, or by bundled name (``urban-sample``).
+
+    Examples
+    --------
+    >>> sc = load_scenario("toy-game")
+    >>> sc.reference_route
+    ('s', 'y', 't')
+    """
+    path = Path(source)
+    if not path.exists() and isinstance(source, str) and _NAME_RE.match(source):
+        candidate = bundled_dir() / f"{source}.yaml"
+        if candidate.exists():
+            path = candidate
+        else:
+            names = ", ".join(bundled_scenarios())
+            raise FeintError("scenario", f"no file or bundled scenario {source!r} (bundled: {names})")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise FeintError("scenario", f"file not found: {str(path)!r}") from None
+    except (IsADirectoryError, UnicodeDecodeError, PermissionError) as exc:
+        raise FeintError("scenario", f"cannot read {str(path)!r}: {exc}") from None
+    return parse_scenario(text)
+
+
+def _number(x: float) -> float | int:
+    return int(x) if float(x).is_integer() and abs(x) < 1e15 else float(x)
+
+
+def scenario_to_dict(sc: Scenario) -> dict[str, Any]:
+    """The YAML mapping of a scenario; :func:`scenario_from_dict` reads it back unchanged."""
+    d: dict[str, Any] = {"format": FORMAT, "name": sc.name}
+    if sc.description is not None:
+        d["description"] = sc.description
+    if sc.origin is not None:
+        d["origin"] = {"lat": sc.origin[0], "lon": sc.origin[1]}
+    d["nodes"] = {k: [_number(x), _number(y)] for k, (x, y) in sc.nodes.items()}
+    if sc.streets:
+        d["streets"] = []
+        for st in sc.streets:
+            s: dict[str, Any] = {"nodes": list(st.nodes)}
+            if st.military:
+                s["military"] = True
+            if st.name is not None:
+                s["name"] = st.name
+            d["streets"].append(s)
+    if sc.reference_route:
+        d["reference"] = list(sc.reference_route)
+    if sc.deception_routes:
+        d["deception_routes"] = [list(r) for r in sc.deception_routes]
+    if sc.areas_of_interest:
+        d["areas_of_interest"] = [
+            {"node": a.node, "loiter": _number(a.loiter)} for a in sc.areas_of_interest
+        ]
+    d["source"] = sc.source
+    d["target"] = sc.target
+    a0 = sc.agents[0]
+    d["agents"] = {
+        "count": len(sc.agents),
+        "speed": _number(a0.speed),
+        "endurance": _number(a0.endurance),
+    }
+    d["spacing"] = _number(sc.spacing)
+    d["costs"] = {"reference": _number(sc.cost_reference), "deception": _number(sc.cost_deception)}
+    d["adjacency_radius"] = (
+        None if sc.adjacency_radius is None else _number(sc.adjacency_radius)
+    )
+    if sc.stages is not None:
+        d["stages"] = [list(s) for s in sc.stages]
+    rz = sc.randomized
+    budget: dict[str, Any] = (
+        {"iterations": rz.budget_iterations}
+        if rz.budget_iterations is not None
+        else {"seconds": _number(rz.budget_seconds or 10.0)}
+    )
+    d["randomized"] = {
+        "reference_fragment_edges": rz.reference_fragment_edges.to_yaml(),
+        "deception_fragment_edges": rz.deception_fragment_edges.to_yaml(),
+        "deception_probability": _number(rz.deception_probability),
+        "budget": budget,
+    }
+    if sc.edge_costs:
+        d["edge_costs"] = [
+            {"edge": sorted(k), "cost": _number(c)} for k, c in sc.edge_costs.items()
+        ]
+    return d
+
+
+class _FlowDumper(yaml.SafeDumper):
+    """Short lists (coordinates, routes) on one line, mappings in block style."""
+
+
+def _represent_list(dumper: yaml.SafeDumper, data: list[Any]) -> yaml.Node:
+    flow = all(not isinstance(x, (dict, list)) for x in data)
+    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
+
+
+_FlowDumper.add_representer(list, _represent_list)
+
+
+def dump_scenario(sc: Scenario, header: str | None = None) -> str:
+    """The YAML text of a scenario, with an optional comment header."""
+    buf = io.StringIO()
+    if header:
+        for line in header.strip().splitlines():
+            buf.write(f"# {line}".rstrip() + "\n")
+    yaml.dump(
+        scenario_to_dict(sc),
+        buf,
+        Dumper=_FlowDumper,
+        sort_keys=False,
+        allow_unicode=True,
+        width=100,
+    )
+    return buf.getvalue()
+
+
+def write_scenario(sc: Scenario, path: str | Path, header: str | None = None) -> None:
+    """Write a scenario as YAML; :func:`load_scenario` reads it back equal to ``sc``.
+
+    The file is written to a temporary name and renamed, so a failure leaves nothing half-way.
+    """
+    path = Path(path)
+    text = dump_scenario(sc, header)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(path)
