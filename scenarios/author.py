@@ -163,6 +163,8 @@ def urban_sample() -> tuple[Scenario, str]:
             "a2": (3.4 * b, 0.5 * b),
             "a3": (4.6 * b, 3.5 * b),
             "a4": (5.5 * b, 2.4 * b),
+            "a5": (0.6 * b, 1.4 * b),
+            "a6": (3.5 * b, 2.6 * b),
         },
     )
 
@@ -184,7 +186,7 @@ def urban_sample() -> tuple[Scenario, str]:
         origin={"lat": 42.36, "lon": -71.06},
         reference=reference,
         deception_routes=deception,
-        areas_of_interest=[{"node": f"a{k}", "loiter": 120} for k in range(1, 5)],
+        areas_of_interest=[{"node": f"a{k}", "loiter": 120} for k in range(1, 7)],
         agents={"count": 2, "speed": 13.5, "endurance": 4800},
         spacing=60,
         costs={"reference": 2.0, "deception": -0.5},
@@ -201,7 +203,7 @@ urban-sample: thesis §3.4, Fig 3-11, at the scale of §4.1 — the default scen
 A general street grid (not a real city, as in the thesis): five avenues and seven streets,
 1520 m blocks split into edges of 506.7 m. The reference p_r winds 42 edges = 21.3 km from the
 south-west corner to the north-east one; six deception routes run along other military
-streets; four areas of interest (squares) need 120 s of loiter. 13.5 m/s, endurance
+streets; six areas of interest (squares) need 120 s of loiter. 13.5 m/s, endurance
 T_max = 4800 s (80 min), spacing 60 s, two agents: the values of §3.4. Algorithm 3.1
 parameters as in §3.4: P_r = P_d = uniform over 4..6 edges, p_n = 0.6, T_c = 10 s."""
     return sc, header

@@ -2,7 +2,7 @@
 # A general street grid (not a real city, as in the thesis): five avenues and seven streets,
 # 1520 m blocks split into edges of 506.7 m. The reference p_r winds 42 edges = 21.3 km from the
 # south-west corner to the north-east one; six deception routes run along other military
-# streets; four areas of interest (squares) need 120 s of loiter. 13.5 m/s, endurance
+# streets; six areas of interest (squares) need 120 s of loiter. 13.5 m/s, endurance
 # T_max = 4800 s (80 min), spacing 60 s, two agents: the values of §3.4. Algorithm 3.1
 # parameters as in §3.4: P_r = P_d = uniform over 4..6 edges, p_n = 0.6, T_c = 10 s.
 format: feint-scenario/1
@@ -167,6 +167,8 @@ nodes:
   a2: [5168, 760]
   a3: [6992, 5320]
   a4: [8360, 3648]
+  a5: [912, 2128]
+  a6: [5320, 3952]
 streets:
 - nodes: [av1-0, av1-1, av1-2, av1-3, av1-4, av1-5, av1-6, av1-7, av1-8, av1-9, av1-10, av1-11, av1-12,
     av1-13, av1-14, av1-15, av1-16, av1-17, av1-18]
@@ -225,6 +227,10 @@ areas_of_interest:
 - node: a3
   loiter: 120
 - node: a4
+  loiter: 120
+- node: a5
+  loiter: 120
+- node: a6
   loiter: 120
 source: av1-0
 target: av5-18

@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from feint._kernels.geometry import EPS_S, spacing_conflicts
+from feint._kernels.kernels import EPS_S, spacing_conflicts
 from feint.graph import EnvironmentGraph, build_graph
 from feint.plan import Plan
 from feint.scenario import Scenario
@@ -59,7 +59,7 @@ class CheckReport:
 
 @dataclass(frozen=True)
 class PlanArrays:
-    """A plan on plain arrays for the kernels of :mod:`feint._kernels.geometry`."""
+    """A plan on plain arrays for the kernels of :mod:`feint._kernels.kernels`."""
 
     node: np.ndarray
     x: np.ndarray

@@ -152,7 +152,7 @@ class EnvironmentGraph:
         return tuple(tuple(g) for g in groups)
 
     def route_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
-        """Routes of CONTRACT §3 as arrays for :func:`feint._kernels.geometry.route_correlations`.
+        """Routes of CONTRACT §3 as arrays for :func:`feint._kernels.kernels.route_correlations`.
 
         Returns ``(route_pos, route_s, route_len, names)``.
         """

@@ -1,0 +1,689 @@
+"""Numba kernels of feint, in one module so that numba's on-disk cache (keyed on the source
+file of each function) is invalidated whenever any of them changes.
+
+Random numbers
+--------------
+A small, fast, reproducible random generator for the numba kernels: xoshiro256+ seeded by
+splitmix64 (Blackman & Vigna). Its state is a ``uint64[4]`` array owned by the caller, so a
+stream depends only on its seed, never on numba's global generator or on threads.
+
+Plan evaluation
+---------------
+Numba kernels for plan evaluation: temporal spacing (CONTRACT §2) and eq. 3.1 (CONTRACT §3).
+
+These are the *only* implementations of the spacing geometry and of the correlation score in
+feint. :mod:`feint.check` and :mod:`feint.metrics` call them on a plan converted to arrays, and
+the randomized planner calls them on every candidate inside its hot loop, so a plan the planner
+accepts is exactly a plan the checker accepts.
+
+A plan on arrays
+----------------
+``node[i], x[i], y[i], arrive[i], depart[i]`` for every waypoint of every agent, agents one after
+the other; ``start[a]:start[a + 1]`` are agent ``a``'s waypoints.
+
+An agent's trajectory is a sequence of *pieces*: a *move* from waypoint ``i`` (leaving at
+``depart[i]``) to ``i + 1`` (arriving at ``arrive[i + 1]``), straight and at constant speed, and
+a *wait* at every waypoint strictly between the first and the last one, over
+``[arrive[i], depart[i]]``. The time before the first departure and after the last arrival is
+spent on the ground at the source and target, which CONTRACT §2 exempts anyway.
+
+Algorithm 3.1
+-------------
+Numba kernel of Algorithm 3.1 (thesis §3.3.2): generate, test and score candidate plans.
+
+One call runs ``iterations`` candidates of one seeded stream and keeps only the best feasible
+one (memory stays flat). Per candidate:
+
+1. split p_r into consecutive fragments with edge counts drawn from P_r (the last fragment is
+   cut at the end of the route when the drawn count overruns it);
+2. select each deception route with probability p_n and fragment it the same way with P_d;
+3. give every fragment and every area of interest to a uniformly drawn agent (P′, P_A);
+4. agent by agent: shuffle its elements uniformly (forward Fisher–Yates, which fixes the
+   sequence one position at a time), draw each fragment's orientation, and add up its airborne
+   time — straight E2 flights from the source to the first element, between elements and from
+   the last one to the target, the fragments' street edges, the loiters — stopping as soon as
+   the running time exceeds the endurance (early exit);
+5. only for candidates within endurance: lay out the timed waypoints (all agents launch at
+   t = 0 from the source) and run the spacing test of CONTRACT §2
+   (:func:`feint._kernels.geometry.spacing_ok`);
+6. only for fully feasible candidates: the eq. 3.1 score
+   (:func:`feint._kernels.geometry.route_correlations`); keep the lowest.
+
+Step 4 draws the rest of a shuffle and agent k's draws only while the candidate is still within
+endurance; the draws are independent of everything else, so the distribution of a complete
+candidate is that of drawing everything up front (which the pure-Python oracle does). Random
+numbers come from :mod:`feint._kernels.rng` (xoshiro256+, state seeded from ``seed``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+_U64 = np.uint64
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _rotl(x: np.uint64, k: int) -> np.uint64:
+    return (x << _U64(k)) | (x >> _U64(64 - k))
+
+
+@njit(cache=True, nogil=True)
+def seed_state(seed: int) -> np.ndarray:
+    """A xoshiro256+ state from any integer seed (splitmix64 expansion)."""
+    state = np.empty(4, np.uint64)
+    z = _U64(seed & 0xFFFFFFFFFFFFFFFF)
+    for k in range(4):
+        z = z + _U64(0x9E3779B97F4A7C15)
+        x = z
+        x = (x ^ (x >> _U64(30))) * _U64(0xBF58476D1CE4E5B9)
+        x = (x ^ (x >> _U64(27))) * _U64(0x94D049BB133111EB)
+        state[k] = x ^ (x >> _U64(31))
+    return state
+
+
+@njit(cache=True, nogil=True, inline="always")
+def next_u64(s: np.ndarray) -> np.uint64:
+    result = s[0] + s[3]
+    t = s[1] << _U64(17)
+    s[2] ^= s[0]
+    s[3] ^= s[1]
+    s[1] ^= s[2]
+    s[0] ^= s[3]
+    s[2] ^= t
+    s[3] = _rotl(s[3], 45)
+    return result
+
+
+@njit(cache=True, nogil=True, inline="always")
+def uniform(s: np.ndarray) -> float:
+    """A float uniform on [0, 1) with 53 random bits."""
+    return float(next_u64(s) >> _U64(11)) * (1.0 / 9007199254740992.0)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def below(s: np.ndarray, n: int) -> int:
+    """An integer uniform on {0, …, n-1} for 1 <= n < 2**32 (Lemire's multiply-shift; the bias
+    is at most n / 2**32, below 1e-8 for the sizes used here)."""
+    return int(((next_u64(s) >> _U64(32)) * _U64(n)) >> _U64(32))
+
+
+#: Geometric tolerance in metres: points closer than this are the same point.
+EPS_M = 1e-6
+#: Temporal tolerance in seconds for every comparison of times.
+EPS_S = 1e-6
+
+_INF = np.inf
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _exempt(px: float, py: float, ex: tuple[float, float, float, float]) -> bool:
+    """True where (px, py) is within EPS_M of an exempt point: ``ex`` = (source x, y, target
+    x, y). Scalars, not an array: numba reference-counts every array passed to a function,
+    which cost more than the whole test in the hot loop."""
+    return (abs(px - ex[0]) <= EPS_M and abs(py - ex[1]) <= EPS_M) or (
+        abs(px - ex[2]) <= EPS_M and abs(py - ex[3]) <= EPS_M
+    )
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _interval_distance(a: float, b0: float, b1: float) -> float:
+    """Distance from the time ``a`` to the interval [b0, b1]."""
+    if a < b0:
+        return b0 - a
+    if a > b1:
+        return a - b1
+    return 0.0
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _point_on_segment(
+    qx: float, qy: float, x0: float, y0: float, x1: float, y1: float
+) -> float:
+    """Parameter λ ∈ [0, 1] of point q on segment (x0, y0)–(x1, y1), or -1.0 if q is off it."""
+    dx = x1 - x0
+    dy = y1 - y0
+    ll = dx * dx + dy * dy
+    lam = ((qx - x0) * dx + (qy - y0) * dy) / ll
+    tol = EPS_M / math.sqrt(ll)
+    if lam < -tol or lam > 1.0 + tol:
+        return -1.0
+    lam = min(max(lam, 0.0), 1.0)
+    px = x0 + lam * dx
+    py = y0 + lam * dy
+    if math.hypot(qx - px, qy - py) > EPS_M:
+        return -1.0
+    return lam
+
+
+@njit(cache=True, nogil=True, inline="always")
+def piece_gap(
+    ax0: float, ay0: float, ax1: float, ay1: float, at0: float, at1: float,
+    bx0: float, by0: float, bx1: float, by1: float, bt0: float, bt1: float,
+    ex: tuple[float, float, float, float],
+) -> tuple[float, float, float]:
+    """Smallest time difference over the points two pieces share, and one point attaining it.
+
+    A piece whose two ends coincide (within EPS_M) is a wait over [t0, t1]; otherwise a move
+    from (x0, y0) at t0 to (x1, y1) at t1. Points at ``ex`` = (source x, y, target x, y) are
+    exempt. When
+    two moves overlap along a stretch of positive length, the minimum is taken over the whole
+    closed stretch: removing the finitely many exempt points does not change the infimum.
+
+    Returns ``(inf, nan, nan)`` when the pieces share no point that is not exempt.
+    """
+    # bounding boxes first: most pairs share no point, and this rejects them in 4 comparisons
+    if (
+        max(ax0, ax1) < min(bx0, bx1) - EPS_M
+        or max(bx0, bx1) < min(ax0, ax1) - EPS_M
+        or max(ay0, ay1) < min(by0, by1) - EPS_M
+        or max(by0, by1) < min(ay0, ay1) - EPS_M
+    ):
+        return _INF, np.nan, np.nan
+    a_wait = (ax1 - ax0) ** 2 + (ay1 - ay0) ** 2 <= EPS_M * EPS_M
+    b_wait = (bx1 - bx0) ** 2 + (by1 - by0) ** 2 <= EPS_M * EPS_M
+    if a_wait and b_wait:
+        if math.hypot(ax0 - bx0, ay0 - by0) > EPS_M or _exempt(ax0, ay0, ex):
+            return _INF, np.nan, np.nan
+        gap = max(0.0, max(at0, bt0) - min(at1, bt1))
+        return gap, ax0, ay0
+    if b_wait and not a_wait:
+        lam = _point_on_segment(bx0, by0, ax0, ay0, ax1, ay1)
+        if lam < 0.0 or _exempt(bx0, by0, ex):
+            return _INF, np.nan, np.nan
+        ta = at0 + lam * (at1 - at0)
+        return _interval_distance(ta, bt0, bt1), bx0, by0
+    if a_wait and not b_wait:
+        lam = _point_on_segment(ax0, ay0, bx0, by0, bx1, by1)
+        if lam < 0.0 or _exempt(ax0, ay0, ex):
+            return _INF, np.nan, np.nan
+        tb = bt0 + lam * (bt1 - bt0)
+        return _interval_distance(tb, at0, at1), ax0, ay0
+
+    # two moves (no libm hypot and no division before a pair is known to touch: this is the
+    # innermost test of the randomized planner)
+    dax = ax1 - ax0
+    day = ay1 - ay0
+    dbx = bx1 - bx0
+    dby = by1 - by0
+    la = math.sqrt(dax * dax + day * day)
+    lb = math.sqrt(dbx * dbx + dby * dby)
+    cross = dax * dby - day * dbx
+    wx = bx0 - ax0
+    wy = by0 - ay0
+    if abs(cross) > 1e-9 * la * lb:
+        ln = wx * dby - wy * dbx  # λ · cross
+        mn = wx * day - wy * dax  # μ · cross
+        if cross < 0.0:
+            cross, ln, mn = -cross, -ln, -mn
+        ta_tol = EPS_M / la * cross
+        tb_tol = EPS_M / lb * cross
+        if ln < -ta_tol or ln > cross + ta_tol or mn < -tb_tol or mn > cross + tb_tol:
+            return _INF, np.nan, np.nan
+        lam = min(max(ln / cross, 0.0), 1.0)
+        mu = min(max(mn / cross, 0.0), 1.0)
+        px = ax0 + lam * dax
+        py = ay0 + lam * day
+        if _exempt(px, py, ex):
+            return _INF, np.nan, np.nan
+        ta = at0 + lam * (at1 - at0)
+        tb = bt0 + mu * (bt1 - bt0)
+        return abs(ta - tb), px, py
+    # parallel: collinear?
+    if abs(wx * day - wy * dax) / la > EPS_M:
+        return _INF, np.nan, np.nan
+    mu0 = (wx * dax + wy * day) / (la * la)  # b's start on a's parameter
+    mu1 = ((bx1 - ax0) * dax + (by1 - ay0) * day) / (la * la)
+    lo = max(0.0, min(mu0, mu1))
+    hi = min(1.0, max(mu0, mu1))
+    tol = EPS_M / la
+    if lo > hi + tol:
+        return _INF, np.nan, np.nan
+    # time of a and of b at a's parameter l
+    ta_lo = at0 + lo * (at1 - at0)
+    ta_hi = at0 + hi * (at1 - at0)
+    tb_lo = bt0 + (lo - mu0) / (mu1 - mu0) * (bt1 - bt0)
+    tb_hi = bt0 + (hi - mu0) / (mu1 - mu0) * (bt1 - bt0)
+    f_lo = ta_lo - tb_lo
+    f_hi = ta_hi - tb_hi
+    if (hi - lo) * la <= EPS_M:
+        # the overlap is a single point
+        px = ax0 + lo * dax
+        py = ay0 + lo * day
+        if _exempt(px, py, ex):
+            return _INF, np.nan, np.nan
+        return abs(f_lo), px, py
+    if f_lo == 0.0 or f_hi == 0.0 or (f_lo < 0.0) != (f_hi < 0.0):
+        lz = lo + (hi - lo) * (abs(f_lo) / (abs(f_lo) + abs(f_hi)) if f_lo != f_hi else 0.0)
+        return 0.0, ax0 + lz * dax, ay0 + lz * day
+    if abs(f_lo) <= abs(f_hi):
+        return abs(f_lo), ax0 + lo * dax, ay0 + lo * day
+    return abs(f_hi), ax0 + hi * dax, ay0 + hi * day
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _piece_range(s: int, e: int) -> tuple[int, int]:
+    """Piece indices of an agent with waypoints s..e-1: no wait at the first and last waypoint."""
+    n = e - s
+    if n <= 1:
+        return 0, 0
+    return 1, 2 * (n - 1)
+
+
+@njit(cache=True, nogil=True)
+def spacing_ok(
+    x: np.ndarray, y: np.ndarray, arrive: np.ndarray, depart: np.ndarray,
+    start: np.ndarray, spacing: float, ex: np.ndarray,
+) -> bool:
+    """True when every two agents keep ``spacing`` seconds apart at every shared point.
+
+    The hot-loop form of :func:`spacing_conflicts`, for plans whose times never decrease along
+    an agent (``arrive[i] <= depart[i] <= arrive[i + 1]``, as every method lays them out). Two
+    pieces whose time spans are more than ``spacing`` apart cannot conflict, and an agent's
+    pieces come in time order, so a sweep over time tests only the pieces of agent b that
+    overlap each piece of agent a widened by ``spacing``: the same verdict as testing all
+    pairs, at a fraction of the cost. Stops at the first conflict.
+
+    Piece k of an agent whose waypoints start at ``s`` is the wait at waypoint ``s + k // 2``
+    for even k and the move from it to the next waypoint for odd k; the loads are written out
+    here rather than in a helper because numba reference-counts arrays passed to functions.
+    """
+    if spacing <= 0.0:
+        return True
+    exs = (ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1])
+    n_agents = start.shape[0] - 1
+    for a in range(n_agents):
+        sa = start[a]
+        a_lo, a_hi = _piece_range(sa, start[a + 1])
+        for b in range(a + 1, n_agents):
+            sb = start[b]
+            b_lo, b_hi = _piece_range(sb, start[b + 1])
+            k0 = b_lo
+            for i in range(a_lo, a_hi):
+                j = sa + (i >> 1)
+                j2 = j + (i & 1)
+                at0 = depart[j] if i & 1 else arrive[j]
+                at1 = arrive[j2] if i & 1 else depart[j]
+                if at1 <= at0 and not i & 1:
+                    continue  # a zero-length wait adds no point-time the moves lack
+                # pieces of b ending before at0 - spacing are too early for this and later i
+                while k0 < b_hi:
+                    jb = sb + (k0 >> 1)
+                    end = arrive[jb + 1] if k0 & 1 else depart[jb]
+                    if end >= at0 - spacing:
+                        break
+                    k0 += 1
+                for k in range(k0, b_hi):
+                    jb = sb + (k >> 1)
+                    jb2 = jb + (k & 1)
+                    bt0 = depart[jb] if k & 1 else arrive[jb]
+                    if bt0 > at1 + spacing:
+                        break
+                    bt1 = arrive[jb2] if k & 1 else depart[jb]
+                    if bt1 <= bt0 and not k & 1:
+                        continue
+                    g, _, _ = piece_gap(
+                        x[j], y[j], x[j2], y[j2], at0, at1,
+                        x[jb], y[jb], x[jb2], y[jb2], bt0, bt1, exs,
+                    )
+                    if g < spacing - EPS_S:
+                        return False
+    return True
+
+
+@njit(cache=True, nogil=True)
+def spacing_conflicts(
+    x: np.ndarray, y: np.ndarray, arrive: np.ndarray, depart: np.ndarray,
+    start: np.ndarray, spacing: float, ex: np.ndarray,
+) -> tuple[float, list[tuple[int, int, int, int, float, float, float]]]:
+    """Smallest gap over all shared points of all agent pairs, and every piece pair below spacing.
+
+    Tests every pair of pieces (no time pruning), so it also serves plans whose times are not
+    ordered. Each conflict is ``(agent_a, piece_a, agent_b, piece_b, gap, x, y)``; a piece
+    index, relative to the agent's first waypoint, is ``2 j`` for the wait at waypoint j and
+    ``2 j + 1`` for the move from j to j + 1.
+    """
+    exs = (ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1])
+    n_agents = start.shape[0] - 1
+    out = [(0, 0, 0, 0, 0.0, 0.0, 0.0)]
+    out.pop()
+    best = _INF
+    for a in range(n_agents):
+        sa = start[a]
+        a_lo, a_hi = _piece_range(sa, start[a + 1])
+        for b in range(a + 1, n_agents):
+            sb = start[b]
+            b_lo, b_hi = _piece_range(sb, start[b + 1])
+            for i in range(a_lo, a_hi):
+                j = sa + (i >> 1)
+                j2 = j + (i & 1)
+                at0 = depart[j] if i & 1 else arrive[j]
+                at1 = arrive[j2] if i & 1 else depart[j]
+                if at1 <= at0 and not i & 1:
+                    continue
+                for k in range(b_lo, b_hi):
+                    jb = sb + (k >> 1)
+                    jb2 = jb + (k & 1)
+                    bt0 = depart[jb] if k & 1 else arrive[jb]
+                    bt1 = arrive[jb2] if k & 1 else depart[jb]
+                    if bt1 <= bt0 and not k & 1:
+                        continue
+                    g, px, py = piece_gap(
+                        x[j], y[j], x[j2], y[j2], at0, at1,
+                        x[jb], y[jb], x[jb2], y[jb2], bt0, bt1, exs,
+                    )
+                    best = min(best, g)
+                    if g < spacing - EPS_S:
+                        out.append((a, i, b, k, g, px, py))
+    return best, out
+
+
+@njit(cache=True, nogil=True)
+def route_correlations(
+    node: np.ndarray, arrive: np.ndarray, depart: np.ndarray, start: np.ndarray,
+    route_pos: np.ndarray, route_s: np.ndarray, route_len: np.ndarray,
+) -> tuple[float, np.ndarray]:
+    """Eq. 3.1 per route and the length-weighted total of CONTRACT §3.
+
+    Parameters
+    ----------
+    route_pos : (R, n_nodes) int64
+        Position of each node on each route, -1 off the route.
+    route_s : (R, max_nodes) float64
+        Distance along the route of its k-th node.
+    route_len : (R,) float64
+        Route lengths L_r.
+
+    Returns
+    -------
+    total, rho
+        ``total`` = Σ L_r |ρ_r| / Σ L_r over qualifying routes (1.0 when none qualifies);
+        ``rho[r]`` is ρ_r, NaN where the route does not qualify.
+    """
+    n_routes = route_pos.shape[0]
+    # shifted sums (shift = first observation) keep the variance exact when values are equal
+    cnt = np.zeros(n_routes, np.int64)
+    ks = np.zeros(n_routes)
+    kt = np.zeros(n_routes)
+    ss = np.zeros(n_routes)
+    st = np.zeros(n_routes)
+    sss = np.zeros(n_routes)
+    stt = np.zeros(n_routes)
+    sst = np.zeros(n_routes)
+    n_agents = start.shape[0] - 1
+    for a in range(n_agents):
+        for i in range(start[a], start[a + 1] - 1):
+            u = node[i]
+            v = node[i + 1]
+            for r in range(n_routes):
+                pu = route_pos[r, u]
+                pv = route_pos[r, v]
+                if pu < 0 or pv < 0 or abs(pu - pv) != 1:
+                    continue
+                for obs in range(2):
+                    if obs == 0:
+                        s_val = route_s[r, pu]
+                        t_val = depart[i]
+                    else:
+                        s_val = route_s[r, pv]
+                        t_val = arrive[i + 1]
+                    if cnt[r] == 0:
+                        ks[r] = s_val
+                        kt[r] = t_val
+                    ds = s_val - ks[r]
+                    dt = t_val - kt[r]
+                    cnt[r] += 1
+                    ss[r] += ds
+                    st[r] += dt
+                    sss[r] += ds * ds
+                    stt[r] += dt * dt
+                    sst[r] += ds * dt
+    rho = np.full(n_routes, np.nan)
+    num = 0.0
+    den = 0.0
+    for r in range(n_routes):
+        m = cnt[r]
+        if m < 2:
+            continue
+        vs = sss[r] - ss[r] * ss[r] / m
+        vt = stt[r] - st[r] * st[r] / m
+        # relative thresholds: cancellation leaves ~1e-16 of the raw sums when values coincide
+        if vs <= 1e-12 * (sss[r] + 1e-300) or vt <= 1e-12 * (stt[r] + 1e-300):
+            continue
+        c = sst[r] - ss[r] * st[r] / m
+        value = c / math.sqrt(vs * vt)
+        value = min(1.0, max(-1.0, value))
+        rho[r] = value
+        num += route_len[r] * abs(value)
+        den += route_len[r]
+    if den == 0.0:
+        return 1.0, rho
+    return num / den, rho
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _draw(rng: np.ndarray, values: np.ndarray, cdf: np.ndarray) -> int:
+    """A fragment length from a discrete distribution; the index is counted without branches
+    (a data-dependent branch here mispredicts half the time and dominated the kernel)."""
+    u = uniform(rng)
+    idx = 0
+    for k in range(cdf.shape[0] - 1):
+        idx += u >= cdf[k]
+    return values[idx]
+
+
+@njit(cache=True, nogil=True)
+def run_chunk(
+    seed: int,
+    iterations: int,
+    dist: np.ndarray,
+    xy: np.ndarray,
+    route_nodes: np.ndarray,
+    route_off: np.ndarray,
+    route_cum: np.ndarray,
+    ref_vals: np.ndarray,
+    ref_cdf: np.ndarray,
+    dec_vals: np.ndarray,
+    dec_cdf: np.ndarray,
+    p_n: float,
+    aoi_nodes: np.ndarray,
+    aoi_loiter: np.ndarray,
+    speed: np.ndarray,
+    endurance: np.ndarray,
+    source: int,
+    target: int,
+    spacing: float,
+    ex: np.ndarray,
+    route_pos: np.ndarray,
+    route_s: np.ndarray,
+    route_len: np.ndarray,
+    has_reference: bool,
+    copy_below: float,
+    best_node: np.ndarray,
+    best_arrive: np.ndarray,
+    best_depart: np.ndarray,
+    best_start: np.ndarray,
+    records: np.ndarray,
+) -> tuple[int, int, int, int, int, float, int]:
+    """Run one seeded stream of Algorithm 3.1.
+
+    Routes are stored flat: route r (0 = reference when ``has_reference``, then the deception
+    routes) has nodes ``route_nodes[route_off[r]:route_off[r + 1]]`` at distances
+    ``route_cum[...]`` along it.
+
+    The best feasible candidate of this call is written to ``best_*`` when its score is below
+    ``copy_below`` (the caller's best so far). ``records`` receives the successive improvements
+    of this call's own best, starting from +inf (at most ``records.size``; later ones overwrite
+    the last slot).
+
+    Returns
+    -------
+    (candidates, met_endurance, met_spacing, first_feasible, n_records, best_score, best_len)
+        ``first_feasible`` is the 0-based index of the first feasible candidate, -1 if none;
+        ``best_len`` the number of waypoints written (0 if nothing was copied).
+    """
+    rng = seed_state(seed)
+    n_agents = speed.shape[0]
+    n_routes = route_off.shape[0] - 1
+    n_aoi = aoi_nodes.shape[0]
+    total_edges = route_nodes.shape[0] - n_routes
+    max_elems = total_edges + n_aoi + 1
+    # element e: kind 0 fragment (route, a, b: node positions a < b on it), 1 area (index)
+    e_kind = np.zeros(max_elems, np.int64)
+    e_route = np.zeros(max_elems, np.int64)
+    e_a = np.zeros(max_elems, np.int64)
+    e_b = np.zeros(max_elems, np.int64)
+    e_agent = np.zeros(max_elems, np.int64)
+    e_flip = np.zeros(max_elems, np.bool_)
+    lists = np.zeros((n_agents, max_elems), np.int64)
+    a_len = np.zeros(n_agents, np.int64)
+    max_wp = route_nodes.shape[0] + 2 * max_elems + 2 * n_agents + 2
+    w_node = np.zeros(max_wp, np.int64)
+    w_x = np.zeros(max_wp)
+    w_y = np.zeros(max_wp)
+    w_arr = np.zeros(max_wp)
+    w_dep = np.zeros(max_wp)
+    w_start = np.zeros(n_agents + 1, np.int64)
+
+    met_end = 0
+    met_spc = 0
+    first = -1
+    n_rec = 0
+    chunk_best = np.inf
+    best_len = 0
+    for it in range(iterations):
+        # 1-2. fragments of the reference and of the selected deception routes
+        n_el = 0
+        for r in range(n_routes):
+            is_ref = has_reference and r == 0
+            if not is_ref and uniform(rng) >= p_n:
+                continue
+            n_edges = route_off[r + 1] - route_off[r] - 1
+            k = 0
+            while k < n_edges:
+                f = _draw(rng, ref_vals, ref_cdf) if is_ref else _draw(rng, dec_vals, dec_cdf)
+                k2 = min(k + f, n_edges)
+                e_kind[n_el] = 0
+                e_route[n_el] = r
+                e_a[n_el] = k
+                e_b[n_el] = k2
+                n_el += 1
+                k = k2
+        for v in range(n_aoi):
+            e_kind[n_el] = 1
+            e_a[n_el] = v
+            n_el += 1
+        # 3. assignment to agents: each agent's elements in its row of `lists`
+        for q in range(n_agents):
+            a_len[q] = 0
+        for e in range(n_el):
+            ag = below(rng, n_agents)
+            lists[ag, a_len[ag]] = e
+            a_len[ag] += 1
+        # 4. per agent: forward Fisher-Yates over order[lo:hi], each element's orientation and
+        #    the running airborne time, stopping as soon as the agent is over its endurance
+        ok = True
+        for ag in range(n_agents):
+            order = lists[ag]
+            lo = 0
+            hi = a_len[ag]
+            t = 0.0
+            pos = source
+            sp = speed[ag]
+            limit = endurance[ag] * sp  # compare distances (loiters scaled by speed)
+            d_acc = 0.0
+            for q in range(lo, hi):
+                j = q + below(rng, hi - q)
+                e = order[j]
+                order[j] = order[q]
+                order[q] = e
+                if e_kind[e] == 0:
+                    flip = uniform(rng) < 0.5
+                    e_flip[e] = flip
+                    base = route_off[e_route[e]]
+                    u = route_nodes[base + (e_b[e] if flip else e_a[e])]
+                    w = route_nodes[base + (e_a[e] if flip else e_b[e])]
+                    d_acc += dist[pos, u] + route_cum[base + e_b[e]] - route_cum[base + e_a[e]]
+                    pos = w
+                else:
+                    node = aoi_nodes[e_a[e]]
+                    d_acc += dist[pos, node] + aoi_loiter[e_a[e]] * sp
+                    pos = node
+                if d_acc > limit:
+                    break
+            t = (d_acc + dist[pos, target]) / sp
+            # stricter than the checker by its 1e-6 s slack
+            if d_acc > limit or t > endurance[ag]:
+                ok = False
+                break
+        if not ok:
+            continue
+        met_end += 1
+        # 5. timed waypoints, every agent launching at t = 0
+        m = 0
+        for ag in range(n_agents):
+            w_start[ag] = m
+            sp = speed[ag]
+            w_node[m] = source
+            w_arr[m] = 0.0
+            w_dep[m] = 0.0
+            m += 1
+            t = 0.0
+            for q in range(a_len[ag] + 1):
+                if q == a_len[ag]:
+                    kind = 2  # the flight to the target
+                else:
+                    e = lists[ag, q]
+                    kind = e_kind[e]
+                if kind == 0:
+                    base = route_off[e_route[e]]
+                    steps = e_b[e] - e_a[e]
+                    for s_ in range(steps + 1):
+                        p = e_b[e] - s_ if e_flip[e] else e_a[e] + s_
+                        node = route_nodes[base + p]
+                        prev = w_node[m - 1]
+                        if node == prev:
+                            continue
+                        t += dist[prev, node] / sp
+                        w_node[m] = node
+                        w_arr[m] = t
+                        w_dep[m] = t
+                        m += 1
+                else:
+                    node = target if kind == 2 else aoi_nodes[e_a[e]]
+                    wait = 0.0 if kind == 2 else aoi_loiter[e_a[e]]
+                    prev = w_node[m - 1]
+                    if node != prev:
+                        t += dist[prev, node] / sp
+                        w_node[m] = node
+                        w_arr[m] = t
+                        w_dep[m] = t
+                        m += 1
+                    t += wait
+                    w_dep[m - 1] = t
+        w_start[n_agents] = m
+        for q in range(m):
+            w_x[q] = xy[w_node[q], 0]
+            w_y[q] = xy[w_node[q], 1]
+        if not spacing_ok(w_x[:m], w_y[:m], w_arr[:m], w_dep[:m], w_start, spacing, ex):
+            continue
+        met_spc += 1
+        if first < 0:
+            first = it
+        # 6. eq. 3.1 score; keep the lowest
+        score, _ = route_correlations(
+            w_node[:m], w_arr[:m], w_dep[:m], w_start, route_pos, route_s, route_len
+        )
+        if score < chunk_best:
+            chunk_best = score
+            records[min(n_rec, records.shape[0] - 1)] = score
+            n_rec += 1
+            if score < copy_below:
+                best_node[:m] = w_node[:m]
+                best_arrive[:m] = w_arr[:m]
+                best_depart[:m] = w_dep[:m]
+                best_start[:] = w_start
+                best_len = m
+    return iterations, met_end, met_spc, first, n_rec, chunk_best, best_len

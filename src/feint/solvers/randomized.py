@@ -1,0 +1,402 @@
+"""The randomized planner: Algorithm 3.1 scored by eq. 3.1 (thesis §3.3), seeded and parallel.
+
+The search is split into *chunks* of ``chunk_size`` candidates; chunk ``c`` is one stream of the
+numba kernel :func:`feint._kernels.kernels.run_chunk` seeded from ``(seed, c)`` only.
+``workers`` threads (the kernel releases the GIL) take chunks in order and keep only their own
+best candidate, so memory stays flat whatever the budget. The merge reads chunks in index
+order, which makes an iteration budget's result identical for the same seed whatever the
+number of workers; a time budget runs as many chunks as fit.
+
+Counters (CONTRACT §4, thesis §4.1): ``candidates`` C_N, ``met_endurance`` C_Tmax,
+``met_spacing`` C_ΔT, ``first_feasible`` C_c (1-based index of the first feasible candidate in
+chunk order, 0 when there is none), ``improvements`` C_s (times the best score dropped, in chunk
+order), and ``correlation`` ρ_ST (1.0 with no feasible plan, as in §4.1).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+import threading
+import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from feint._kernels.kernels import run_chunk
+from feint.check import finalize_plan
+from feint.errors import FeintError
+from feint.graph import EnvironmentGraph, build_graph
+from feint.methods import Method, PlanOptions, PlanOutcome, register
+from feint.plan import AgentPath, Plan, Waypoint
+from feint.scenario import FragmentLengths, Scenario
+
+log = logging.getLogger(__name__)
+
+#: Candidates per chunk: ~30 ms of work, short enough to honour a time budget.
+CHUNK_SIZE = 1 << 16
+_RECORDS = 1024
+
+
+@dataclass(frozen=True, eq=False)
+class RandomizedProblem:
+    """Scenario and Algorithm 3.1 parameters on plain arrays, built once per search."""
+
+    graph: EnvironmentGraph
+    dist: np.ndarray
+    xy: np.ndarray
+    route_nodes: np.ndarray
+    route_off: np.ndarray
+    route_cum: np.ndarray
+    has_reference: bool
+    ref_vals: np.ndarray
+    ref_cdf: np.ndarray
+    dec_vals: np.ndarray
+    dec_cdf: np.ndarray
+    p_n: float
+    aoi_nodes: np.ndarray
+    aoi_loiter: np.ndarray
+    speed: np.ndarray
+    endurance: np.ndarray
+    source: int
+    target: int
+    spacing: float
+    exempt: np.ndarray
+    route_pos: np.ndarray
+    route_s: np.ndarray
+    route_len: np.ndarray
+
+    @property
+    def max_waypoints(self) -> int:
+        n_routes = self.route_off.shape[0] - 1
+        max_elems = self.route_nodes.shape[0] - n_routes + self.aoi_nodes.shape[0] + 1
+        return int(self.route_nodes.shape[0] + 2 * max_elems + 2 * self.speed.shape[0] + 2)
+
+
+def _cdf(dist: FragmentLengths) -> tuple[np.ndarray, np.ndarray]:
+    vals = np.array(dist.lengths, dtype=np.int64)
+    cdf = np.cumsum(np.array(dist.probabilities, dtype=np.float64))
+    cdf[-1] = 1.0
+    return vals, cdf
+
+
+def randomized_problem(scenario: Scenario, graph: EnvironmentGraph | None = None) -> RandomizedProblem:
+    """Lay a scenario out on arrays for the kernel."""
+    g = graph if graph is not None else build_graph(scenario)
+    routes = [r for _, r in scenario.routes()]
+    nodes: list[int] = []
+    cum: list[float] = []
+    off = [0]
+    for route in routes:
+        acc = 0.0
+        for p, nid in enumerate(route):
+            if p:
+                acc += g.dist(route[p - 1], nid)
+            nodes.append(g.index[nid])
+            cum.append(acc)
+        off.append(len(nodes))
+    rz = scenario.randomized
+    ref_vals, ref_cdf = _cdf(rz.reference_fragment_edges)
+    dec_vals, dec_cdf = _cdf(rz.deception_fragment_edges)
+    pos, s, length, _ = g.route_arrays()
+    return RandomizedProblem(
+        graph=g,
+        dist=np.ascontiguousarray(g.distance),
+        xy=np.ascontiguousarray(g.xy),
+        route_nodes=np.array(nodes, dtype=np.int64),
+        route_off=np.array(off, dtype=np.int64),
+        route_cum=np.array(cum, dtype=np.float64),
+        has_reference=bool(scenario.reference_route),
+        ref_vals=ref_vals,
+        ref_cdf=ref_cdf,
+        dec_vals=dec_vals,
+        dec_cdf=dec_cdf,
+        p_n=rz.deception_probability,
+        aoi_nodes=np.array([i for i, _ in g.areas], dtype=np.int64),
+        aoi_loiter=np.array([t for _, t in g.areas], dtype=np.float64),
+        speed=np.array([a.speed for a in scenario.agents], dtype=np.float64),
+        endurance=np.array([a.endurance for a in scenario.agents], dtype=np.float64),
+        source=g.source,
+        target=g.target,
+        spacing=scenario.spacing,
+        exempt=g.exempt_points(),
+        route_pos=pos,
+        route_s=s,
+        route_len=length,
+    )
+
+
+def chunk_seed(seed: int, chunk: int) -> int:
+    """The kernel seed of chunk ``chunk``: a function of (seed, chunk) only."""
+    ss = np.random.SeedSequence(entropy=int(seed), spawn_key=(int(chunk),))
+    return int(ss.generate_state(1, np.uint32)[0])
+
+
+@dataclass
+class _Best:
+    score: float = math.inf
+    chunk: int = -1
+    node: np.ndarray | None = None
+    arrive: np.ndarray | None = None
+    depart: np.ndarray | None = None
+    start: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class ChunkStats:
+    chunk: int
+    candidates: int
+    met_endurance: int
+    met_spacing: int
+    first_feasible: int
+    records: tuple[float, ...]
+
+
+def _run_one(
+    prob: RandomizedProblem, seed: int, chunk: int, iterations: int, best: _Best
+) -> ChunkStats:
+    cap = prob.max_waypoints
+    node = np.zeros(cap, np.int64)
+    arrive = np.zeros(cap)
+    depart = np.zeros(cap)
+    start = np.zeros(prob.speed.shape[0] + 1, np.int64)
+    records = np.zeros(_RECORDS)
+    n, met_end, met_spc, first, n_rec, score, m = run_chunk(
+        chunk_seed(seed, chunk), iterations, prob.dist, prob.xy, prob.route_nodes,
+        prob.route_off, prob.route_cum, prob.ref_vals, prob.ref_cdf, prob.dec_vals,
+        prob.dec_cdf, prob.p_n, prob.aoi_nodes, prob.aoi_loiter, prob.speed, prob.endurance,
+        prob.source, prob.target, prob.spacing, prob.exempt, prob.route_pos, prob.route_s,
+        prob.route_len, prob.has_reference, best.score, node, arrive, depart, start, records,
+    )
+    if m > 0 and score < best.score:
+        best.score, best.chunk = score, chunk
+        best.node, best.arrive, best.depart, best.start = node[:m], arrive[:m], depart[:m], start
+    return ChunkStats(
+        chunk, n, met_end, met_spc, first, tuple(records[: min(n_rec, _RECORDS)].tolist())
+    )
+
+
+@dataclass(frozen=True)
+class RandomizedResult:
+    """A randomized search: the best plan (None if no candidate was feasible) and counters."""
+
+    plan: Plan | None
+    counters: dict[str, Any]
+    wall_s: float
+    termination: str
+    workers: int
+    chunks: list[ChunkStats] = field(repr=False, default_factory=list)
+
+
+def _warm_up(prob: RandomizedProblem) -> None:
+    """Compile the kernel (or load it from numba's cache) outside the time budget."""
+    _run_one(prob, 0, 0, 1, _Best())
+
+
+def solve_randomized(
+    scenario: Scenario,
+    *,
+    seed: int = 0,
+    iterations: int | None = None,
+    time_limit: float | None = None,
+    workers: int | None = None,
+    chunk_size: int = CHUNK_SIZE,
+    progress: Callable[[float], None] | None = None,
+    graph: EnvironmentGraph | None = None,
+) -> RandomizedResult:
+    """Algorithm 3.1 with the eq. 3.1 score (thesis §3.3.2–3.3.3).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The mission; its ``randomized`` block gives P_r, P_d, p_n and the default budget.
+    seed : int
+        Master seed; with an iteration budget the result depends on it alone.
+    iterations, time_limit : int or float, optional
+        The budget: a number of candidates, or seconds of search (T_c). At most one; neither
+        means the scenario's ``randomized.budget``.
+    workers : int, optional
+        Threads running chunks in parallel (default: all cores).
+    progress : callable, optional
+        Called with the fraction of the budget spent after each chunk.
+
+    Returns
+    -------
+    RandomizedResult
+        With the checked plan of the lowest-scoring feasible candidate, or ``plan=None``.
+
+    Examples
+    --------
+    >>> from feint.scenario import load_scenario
+    >>> res = solve_randomized(load_scenario("toy-game"), seed=3, iterations=1000, workers=1)
+    >>> res.plan.feasible, res.counters["candidates"]
+    (True, 1000)
+    """
+    if iterations is not None and time_limit is not None:
+        raise FeintError("--iterations", "give a time limit or an iteration budget, not both")
+    if iterations is None and time_limit is None:
+        rz = scenario.randomized
+        iterations, time_limit = rz.budget_iterations, rz.budget_seconds
+    if iterations is not None and (isinstance(iterations, bool) or iterations < 1):
+        raise FeintError("--iterations", f"must be >= 1, got {iterations!r}")
+    if time_limit is not None and not time_limit > 0:
+        raise FeintError("--time-limit", f"must be > 0, got {time_limit!r}")
+    n_workers = workers if workers is not None else (os.cpu_count() or 1)
+    if n_workers < 1:
+        raise FeintError("--workers", f"must be >= 1, got {n_workers!r}")
+    g = graph if graph is not None else build_graph(scenario)
+    prob = randomized_problem(scenario, g)
+    _warm_up(prob)
+
+    n_chunks = math.ceil(iterations / chunk_size) if iterations is not None else None
+    lock = threading.Lock()
+    next_chunk = [0]
+    stats: list[ChunkStats] = []
+    t0 = time.perf_counter()
+    deadline = t0 + time_limit if time_limit is not None else math.inf
+
+    def take() -> int | None:
+        with lock:
+            c = next_chunk[0]
+            if n_chunks is not None and c >= n_chunks:
+                return None
+            if time.perf_counter() >= deadline:
+                return None
+            next_chunk[0] += 1
+            return c
+
+    def worker() -> _Best:
+        best = _Best()
+        while (c := take()) is not None:
+            size = chunk_size
+            if iterations is not None:
+                size = min(chunk_size, iterations - c * chunk_size)
+            st = _run_one(prob, seed, c, size, best)
+            with lock:
+                stats.append(st)
+                done = len(stats)
+            if progress is not None:
+                frac = (
+                    done / n_chunks
+                    if n_chunks is not None
+                    else min(1.0, (time.perf_counter() - t0) / (time_limit or 1.0))
+                )
+                progress(frac)
+        return best
+
+    with ThreadPoolExecutor(max_workers=n_workers) as pool:
+        bests = list(pool.map(lambda _: worker(), range(n_workers)))
+    wall = time.perf_counter() - t0
+
+    stats.sort(key=lambda s: s.chunk)
+    counters = merge_counters(stats, chunk_size)
+    winner = min(
+        (b for b in bests if b.node is not None), key=lambda b: (b.score, b.chunk), default=None
+    )
+    termination = "iterations" if iterations is not None else "time_limit"
+    plan: Plan | None = None
+    if winner is not None:
+        plan = _plan_from_arrays(scenario, g, winner, seed)
+        plan, report = finalize_plan(scenario, plan, g)
+        if not report.rules_hold:  # the kernel and the checker share their tests: a bug
+            raise RuntimeError(
+                "randomized kernel accepted a plan the checker refuses: "
+                + "; ".join(map(str, report.violations[:3]))
+            )
+        counters["correlation"] = plan.metrics["correlation"]
+        plan = _with_solver(plan, counters, termination, wall, n_workers, chunk_size)
+    log.info("randomized: %s", counters)
+    return RandomizedResult(plan, counters, wall, termination, n_workers, stats)
+
+
+def merge_counters(stats: list[ChunkStats], chunk_size: int) -> dict[str, Any]:
+    """Counters of the whole search from its chunks, read in chunk order."""
+    first = 0
+    best = math.inf
+    improvements = 0
+    for st in stats:
+        if first == 0 and st.first_feasible >= 0:
+            first = st.chunk * chunk_size + st.first_feasible + 1
+        for r in st.records:
+            if r < best:
+                best = r
+                improvements += 1
+    return {
+        "candidates": sum(s.candidates for s in stats),
+        "met_endurance": sum(s.met_endurance for s in stats),
+        "met_spacing": sum(s.met_spacing for s in stats),
+        "first_feasible": first,
+        "improvements": improvements,
+        "correlation": best if math.isfinite(best) else 1.0,
+    }
+
+
+def _plan_from_arrays(scenario: Scenario, g: EnvironmentGraph, b: _Best, seed: int) -> Plan:
+    assert b.node is not None and b.arrive is not None and b.depart is not None
+    assert b.start is not None
+    agents = []
+    for k, ag in enumerate(scenario.agents):
+        wps = tuple(
+            Waypoint(
+                g.ids[int(b.node[i])],
+                float(g.xy[b.node[i], 0]),
+                float(g.xy[b.node[i], 1]),
+                float(b.arrive[i]),
+                float(b.depart[i]),
+            )
+            for i in range(int(b.start[k]), int(b.start[k + 1]))
+        )
+        agents.append(AgentPath(ag.name, wps))
+    return Plan(scenario=scenario.name, method="randomized", agents=tuple(agents), seed=seed)
+
+
+def _with_solver(
+    plan: Plan, counters: dict[str, Any], termination: str, wall: float, workers: int, chunk: int
+) -> Plan:
+    from dataclasses import replace
+
+    solver = {
+        "termination": termination,
+        "status": "feasible",
+        "objective": plan.metrics["correlation"],
+        "bound": None,
+        "wall_s": wall,
+        **counters,
+        "workers": workers,
+        "chunk_size": chunk,
+    }
+    return replace(plan, solver=solver)
+
+
+def _run(scenario: Scenario, opts: PlanOptions) -> PlanOutcome:
+    res = solve_randomized(
+        scenario,
+        seed=opts.seed,
+        iterations=opts.iterations,
+        time_limit=opts.time_limit,
+        workers=opts.workers,
+        progress=opts.progress,
+    )
+    summary = {**res.counters, "wall_s": res.wall_s, "workers": res.workers}
+    if res.plan is None:
+        return PlanOutcome(
+            "not_found",
+            None,
+            f"no feasible plan in {res.counters['candidates']} candidates "
+            f"({res.counters['met_endurance']} met endurance)",
+            summary,
+        )
+    return PlanOutcome("feasible", res.plan, "", summary)
+
+
+register(
+    Method(
+        "randomized",
+        "Algorithm 3.1 (thesis §3.3): random fragments, eq. 3.1 score; the mixed strategy",
+        _run,
+    )
+)
