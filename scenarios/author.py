@@ -48,8 +48,14 @@ Fig 2-6 and 3 for Fig 2-8. The straight line s-t (E2) is 1.414 m."""
 
 def fig_2_13() -> tuple[Scenario, str]:
     nodes = {
-        "s": [0, 50], "1": [100, 100], "2": [100, 0], "3": [200, 100], "4": [200, 0],
-        "5": [300, 100], "6": [300, 0], "t": [400, 50],
+        "s": [0, 50],
+        "1": [100, 100],
+        "2": [100, 0],
+        "3": [200, 100],
+        "4": [200, 0],
+        "5": [300, 100],
+        "6": [300, 0],
+        "t": [400, 50],
     }
     costs = {("1", "3"): 50, ("3", "5"): 50, ("2", "3"): 60, ("4", "5"): 60}
     edge_costs = []
@@ -147,13 +153,21 @@ def urban_sample() -> tuple[Scenario, str]:
     streets: list[StreetSpec] = []
     for j in range(5):  # avenues, east-west
         streets.append(
-            StreetSpec([(0, j * b), (6 * b, j * b)], military=True, name=f"Avenue {j + 1}",
-                       key=f"av{j + 1}-")
+            StreetSpec(
+                [(0, j * b), (6 * b, j * b)],
+                military=True,
+                name=f"Avenue {j + 1}",
+                key=f"av{j + 1}-",
+            )
         )
     for i in range(7):  # streets, north-south; the even ones carry military traffic
         streets.append(
-            StreetSpec([(i * b, 0), (i * b, 4 * b)], military=i % 2 == 0, name=f"Street {i + 1}",
-                       key=f"st{i + 1}-")
+            StreetSpec(
+                [(i * b, 0), (i * b, 4 * b)],
+                military=i % 2 == 0,
+                name=f"Street {i + 1}",
+                key=f"st{i + 1}-",
+            )
         )
     env = build_environment(
         streets,
@@ -213,11 +227,20 @@ def flight_field() -> tuple[Scenario, str]:
     e = 9.0
     streets: list[StreetSpec] = []
     for j in range(3):
-        streets.append(StreetSpec([(0, j * 36), (108, j * 36)], military=True,
-                                  name=f"Row {j + 1}", key=f"row{j + 1}-"))
+        streets.append(
+            StreetSpec(
+                [(0, j * 36), (108, j * 36)], military=True, name=f"Row {j + 1}", key=f"row{j + 1}-"
+            )
+        )
     for i in range(4):
-        streets.append(StreetSpec([(i * 36, 0), (i * 36, 72)], military=i in (0, 3),
-                                  name=f"Lane {i + 1}", key=f"lane{i + 1}-"))
+        streets.append(
+            StreetSpec(
+                [(i * 36, 0), (i * 36, 72)],
+                military=i in (0, 3),
+                name=f"Lane {i + 1}",
+                key=f"lane{i + 1}-",
+            )
+        )
     env = build_environment(streets, edge_length=e, extra_nodes={"a1": (54, 54), "a2": (90, 18)})
 
     def route(*pts: tuple[float, float]) -> list[str]:

@@ -93,7 +93,9 @@ def _piece_name(plan: Plan, agent: int, piece: int) -> str:
     return f"leg {wps[j].node}->{wps[j + 1].node}"
 
 
-def check_plan(scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None) -> CheckReport:
+def check_plan(
+    scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
+) -> CheckReport:
     """Validate a plan against every rule of CONTRACT §2.
 
     Parameters
@@ -203,9 +205,9 @@ def check_plan(scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = 
             flown.add(frozenset((a.node, b.node)))
         for w in ap.waypoints:
             loitered[w.node] = max(loitered.get(w.node, -math.inf), w.depart - w.arrive)
-    for u, v in scenario.reference_edges:
-        if frozenset((u, v)) not in flown:
-            out.append(Violation("reference", None, f"reference edge {u}-{v} is not flown"))
+    for eu, ev in scenario.reference_edges:
+        if frozenset((eu, ev)) not in flown:
+            out.append(Violation("reference", None, f"reference edge {eu}-{ev} is not flown"))
     for area in scenario.areas_of_interest:
         got = loitered.get(area.node)
         if got is None:
@@ -224,17 +226,22 @@ def check_plan(scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = 
     if geometry_ok and len(plan.agents) > 1:
         arr = plan_arrays(g, plan)
         margin, conflicts = spacing_conflicts(
-            arr.x, arr.y, arr.arrive, arr.depart, arr.start, scenario.spacing,
+            arr.x,
+            arr.y,
+            arr.arrive,
+            arr.depart,
+            arr.start,
+            scenario.spacing,
             g.exempt_points(),
         )
-        for a, pa, b, pb, gap, px, py in conflicts:
+        for ka, pa, kb, pb, gap, px, py in conflicts:
             out.append(
                 Violation(
                     "spacing",
-                    plan.agents[a].name,
-                    f"and {plan.agents[b].name} share ({px:.2f}, {py:.2f}) only {gap:.3f} s "
-                    f"apart < spacing {scenario.spacing:g} s ({_piece_name(plan, a, pa)}; "
-                    f"{_piece_name(plan, b, pb)})",
+                    plan.agents[ka].name,
+                    f"and {plan.agents[kb].name} share ({px:.2f}, {py:.2f}) only {gap:.3f} s "
+                    f"apart < spacing {scenario.spacing:g} s ({_piece_name(plan, ka, pa)}; "
+                    f"{_piece_name(plan, kb, pb)})",
                 )
             )
 

@@ -18,6 +18,7 @@ Examples
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -70,7 +71,7 @@ class Environment:
         g = self.street_graph(military_only)
         stops = [self.nearest(p, list(g.nodes)) for p in points]
         route = [stops[0]]
-        for a, b in zip(stops, stops[1:]):
+        for a, b in itertools.pairwise(stops):
             route.extend(nx.shortest_path(g, a, b, weight="length")[1:])
         return route
 
@@ -88,8 +89,7 @@ class Environment:
         data.update({k: v for k, v in mission.items() if k not in ("nodes", "streets")})
         data["nodes"] = {k: [round(x, 3), round(y, 3)] for k, (x, y) in self.nodes.items()}
         data["streets"] = [
-            {"nodes": list(s.nodes), "military": s.military}
-            | ({"name": s.name} if s.name else {})
+            {"nodes": list(s.nodes), "military": s.military} | ({"name": s.name} if s.name else {})
             for s in self.streets
         ]
         return scenario_from_dict(data)
@@ -112,7 +112,7 @@ def _seg_intersection(p: Point, q: Point, r: Point, s: Point) -> tuple[float, fl
 
 def _arc(points: Sequence[Point]) -> list[float]:
     acc = [0.0]
-    for a, b in zip(points, points[1:]):
+    for a, b in itertools.pairwise(points):
         acc.append(acc[-1] + math.hypot(b[0] - a[0], b[1] - a[1]))
     return acc
 
@@ -191,7 +191,7 @@ def build_environment(
     placed: list[list[Point]] = []
     for i, pts in enumerate(polys):
         marks = sorted(anchors[i])
-        kept = [marks[0]]
+        kept: list[float] = [marks[0]]
         for m in marks[1:]:
             if m - kept[-1] > tol:
                 kept.append(m)
@@ -200,9 +200,9 @@ def build_environment(
             kept.append(arcs[i][-1])
         kept[-1] = arcs[i][-1]
         along: list[float] = [kept[0]]
-        for a, b in zip(kept, kept[1:]):
-            k = max(1, round((b - a) / edge_length))
-            along.extend(a + (b - a) * q / k for q in range(1, k + 1))
+        for lo, hi in itertools.pairwise(kept):
+            k = max(1, round((hi - lo) / edge_length))
+            along.extend(lo + (hi - lo) * q / k for q in range(1, k + 1))
         placed.append([_at(pts, arcs[i], s) for s in along])
 
     # merge points closer than the tolerance into nodes (first come names the node)

@@ -9,6 +9,7 @@ method.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -54,13 +55,17 @@ class EnvironmentGraph:
                     g.edges[a, b]["military"] |= st.military
                 else:
                     g.add_edge(
-                        a, b, length=self.dist(a, b), military=st.military, reference=False,
+                        a,
+                        b,
+                        length=self.dist(a, b),
+                        military=st.military,
+                        reference=False,
                         deception=-1,
                     )
         for a, b in sc.reference_edges:
             g.edges[a, b]["reference"] = True
         for k, route in enumerate(sc.deception_routes):
-            for a, b in zip(route, route[1:]):
+            for a, b in itertools.pairwise(route):
                 g.edges[a, b]["deception"] = k
         for area in sc.areas_of_interest:
             g.nodes[area.node]["loiter"] = area.loiter
@@ -84,7 +89,7 @@ class EnvironmentGraph:
         return frozenset(
             frozenset((self.index[a], self.index[b]))
             for r in self.scenario.deception_routes
-            for a, b in zip(r, r[1:])
+            for a, b in itertools.pairwise(r)
         )
 
     @cached_property

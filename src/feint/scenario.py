@@ -24,6 +24,7 @@ fleets can be added later.
 from __future__ import annotations
 
 import io
+import itertools
 import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -137,9 +138,7 @@ class Scenario:
     adjacency_radius: float | None = None
     stages: tuple[tuple[str, ...], ...] | None = None
     randomized: RandomizedParams = field(default_factory=RandomizedParams)
-    edge_costs: Mapping[frozenset[str], float] = field(
-        default_factory=lambda: MappingProxyType({})
-    )
+    edge_costs: Mapping[frozenset[str], float] = field(default_factory=lambda: MappingProxyType({}))
 
     # --- derived views (cheap; computed on demand) ---
     @property
@@ -167,7 +166,7 @@ class Scenario:
     def reference_edges(self) -> tuple[Edge, ...]:
         """The edges of p_r in route order."""
         r = self.reference_route
-        return tuple(zip(r, r[1:]))
+        return tuple(itertools.pairwise(r))
 
     @property
     def agent_count(self) -> int:
@@ -317,9 +316,7 @@ def _fragment_lengths(value: Any, where: str) -> FragmentLengths | None:
         order = sorted(range(len(lengths)), key=lambda i: lengths[i])
         if abs(sum(probs) - 1.0) > 1e-9:
             raise FeintError(where, f"probabilities must sum to 1, got {sum(probs):g}")
-        return FragmentLengths(
-            tuple(lengths[i] for i in order), tuple(probs[i] for i in order)
-        )
+        return FragmentLengths(tuple(lengths[i] for i in order), tuple(probs[i] for i in order))
     raise FeintError(where, f"expected [low, high] integers or a map, got {value!r}")
 
 
@@ -349,9 +346,7 @@ def _build(raw: _RawScenario) -> Scenario:
                 raise FeintError(f"{where}[{j}]", f"repeats the previous node {st.nodes[j]!r}")
         streets.append(Street(tuple(st.nodes), st.military, st.name))
     street_edges = {edge_key(a, b) for s in streets for a, b in zip(s.nodes, s.nodes[1:])}
-    military = {
-        edge_key(a, b) for s in streets if s.military for a, b in zip(s.nodes, s.nodes[1:])
-    }
+    military = {edge_key(a, b) for s in streets if s.military for a, b in zip(s.nodes, s.nodes[1:])}
 
     reference: tuple[str, ...] = ()
     if raw.reference is not None:
@@ -362,14 +357,12 @@ def _build(raw: _RawScenario) -> Scenario:
         seen: dict[str, int] = {}
         for j, n in enumerate(ref):
             if n in seen:
-                raise FeintError(
-                    f"reference[{j}]", f"node {n!r} already at reference[{seen[n]}]"
-                )
+                raise FeintError(f"reference[{j}]", f"node {n!r} already at reference[{seen[n]}]")
             seen[n] = j
             if j and edge_key(ref[j - 1], n) not in street_edges:
                 raise FeintError(f"reference[{j}]", f"{ref[j - 1]!r}-{n!r} is not a street edge")
         reference = tuple(ref)
-    ref_edges = {edge_key(a, b) for a, b in zip(reference, reference[1:])}
+    ref_edges = {edge_key(a, b) for a, b in itertools.pairwise(reference)}
 
     deception: list[tuple[str, ...]] = []
     for i, route in enumerate(raw.deception_routes):
@@ -439,9 +432,7 @@ def _build(raw: _RawScenario) -> Scenario:
     if raw.costs.deception > 0:
         raise FeintError("costs.deception", f"a_d must be <= 0, got {raw.costs.deception!r}")
     if raw.adjacency_radius is not None and raw.adjacency_radius <= 0:
-        raise FeintError(
-            "adjacency_radius", f"must be > 0 or null, got {raw.adjacency_radius!r}"
-        )
+        raise FeintError("adjacency_radius", f"must be > 0 or null, got {raw.adjacency_radius!r}")
 
     stages: tuple[tuple[str, ...], ...] | None = None
     if raw.stages is not None:
@@ -462,12 +453,8 @@ def _build(raw: _RawScenario) -> Scenario:
             "randomized.deception_probability",
             f"must be in [0, 1], got {rz.deception_probability!r}",
         )
-    ref_frag = _fragment_lengths(
-        rz.reference_fragment_edges, "randomized.reference_fragment_edges"
-    )
-    dec_frag = _fragment_lengths(
-        rz.deception_fragment_edges, "randomized.deception_fragment_edges"
-    )
+    ref_frag = _fragment_lengths(rz.reference_fragment_edges, "randomized.reference_fragment_edges")
+    dec_frag = _fragment_lengths(rz.deception_fragment_edges, "randomized.deception_fragment_edges")
     seconds: float | None = 10.0
     iterations: int | None = None
     if rz.budget is not None:
@@ -477,9 +464,7 @@ def _build(raw: _RawScenario) -> Scenario:
         if b.seconds is not None and b.seconds <= 0:
             raise FeintError("randomized.budget.seconds", f"must be > 0, got {b.seconds!r}")
         if b.iterations is not None and b.iterations < 1:
-            raise FeintError(
-                "randomized.budget.iterations", f"must be >= 1, got {b.iterations!r}"
-            )
+            raise FeintError("randomized.budget.iterations", f"must be >= 1, got {b.iterations!r}")
         seconds, iterations = b.seconds, b.iterations
     defaults = RandomizedParams()
     randomized = RandomizedParams(
@@ -495,10 +480,10 @@ def _build(raw: _RawScenario) -> Scenario:
         _check_known(nodes, ec.edge, f"edge_costs[{i}].edge")
         if ec.edge[0] == ec.edge[1]:
             raise FeintError(f"edge_costs[{i}].edge", f"a loop {ec.edge!r} has no cost")
-        key = edge_key(*ec.edge)
-        if key in edge_costs:
+        pair = edge_key(*ec.edge)
+        if pair in edge_costs:
             raise FeintError(f"edge_costs[{i}].edge", f"edge {ec.edge!r} given twice")
-        edge_costs[key] = float(ec.cost)
+        edge_costs[pair] = float(ec.cost)
 
     origin = (raw.origin.lat, raw.origin.lon) if raw.origin is not None else None
     return Scenario(
@@ -547,7 +532,7 @@ def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode) -> dict[An
 
 _StrictLoader.add_constructor(
     yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
-    _construct_mapping,  # type: ignore[arg-type]
+    _construct_mapping,
 )
 
 
@@ -560,7 +545,7 @@ def parse_scenario(text: str, *, where: str = "scenario") -> Scenario:
         Naming the field and the value at fault.
     """
     try:
-        data = yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - a SafeLoader subclass
+        data = yaml.load(text, Loader=_StrictLoader)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark
         pos = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown position"
@@ -617,7 +602,9 @@ def load_scenario(source: str | Path) -> Scenario:
             path = candidate
         else:
             names = ", ".join(bundled_scenarios())
-            raise FeintError("scenario", f"no file or bundled scenario {source!r} (bundled: {names})")
+            raise FeintError(
+                "scenario", f"no file or bundled scenario {source!r} (bundled: {names})"
+            )
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -666,9 +653,7 @@ def scenario_to_dict(sc: Scenario) -> dict[str, Any]:
     }
     d["spacing"] = _number(sc.spacing)
     d["costs"] = {"reference": _number(sc.cost_reference), "deception": _number(sc.cost_deception)}
-    d["adjacency_radius"] = (
-        None if sc.adjacency_radius is None else _number(sc.adjacency_radius)
-    )
+    d["adjacency_radius"] = None if sc.adjacency_radius is None else _number(sc.adjacency_radius)
     if sc.stages is not None:
         d["stages"] = [list(s) for s in sc.stages]
     rz = sc.randomized

@@ -94,7 +94,7 @@ def next_u64(s: np.ndarray) -> np.uint64:
     s[0] ^= s[3]
     s[2] ^= t
     s[3] = _rotl(s[3], 45)
-    return result
+    return result  # type: ignore[no-any-return]
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -139,9 +139,7 @@ def _interval_distance(a: float, b0: float, b1: float) -> float:
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _point_on_segment(
-    qx: float, qy: float, x0: float, y0: float, x1: float, y1: float
-) -> float:
+def _point_on_segment(qx: float, qy: float, x0: float, y0: float, x1: float, y1: float) -> float:
     """Parameter λ ∈ [0, 1] of point q on segment (x0, y0)–(x1, y1), or -1.0 if q is off it."""
     dx = x1 - x0
     dy = y1 - y0
@@ -160,8 +158,18 @@ def _point_on_segment(
 
 @njit(cache=True, nogil=True, inline="always")
 def piece_gap(
-    ax0: float, ay0: float, ax1: float, ay1: float, at0: float, at1: float,
-    bx0: float, by0: float, bx1: float, by1: float, bt0: float, bt1: float,
+    ax0: float,
+    ay0: float,
+    ax1: float,
+    ay1: float,
+    at0: float,
+    at1: float,
+    bx0: float,
+    by0: float,
+    bx1: float,
+    by1: float,
+    bt0: float,
+    bt1: float,
     ex: tuple[float, float, float, float],
 ) -> tuple[float, float, float]:
     """Smallest time difference over the points two pieces share, and one point attaining it.
@@ -274,8 +282,13 @@ def _piece_range(s: int, e: int) -> tuple[int, int]:
 
 @njit(cache=True, nogil=True)
 def spacing_ok(
-    x: np.ndarray, y: np.ndarray, arrive: np.ndarray, depart: np.ndarray,
-    start: np.ndarray, spacing: float, ex: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+    arrive: np.ndarray,
+    depart: np.ndarray,
+    start: np.ndarray,
+    spacing: float,
+    ex: np.ndarray,
 ) -> bool:
     """True when every two agents keep ``spacing`` seconds apart at every shared point.
 
@@ -325,8 +338,19 @@ def spacing_ok(
                     if bt1 <= bt0 and not k & 1:
                         continue
                     g, _, _ = piece_gap(
-                        x[j], y[j], x[j2], y[j2], at0, at1,
-                        x[jb], y[jb], x[jb2], y[jb2], bt0, bt1, exs,
+                        x[j],
+                        y[j],
+                        x[j2],
+                        y[j2],
+                        at0,
+                        at1,
+                        x[jb],
+                        y[jb],
+                        x[jb2],
+                        y[jb2],
+                        bt0,
+                        bt1,
+                        exs,
                     )
                     if g < spacing - EPS_S:
                         return False
@@ -335,8 +359,13 @@ def spacing_ok(
 
 @njit(cache=True, nogil=True)
 def spacing_conflicts(
-    x: np.ndarray, y: np.ndarray, arrive: np.ndarray, depart: np.ndarray,
-    start: np.ndarray, spacing: float, ex: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+    arrive: np.ndarray,
+    depart: np.ndarray,
+    start: np.ndarray,
+    spacing: float,
+    ex: np.ndarray,
 ) -> tuple[float, list[tuple[int, int, int, int, float, float, float]]]:
     """Smallest gap over all shared points of all agent pairs, and every piece pair below spacing.
 
@@ -371,8 +400,19 @@ def spacing_conflicts(
                     if bt1 <= bt0 and not k & 1:
                         continue
                     g, px, py = piece_gap(
-                        x[j], y[j], x[j2], y[j2], at0, at1,
-                        x[jb], y[jb], x[jb2], y[jb2], bt0, bt1, exs,
+                        x[j],
+                        y[j],
+                        x[j2],
+                        y[j2],
+                        at0,
+                        at1,
+                        x[jb],
+                        y[jb],
+                        x[jb2],
+                        y[jb2],
+                        bt0,
+                        bt1,
+                        exs,
                     )
                     best = min(best, g)
                     if g < spacing - EPS_S:
@@ -382,8 +422,13 @@ def spacing_conflicts(
 
 @njit(cache=True, nogil=True)
 def route_correlations(
-    node: np.ndarray, arrive: np.ndarray, depart: np.ndarray, start: np.ndarray,
-    route_pos: np.ndarray, route_s: np.ndarray, route_len: np.ndarray,
+    node: np.ndarray,
+    arrive: np.ndarray,
+    depart: np.ndarray,
+    start: np.ndarray,
+    route_pos: np.ndarray,
+    route_s: np.ndarray,
+    route_len: np.ndarray,
 ) -> tuple[float, np.ndarray]:
     """Eq. 3.1 per route and the length-weighted total of CONTRACT §3.
 
@@ -471,7 +516,7 @@ def _draw(rng: np.ndarray, values: np.ndarray, cdf: np.ndarray) -> int:
     idx = 0
     for k in range(cdf.shape[0] - 1):
         idx += u >= cdf[k]
-    return values[idx]
+    return int(values[idx])
 
 
 @njit(cache=True, nogil=True)
@@ -535,7 +580,6 @@ def run_chunk(
     e_route = np.zeros(max_elems, np.int64)
     e_a = np.zeros(max_elems, np.int64)
     e_b = np.zeros(max_elems, np.int64)
-    e_agent = np.zeros(max_elems, np.int64)
     e_flip = np.zeros(max_elems, np.bool_)
     lists = np.zeros((n_agents, max_elems), np.int64)
     a_len = np.zeros(n_agents, np.int64)

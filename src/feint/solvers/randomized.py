@@ -84,7 +84,9 @@ def _cdf(dist: FragmentLengths) -> tuple[np.ndarray, np.ndarray]:
     return vals, cdf
 
 
-def randomized_problem(scenario: Scenario, graph: EnvironmentGraph | None = None) -> RandomizedProblem:
+def randomized_problem(
+    scenario: Scenario, graph: EnvironmentGraph | None = None
+) -> RandomizedProblem:
     """Lay a scenario out on arrays for the kernel."""
     g = graph if graph is not None else build_graph(scenario)
     routes = [r for _, r in scenario.routes()]
@@ -166,11 +168,36 @@ def _run_one(
     start = np.zeros(prob.speed.shape[0] + 1, np.int64)
     records = np.zeros(_RECORDS)
     n, met_end, met_spc, first, n_rec, score, m = run_chunk(
-        chunk_seed(seed, chunk), iterations, prob.dist, prob.xy, prob.route_nodes,
-        prob.route_off, prob.route_cum, prob.ref_vals, prob.ref_cdf, prob.dec_vals,
-        prob.dec_cdf, prob.p_n, prob.aoi_nodes, prob.aoi_loiter, prob.speed, prob.endurance,
-        prob.source, prob.target, prob.spacing, prob.exempt, prob.route_pos, prob.route_s,
-        prob.route_len, prob.has_reference, best.score, node, arrive, depart, start, records,
+        chunk_seed(seed, chunk),
+        iterations,
+        prob.dist,
+        prob.xy,
+        prob.route_nodes,
+        prob.route_off,
+        prob.route_cum,
+        prob.ref_vals,
+        prob.ref_cdf,
+        prob.dec_vals,
+        prob.dec_cdf,
+        prob.p_n,
+        prob.aoi_nodes,
+        prob.aoi_loiter,
+        prob.speed,
+        prob.endurance,
+        prob.source,
+        prob.target,
+        prob.spacing,
+        prob.exempt,
+        prob.route_pos,
+        prob.route_s,
+        prob.route_len,
+        prob.has_reference,
+        best.score,
+        node,
+        arrive,
+        depart,
+        start,
+        records,
     )
     if m > 0 and score < best.score:
         best.score, best.chunk = score, chunk

@@ -1,0 +1,52 @@
+"""feint: collaborative UAV path planning with deceptive strategies (after Root, MIT 2005).
+
+The data flows one way: scenario → graph → model or generator → solver → plan → metrics and
+checks. The public functions:
+
+>>> from feint import load_scenario, plan, check_plan
+>>> sc = load_scenario("toy-game")
+>>> out = plan(sc, "randomized", iterations=500, seed=2)
+>>> check_plan(sc, out.plan).valid
+True
+"""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from feint.check import CheckReport, Violation, check_plan, finalize_plan
+from feint.environment import StreetSpec, build_environment
+from feint.errors import FeintError
+from feint.graph import EnvironmentGraph, build_graph
+from feint.methods import PlanOptions, PlanOutcome, methods, plan
+from feint.metrics import correlations, plan_metrics
+from feint.plan import AgentPath, Plan, Waypoint, read_plan, write_plan
+from feint.scenario import Scenario, load_scenario, parse_scenario, write_scenario
+
+__all__ = [
+    "AgentPath",
+    "CheckReport",
+    "EnvironmentGraph",
+    "FeintError",
+    "Plan",
+    "PlanOptions",
+    "PlanOutcome",
+    "Scenario",
+    "StreetSpec",
+    "Violation",
+    "Waypoint",
+    "__version__",
+    "build_environment",
+    "build_graph",
+    "check_plan",
+    "correlations",
+    "finalize_plan",
+    "load_scenario",
+    "methods",
+    "parse_scenario",
+    "plan",
+    "plan_metrics",
+    "read_plan",
+    "write_plan",
+    "write_scenario",
+]

@@ -1,0 +1,262 @@
+"""The ``feint`` command line (CONTRACT §4). Thin: it parses arguments and calls the same public
+functions a notebook would; bad input becomes one line on stderr and exit code 2."""
+
+from __future__ import annotations
+
+import logging
+import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import Any
+
+import click
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+from feint import __version__
+from feint.check import check_plan
+from feint.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_INFEASIBLE,
+    EXIT_NOT_FOUND,
+    EXIT_OK,
+    EXIT_VIOLATIONS,
+    FeintError,
+)
+from feint.methods import PlanOutcome, methods
+from feint.methods import plan as run_plan
+from feint.plan import read_plan, write_plan
+from feint.scenario import Scenario, bundled_scenarios, load_scenario
+
+DEFAULT_SCENARIO = "urban-sample"
+_err = Console(stderr=True, highlight=False, soft_wrap=True)
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="feint")
+@click.option("-v", "--verbose", count=True, help="Log more (-v info, -vv debug).")
+def cli(verbose: int) -> None:
+    """feint: deceptive collaborative UAV path planning (after Root, MIT 2005)."""
+    level = logging.WARNING - 10 * min(verbose, 2)
+    logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+
+
+@contextmanager
+def _progress(enabled: bool) -> Iterator[Callable[[float], None] | None]:
+    if not enabled:
+        yield None
+        return
+    with Progress(
+        TextColumn("[bold]planning"),
+        BarColumn(),
+        TextColumn("{task.percentage:>3.0f}%"),
+        TimeRemainingColumn(),
+        console=_err,
+        transient=True,
+    ) as bar:
+        task = bar.add_task("plan", total=1.0)
+        yield lambda frac: bar.update(task, completed=frac)
+
+
+def _summary(scenario: Scenario, outcome: PlanOutcome, method: str) -> None:
+    s = outcome.summary
+    _err.print(f"[bold]{scenario.name}[/]: method {method}, {len(scenario.agents)} agents")
+    if outcome.plan is not None:
+        times = ", ".join(f"{a.name} {a.airborne:.1f} s" for a in outcome.plan.agents)
+        _err.print(f"  airborne: {times} (endurance {scenario.agents[0].endurance:g} s)")
+        _err.print(f"  correlation: {outcome.plan.metrics.get('correlation', float('nan')):.4f}")
+        solver = outcome.plan.solver
+        if solver.get("objective") is not None:
+            _err.print(
+                f"  status: {solver.get('status')} ({solver.get('termination')}), "
+                f"objective {solver['objective']:.6g}"
+                + (f", bound {solver['bound']:.6g}" if solver.get("bound") is not None else "")
+            )
+    keys = [
+        k
+        for k in (
+            "candidates",
+            "met_endurance",
+            "met_spacing",
+            "first_feasible",
+            "improvements",
+            "wall_s",
+        )
+        if k in s
+    ]
+    if keys:
+        _err.print(
+            "  "
+            + ", ".join(
+                f"{k} {s[k]:.2f}" if isinstance(s[k], float) else f"{k} {s[k]}" for k in keys
+            )
+        )
+    if outcome.message:
+        _err.print(f"  {outcome.message}")
+
+
+@cli.command("plan")
+@click.argument("scenario", required=False, default=DEFAULT_SCENARIO)
+@click.option(
+    "--method",
+    "method",
+    default="randomized",
+    show_default=True,
+    help="randomized, milp, cpsat, recursive or exhaustive.",
+)
+@click.option(
+    "--objective",
+    type=click.Choice(["time", "cost"]),
+    default="cost",
+    show_default=True,
+    help="Exact methods: Problem 1 (time) or Problem 2 (cost).",
+)
+@click.option("--agents", "agents", type=int, default=None, help="Override agents.count.")
+@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--time-limit", type=float, default=None, help="Seconds (T_c for randomized).")
+@click.option("--iterations", type=int, default=None, help="Candidates (randomized).")
+@click.option("--workers", type=int, default=None, help="Parallel workers (default: all cores).")
+@click.option("--gap", type=float, default=1e-4, show_default=True, help="MIP relative gap.")
+@click.option(
+    "--subtours",
+    type=click.Choice(["cuts", "flow", "none"]),
+    default="cuts",
+    show_default=True,
+    help="Subtour elimination of the MILP.",
+)
+@click.option("--warm-start", is_flag=True, help="Seed exact methods with a randomized plan.")
+@click.option(
+    "--variant",
+    type=click.Choice(["band", "wave"]),
+    default="band",
+    show_default=True,
+    help="Recursive method: Algorithm 2.2 (band) or 2.1 (wave).",
+)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Plan file (default: stdout).",
+)
+@click.option(
+    "--progress/--no-progress",
+    default=None,
+    help="Progress bar on stderr (default: when stderr is a terminal).",
+)
+def plan_cmd(
+    scenario: str,
+    method: str,
+    objective: str,
+    agents: int | None,
+    seed: int,
+    time_limit: float | None,
+    iterations: int | None,
+    workers: int | None,
+    gap: float,
+    subtours: str,
+    warm_start: bool,
+    variant: str,
+    output: str | None,
+    progress: bool | None,
+) -> None:
+    """Plan SCENARIO (a YAML file or a bundled name; default urban-sample) and write the plan.
+
+    Exit 0 with a feasible plan, 3 when none was found within the budget, 4 when the method
+    proved there is none, 2 on bad input.
+    """
+    sc = load_scenario(scenario)
+    if agents is not None:
+        sc = sc.with_agent_count(agents)
+    show = sys.stderr.isatty() if progress is None else progress
+    opts: dict[str, Any] = dict(
+        objective=objective,
+        seed=seed,
+        time_limit=time_limit,
+        iterations=iterations,
+        workers=workers,
+        gap=gap,
+        subtours=subtours,
+        warm_start=warm_start,
+        variant=variant,
+    )
+    with _progress(show) as cb:
+        outcome = run_plan(sc, method, progress=cb, **opts)
+    _summary(sc, outcome, method)
+    if outcome.status == "infeasible":
+        _err.print("[red]proven infeasible[/]: no plan written")
+        sys.exit(EXIT_INFEASIBLE)
+    if outcome.plan is None or not outcome.plan.feasible:
+        _err.print("[yellow]no feasible plan found within the budget[/]: no plan written")
+        sys.exit(EXIT_NOT_FOUND)
+    if output:
+        write_plan(outcome.plan, output)
+        _err.print(f"  plan written to {output}")
+    else:
+        sys.stdout.write(outcome.plan.to_json())
+    sys.exit(EXIT_OK)
+
+
+@cli.command("check")
+@click.argument("scenario")
+@click.argument("plan_file", metavar="PLAN")
+def check_cmd(scenario: str, plan_file: str) -> None:
+    """Validate PLAN against SCENARIO (CONTRACT §2); list each violation. Exit 0 valid, 1 not."""
+    sc = load_scenario(scenario)
+    p = read_plan(plan_file)
+    report = check_plan(sc, p)
+    for v in report.violations:
+        click.echo(str(v))
+    n = len(report.violations)
+    times = ", ".join(f"{t:.1f}" for t in report.airborne)
+    margin = (
+        "none shared"
+        if report.spacing_margin == float("inf")
+        else (f"{report.spacing_margin:.2f} s")
+    )
+    click.echo(
+        f"{'valid' if report.valid else 'INVALID'}: {n} violation{'s' * (n != 1)}; "
+        f"airborne [{times}] s; spacing margin {margin}",
+        err=True,
+    )
+    sys.exit(EXIT_OK if report.valid else EXIT_VIOLATIONS)
+
+
+@cli.command("scenarios")
+def scenarios_cmd() -> None:
+    """List the bundled scenarios."""
+    for name, desc in bundled_scenarios().items():
+        click.echo(f"{name:16s} {desc}")
+
+
+@cli.command("methods")
+def methods_cmd() -> None:
+    """List the planning methods."""
+    for name, m in methods().items():
+        flag = "" if m.is_available() else " (solver not installed)"
+        click.echo(f"{name:12s} {m.description}{flag}")
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point: every user error is one line on stderr and exit 2."""
+    try:
+        rv = cli.main(args=argv, prog_name="feint", standalone_mode=False)
+    except FeintError as exc:
+        click.echo(f"feint: error: {exc}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    except click.exceptions.UsageError as exc:
+        click.echo(f"feint: error: {exc.format_message()}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    except click.exceptions.Abort:
+        click.echo("feint: interrupted", err=True)
+        sys.exit(130)
+    except click.exceptions.Exit as exc:
+        sys.exit(exc.exit_code)
+    except KeyboardInterrupt:
+        click.echo("feint: interrupted", err=True)
+        sys.exit(130)
+    sys.exit(rv if isinstance(rv, int) else EXIT_OK)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,56 @@
+"""Shared fixtures: tiny hand-checkable scenarios and a helper to write plans by hand."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import pytest
+
+from feint.plan import AgentPath, Plan, Waypoint
+from feint.scenario import Scenario, parse_scenario
+
+# A plus-shaped street cross: W(-100,0) - C(0,0) - E(100,0) and S(0,-100) - C - N(0,100),
+# launch/recovery site H at (-100, -100). Unit speed 10 m/s: every arm takes 10 s.
+CROSS_YAML = """
+format: feint-scenario/1
+name: cross
+nodes:
+  H: [-100, -100]
+  W: [-100, 0]
+  C: [0, 0]
+  E: [100, 0]
+  S: [0, -100]
+  N: [0, 100]
+streets:
+  - {nodes: [W, C, E], military: true}
+  - {nodes: [S, C, N], military: true}
+  - {nodes: [H, W]}
+  - {nodes: [H, S]}
+reference: [W, C, E]
+deception_routes:
+  - [S, C, N]
+areas_of_interest:
+  - {node: N, loiter: 20}
+source: H
+target: H
+agents: {count: 2, speed: 10, endurance: 200}
+spacing: 30
+"""
+
+
+@pytest.fixture
+def cross() -> Scenario:
+    return parse_scenario(CROSS_YAML)
+
+
+def make_plan(
+    scenario: Scenario,
+    agents: Sequence[Sequence[tuple[str, float, float]]],
+    feasible: bool = True,
+) -> Plan:
+    """A plan from (node, arrive, depart) triples per agent, positions from the scenario."""
+    paths = []
+    for k, stops in enumerate(agents):
+        wps = tuple(Waypoint(n, *scenario.nodes[n], arrive=a, depart=d) for n, a, d in stops)
+        paths.append(AgentPath(f"uav{k + 1}", wps))
+    return Plan(scenario.name, "manual", tuple(paths), feasible=feasible)

@@ -1,0 +1,1 @@
+# expect: the scenario file is empty

@@ -1,0 +1,3 @@
+# expect: expected a mapping at the top level
+- a
+- b

@@ -1,0 +1,324 @@
+"""The checker (CONTRACT §2) on hand-built plans, one test per violation kind, and its spacing
+verdict against brute-force sampling on random plans."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from scipy.spatial import cKDTree
+
+from feint._kernels.kernels import spacing_conflicts, spacing_ok
+from feint.check import check_plan, finalize_plan, plan_arrays
+from feint.graph import build_graph
+from feint.plan import Waypoint
+from feint.scenario import Scenario, parse_scenario
+from tests.conftest import make_plan
+
+D = math.hypot(200, 100) / 10  # E -> H or N -> H: 22.36 s
+
+
+def kinds(report) -> list[str]:  # type: ignore[no-untyped-def]
+    return sorted(v.kind for v in report.violations)
+
+
+def valid_plan(sc: Scenario):  # type: ignore[no-untyped-def]
+    """uav1 flies the reference W-C-E at once; uav2 the deception route S-C-N 60 s later and
+    loiters at N. uav1's E->H leg crosses S-C at (0, -50) 33.8 s before uav2 does."""
+    return make_plan(
+        sc,
+        [
+            [("H", 0, 0), ("W", 10, 10), ("C", 20, 20), ("E", 30, 30), ("H", 30 + D, 30 + D)],
+            [("H", 0, 60), ("S", 70, 70), ("C", 80, 80), ("N", 90, 110), ("H", 110 + D, 110 + D)],
+        ],
+    )
+
+
+def test_valid_plan(cross: Scenario) -> None:
+    """A plan that keeps every rule is valid, with the spacing margin of its closest pass."""
+    report = check_plan(cross, valid_plan(cross))
+    assert report.valid, report.violations
+    assert report.spacing_margin == pytest.approx(33.82, abs=0.01)
+    assert report.airborne == pytest.approx((30 + D, 50 + D))
+
+
+def test_crossing_in_mid_segment(cross: Scenario) -> None:
+    """uav2 flies S-C when uav1's E->H line crosses it: 3.8 s apart at (0, -50)."""
+    p = make_plan(
+        cross,
+        [
+            [("H", 0, 0), ("W", 10, 10), ("C", 20, 20), ("E", 30, 30), ("H", 30 + D, 30 + D)],
+            [("H", 0, 30), ("S", 40, 40), ("C", 50, 50), ("N", 60, 80), ("H", 80 + D, 80 + D)],
+        ],
+        feasible=False,
+    )
+    report = check_plan(cross, p)
+    assert kinds(report) == ["spacing"]
+    (v,) = report.violations
+    assert "(0.00, -50.00)" in v.message and "3.82" in v.message
+    assert "leg E->H" in v.message and "leg S->C" in v.message
+
+
+def test_overlap_flown_in_opposite_directions(cross: Scenario) -> None:
+    """uav1 flies C->E while uav2 flies E->C: they meet mid-edge, gap 0."""
+    p = make_plan(
+        cross,
+        [
+            [("H", 0, 0), ("W", 10, 10), ("C", 20, 20), ("E", 30, 30), ("H", 30 + D, 30 + D)],
+            [
+                ("H", 0, 0),
+                ("E", D, D),
+                ("C", D + 10, D + 10),
+                ("W", D + 20, D + 20),
+                ("H", D + 30, D + 30),
+            ],
+        ],
+        feasible=False,
+    )
+    report = check_plan(cross, p)
+    hits = [v for v in report.violations if "leg C->E" in v.message and "leg E->C" in v.message]
+    assert hits and "only 0.000 s" in hits[0].message
+    assert report.spacing_margin == 0.0
+
+
+def test_wait_crossed_by_another_agent(cross: Scenario) -> None:
+    """uav2 waits at C from 20 s to 90 s; uav1 passes C at 50 s."""
+    p = make_plan(
+        cross,
+        [
+            [("H", 0, 30), ("W", 40, 40), ("C", 50, 50), ("E", 60, 60), ("H", 60 + D, 60 + D)],
+            [("H", 0, 0), ("S", 10, 10), ("C", 20, 90), ("N", 100, 120), ("H", 120 + D, 120 + D)],
+        ],
+        feasible=False,
+    )
+    report = check_plan(cross, p)
+    assert set(kinds(report)) == {"spacing"}
+    assert all("wait at C" in v.message for v in report.violations)
+    assert all("(0.00, 0.00)" in v.message for v in report.violations)
+
+
+def test_source_and_target_are_exempt(cross: Scenario) -> None:
+    """Two agents leaving H together in different directions and landing together share only H,
+    which is exempt; the same meeting at C is not."""
+    p = make_plan(
+        cross,
+        [
+            [("H", 0, 0), ("W", 10, 10), ("H", 20, 20)],
+            [("H", 0, 0), ("S", 10, 10), ("H", 20, 20)],
+        ],
+        feasible=False,
+    )
+    assert "spacing" not in kinds(check_plan(cross, p))
+    moved = parse_scenario(
+        "\n".join(
+            line.replace("source: H", "source: C").replace("target: H", "target: C")
+            for line in _cross_text().splitlines()
+        )
+    )
+    q = make_plan(
+        moved,
+        [
+            [("C", 0, 0), ("W", 10, 10), ("H", 20, 20), ("S", 30, 30), ("C", 40, 40)],
+            [("C", 0, 0), ("S", 10, 10), ("H", 20, 20), ("W", 30, 30), ("C", 40, 40)],
+        ],
+        feasible=False,
+    )
+    assert any("(-100.00, -100.00)" in v.message for v in check_plan(moved, q).violations)
+
+
+def _cross_text() -> str:
+    from tests.conftest import CROSS_YAML
+
+    return CROSS_YAML
+
+
+def test_endurance(cross: Scenario) -> None:
+    p = valid_plan(cross)
+    short = replace(cross, agents=tuple(replace(a, endurance=60.0) for a in cross.agents))
+    report = check_plan(short, replace(p, feasible=False))
+    msgs = [v.message for v in report.violations if v.kind == "endurance"]
+    assert len(msgs) == 1 and "airborne 72.361 s > endurance 60 s" in msgs[0]
+
+
+def test_speed_and_order(cross: Scenario) -> None:
+    p = make_plan(
+        cross,
+        [
+            [("H", 0, 0), ("W", 5, 4), ("C", 20, 20), ("E", 30, 30), ("H", 30 + D, 30 + D)],
+            [("H", 0, 60), ("S", 70, 70), ("C", 80, 80), ("N", 90, 110), ("H", 110 + D, 110 + D)],
+        ],
+        feasible=False,
+    )
+    report = check_plan(cross, p)
+    assert kinds(report) == ["order", "speed"]
+    speed = next(v for v in report.violations if v.kind == "speed")
+    assert "leg H->W: 100.000 m" in speed.message and "20.000 m/s > speed 10 m/s" in speed.message
+
+
+def test_source_target_and_nodes(cross: Scenario) -> None:
+    p = make_plan(cross, [[("W", 0, 0), ("C", 10, 10), ("E", 20, 20)]], feasible=False)
+    assert {"source", "target"} <= set(kinds(check_plan(cross, p)))
+    bad = replace(
+        p,
+        agents=(replace(p.agents[0], waypoints=(Waypoint("Q", 0, 0, 0, 0),)),),
+    )
+    assert "node" in kinds(check_plan(cross, bad))
+    moved = replace(
+        valid_plan(cross).agents[0],
+        waypoints=(Waypoint("H", -90.0, -100.0, 0, 0), *valid_plan(cross).agents[0].waypoints[1:]),
+    )
+    off = replace(valid_plan(cross), agents=(moved, valid_plan(cross).agents[1]), feasible=False)
+    assert "position" in kinds(check_plan(cross, off))
+
+
+def test_coverage(cross: Scenario) -> None:
+    """An uncovered reference edge and an area of interest loitered too briefly."""
+    p = make_plan(
+        cross,
+        [[("H", 0, 0), ("W", 10, 10), ("C", 20, 20), ("N", 30, 35), ("H", 35 + D, 35 + D)]],
+        feasible=False,
+    )
+    report = check_plan(cross, p)
+    msgs = {v.kind: v.message for v in report.violations}
+    assert msgs["reference"] == "reference edge C-E is not flown"
+    assert "longest wait 5.000 s < loiter 20 s" in msgs["area"]
+    none = make_plan(cross, [[("H", 0, 0), ("W", 10, 10), ("H", 20, 20)]], feasible=False)
+    assert (
+        "is not visited" in {v.kind: v.message for v in check_plan(cross, none).violations}["area"]
+    )
+
+
+def test_feasible_flag_must_match(cross: Scenario) -> None:
+    """feasible is true exactly when the rules hold."""
+    good = valid_plan(cross)
+    assert kinds(check_plan(cross, replace(good, feasible=False))) == ["flag"]
+    bad = make_plan(cross, [[("H", 0, 0), ("H", 1, 1)]], feasible=True)
+    report = check_plan(cross, bad)
+    assert "flag" in kinds(report) and not report.rules_hold
+
+
+def test_finalize_sets_flag_and_metrics(cross: Scenario) -> None:
+    final, report = finalize_plan(cross, replace(valid_plan(cross), feasible=False))
+    assert final.feasible and report.valid
+    assert final.metrics["max_flight_time"] == pytest.approx(50 + D)
+    assert set(final.metrics["route_correlation"]) == {"reference", "deception-1"}
+
+
+# ---------------------------------------------------------------------------------------------
+# Property test: the checker's spacing against brute-force sampling of the trajectories
+
+LATTICE = 4
+STEP = 100.0
+SPEED = 10.0
+LATTICE_YAML = "\n".join(
+    ["format: feint-scenario/1", "name: lattice", "nodes:"]
+    + [f"  p{i}{j}: [{i * STEP}, {j * STEP}]" for i in range(LATTICE) for j in range(LATTICE)]
+    + [
+        "areas_of_interest: [{node: p00, loiter: 0}]",
+        "source: p00",
+        "target: p33",
+        f"agents: {{count: 2, speed: {SPEED}, endurance: 100000}}",
+        "spacing: 1",
+    ]
+)
+
+
+def _samples(wps: list[tuple[str, float, float]], sc: Scenario) -> tuple[np.ndarray, np.ndarray]:
+    """Dense (position, time) samples of one agent from first departure to last arrival."""
+    pts, ts = [], []
+    for k, (n, a, d) in enumerate(wps):
+        x, y = sc.nodes[n]
+        if 0 < k < len(wps) - 1 and d > a:
+            tt = np.arange(a, d + 1e-9, 0.02)
+            pts.append(np.tile([x, y], (tt.size, 1)))
+            ts.append(tt)
+        if k + 1 < len(wps):
+            n2, a2, _ = wps[k + 1]
+            x2, y2 = sc.nodes[n2]
+            length = math.hypot(x2 - x, y2 - y)
+            lam = np.linspace(0, 1, max(2, int(length / 0.1) + 1))
+            pts.append(np.column_stack([x + lam * (x2 - x), y + lam * (y2 - y)]))
+            ts.append(d + lam * (a2 - d))
+    return np.vstack(pts), np.concatenate(ts)
+
+
+def brute_gap(
+    sc: Scenario, agents: list[list[tuple[str, float, float]]], delta: float, radius: float
+) -> float:
+    """min |t_a - t_b| over sample pairs closer than ``delta``, leaving out samples within
+    ``radius`` of the exempt points (paths leaving one point at a small angle stay closer than
+    ``delta`` for a while; on the 100 m lattice no shared point lies within 5.5 m of a node
+    without being the node)."""
+    (pa, ta), (pb, tb) = (_samples(w, sc) for w in agents)
+    ex = np.array([sc.nodes[sc.source], sc.nodes[sc.target]])
+
+    def keep(p: np.ndarray) -> np.ndarray:
+        return np.min(np.linalg.norm(p[:, None, :] - ex[None], axis=2), axis=1) > radius
+
+    ka, kb = keep(pa), keep(pb)
+    pa, ta, pb, tb = pa[ka], ta[ka], pb[kb], tb[kb]
+    if not len(pa) or not len(pb):
+        return math.inf
+    pairs = cKDTree(pa).sparse_distance_matrix(cKDTree(pb), delta, output_type="ndarray")
+    if not len(pairs):
+        return math.inf
+    return float(np.min(np.abs(ta[pairs["i"]] - tb[pairs["j"]])))
+
+
+@st.composite
+def lattice_plans(draw: st.DrawFn) -> list[list[tuple[str, float, float]]]:
+    sc = parse_scenario(LATTICE_YAML)
+    agents = []
+    for _ in range(2):
+        walk = ["p00"]
+        for _ in range(draw(st.integers(1, 4))):
+            nxt = draw(st.sampled_from([f"p{i}{j}" for i in range(4) for j in range(4)]))
+            if nxt != walk[-1]:
+                walk.append(nxt)
+        if walk[-1] != "p33":
+            walk.append("p33")
+        t = float(draw(st.integers(0, 60)))
+        stops = []
+        for k, n in enumerate(walk):
+            if k:
+                t += math.dist(sc.nodes[walk[k - 1]], sc.nodes[n]) / SPEED
+            wait = float(draw(st.sampled_from([0, 0, 5, 20]))) if 0 < k < len(walk) - 1 else 0.0
+            stops.append((n, t, t + wait))
+            t += wait
+        agents.append(stops)
+    return agents
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(agents=lattice_plans(), spacing=st.floats(1.0, 60.0))
+def test_spacing_matches_brute_force(
+    agents: list[list[tuple[str, float, float]]], spacing: float
+) -> None:
+    """The exact gap equals the sampled one within the sampling tolerance, the verdict agrees
+    away from the boundary, and the hot-loop test agrees with the full one everywhere."""
+    sc = replace(parse_scenario(LATTICE_YAML), spacing=spacing)
+    plan = make_plan(sc, agents)
+    report = check_plan(sc, plan)
+    exact = report.spacing_margin
+    sampled = brute_gap(sc, agents, delta=0.5, radius=5.0)
+    # an overlap flown in opposite directions from an exempt point: the gap changes by 2/speed
+    # per metre, and the samples start 5 m out; plus sampling error
+    tol = 2 * 5.0 / SPEED + 0.2
+    if math.isinf(exact):
+        assert math.isinf(sampled) or sampled > 1e6
+    else:
+        assert sampled == pytest.approx(exact, abs=tol) or (math.isinf(sampled) and exact < tol)
+    violated = any(v.kind == "spacing" for v in report.violations)
+    if abs(exact - spacing) > tol:
+        assert violated == (sampled < spacing)
+    g = build_graph(sc)
+    arr = plan_arrays(g, plan)
+    fast = spacing_ok(arr.x, arr.y, arr.arrive, arr.depart, arr.start, spacing, g.exempt_points())
+    _, conflicts = spacing_conflicts(
+        arr.x, arr.y, arr.arrive, arr.depart, arr.start, spacing, g.exempt_points()
+    )
+    assert fast == (len(conflicts) == 0) == (not violated)

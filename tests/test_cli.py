@@ -1,0 +1,122 @@
+"""The command line (CONTRACT §4): exit codes, one-line errors, nothing written half-way."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from feint.cli import main
+
+
+def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    out, err = capsys.readouterr()
+    return int(info.value.code or 0), out, err
+
+
+def test_version_and_lists(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(["--version"], capsys)
+    assert code == 0 and "0.1.0" in out
+    code, out, _ = run(["scenarios"], capsys)
+    assert code == 0 and out.count("\n") == 5 and "urban-sample" in out
+    code, out, _ = run(["methods"], capsys)
+    assert code == 0 and "randomized" in out
+
+
+def test_plan_then_check(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    plan = tmp_path / "plan.json"
+    code, _, err = run(
+        ["plan", "urban-sample", "--iterations", "100000", "--seed", "4", "-o", str(plan)], capsys
+    )
+    assert code == 0, err
+    assert "candidates 100000" in err and "correlation" in err
+    data = json.loads(plan.read_text())
+    assert data["format"] == "feint-plan/1" and data["feasible"] is True
+    assert data["solver"]["candidates"] == 100000
+    code, out, err = run(["check", "urban-sample", str(plan)], capsys)
+    assert code == 0 and out == "" and "valid: 0 violations" in err
+
+
+def test_plan_to_stdout(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(["plan", "toy-game", "--iterations", "100"], capsys)
+    assert code == 0 and json.loads(out)["scenario"] == "toy-game"
+
+
+def test_check_lists_violations(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    plan = tmp_path / "plan.json"
+    run(["plan", "toy-game", "--iterations", "100", "-o", str(plan)], capsys)
+    data = json.loads(plan.read_text())
+    data["agents"][0]["waypoints"][1]["arrive"] = 0.1
+    plan.write_text(json.dumps(data))
+    code, out, _ = run(["check", "toy-game", str(plan)], capsys)
+    assert code == 1 and "speed: uav1: leg s->" in out and "flag:" in out
+
+
+def test_no_plan_found_exits_3(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    sc = tmp_path / "tight.yaml"
+    text = (Path(__file__).parent / "malformed" / "negative-speed.yaml").read_text()
+    sc.write_text(
+        text.replace("speed: -13.5", "speed: 13.5").replace("endurance: 4800", "endurance: 10")
+    )
+    out = tmp_path / "plan.json"
+    code, _, err = run(["plan", str(sc), "--iterations", "1000", "-o", str(out)], capsys)
+    assert code == 3 and "no feasible plan" in err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "argv, field",
+    [
+        (["plan", "tests/malformed/negative-speed.yaml"], "agents.speed"),
+        (["plan", "toy-game", "--iterations", "0"], "--iterations"),
+        (["plan", "toy-game", "--time-limit", "-1"], "--time-limit"),
+        (["plan", "toy-game", "--iterations", "5", "--time-limit", "1"], "--iterations"),
+        (["plan", "toy-game", "--method", "magic"], "--method"),
+        (["plan", "toy-game", "--agents", "0"], "agents.count"),
+        (["plan", "toy-game", "--seed", "x"], "--seed"),
+        (["check", "toy-game", "no-such-plan.json"], "plan: file not found"),
+        (["plan", "no-such-scenario"], "scenario"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(
+    argv: list[str],
+    field: str,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.chdir(Path(__file__).resolve().parents[1])
+    out_file = tmp_path / "never.json"
+    code, _out, err = run([*argv, *(["-o", str(out_file)] if argv[0] == "plan" else [])], capsys)
+    assert code == 2
+    assert err.count("\n") == 1 and err.startswith("feint: error: ") and field in err
+    assert not out_file.exists()
+
+
+def test_malformed_plan_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "bad.json"
+    bad.write_text(
+        '{"format": "feint-plan/1", "scenario": "toy-game", "method": "x", '
+        '"feasible": true, "agents": [{"name": "a", "waypoints": [{"node": "s"}]}]}'
+    )
+    code, _, err = run(["check", "toy-game", str(bad)], capsys)
+    assert code == 2 and "plan.agents[0].waypoints[0].x: required field is missing" in err
+
+
+def test_console_script_runs() -> None:
+    """The installed entry point, in a real process: a malformed scenario gives exit 2 and a
+    single line, no traceback."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "feint.cli", "plan", "tests/malformed/yaml-syntax.yaml"],
+        capture_output=True,
+        text=True,
+        cwd=Path(__file__).resolve().parents[1],
+        check=False,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.strip().count("\n") == 0 and "YAML syntax error" in proc.stderr

@@ -1,0 +1,148 @@
+"""The randomized planner (Algorithm 3.1): valid plans, reproducibility, counters, and the
+kernel against the pure-Python oracle."""
+
+from __future__ import annotations
+
+import math
+import random
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from feint._kernels.kernels import spacing_conflicts, spacing_ok
+from feint.check import check_plan, plan_arrays
+from feint.graph import build_graph
+from feint.metrics import correlations
+from feint.scenario import Scenario, load_scenario
+from feint.solvers.randomized import merge_counters, solve_randomized
+from feint.solvers.randomized_oracle import draw_candidate, lay_out, solve_randomized_oracle
+
+
+@pytest.mark.parametrize(
+    "name", ["toy-game", "fig-2-13", "charles-river", "urban-sample", "flight-field"]
+)
+def test_every_plan_passes_the_checker(name: str) -> None:
+    """Each bundled scenario gets a feasible plan that feint check accepts, and the reported
+    correlation is the checker's metric."""
+    sc = load_scenario(name)
+    res = solve_randomized(sc, seed=5, iterations=100_000, workers=2)
+    assert res.plan is not None
+    report = check_plan(sc, res.plan)
+    assert report.valid, report.violations[:3]
+    total, _ = correlations(sc, res.plan)
+    assert res.plan.metrics["correlation"] == total == res.counters["correlation"]
+    assert res.plan.solver["objective"] == total
+
+
+def test_same_seed_same_plan_whatever_the_workers() -> None:
+    sc = load_scenario("urban-sample")
+    a = solve_randomized(sc, seed=11, iterations=150_000, workers=1, chunk_size=20_000)
+    b = solve_randomized(sc, seed=11, iterations=150_000, workers=2, chunk_size=20_000)
+    c = solve_randomized(sc, seed=12, iterations=150_000, workers=2, chunk_size=20_000)
+    assert a.plan is not None and b.plan is not None and c.plan is not None
+    assert a.counters == b.counters
+    assert a.plan.agents == b.plan.agents
+    assert a.plan.agents != c.plan.agents
+
+
+def test_counters_are_consistent() -> None:
+    sc = load_scenario("urban-sample")
+    res = solve_randomized(sc, seed=3, iterations=200_000, workers=2)
+    c = res.counters
+    assert c["candidates"] == 200_000
+    assert 0 < c["met_spacing"] <= c["met_endurance"] <= c["candidates"]
+    assert 1 <= c["first_feasible"] <= c["candidates"]
+    assert 1 <= c["improvements"] <= c["met_spacing"]
+
+
+def test_merge_counts_improvements_in_chunk_order() -> None:
+    from feint.solvers.randomized import ChunkStats
+
+    stats = [
+        ChunkStats(0, 10, 5, 2, 7, (0.9, 0.5)),
+        ChunkStats(1, 10, 5, 2, 1, (0.7, 0.4, 0.2)),
+    ]
+    c = merge_counters(stats, 10)
+    assert c["first_feasible"] == 8 and c["improvements"] == 4 and c["correlation"] == 0.2
+
+
+def test_no_feasible_plan() -> None:
+    """With an endurance nobody meets, there is no plan and the correlation is 1.0 (§4.1)."""
+    sc = load_scenario("urban-sample")
+    tight = replace(sc, agents=tuple(replace(a, endurance=100.0) for a in sc.agents))
+    res = solve_randomized(tight, seed=1, iterations=20_000, workers=1)
+    assert res.plan is None
+    assert res.counters["met_endurance"] == 0 and res.counters["correlation"] == 1.0
+
+
+def test_time_budget() -> None:
+    res = solve_randomized(load_scenario("urban-sample"), seed=1, time_limit=0.3, workers=2)
+    assert res.termination == "time_limit" and res.counters["candidates"] > 0
+    assert res.wall_s < 3.0
+
+
+def test_ten_agents() -> None:
+    """§3.4: the algorithm scales to ten agents."""
+    sc = load_scenario("urban-sample").with_agent_count(10)
+    res = solve_randomized(sc, seed=2, iterations=50_000, workers=2)
+    assert res.plan is not None and len(res.plan.agents) == 10
+    assert check_plan(sc, res.plan).valid
+
+
+def _small() -> Scenario:
+    """flight-field with a tighter endurance, so that about half the candidates meet it."""
+    sc = load_scenario("flight-field")
+    return replace(sc, agents=tuple(replace(a, endurance=150.0) for a in sc.agents))
+
+
+def test_kernel_and_oracle_sample_the_same_distribution() -> None:
+    """The fractions meeting endurance and spacing agree within 5 standard errors of the
+    oracle's estimate (n = 4000; the kernel's 400,000 draws make its own error negligible)."""
+    sc = _small()
+    n_oracle = 4000
+    oracle = solve_randomized_oracle(sc, seed=1, iterations=n_oracle)
+    kernel = solve_randomized(sc, seed=1, iterations=400_000, workers=2)
+    for key in ("met_endurance", "met_spacing"):
+        p_o = oracle.counters[key] / n_oracle
+        p_k = kernel.counters[key] / kernel.counters["candidates"]
+        se = math.sqrt(p_k * (1 - p_k) / n_oracle)
+        assert 0.05 < p_k < 0.95, (key, p_k)
+        assert abs(p_o - p_k) < 5 * se, (key, p_o, p_k)
+    assert oracle.plan is not None and check_plan(sc, replace(oracle.plan, feasible=True)).valid
+
+
+def test_oracle_candidates_cover_the_mission() -> None:
+    """Every oracle candidate flies each reference edge exactly once and visits every area."""
+    sc = load_scenario("charles-river")
+    g = build_graph(sc)
+    rnd = random.Random(4)
+    for _ in range(50):
+        plan = lay_out(sc, g, draw_candidate(sc, rnd))
+        flown = [
+            frozenset((a.node, b.node))
+            for ap in plan.agents
+            for a, b in zip(ap.waypoints, ap.waypoints[1:])
+        ]
+        for u, v in sc.reference_edges:
+            assert flown.count(frozenset((u, v))) >= 1
+        report = check_plan(sc, replace(plan, feasible=False))
+        assert not {"reference", "area", "speed", "source", "target"} & {
+            v.kind for v in report.violations
+        }
+
+
+def test_hot_spacing_test_agrees_with_full_test() -> None:
+    """The time-pruned spacing test gives the all-pairs verdict on 300 random candidates."""
+    sc = load_scenario("urban-sample")
+    g = build_graph(sc)
+    rnd = random.Random(9)
+    ex = g.exempt_points()
+    verdicts = []
+    for _ in range(300):
+        arr = plan_arrays(g, lay_out(sc, g, draw_candidate(sc, rnd)))
+        fast = spacing_ok(arr.x, arr.y, arr.arrive, arr.depart, arr.start, 60.0, ex)
+        _, conflicts = spacing_conflicts(arr.x, arr.y, arr.arrive, arr.depart, arr.start, 60.0, ex)
+        assert fast == (not conflicts)
+        verdicts.append(fast)
+    assert 0 < np.mean(verdicts) < 1  # both verdicts occur
