@@ -129,16 +129,6 @@ def _exempt(px: float, py: float, ex: tuple[float, float, float, float]) -> bool
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _interval_distance(a: float, b0: float, b1: float) -> float:
-    """Distance from the time ``a`` to the interval [b0, b1]."""
-    if a < b0:
-        return b0 - a
-    if a > b1:
-        return a - b1
-    return 0.0
-
-
-@njit(cache=True, nogil=True, inline="always")
 def _point_on_segment(qx: float, qy: float, x0: float, y0: float, x1: float, y1: float) -> float:
     """Parameter λ ∈ [0, 1] of point q on segment (x0, y0)–(x1, y1), or -1.0 if q is off it."""
     dx = x1 - x0
@@ -151,13 +141,13 @@ def _point_on_segment(qx: float, qy: float, x0: float, y0: float, x1: float, y1:
     lam = min(max(lam, 0.0), 1.0)
     px = x0 + lam * dx
     py = y0 + lam * dy
-    if math.hypot(qx - px, qy - py) > EPS_M:
+    if (qx - px) ** 2 + (qy - py) ** 2 > EPS_M * EPS_M:
         return -1.0
     return lam
 
 
 @njit(cache=True, nogil=True, inline="always")
-def piece_gap(
+def piece_offsets(
     ax0: float,
     ay0: float,
     ax1: float,
@@ -171,17 +161,26 @@ def piece_gap(
     bt0: float,
     bt1: float,
     ex: tuple[float, float, float, float],
-) -> tuple[float, float, float]:
-    """Smallest time difference over the points two pieces share, and one point attaining it.
+) -> tuple[float, float, float, float, float, float]:
+    """The range of ``t_a - t_b`` over the points two pieces share: the geometry of CONTRACT §2.
 
     A piece whose two ends coincide (within EPS_M) is a wait over [t0, t1]; otherwise a move
     from (x0, y0) at t0 to (x1, y1) at t1. Points at ``ex`` = (source x, y, target x, y) are
-    exempt. When
-    two moves overlap along a stretch of positive length, the minimum is taken over the whole
-    closed stretch: removing the finitely many exempt points does not change the infimum.
+    exempt. Where a and b share a point p, a is there at t_a(p) (an interval for a wait) and b
+    at t_b(p); the differences ``t_a - t_b`` over the whole shared set fill an interval
+    [dmin, dmax]. Delaying a by d_a and b by d_b shifts it by d_a - d_b, so temporal spacing
+    ΔT holds exactly when the shifted interval avoids (-ΔT, ΔT) — the disjunction of Model 2.3
+    — and the smallest gap is the distance from 0 to [dmin, dmax] (:func:`piece_gap`). When two
+    moves overlap along a stretch of positive length the range is taken over the closed stretch:
+    removing the finitely many exempt points does not change it.
 
-    Returns ``(inf, nan, nan)`` when the pieces share no point that is not exempt.
+    Returns
+    -------
+    (dmin, dmax, x_min, y_min, x_max, y_max)
+        With the points where dmin and dmax are attained; ``(nan, nan, …)`` when the pieces
+        share no point that is not exempt.
     """
+    nan = np.nan
     # bounding boxes first: most pairs share no point, and this rejects them in 4 comparisons
     if (
         max(ax0, ax1) < min(bx0, bx1) - EPS_M
@@ -189,26 +188,25 @@ def piece_gap(
         or max(ay0, ay1) < min(by0, by1) - EPS_M
         or max(by0, by1) < min(ay0, ay1) - EPS_M
     ):
-        return _INF, np.nan, np.nan
+        return nan, nan, nan, nan, nan, nan
     a_wait = (ax1 - ax0) ** 2 + (ay1 - ay0) ** 2 <= EPS_M * EPS_M
     b_wait = (bx1 - bx0) ** 2 + (by1 - by0) ** 2 <= EPS_M * EPS_M
     if a_wait and b_wait:
-        if math.hypot(ax0 - bx0, ay0 - by0) > EPS_M or _exempt(ax0, ay0, ex):
-            return _INF, np.nan, np.nan
-        gap = max(0.0, max(at0, bt0) - min(at1, bt1))
-        return gap, ax0, ay0
+        if (ax0 - bx0) ** 2 + (ay0 - by0) ** 2 > EPS_M * EPS_M or _exempt(ax0, ay0, ex):
+            return nan, nan, nan, nan, nan, nan
+        return at0 - bt1, at1 - bt0, ax0, ay0, ax0, ay0
     if b_wait and not a_wait:
         lam = _point_on_segment(bx0, by0, ax0, ay0, ax1, ay1)
         if lam < 0.0 or _exempt(bx0, by0, ex):
-            return _INF, np.nan, np.nan
+            return nan, nan, nan, nan, nan, nan
         ta = at0 + lam * (at1 - at0)
-        return _interval_distance(ta, bt0, bt1), bx0, by0
+        return ta - bt1, ta - bt0, bx0, by0, bx0, by0
     if a_wait and not b_wait:
         lam = _point_on_segment(ax0, ay0, bx0, by0, bx1, by1)
         if lam < 0.0 or _exempt(ax0, ay0, ex):
-            return _INF, np.nan, np.nan
+            return nan, nan, nan, nan, nan, nan
         tb = bt0 + lam * (bt1 - bt0)
-        return _interval_distance(tb, at0, at1), ax0, ay0
+        return at0 - tb, at1 - tb, ax0, ay0, ax0, ay0
 
     # two moves (no libm hypot and no division before a pair is known to touch: this is the
     # innermost test of the randomized planner)
@@ -229,46 +227,73 @@ def piece_gap(
         ta_tol = EPS_M / la * cross
         tb_tol = EPS_M / lb * cross
         if ln < -ta_tol or ln > cross + ta_tol or mn < -tb_tol or mn > cross + tb_tol:
-            return _INF, np.nan, np.nan
+            return nan, nan, nan, nan, nan, nan
         lam = min(max(ln / cross, 0.0), 1.0)
         mu = min(max(mn / cross, 0.0), 1.0)
         px = ax0 + lam * dax
         py = ay0 + lam * day
         if _exempt(px, py, ex):
-            return _INF, np.nan, np.nan
-        ta = at0 + lam * (at1 - at0)
-        tb = bt0 + mu * (bt1 - bt0)
-        return abs(ta - tb), px, py
+            return nan, nan, nan, nan, nan, nan
+        d = (at0 + lam * (at1 - at0)) - (bt0 + mu * (bt1 - bt0))
+        return d, d, px, py, px, py
     # parallel: collinear?
     if abs(wx * day - wy * dax) / la > EPS_M:
-        return _INF, np.nan, np.nan
+        return nan, nan, nan, nan, nan, nan
     mu0 = (wx * dax + wy * day) / (la * la)  # b's start on a's parameter
     mu1 = ((bx1 - ax0) * dax + (by1 - ay0) * day) / (la * la)
     lo = max(0.0, min(mu0, mu1))
     hi = min(1.0, max(mu0, mu1))
-    tol = EPS_M / la
-    if lo > hi + tol:
-        return _INF, np.nan, np.nan
-    # time of a and of b at a's parameter l
-    ta_lo = at0 + lo * (at1 - at0)
-    ta_hi = at0 + hi * (at1 - at0)
-    tb_lo = bt0 + (lo - mu0) / (mu1 - mu0) * (bt1 - bt0)
-    tb_hi = bt0 + (hi - mu0) / (mu1 - mu0) * (bt1 - bt0)
-    f_lo = ta_lo - tb_lo
-    f_hi = ta_hi - tb_hi
+    if lo > hi + EPS_M / la:
+        return nan, nan, nan, nan, nan, nan
+    hi = max(hi, lo)
+    # t_a - t_b is linear along the overlap: its range is spanned by the two ends
+    f_lo = (at0 + lo * (at1 - at0)) - (bt0 + (lo - mu0) / (mu1 - mu0) * (bt1 - bt0))
+    f_hi = (at0 + hi * (at1 - at0)) - (bt0 + (hi - mu0) / (mu1 - mu0) * (bt1 - bt0))
+    xl = ax0 + lo * dax
+    yl = ay0 + lo * day
     if (hi - lo) * la <= EPS_M:
         # the overlap is a single point
-        px = ax0 + lo * dax
-        py = ay0 + lo * day
-        if _exempt(px, py, ex):
-            return _INF, np.nan, np.nan
-        return abs(f_lo), px, py
-    if f_lo == 0.0 or f_hi == 0.0 or (f_lo < 0.0) != (f_hi < 0.0):
-        lz = lo + (hi - lo) * (abs(f_lo) / (abs(f_lo) + abs(f_hi)) if f_lo != f_hi else 0.0)
-        return 0.0, ax0 + lz * dax, ay0 + lz * day
-    if abs(f_lo) <= abs(f_hi):
-        return abs(f_lo), ax0 + lo * dax, ay0 + lo * day
-    return abs(f_hi), ax0 + hi * dax, ay0 + hi * day
+        if _exempt(xl, yl, ex):
+            return nan, nan, nan, nan, nan, nan
+        return f_lo, f_lo, xl, yl, xl, yl
+    xh = ax0 + hi * dax
+    yh = ay0 + hi * day
+    if f_lo <= f_hi:
+        return f_lo, f_hi, xl, yl, xh, yh
+    return f_hi, f_lo, xh, yh, xl, yl
+
+
+@njit(cache=True, nogil=True, inline="always")
+def piece_gap(
+    ax0: float,
+    ay0: float,
+    ax1: float,
+    ay1: float,
+    at0: float,
+    at1: float,
+    bx0: float,
+    by0: float,
+    bx1: float,
+    by1: float,
+    bt0: float,
+    bt1: float,
+    ex: tuple[float, float, float, float],
+) -> tuple[float, float, float]:
+    """Smallest time difference over the points two pieces share, and one point attaining it:
+    the distance from 0 to the range of :func:`piece_offsets`. ``(inf, nan, nan)`` when the
+    pieces share no point that is not exempt."""
+    dmin, dmax, x0, y0, x1, y1 = piece_offsets(
+        ax0, ay0, ax1, ay1, at0, at1, bx0, by0, bx1, by1, bt0, bt1, ex
+    )
+    if dmin != dmin:  # nan: nothing shared
+        return _INF, np.nan, np.nan
+    if dmin > 0.0:
+        return dmin, x0, y0
+    if dmax < 0.0:
+        return -dmax, x1, y1
+    # 0 lies in the range: where the difference vanishes (linear between the two ends)
+    w = -dmin / (dmax - dmin) if dmax > dmin else 0.0
+    return 0.0, x0 + w * (x1 - x0), y0 + w * (y1 - y0)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -418,6 +443,61 @@ def spacing_conflicts(
                     if g < spacing - EPS_S:
                         out.append((a, i, b, k, g, px, py))
     return best, out
+
+
+@njit(cache=True, nogil=True)
+def shared_offsets(
+    x: np.ndarray,
+    y: np.ndarray,
+    arrive: np.ndarray,
+    depart: np.ndarray,
+    start: np.ndarray,
+    ex: np.ndarray,
+) -> list[tuple[int, int, int, int, float, float]]:
+    """Every pair of pieces of two agents that share a point, with the range [dmin, dmax] of
+    ``t_a - t_b`` over the shared set (:func:`piece_offsets`): the conflicts of Model 2.3.
+
+    Each entry is ``(agent_a, piece_a, agent_b, piece_b, dmin, dmax)``, pieces numbered as in
+    :func:`spacing_conflicts`.
+    """
+    exs = (ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1])
+    n_agents = start.shape[0] - 1
+    out = [(0, 0, 0, 0, 0.0, 0.0)]
+    out.pop()
+    for a in range(n_agents):
+        sa = start[a]
+        a_lo, a_hi = _piece_range(sa, start[a + 1])
+        for b in range(a + 1, n_agents):
+            sb = start[b]
+            b_lo, b_hi = _piece_range(sb, start[b + 1])
+            for i in range(a_lo, a_hi):
+                j = sa + (i >> 1)
+                j2 = j + (i & 1)
+                at0 = depart[j] if i & 1 else arrive[j]
+                at1 = arrive[j2] if i & 1 else depart[j]
+                for k in range(b_lo, b_hi):
+                    jb = sb + (k >> 1)
+                    jb2 = jb + (k & 1)
+                    bt0 = depart[jb] if k & 1 else arrive[jb]
+                    bt1 = arrive[jb2] if k & 1 else depart[jb]
+                    dmin, dmax, _, _, _, _ = piece_offsets(
+                        x[j],
+                        y[j],
+                        x[j2],
+                        y[j2],
+                        at0,
+                        at1,
+                        x[jb],
+                        y[jb],
+                        x[jb2],
+                        y[jb2],
+                        bt0,
+                        bt1,
+                        exs,
+                    )
+                    if dmin == dmin:
+                        out.append((a, i, b, k, dmin, dmax))
+    return out
 
 
 @njit(cache=True, nogil=True)
