@@ -60,7 +60,7 @@ class Method:
 
 _REGISTRY: dict[str, Method] = {}
 #: modules that register methods when imported
-_METHOD_MODULES = ("feint.solvers.randomized",)
+_METHOD_MODULES = ("feint.solvers.randomized", "feint.solvers.exact")
 
 
 def register(method: Method) -> Method:

@@ -1,0 +1,283 @@
+"""Declarative Pyomo models of the exact methods (thesis §2.4): Model 2.1 and Model 2.2.
+
+A model only declares; :mod:`feint.solvers.exact` runs it. Each constraint family is one
+``define_*`` function whose docstring states its mathematics. Notation: agents k ∈ K, directed
+arcs (i, j) ∈ A (pairs within ``adjacency_radius`` and every street edge, both ways), travel
+times t_ij^k, Problem 2 costs c_ij^k, source s, target t, reference edges p_r, areas of
+interest v ∈ V_A with loiter t_v, endurance T_k.
+
+Modelling choice (documented in the README): each agent's route visits every node at most once
+(``x`` binary, at most one arc in and one out per node). It keeps the MILP and the CP-SAT model
+(one ``add_circuit`` per agent) the same problem, and rules out the degenerate shuttling on
+negative-cost deception edges that gave the thesis its trivial cycles (Fig 2-19) beyond what
+subtour elimination removes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Literal
+
+import pyomo.environ as pyo
+
+from feint.graph import EnvironmentGraph
+from feint.scenario import Scenario
+
+Objective = Literal["time", "cost"]
+Subtours = Literal["cuts", "flow", "none"]
+
+
+@dataclass(frozen=True, eq=False)
+class RoutingData:
+    """Plain data of Problems 1 and 2 on the arc set: what every exact model is built from."""
+
+    n: int
+    ids: tuple[str, ...]
+    arcs: tuple[tuple[int, int], ...]
+    agents: tuple[int, ...]
+    time: dict[tuple[int, int, int], float]  # (i, j, k) -> t_ij for agent k
+    cost: dict[tuple[int, int, int], float]  # (i, j, k) -> c_ij for agent k
+    source: int
+    target: int
+    endurance: tuple[float, ...]
+    reference_edges: tuple[tuple[int, int], ...]
+    areas: tuple[tuple[int, float], ...]
+    identical_agents: bool
+
+    def out_arcs(self, i: int) -> list[tuple[int, int]]:
+        return [a for a in self.arcs if a[0] == i]
+
+    def in_arcs(self, i: int) -> list[tuple[int, int]]:
+        return [a for a in self.arcs if a[1] == i]
+
+
+def routing_data(
+    scenario: Scenario, graph: EnvironmentGraph, extra_arcs: Iterable[tuple[int, int]] = ()
+) -> RoutingData:
+    """Routing data of a scenario; ``extra_arcs`` widen the arc set (e.g. a warm start's)."""
+    arcs = sorted(set(graph.arcs()) | {(int(i), int(j)) for i, j in extra_arcs if i != j})
+    agents = tuple(range(len(scenario.agents)))
+    time: dict[tuple[int, int, int], float] = {}
+    cost: dict[tuple[int, int, int], float] = {}
+    for k, ag in enumerate(scenario.agents):
+        t = graph.travel_time(ag)
+        c = graph.cost_matrix(ag)
+        for i, j in arcs:
+            time[i, j, k] = float(t[i, j])
+            cost[i, j, k] = float(c[i, j])
+    first = scenario.agents[0]
+    return RoutingData(
+        n=graph.n,
+        ids=graph.ids,
+        arcs=tuple(arcs),
+        agents=agents,
+        time=time,
+        cost=cost,
+        source=graph.source,
+        target=graph.target,
+        endurance=tuple(a.endurance for a in scenario.agents),
+        reference_edges=tuple(
+            (graph.index[u], graph.index[v]) for u, v in scenario.reference_edges
+        ),
+        areas=graph.areas,
+        identical_agents=all(
+            (a.speed, a.endurance) == (first.speed, first.endurance) for a in scenario.agents
+        ),
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# constraint families
+
+
+def define_flow_variables(m: pyo.ConcreteModel, d: RoutingData) -> None:
+    """x[i, j, k] ∈ {0, 1}: agent k flies arc (i, j); y[i, k] ∈ {0, 1}: agent k visits node i;
+    z[v, k] ∈ {0, 1}: agent k loiters at area of interest v."""
+    m.A = pyo.Set(initialize=list(d.arcs), dimen=2, ordered=True)
+    m.V = pyo.RangeSet(0, d.n - 1)
+    m.K = pyo.Set(initialize=list(d.agents), ordered=True)
+    m.VA = pyo.Set(initialize=[v for v, _ in d.areas], ordered=True)
+    m.x = pyo.Var(m.A, m.K, domain=pyo.Binary)
+    m.y = pyo.Var(m.V, m.K, domain=pyo.Binary)
+    m.z = pyo.Var(m.VA, m.K, domain=pyo.Binary)
+
+
+def define_conservation_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
+    """Flow conservation source → target for every agent and node i:
+    Σ_j x_jik − Σ_j x_ijk = −1 at i = s, +1 at i = t, 0 elsewhere (all 0 when s = t);
+    at most one arc into and one out of every node: Σ_j x_jik ≤ y_ik, Σ_j x_ijk ≤ y_ik."""
+    ins = {i: d.in_arcs(i) for i in range(d.n)}
+    outs = {i: d.out_arcs(i) for i in range(d.n)}
+
+    def balance(m: pyo.ConcreteModel, i: int, k: int) -> object:
+        rhs = 0
+        if d.source != d.target:
+            rhs = -1 if i == d.source else (1 if i == d.target else 0)
+        inflow = sum(m.x[a, b, k] for a, b in ins[i])
+        outflow = sum(m.x[a, b, k] for a, b in outs[i])
+        return inflow - outflow == rhs
+
+    m.conservation = pyo.Constraint(m.V, m.K, rule=balance)
+
+    def degree_in(m: pyo.ConcreteModel, i: int, k: int) -> object:
+        if i == d.source and d.source != d.target:
+            return sum(m.x[a, b, k] for a, b in ins[i]) == 0
+        return sum(m.x[a, b, k] for a, b in ins[i]) <= m.y[i, k]
+
+    def degree_out(m: pyo.ConcreteModel, i: int, k: int) -> object:
+        if i == d.target and d.source != d.target:
+            return sum(m.x[a, b, k] for a, b in outs[i]) == 0
+        return sum(m.x[a, b, k] for a, b in outs[i]) <= m.y[i, k]
+
+    m.degree_in = pyo.Constraint(m.V, m.K, rule=degree_in)
+    m.degree_out = pyo.Constraint(m.V, m.K, rule=degree_out)
+
+
+def define_visit_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
+    """A node is visited only when flown into (or is the source): y_ik ≤ Σ_j x_jik for
+    i ≠ s, and y_sk = 1 when s ≠ t (every agent takes off); y_sk ≥ y_ik when s = t (an agent
+    that flies leaves from the source)."""
+
+    def rule(m: pyo.ConcreteModel, i: int, k: int) -> object:
+        if i == d.source:
+            if d.source != d.target:
+                return m.y[i, k] == 1
+            return pyo.Constraint.Skip
+        if d.source == d.target:
+            return m.y[i, k] <= sum(m.x[a, b, k] for a, b in d.in_arcs(i))
+        return m.y[i, k] <= sum(m.x[a, b, k] for a, b in d.in_arcs(i))
+
+    m.visit = pyo.Constraint(m.V, m.K, rule=rule)
+    if d.source == d.target:
+        m.visit_source = pyo.Constraint(
+            m.V, m.K, rule=lambda m, i, k: m.y[d.source, k] >= m.y[i, k]
+        )
+
+
+def define_reference_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
+    """Every reference edge {u, v} ∈ p_r is flown by some agent in either direction — per edge,
+    not the thesis's aggregate Σ x ≥ n_r: Σ_k (x_uvk + x_vuk) ≥ 1."""
+    arcs = set(d.arcs)
+    m.R = pyo.Set(initialize=list(range(len(d.reference_edges))))
+
+    def rule(m: pyo.ConcreteModel, r: int) -> object:
+        u, v = d.reference_edges[r]
+        terms = [m.x[a, b, k] for k in d.agents for a, b in ((u, v), (v, u)) if (a, b) in arcs]
+        return sum(terms) >= 1
+
+    m.reference = pyo.Constraint(m.R, rule=rule)
+
+
+def define_area_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
+    """Every area of interest v is assigned to one agent, which visits it and loiters there:
+    Σ_k z_vk = 1 and z_vk ≤ y_vk."""
+    m.area_assigned = pyo.Constraint(m.VA, rule=lambda m, v: sum(m.z[v, k] for k in m.K) == 1)
+    m.area_visited = pyo.Constraint(m.VA, m.K, rule=lambda m, v, k: m.z[v, k] <= m.y[v, k])
+
+
+def airborne_time(m: pyo.ConcreteModel, d: RoutingData, k: int) -> object:
+    """T_k = Σ_(i,j) t_ij x_ijk + Σ_v t_v z_vk (thesis §2.2)."""
+    loiter = dict(d.areas)
+    return sum(d.time[i, j, k] * m.x[i, j, k] for i, j in d.arcs) + sum(
+        loiter[v] * m.z[v, k] for v in loiter
+    )
+
+
+def route_cost(m: pyo.ConcreteModel, d: RoutingData, k: int) -> object:
+    """C_k = Σ_(i,j) c_ij x_ijk with c = a_r·t on p_r, a_d·t on E_d, t elsewhere (Problem 2)."""
+    return sum(d.cost[i, j, k] * m.x[i, j, k] for i, j in d.arcs)
+
+
+def define_endurance_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
+    """Airborne time within endurance: T_k ≤ T_max,k."""
+    m.endurance = pyo.Constraint(
+        m.K, rule=lambda m, k: airborne_time(m, d, k) <= d.endurance[k]
+    )
+
+
+def define_objective(m: pyo.ConcreteModel, d: RoutingData, objective: Objective) -> None:
+    """min–max: minimise w with w ≥ T_k (Problem 1, ``time``) or w ≥ C_k (Problem 2,
+    ``cost``) for every agent."""
+    m.w = pyo.Var(domain=pyo.Reals)
+    value = airborne_time if objective == "time" else route_cost
+    m.minmax = pyo.Constraint(m.K, rule=lambda m, k: m.w >= value(m, d, k))
+    m.objective = pyo.Objective(expr=m.w, sense=pyo.minimize)
+
+
+def define_symmetry_constraints(m: pyo.ConcreteModel, d: RoutingData, objective: Objective) -> None:
+    """Identical agents are interchangeable: order them by the objective's own quantity,
+    T_1 ≥ T_2 ≥ … (or C_1 ≥ C_2 ≥ …), which keeps one of the N! copies of each solution."""
+    if not d.identical_agents or len(d.agents) < 2:
+        return
+    value = airborne_time if objective == "time" else route_cost
+    pairs = list(zip(d.agents, d.agents[1:]))
+    m.symmetry = pyo.Constraint(
+        range(len(pairs)),
+        rule=lambda m, q: value(m, d, pairs[q][0]) >= value(m, d, pairs[q][1]),
+    )
+
+
+def define_single_commodity_flow(m: pyo.ConcreteModel, d: RoutingData) -> None:
+    """Compact subtour elimination (``--subtours flow``): per agent a commodity f_ijk ≥ 0 leaves
+    the source and every visited node consumes one unit, so every visited node is reached from
+    the source: f_ijk ≤ (n − 1) x_ijk and Σ_j f_jik − Σ_j f_ijk = y_ik for i ≠ s."""
+    m.f = pyo.Var(m.A, m.K, domain=pyo.NonNegativeReals, bounds=(0, d.n - 1))
+    m.f_cap = pyo.Constraint(
+        m.A, m.K, rule=lambda m, i, j, k: m.f[i, j, k] <= (d.n - 1) * m.x[i, j, k]
+    )
+
+    def consume(m: pyo.ConcreteModel, i: int, k: int) -> object:
+        if i == d.source:
+            return pyo.Constraint.Skip
+        inflow = sum(m.f[a, b, k] for a, b in d.in_arcs(i))
+        outflow = sum(m.f[a, b, k] for a, b in d.out_arcs(i))
+        return inflow - outflow == m.y[i, k]
+
+    m.f_consume = pyo.Constraint(m.V, m.K, rule=consume)
+
+
+def add_connectivity_cut(
+    m: pyo.ConcreteModel, d: RoutingData, k: int, inside: Iterable[int], node: int
+) -> None:
+    """A lazily separated cutset inequality (``--subtours cuts``): for S ⊆ V \\ {s} and i ∈ S,
+    Σ_{(u, v) ∈ A, u ∉ S, v ∈ S} x_uvk ≥ y_ik — agent k enters S if it visits any node of S."""
+    s_set = set(inside)
+    crossing = [m.x[u, v, k] for u, v in d.arcs if u not in s_set and v in s_set]
+    m.cuts.add(sum(crossing) >= m.y[node, k])
+
+
+def build_routing_model(
+    d: RoutingData, objective: Objective = "cost", subtours: Subtours = "cuts"
+) -> pyo.ConcreteModel:
+    """Model 2.2 for Problem 1 (``time``) or Problem 2 (``cost``), per-edge reference coverage,
+    loiter assignment, endurance, min–max objective and symmetry breaking. ``subtours``:
+    ``cuts`` leaves an empty ``cuts`` list for the solver to fill lazily, ``flow`` adds the
+    compact single-commodity flow, ``none`` adds nothing (the thesis's model, whose solutions
+    may hold cycles detached from the route, Fig 2-19)."""
+    m = pyo.ConcreteModel(name=f"model-2.2-{objective}-{subtours}")
+    define_flow_variables(m, d)
+    define_conservation_constraints(m, d)
+    define_visit_constraints(m, d)
+    define_reference_constraints(m, d)
+    define_area_constraints(m, d)
+    define_endurance_constraints(m, d)
+    define_objective(m, d, objective)
+    define_symmetry_constraints(m, d, objective)
+    if subtours == "flow":
+        define_single_commodity_flow(m, d)
+    m.cuts = pyo.ConstraintList()
+    return m
+
+
+def build_shortest_path_model(d: RoutingData) -> pyo.ConcreteModel:
+    """Model 2.1 (thesis §2.4): N agents' shortest paths source → target, min–max cost, flow
+    conservation only. Without coverage constraints its optimum avoids the costly reference
+    edges — the baseline that shows why Model 2.2 needs them."""
+    m = pyo.ConcreteModel(name="model-2.1")
+    define_flow_variables(m, d)
+    define_conservation_constraints(m, d)
+    define_visit_constraints(m, d)
+    define_objective(m, d, "cost")
+    m.cuts = pyo.ConstraintList()
+    return m

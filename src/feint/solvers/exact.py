@@ -1,0 +1,559 @@
+"""The exact methods and the pipeline of thesis Fig 2-18: solve Model 2.2 (Pyomo + HiGHS) or its
+CP-SAT counterpart, rebuild each agent's walk, space the walks (Model 2.3), check and score.
+
+Subtour elimination for the MILP (``subtours``):
+
+* ``cuts`` (default) — cutset inequalities added lazily (:func:`add_connectivity_cut`). First a
+  root loop on the LP relaxation separates fractional cuts (for every agent and visited node, a
+  max-flow from the source; a flow below y_ik gives the violated set), for a stronger bound;
+  then a MIP loop separates integer incumbents (connected components not reached from the
+  source). highspy has no working lazy-constraint callback, so "lazy" is a re-solve loop on
+  the persistent Pyomo/HiGHS model.
+* ``flow`` — the compact single-commodity flow of :mod:`feint.models.routing`.
+* ``none`` — the thesis's Model 2.2 as it was: solutions may hold cycles detached from the
+  route (Fig 2-19). Such a plan flies only the route from the source and is reported
+  infeasible, with the cycles in ``solver.subtours``.
+
+When a time limit stops the cut loop with subtours left, they are spliced into the agent's
+route at the cheapest place, and the plan is kept if the checker accepts it.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass, replace
+from typing import Any
+
+import networkx as nx
+import pyomo.environ as pyo
+from ortools.sat.python import cp_model
+from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
+from pyomo.contrib.solver.solvers.highs import Highs
+
+from feint.check import finalize_plan
+from feint.errors import FeintError
+from feint.graph import EnvironmentGraph, build_graph
+from feint.methods import Method, PlanOptions, PlanOutcome, Status, register
+from feint.models.cpsat import SCALE, build_cpsat_model
+from feint.models.routing import (
+    Objective,
+    RoutingData,
+    Subtours,
+    add_connectivity_cut,
+    build_routing_model,
+    build_shortest_path_model,
+    routing_data,
+)
+from feint.plan import Plan, schedule_walk
+from feint.scenario import Scenario
+from feint.solvers.spacing import space_plan
+
+log = logging.getLogger(__name__)
+_EPS = 1e-6
+
+
+@dataclass(frozen=True)
+class Routes:
+    """A solution of a routing model: per agent the walk from the source and detached cycles,
+    and the areas of interest it loiters at."""
+
+    walks: tuple[tuple[int, ...], ...]
+    cycles: tuple[tuple[tuple[int, ...], ...], ...]
+    loiters: tuple[frozenset[int], ...]
+
+
+def _walks_from_arcs(
+    d: RoutingData, chosen: list[list[tuple[int, int]]], loiters: list[set[int]]
+) -> Routes:
+    walks, cycles = [], []
+    for arcs in chosen:
+        succ = {i: j for i, j in arcs}
+        walk = [d.source]
+        seen = {d.source}
+        while walk[-1] in succ:
+            nxt = succ[walk[-1]]
+            walk.append(nxt)
+            if nxt in seen:
+                break
+            seen.add(nxt)
+        used = set(zip(walk, walk[1:]))
+        rest = [a for a in arcs if a not in used]
+        g = nx.DiGraph(rest)
+        cyc = []
+        for comp in nx.weakly_connected_components(g):
+            start = min(comp)
+            c = [start]
+            while succ.get(c[-1], start) != start:
+                c.append(succ[c[-1]])
+            cyc.append(tuple(c))
+        walks.append(tuple(walk))
+        cycles.append(tuple(cyc))
+    return Routes(tuple(walks), tuple(cycles), tuple(frozenset(s) for s in loiters))
+
+
+def _splice(walk: list[int], cycle: tuple[int, ...], dist: Any) -> list[int]:
+    """Insert a closed cycle into a walk where the detour is cheapest (patching a subtour)."""
+    best = (math.inf, 0, 0)
+    for p in range(len(walk) - 1):
+        u, w = walk[p], walk[p + 1]
+        for r, c in enumerate(cycle):
+            extra = dist[u, c] + dist[c, w] - dist[u, w]
+            if extra < best[0]:
+                best = (extra, p, r)
+    _, p, r = best
+    rotated = list(cycle[r:] + cycle[:r]) + [cycle[r]]
+    return walk[: p + 1] + rotated + walk[p + 1 :]
+
+
+def routes_to_plan(
+    scenario: Scenario,
+    g: EnvironmentGraph,
+    routes: Routes,
+    method: str,
+    patch: bool = False,
+) -> Plan:
+    """Timed plan of a routing solution at full speed, launch 0, loiter at the assigned areas
+    (first visit); with ``patch`` the detached cycles are spliced into the walks."""
+    loiter = dict(g.areas)
+    agents = []
+    for k, ag in enumerate(scenario.agents):
+        walk = list(routes.walks[k])
+        if patch:
+            for cyc in routes.cycles[k]:
+                walk = _splice(walk, cyc, g.distance)
+        waits = []
+        done: set[int] = set()
+        for node in walk:
+            take = node in routes.loiters[k] and node not in done
+            waits.append(loiter[node] if take else 0.0)
+            if take:
+                done.add(node)
+        agents.append(schedule_walk(g, ag, ag.name, walk, waits))
+    return Plan(scenario.name, method, tuple(agents))
+
+
+# ---------------------------------------------------------------------------------------------
+# MILP (Pyomo + HiGHS)
+
+
+def _selected(m: pyo.ConcreteModel, d: RoutingData) -> tuple[list[list[tuple[int, int]]], list[set[int]]]:
+    chosen = [[(i, j) for i, j in d.arcs if (m.x[i, j, k].value or 0) > 0.5] for k in d.agents]
+    loiters = [{v for v, _ in d.areas if (m.z[v, k].value or 0) > 0.5} for k in d.agents]
+    return chosen, loiters
+
+
+def separate_integer(m: pyo.ConcreteModel, d: RoutingData) -> int:
+    """Cutset inequalities for the components of each agent's route not reached from the
+    source; returns how many were added."""
+    chosen, loiters = _selected(m, d)
+    routes = _walks_from_arcs(d, chosen, loiters)
+    added = 0
+    for k in d.agents:
+        for cyc in routes.cycles[k]:
+            add_connectivity_cut(m, d, k, cyc, cyc[0])
+            added += 1
+    return added
+
+
+def separate_fractional(m: pyo.ConcreteModel, d: RoutingData, tol: float = 1e-4) -> int:
+    """Cutset inequalities violated by an LP solution: for every agent k and node i with
+    y_ik > 0, the max flow from the source to i in the graph with capacities x_ijk; when it
+    is below y_ik, the sink side of the min cut is a violated set S."""
+    added = 0
+    for k in d.agents:
+        g = nx.DiGraph()
+        g.add_nodes_from(range(d.n))
+        for i, j in d.arcs:
+            val = m.x[i, j, k].value or 0.0
+            if val > _EPS:
+                g.add_edge(i, j, capacity=val)
+        seen: set[frozenset[int]] = set()
+        for i in range(d.n):
+            if i == d.source:
+                continue
+            yi = m.y[i, k].value or 0.0
+            if yi <= tol:
+                continue
+            value, (_, sink_side) = nx.minimum_cut(g, d.source, i)
+            if value < yi - tol:
+                key = frozenset(sink_side)
+                if key in seen:
+                    continue
+                seen.add(key)
+                add_connectivity_cut(m, d, k, sink_side, i)
+                added += 1
+    return added
+
+
+def _relax(m: pyo.ConcreteModel, relaxed: bool) -> None:
+    for var in (m.x, m.y, m.z):
+        for v in var.values():
+            v.domain = pyo.UnitInterval if relaxed else pyo.Binary
+
+
+@dataclass(frozen=True)
+class ExactResult:
+    status: Status
+    plan: Plan | None
+    solver: dict[str, Any]
+
+
+def _mip_start(solver: Highs, values: dict[Any, float]) -> bool:
+    """Hand a start solution to HiGHS (setSolution on the persistent highspy model)."""
+    try:
+        import highspy
+
+        h = solver._solver_model
+        var_map = solver._pyomo_var_to_solver_var_map
+        idx = [var_map[id(v)] for v in values]
+        sol = highspy.HighsSolution()
+        col = [0.0] * h.getNumCol()
+        for i, val in zip(idx, values.values()):
+            col[i] = val
+        sol.col_value = col
+        sol.value_valid = True
+        return h.setSolution(sol) == highspy.HighsStatus.kOk
+    except Exception as exc:  # internals of the persistent interface may move
+        log.warning("MIP start not passed: %s", exc)
+        return False
+
+
+def _start_values(m: pyo.ConcreteModel, d: RoutingData, walks: list[list[int]], loiters: list[set[int]]) -> dict[Any, float] | None:
+    """Variable values of a warm-start route set, or None if the model cannot hold it."""
+    arcs = set(d.arcs)
+    values: dict[Any, float] = {}
+    for k in d.agents:
+        walk = walks[k]
+        if len(set(walk[:-1] if d.source == d.target else walk)) != len(walk) - (
+            1 if d.source == d.target and len(walk) > 1 else 0
+        ):
+            return None  # a node visited twice: not a route of this model
+        used = set(zip(walk, walk[1:]))
+        if not used <= arcs:
+            return None
+        for i, j in d.arcs:
+            values[m.x[i, j, k]] = 1.0 if (i, j) in used else 0.0
+        for i in range(d.n):
+            values[m.y[i, k]] = 1.0 if i in walk else 0.0
+        for v, _ in d.areas:
+            values[m.z[v, k]] = 1.0 if v in loiters[k] else 0.0
+    return values
+
+
+def _warm_start(scenario: Scenario, opts: PlanOptions, g: EnvironmentGraph) -> tuple[list[list[int]], list[set[int]]] | None:
+    from feint.solvers.randomized import solve_randomized
+
+    res = solve_randomized(
+        scenario, seed=opts.seed, time_limit=min(2.0, (opts.time_limit or 10.0) / 5),
+        workers=opts.workers, graph=g,
+    )
+    if res.plan is None:
+        return None
+    walks, loiters = [], []
+    areas = {a.node: a.loiter for a in scenario.areas_of_interest}
+    for ap in res.plan.agents:
+        walks.append([g.index[w.node] for w in ap.waypoints])
+        loiters.append({g.index[w.node] for w in ap.waypoints if w.node in areas and w.wait >= areas[w.node] - 1e-9})
+    return walks, loiters
+
+
+def _termination(tc: TerminationCondition) -> str:
+    return {
+        TerminationCondition.convergenceCriteriaSatisfied: "optimal",
+        TerminationCondition.maxTimeLimit: "time_limit",
+        TerminationCondition.provenInfeasible: "infeasible",
+        TerminationCondition.infeasibleOrUnbounded: "infeasible",
+    }.get(tc, tc.name)
+
+
+def solve_milp(
+    scenario: Scenario,
+    *,
+    objective: Objective = "cost",
+    subtours: Subtours = "cuts",
+    time_limit: float | None = None,
+    gap: float = 1e-4,
+    warm_start: bool = False,
+    seed: int = 0,
+    workers: int | None = None,
+    graph: EnvironmentGraph | None = None,
+) -> ExactResult:
+    """Problems 1/2 by Model 2.2 with Pyomo + HiGHS, then the spacing step (Fig 2-18).
+
+    Returns
+    -------
+    ExactResult
+        ``status`` ``optimal`` (proved within ``gap``), ``feasible`` (time limit, with a plan),
+        ``not_found`` or ``infeasible`` (proved), and the finalized plan.
+    """
+    t0 = time.perf_counter()
+    deadline = t0 + time_limit if time_limit is not None else math.inf
+    g = graph if graph is not None else build_graph(scenario)
+    opts = PlanOptions(seed=seed, time_limit=time_limit, workers=workers)
+    start = _warm_start(scenario, opts, g) if warm_start else None
+    extra = [(w[i], w[i + 1]) for w in (start[0] if start else []) for i in range(len(w) - 1)]
+    d = routing_data(scenario, g, extra)
+    m = build_routing_model(d, objective, subtours)
+    solver = Highs()
+    info: dict[str, Any] = {"objective_kind": objective, "subtours": subtours, "cut_rounds": 0,
+                            "cuts_added": 0, "lp_rounds": 0, "arcs": len(d.arcs)}
+
+    def remaining() -> float | None:
+        return None if math.isinf(deadline) else max(0.05, deadline - time.perf_counter())
+
+    if subtours == "cuts":
+        _relax(m, True)
+        for _ in range(100):
+            if time.perf_counter() > deadline:
+                break
+            res = solver.solve(m, time_limit=remaining(), load_solutions=False,
+                               raise_exception_on_nonoptimal_result=False)
+            if res.termination_condition != TerminationCondition.convergenceCriteriaSatisfied:
+                break
+            res.solution_loader.load_vars()
+            info["lp_rounds"] += 1
+            info["lp_bound"] = float(res.incumbent_objective)
+            n_cuts = separate_fractional(m, d)
+            info["cuts_added"] += n_cuts
+            if not n_cuts:
+                break
+        _relax(m, False)
+
+    if start is not None:
+        values = _start_values(m, d, *start)
+        info["warm_start"] = "incompatible" if values is None else "given"
+    status: Status = "not_found"
+    termination = "unknown"
+    objective_value = bound = None
+    routes: Routes | None = None
+    while True:
+        if start is not None and values is not None and info["cut_rounds"] == 0:
+            solver.set_instance(m)
+            info["warm_start"] = "accepted" if _mip_start(solver, values) else "rejected"
+        res = solver.solve(m, time_limit=remaining(), rel_gap=gap, load_solutions=False,
+                           raise_exception_on_nonoptimal_result=False,
+                           threads=workers)
+        info["cut_rounds"] += 1
+        termination = _termination(res.termination_condition)
+        if termination == "infeasible":
+            status = "infeasible"
+            routes = None
+            break
+        if res.solution_status not in (SolutionStatus.feasible, SolutionStatus.optimal):
+            break
+        res.solution_loader.load_vars()
+        objective_value = float(res.incumbent_objective)
+        bound = float(res.objective_bound) if res.objective_bound is not None else None
+        chosen, loiters = _selected(m, d)
+        routes = _walks_from_arcs(d, chosen, loiters)
+        if subtours != "cuts" or time.perf_counter() >= deadline:
+            break
+        n_cuts = separate_integer(m, d)
+        info["cuts_added"] += n_cuts
+        if not n_cuts:
+            break
+
+    info.update(termination=termination, wall_s=time.perf_counter() - t0)
+    if routes is None:
+        info.update(status=status)
+        return ExactResult(status, None, info)
+    has_cycles = any(routes.cycles)
+    info["subtours_found"] = [[[d.ids[i] for i in c] for c in cs] for cs in routes.cycles]
+    plan = routes_to_plan(scenario, g, routes, "milp", patch=has_cycles and subtours != "none")
+    return _finish(scenario, g, plan, info, objective, objective_value, bound, gap,
+                   proven=(termination == "optimal" and not has_cycles), time_limit=remaining())
+
+
+def _finish(
+    scenario: Scenario,
+    g: EnvironmentGraph,
+    plan: Plan,
+    info: dict[str, Any],
+    objective: Objective,
+    objective_value: float | None,
+    bound: float | None,
+    gap: float,
+    proven: bool,
+    time_limit: float | None,
+) -> ExactResult:
+    spaced = space_plan(plan, g, scenario.spacing, time_limit)
+    final, report = finalize_plan(scenario, spaced.plan, g)
+    # the objective recomputed in floats from the plan: airborne time or route cost
+    per_agent = []
+    for k, ap in enumerate(final.agents):
+        if objective == "time":
+            per_agent.append(ap.airborne)
+        else:
+            c = g.cost_matrix(scenario.agents[k])
+            nodes = [g.index[w.node] for w in ap.waypoints]
+            per_agent.append(float(sum(c[a, b] for a, b in zip(nodes, nodes[1:]))))
+    value = max(per_agent) if per_agent else 0.0
+    if final.feasible:
+        status: Status = "optimal" if proven else "feasible"
+    else:
+        status = "not_found"
+    rel_gap = None
+    if bound is not None and objective_value is not None:
+        rel_gap = abs(objective_value - bound) / max(1e-9, abs(objective_value))
+    solver = {
+        "termination": info.get("termination"),
+        "status": status,
+        "objective": value,
+        "model_objective": objective_value,
+        "bound": bound,
+        "gap": rel_gap,
+        "gap_limit": gap,
+        **{k: v for k, v in info.items() if k not in ("termination", "status")},
+        "spacing": spaced.info,
+        "launch_delays": list(spaced.delays),
+    }
+    info_plan = replace(final, solver=solver)
+    if not report.rules_hold:
+        log.info("exact plan infeasible: %s", "; ".join(map(str, report.violations[:3])))
+    return ExactResult(status, info_plan, solver)
+
+
+def solve_shortest_path_baseline(scenario: Scenario, graph: EnvironmentGraph | None = None) -> ExactResult:
+    """Model 2.1 (thesis §2.4), the baseline: min–max shortest paths with no coverage, so the
+    plan it yields skips the costly reference edges and is infeasible for the mission."""
+    g = graph if graph is not None else build_graph(scenario)
+    d = routing_data(scenario, g)
+    m = build_shortest_path_model(d)
+    res = Highs().solve(m, load_solutions=False, raise_exception_on_nonoptimal_result=False)
+    if res.solution_status not in (SolutionStatus.feasible, SolutionStatus.optimal):
+        return ExactResult("infeasible", None, {"termination": _termination(res.termination_condition)})
+    res.solution_loader.load_vars()
+    chosen, loiters = _selected(m, d)
+    plan = routes_to_plan(scenario, g, _walks_from_arcs(d, chosen, loiters), "model-2.1")
+    final, _ = finalize_plan(scenario, plan, g)
+    return ExactResult("feasible" if final.feasible else "not_found", final,
+                       {"objective": float(res.incumbent_objective)})
+
+
+# ---------------------------------------------------------------------------------------------
+# CP-SAT
+
+
+def solve_cpsat(
+    scenario: Scenario,
+    *,
+    objective: Objective = "cost",
+    time_limit: float | None = None,
+    gap: float = 1e-4,
+    warm_start: bool = False,
+    seed: int = 0,
+    workers: int | None = None,
+    graph: EnvironmentGraph | None = None,
+) -> ExactResult:
+    """Problems 1/2 with OR-Tools CP-SAT (one circuit per agent), then the spacing step.
+
+    CP-SAT runs with one worker and ``linearization_level = 2``: with two workers its default
+    portfolio has no LP-based subsolver and the routing bound stays weak.
+    """
+    t0 = time.perf_counter()
+    g = graph if graph is not None else build_graph(scenario)
+    opts = PlanOptions(seed=seed, time_limit=time_limit, workers=workers)
+    start = _warm_start(scenario, opts, g) if warm_start else None
+    extra = [(w[i], w[i + 1]) for w in (start[0] if start else []) for i in range(len(w) - 1)]
+    d = routing_data(scenario, g, extra)
+    cm = build_cpsat_model(d, objective)
+    info: dict[str, Any] = {"objective_kind": objective, "arcs": len(d.arcs)}
+    if start is not None:
+        walks, loiters = start
+        for k in d.agents:
+            used = set(zip(walks[k], walks[k][1:]))
+            for (i, j, kk), lit in cm.arc.items():
+                if kk == k and j != cm.closing and i != j:
+                    cm.model.add_hint(lit, (i, j) in used)
+            for (v, kk), z in cm.loiter.items():
+                if kk == k:
+                    cm.model.add_hint(z, v in loiters[k])
+        info["warm_start"] = "hinted"
+    solver = cp_model.CpSolver()
+    solver.parameters.num_workers = 1
+    solver.parameters.linearization_level = 2
+    solver.parameters.random_seed = seed
+    solver.parameters.relative_gap_limit = gap
+    if time_limit is not None:
+        solver.parameters.max_time_in_seconds = max(0.1, time_limit - (time.perf_counter() - t0))
+    code = solver.solve(cm.model)
+    termination = {
+        cp_model.OPTIMAL: "optimal", cp_model.FEASIBLE: "time_limit",
+        cp_model.INFEASIBLE: "infeasible", cp_model.MODEL_INVALID: "model_invalid",
+    }.get(code, "unknown")
+    info.update(termination=termination, wall_s=time.perf_counter() - t0,
+                branches=solver.num_branches, conflicts=solver.num_conflicts)
+    if code == cp_model.INFEASIBLE:
+        return ExactResult("infeasible", None, info | {"status": "infeasible"})
+    if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+        return ExactResult("not_found", None, info | {"status": "not_found"})
+    chosen = [[(i, j) for (i, j, kk), lit in cm.arc.items()
+               if kk == k and i != j and j != cm.closing and solver.value(lit)]
+              for k in d.agents]
+    # arcs redirected to the closing node (s = t) return to the source
+    if d.source == d.target:
+        for k in d.agents:
+            for (i, j, kk), lit in cm.arc.items():
+                if kk == k and j == cm.closing and i != d.source and solver.value(lit):
+                    chosen[k].append((i, d.source))
+    loiters = [{v for (v, kk), z in cm.loiter.items() if kk == k and solver.value(z)}
+               for k in d.agents]
+    routes = _walks_from_arcs(d, chosen, loiters)
+    plan = routes_to_plan(scenario, g, routes, "cpsat")
+    remaining = None if time_limit is None else max(1.0, time_limit - (time.perf_counter() - t0))
+    return _finish(scenario, g, plan, info, objective, solver.objective_value / SCALE,
+                   solver.best_objective_bound / SCALE, gap,
+                   proven=code == cp_model.OPTIMAL, time_limit=remaining)
+
+
+# ---------------------------------------------------------------------------------------------
+# registry
+
+
+def _outcome(res: ExactResult) -> PlanOutcome:
+    msg = ""
+    if res.status == "not_found":
+        msg = "no feasible plan within the budget"
+        if res.plan is not None and res.solver.get("subtours_found") and any(
+            res.solver["subtours_found"]
+        ):
+            msg = "the solution holds subtours (cycles detached from the route): infeasible"
+    return PlanOutcome(res.status, res.plan, msg, dict(res.solver))
+
+
+def _check_options(opts: PlanOptions) -> None:
+    if opts.time_limit is not None and opts.time_limit <= 0:
+        raise FeintError("--time-limit", f"must be > 0, got {opts.time_limit!r}")
+    if not 0 <= opts.gap < 1:
+        raise FeintError("--gap", f"must be in [0, 1), got {opts.gap!r}")
+    if opts.iterations is not None:
+        raise FeintError("--iterations", "applies to the randomized method only")
+
+
+def _run_milp(scenario: Scenario, opts: PlanOptions) -> PlanOutcome:
+    _check_options(opts)
+    return _outcome(solve_milp(scenario, objective=opts.objective, subtours=opts.subtours,
+                               time_limit=opts.time_limit, gap=opts.gap,
+                               warm_start=opts.warm_start, seed=opts.seed, workers=opts.workers))
+
+
+def _run_cpsat(scenario: Scenario, opts: PlanOptions) -> PlanOutcome:
+    _check_options(opts)
+    return _outcome(solve_cpsat(scenario, objective=opts.objective, time_limit=opts.time_limit,
+                                gap=opts.gap, warm_start=opts.warm_start, seed=opts.seed,
+                                workers=opts.workers))
+
+
+def _available(names: Iterable[str]) -> bool:
+    import importlib.util
+
+    return all(importlib.util.find_spec(n) is not None for n in names)
+
+
+register(Method("milp", "Models 2.2 + 2.3 (thesis §2.4): Pyomo + HiGHS, lazy subtour cuts",
+                _run_milp, lambda: _available(["highspy", "pyomo"])))
+register(Method("cpsat", "Problems 1/2 with OR-Tools CP-SAT (add_circuit per agent) + Model 2.3",
+                _run_cpsat, lambda: _available(["ortools"])))
