@@ -134,7 +134,7 @@ def charles_river() -> tuple[Scenario, str]:
         agents={"count": 2, "speed": 13.5, "endurance": 3600},
         spacing=60,
         costs={"reference": 2.0, "deception": -0.5},
-        adjacency_radius=700,
+        adjacency_radius=610,
     )
     header = """\
 charles-river: thesis §2.3, Fig 2-11 (and Figs 2-12, 2-17): the Charles River environs.
@@ -144,7 +144,8 @@ A stylised layout, not surveyed streets: the reference p_r runs east to west alo
 squares between. 58 nodes; the 19 stages of the recursive method are derived (each node in the
 stage of its nearest reference node). Origin near 42.357 N, 71.09 W. Speed 13.5 m/s as in §3.4;
 endurance, spacing and cost factors are this file's choice (the thesis gives none for Fig 2-11).
-adjacency_radius 700 m keeps the exact models to nearby arcs, street edges always included."""
+adjacency_radius 610 m keeps the exact models to nearby arcs (street neighbours, diagonals and
+the direct hops to the streets 600 m north and south), street edges always included."""
     return sc, header
 
 

@@ -5,7 +5,8 @@
 # squares between. 58 nodes; the 19 stages of the recursive method are derived (each node in the
 # stage of its nearest reference node). Origin near 42.357 N, 71.09 W. Speed 13.5 m/s as in §3.4;
 # endurance, spacing and cost factors are this file's choice (the thesis gives none for Fig 2-11).
-# adjacency_radius 700 m keeps the exact models to nearby arcs, street edges always included.
+# adjacency_radius 610 m keeps the exact models to nearby arcs (street neighbours, diagonals and
+# the direct hops to the streets 600 m north and south), street edges always included.
 format: feint-scenario/1
 name: charles-river
 description: 'Charles River environs like thesis Fig 2-11: 58 nodes in 19 stages'
@@ -130,7 +131,7 @@ spacing: 60
 costs:
   reference: 2
   deception: -0.5
-adjacency_radius: 700
+adjacency_radius: 610
 randomized:
   reference_fragment_edges: [4, 6]
   deception_fragment_edges: [4, 6]

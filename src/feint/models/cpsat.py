@@ -1,18 +1,22 @@
 """The CP-SAT counterpart of Problems 1 and 2 (thesis §2.2), declared in the order of the
 OR-Tools samples: data, variables, constraints, objective.
 
-One ``add_circuit`` per agent over the nodes plus a closing node D: the circuit runs
-s → … → t → D → s (when s = t, arcs into s are redirected to D and s → D means "stays on the
-ground"). A node off the circuit carries a self-loop, so each agent visits a node at most once —
-the same routes as the MILP (:mod:`feint.models.routing`). Times and costs are integers in units
-of 1/SCALE s; times are rounded up so that an integer-feasible route is feasible in floats.
-Min–max through ``add_max_equality``.
+One ``add_circuit`` per agent over U copies of every node (U = ``max_visits``, so an agent may
+pass a node up to U times, as in the MILP of :mod:`feint.models.routing`) plus a closing node
+D: the circuit runs (s, 0) → … → t → D → (s, 0); when s = t, the final return to s enters D and
+(s, 0) → D means "stays on the ground". A copy off the circuit carries a self-loop; copy a + 1
+is used only after copy a. An arc is flown at most once per direction (the sum of its copy
+literals is at most 1). Times and costs are integers in units of 1/SCALE s; times are rounded
+up so that an integer-feasible route is feasible in floats. Min–max through
+``add_max_equality``.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from ortools.sat.python import cp_model
 
@@ -24,97 +28,129 @@ SCALE = 1000
 @dataclass
 class CpsatModel:
     model: cp_model.CpModel
-    arc: dict[tuple[int, int, int], cp_model.IntVar]  # (i, j, k) -> literal; j == n is D
+    arc: dict[tuple[int, int, int], list[tuple[int, int, cp_model.IntVar]]]  # (i, j, k) -> copies
+    succ: list[dict[int, list[tuple[int, cp_model.IntVar]]]]  # per agent: copy -> (next, lit)
     loiter: dict[tuple[int, int], cp_model.IntVar]  # (v, k)
-    time: list[cp_model.LinearExpr]
-    cost: list[cp_model.LinearExpr]
     objective: cp_model.IntVar
+    copies: int
     closing: int
+
+    def walk(self, solver: cp_model.CpSolver, d: RoutingData, k: int) -> list[int]:
+        """Agent k's walk, read along its circuit from (s, 0) to D."""
+        u = self.copies
+        here = d.source * u
+        walk = [d.source]
+        while True:
+            nxt = next(h for h, lit in self.succ[k].get(here, []) if solver.value(lit))
+            if nxt == self.closing:
+                if d.source == d.target and len(walk) > 1:
+                    walk.append(d.source)
+                return walk
+            walk.append(nxt // u)
+            here = nxt
 
 
 def build_cpsat_model(d: RoutingData, objective: Objective = "cost") -> CpsatModel:
     """Declare the CP-SAT model of Problem 1 (``time``) or Problem 2 (``cost``)."""
     m = cp_model.CpModel()
+    u = d.max_visits
     n = d.n
-    D = n
+    D = n * u
     s, t = d.source, d.target
     loops = s == t
 
-    # variables: arc literals per agent, self-loops, loiter assignment
-    arc: dict[tuple[int, int, int], cp_model.IntVar] = {}
+    def name(c: int) -> str:
+        return "D" if c == D else f"{d.ids[c // u]}#{c % u}"
+
+    # variables: copy-arc literals, self-loops, loiter assignment
+    arc: dict[tuple[int, int, int], list[tuple[int, int, cp_model.IntVar]]] = {}
+    succ: list[dict[int, list[tuple[int, cp_model.IntVar]]]] = []
     loiter: dict[tuple[int, int], cp_model.IntVar] = {}
-    times: list[cp_model.LinearExpr] = []
-    costs: list[cp_model.LinearExpr] = []
+    per_agent = []
     for k in d.agents:
         circuit: list[tuple[int, int, cp_model.IntVar]] = []
-        t_terms: list[cp_model.LinearExpr] = []
-        c_terms: list[cp_model.LinearExpr] = []
+        nxt: dict[int, list[tuple[int, cp_model.IntVar]]] = {}
+
+        def add(tail: int, head: int, lit: cp_model.IntVar) -> None:
+            circuit.append((tail, head, lit))  # noqa: B023 - used within this iteration
+            nxt.setdefault(tail, []).append((head, lit))  # noqa: B023
+
+        t_terms: list[Any] = []
+        c_terms: list[Any] = []
         for i, j in d.arcs:
-            if not loops and (j == s or i == t):
-                continue  # nothing flies into the source or out of the target
-            head = D if (loops and j == s) else j
-            lit = m.new_bool_var(f"x[{d.ids[i]},{'D' if head == D else d.ids[j]},{k}]")
-            arc[i, head, k] = lit
-            circuit.append((i, head, lit))
-            t_terms.append(math.ceil(d.time[i, j, k] * SCALE - 1e-9) * lit)
-            c_terms.append(round(d.cost[i, j, k] * SCALE) * lit)
+            heads = [j * u + b for b in range(u) if not (j == s and b == 0)]
+            if loops and j == s:
+                heads.append(D)  # the final return to the source
+            lits = []
+            for a in range(u):
+                for h in heads:
+                    lit = m.new_bool_var(f"x[{name(i * u + a)},{name(h)},{k}]")
+                    add(i * u + a, h, lit)
+                    lits.append((i * u + a, h, lit))
+            arc[i, j, k] = lits
+            x = sum(lit for _, _, lit in lits)
+            m.add(x <= 1)
+            t_terms.append(math.ceil(d.time[i, j, k] * SCALE - 1e-9) * x)
+            c_terms.append(round(d.cost[i, j, k] * SCALE) * x)
         if loops:
-            stay = m.new_bool_var(f"x[{d.ids[s]},D,{k}]")
-            arc[s, D, k] = stay
-            circuit.append((s, D, stay))
+            add(s * u, D, m.new_bool_var(f"stay[{k}]"))
         else:
-            close_t = m.new_bool_var(f"x[{d.ids[t]},D,{k}]")
-            m.add(close_t == 1)
-            arc[t, D, k] = close_t
-            circuit.append((t, D, close_t))
-        back = m.new_bool_var(f"x[D,{d.ids[s]},{k}]")
+            for a in range(u):
+                add(t * u + a, D, m.new_bool_var(f"land[{name(t * u + a)},{k}]"))
+        back = m.new_bool_var(f"x[D,{name(s * u)},{k}]")
         m.add(back == 1)
-        circuit.append((D, s, back))
+        add(D, s * u, back)
+        skip: dict[int, cp_model.IntVar] = {}
         for i in range(n):
-            if i in (s, t):
-                continue
-            skip = m.new_bool_var(f"skip[{d.ids[i]},{k}]")
-            arc[i, i, k] = skip
-            circuit.append((i, i, skip))
+            for a in range(u):
+                if i == s and a == 0:
+                    continue
+                lit = m.new_bool_var(f"skip[{name(i * u + a)},{k}]")
+                skip[i * u + a] = lit
+                add(i * u + a, i * u + a, lit)
+            for a in range(u - 1):
+                if (i * u + a) in skip:
+                    m.add_implication(skip[i * u + a], skip[i * u + a + 1])
         m.add_circuit(circuit)
         for v, t_v in d.areas:
             z = m.new_bool_var(f"z[{d.ids[v]},{k}]")
             loiter[v, k] = z
-            if (v, v, k) in arc:
-                m.add_implication(z, arc[v, v, k].Not())
+            if v * u in skip:
+                m.add_implication(z, skip[v * u].Not())
             t_terms.append(math.ceil(t_v * SCALE - 1e-9) * z)
-        times.append(sum(t_terms))
-        costs.append(sum(c_terms))
+        time_k = sum(t_terms)
+        m.add(time_k <= math.floor(d.endurance[k] * SCALE + 1e-9))
+        per_agent.append(time_k if objective == "time" else sum(c_terms))
+        succ.append(nxt)
 
-    # constraints: coverage of p_r per edge, areas assigned once, endurance
-    for u, v in d.reference_edges:
-        lits = []
-        for k in d.agents:
-            for a, b in ((u, v), (v, u)):
-                head = D if (loops and b == s) else b
-                if (a, head, k) in arc and head != a:
-                    lits.append(arc[a, head, k])
-        m.add_bool_or(lits)
+    # constraints: coverage of p_r per edge, areas assigned once
+    for a_, b_ in d.reference_edges:
+        covering: list[cp_model.IntVar] = [
+            lit
+            for k in d.agents
+            for e in ((a_, b_), (b_, a_))
+            for _, _, lit in arc.get((e[0], e[1], k), [])
+        ]
+        m.add_bool_or(covering)
     for v, _ in d.areas:
         m.add_exactly_one(loiter[v, k] for k in d.agents)
-    for k in d.agents:
-        m.add(times[k] <= math.floor(d.endurance[k] * SCALE + 1e-9))
 
     # objective: min–max, identical agents ordered
-    value = times if objective == "time" else costs
-    lo = -sum(abs(round(c * SCALE)) for c in d.cost.values()) - 1
-    hi = sum(math.ceil(abs(x) * SCALE) for x in d.time.values()) + sum(
-        math.ceil(t_v * SCALE) for _, t_v in d.areas
-    ) + sum(abs(round(c * SCALE)) for c in d.cost.values()) + 1
-    per_agent = []
+    bound = (
+        sum(abs(round(c * SCALE)) for c in d.cost.values())
+        + sum(math.ceil(x * SCALE) for x in d.time.values())
+        + sum(math.ceil(t_v * SCALE) for _, t_v in d.areas)
+        + 1
+    )
+    values: list[cp_model.IntVar] = []
     for k in d.agents:
-        e = m.new_int_var(lo, hi, f"value[{k}]")
-        m.add(e == value[k])
-        per_agent.append(e)
+        value_k = m.new_int_var(-bound, bound, f"value[{k}]")
+        m.add(value_k == per_agent[k])
+        values.append(value_k)
     if d.identical_agents:
-        for a, b in zip(per_agent, per_agent[1:]):
-            m.add(a >= b)
-    obj = m.new_int_var(lo, hi, "objective")
-    m.add_max_equality(obj, per_agent)
+        for before, after in itertools.pairwise(values):
+            m.add(before >= after)
+    obj = m.new_int_var(-bound, bound, "objective")
+    m.add_max_equality(obj, values)
     m.minimize(obj)
-    return CpsatModel(m, arc, loiter, times, costs, obj, D)
+    return CpsatModel(m, arc, succ, loiter, obj, u, D)

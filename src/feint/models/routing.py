@@ -6,18 +6,19 @@ arcs (i, j) ∈ A (pairs within ``adjacency_radius`` and every street edge, both
 times t_ij^k, Problem 2 costs c_ij^k, source s, target t, reference edges p_r, areas of
 interest v ∈ V_A with loiter t_v, endurance T_k.
 
-Modelling choice (documented in the README): each agent's route visits every node at most once
-(``x`` binary, at most one arc in and one out per node). It keeps the MILP and the CP-SAT model
-(one ``add_circuit`` per agent) the same problem, and rules out the degenerate shuttling on
-negative-cost deception edges that gave the thesis its trivial cycles (Fig 2-19) beyond what
-subtour elimination removes.
+Modelling choice (documented in the README): an agent flies each arc at most once per direction
+(``x`` binary) and visits each node at most ``max_visits`` = U times (default 2). U = 2 is needed
+when the target or the source lies inside the reference (fly past it, come back to it); it keeps
+the MILP and the CP-SAT model (one ``add_circuit`` per agent over U copies of every node) the
+same problem, and bounds the shuttling on negative-cost deception edges that, with subtours,
+gave the thesis its trivial cycles (Fig 2-19).
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import pyomo.environ as pyo
 
@@ -44,6 +45,7 @@ class RoutingData:
     reference_edges: tuple[tuple[int, int], ...]
     areas: tuple[tuple[int, float], ...]
     identical_agents: bool
+    max_visits: int = 2
 
     def out_arcs(self, i: int) -> list[tuple[int, int]]:
         return [a for a in self.arcs if a[0] == i]
@@ -53,7 +55,10 @@ class RoutingData:
 
 
 def routing_data(
-    scenario: Scenario, graph: EnvironmentGraph, extra_arcs: Iterable[tuple[int, int]] = ()
+    scenario: Scenario,
+    graph: EnvironmentGraph,
+    extra_arcs: Iterable[tuple[int, int]] = (),
+    max_visits: int = 2,
 ) -> RoutingData:
     """Routing data of a scenario; ``extra_arcs`` widen the arc set (e.g. a warm start's)."""
     arcs = sorted(set(graph.arcs()) | {(int(i), int(j)) for i, j in extra_arcs if i != j})
@@ -84,6 +89,7 @@ def routing_data(
         identical_agents=all(
             (a.speed, a.endurance) == (first.speed, first.endurance) for a in scenario.agents
         ),
+        max_visits=max_visits,
     )
 
 
@@ -106,13 +112,16 @@ def define_flow_variables(m: pyo.ConcreteModel, d: RoutingData) -> None:
 def define_conservation_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
     """Flow conservation source → target for every agent and node i:
     Σ_j x_jik − Σ_j x_ijk = −1 at i = s, +1 at i = t, 0 elsewhere (all 0 when s = t);
-    at most one arc into and one out of every node: Σ_j x_jik ≤ y_ik, Σ_j x_ijk ≤ y_ik."""
+    at most U visits: Σ_j x_jik ≤ U y_ik and Σ_j x_ijk ≤ U y_ik, where for s ≠ t the take-off
+    counts as a visit of s (Σ_j x_jsk ≤ U − 1) and the landing as one of t (Σ_j x_tjk ≤ U − 1)."""
     ins = {i: d.in_arcs(i) for i in range(d.n)}
     outs = {i: d.out_arcs(i) for i in range(d.n)}
+    u = d.max_visits
+    path = d.source != d.target
 
     def balance(m: pyo.ConcreteModel, i: int, k: int) -> object:
         rhs = 0
-        if d.source != d.target:
+        if path:
             rhs = -1 if i == d.source else (1 if i == d.target else 0)
         inflow = sum(m.x[a, b, k] for a, b in ins[i])
         outflow = sum(m.x[a, b, k] for a, b in outs[i])
@@ -121,14 +130,12 @@ def define_conservation_constraints(m: pyo.ConcreteModel, d: RoutingData) -> Non
     m.conservation = pyo.Constraint(m.V, m.K, rule=balance)
 
     def degree_in(m: pyo.ConcreteModel, i: int, k: int) -> object:
-        if i == d.source and d.source != d.target:
-            return sum(m.x[a, b, k] for a, b in ins[i]) == 0
-        return sum(m.x[a, b, k] for a, b in ins[i]) <= m.y[i, k]
+        cap = u - 1 if path and i == d.source else u
+        return sum(m.x[a, b, k] for a, b in ins[i]) <= cap * m.y[i, k]
 
     def degree_out(m: pyo.ConcreteModel, i: int, k: int) -> object:
-        if i == d.target and d.source != d.target:
-            return sum(m.x[a, b, k] for a, b in outs[i]) == 0
-        return sum(m.x[a, b, k] for a, b in outs[i]) <= m.y[i, k]
+        cap = u - 1 if path and i == d.target else u
+        return sum(m.x[a, b, k] for a, b in outs[i]) <= cap * m.y[i, k]
 
     m.degree_in = pyo.Constraint(m.V, m.K, rule=degree_in)
     m.degree_out = pyo.Constraint(m.V, m.K, rule=degree_out)
@@ -141,11 +148,7 @@ def define_visit_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
 
     def rule(m: pyo.ConcreteModel, i: int, k: int) -> object:
         if i == d.source:
-            if d.source != d.target:
-                return m.y[i, k] == 1
-            return pyo.Constraint.Skip
-        if d.source == d.target:
-            return m.y[i, k] <= sum(m.x[a, b, k] for a, b in d.in_arcs(i))
+            return m.y[i, k] == 1 if d.source != d.target else pyo.Constraint.Skip
         return m.y[i, k] <= sum(m.x[a, b, k] for a, b in d.in_arcs(i))
 
     m.visit = pyo.Constraint(m.V, m.K, rule=rule)
@@ -176,7 +179,7 @@ def define_area_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
     m.area_visited = pyo.Constraint(m.VA, m.K, rule=lambda m, v, k: m.z[v, k] <= m.y[v, k])
 
 
-def airborne_time(m: pyo.ConcreteModel, d: RoutingData, k: int) -> object:
+def airborne_time(m: pyo.ConcreteModel, d: RoutingData, k: int) -> Any:
     """T_k = Σ_(i,j) t_ij x_ijk + Σ_v t_v z_vk (thesis §2.2)."""
     loiter = dict(d.areas)
     return sum(d.time[i, j, k] * m.x[i, j, k] for i, j in d.arcs) + sum(
@@ -184,16 +187,14 @@ def airborne_time(m: pyo.ConcreteModel, d: RoutingData, k: int) -> object:
     )
 
 
-def route_cost(m: pyo.ConcreteModel, d: RoutingData, k: int) -> object:
+def route_cost(m: pyo.ConcreteModel, d: RoutingData, k: int) -> Any:
     """C_k = Σ_(i,j) c_ij x_ijk with c = a_r·t on p_r, a_d·t on E_d, t elsewhere (Problem 2)."""
     return sum(d.cost[i, j, k] * m.x[i, j, k] for i, j in d.arcs)
 
 
 def define_endurance_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
     """Airborne time within endurance: T_k ≤ T_max,k."""
-    m.endurance = pyo.Constraint(
-        m.K, rule=lambda m, k: airborne_time(m, d, k) <= d.endurance[k]
-    )
+    m.endurance = pyo.Constraint(m.K, rule=lambda m, k: airborne_time(m, d, k) <= d.endurance[k])
 
 
 def define_objective(m: pyo.ConcreteModel, d: RoutingData, objective: Objective) -> None:
@@ -225,7 +226,7 @@ def define_single_commodity_flow(m: pyo.ConcreteModel, d: RoutingData) -> None:
     m.f = pyo.Var(m.A, m.K, domain=pyo.NonNegativeReals, bounds=(0, d.n - 1))
     m.f_cap = pyo.Constraint(
         m.A, m.K, rule=lambda m, i, j, k: m.f[i, j, k] <= (d.n - 1) * m.x[i, j, k]
-    )
+    )  # each visited node consumes one unit, so n - 1 units suffice on any arc
 
     def consume(m: pyo.ConcreteModel, i: int, k: int) -> object:
         if i == d.source:

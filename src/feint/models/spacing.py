@@ -36,7 +36,7 @@ def build_spacing_model(
     m.K = pyo.RangeSet(0, n_agents - 1)
     m.d = pyo.Var(m.K, domain=pyo.NonNegativeReals, bounds=(0.0, horizon))
     m.D = pyo.Var(domain=pyo.NonNegativeReals)
-    m.max_delay = pyo.Constraint(m.K, rule=lambda m, k: m.D >= m.d[k])
+    m.max_delay = pyo.Constraint(m.K, rule=lambda m, k: m.d[k] <= m.D)
     eps = 1e-3 / max(1, n_agents)
     m.objective = pyo.Objective(expr=m.D + eps * sum(m.d[k] for k in m.K), sense=pyo.minimize)
     m.order = pyo.VarList(domain=pyo.Binary)

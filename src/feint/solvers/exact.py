@@ -20,6 +20,7 @@ route at the cheapest place, and the plan is kept if the checker accepts it.
 
 from __future__ import annotations
 
+import itertools
 import logging
 import math
 import time
@@ -68,30 +69,32 @@ class Routes:
 def _walks_from_arcs(
     d: RoutingData, chosen: list[list[tuple[int, int]]], loiters: list[set[int]]
 ) -> Routes:
+    """Per agent, an Euler trail source → target through the arcs connected to the source, and
+    an Euler circuit of every other component (a subtour)."""
     walks, cycles = [], []
     for arcs in chosen:
-        succ = {i: j for i, j in arcs}
-        walk = [d.source]
-        seen = {d.source}
-        while walk[-1] in succ:
-            nxt = succ[walk[-1]]
-            walk.append(nxt)
-            if nxt in seen:
-                break
-            seen.add(nxt)
-        used = set(zip(walk, walk[1:]))
-        rest = [a for a in arcs if a not in used]
-        g = nx.DiGraph(rest)
+        g = nx.DiGraph(arcs)
+        g.add_node(d.source)
+        main = nx.node_connected_component(g.to_undirected(as_view=True), d.source)
+        sub = g.subgraph(main)
+        if sub.number_of_edges() == 0:
+            walk = [d.source]
+        elif d.source == d.target:
+            walk = [d.source] + [v for _, v in nx.eulerian_circuit(sub, source=d.source)]
+        else:
+            walk = [d.source] + [v for _, v in nx.eulerian_path(sub, source=d.source)]
         cyc = []
-        for comp in nx.weakly_connected_components(g):
-            start = min(comp)
-            c = [start]
-            while succ.get(c[-1], start) != start:
-                c.append(succ[c[-1]])
-            cyc.append(tuple(c))
+        rest = g.subgraph(set(g.nodes) - main)
+        for comp in nx.weakly_connected_components(rest):
+            c = rest.subgraph(comp)
+            if c.number_of_edges():
+                start = min(comp)
+                cyc.append(
+                    tuple([start, *[v for _, v in nx.eulerian_circuit(c, source=start)][:-1]])
+                )
         walks.append(tuple(walk))
         cycles.append(tuple(cyc))
-    return Routes(tuple(walks), tuple(cycles), tuple(frozenset(s) for s in loiters))
+    return Routes(tuple(walks), tuple(cycles), tuple(frozenset(x) for x in loiters))
 
 
 def _splice(walk: list[int], cycle: tuple[int, ...], dist: Any) -> list[int]:
@@ -104,7 +107,7 @@ def _splice(walk: list[int], cycle: tuple[int, ...], dist: Any) -> list[int]:
             if extra < best[0]:
                 best = (extra, p, r)
     _, p, r = best
-    rotated = list(cycle[r:] + cycle[:r]) + [cycle[r]]
+    rotated = [*list(cycle[r:] + cycle[:r]), cycle[r]]
     return walk[: p + 1] + rotated + walk[p + 1 :]
 
 
@@ -139,7 +142,9 @@ def routes_to_plan(
 # MILP (Pyomo + HiGHS)
 
 
-def _selected(m: pyo.ConcreteModel, d: RoutingData) -> tuple[list[list[tuple[int, int]]], list[set[int]]]:
+def _selected(
+    m: pyo.ConcreteModel, d: RoutingData
+) -> tuple[list[list[tuple[int, int]]], list[set[int]]]:
     chosen = [[(i, j) for i, j in d.arcs if (m.x[i, j, k].value or 0) > 0.5] for k in d.agents]
     loiters = [{v for v, _ in d.areas if (m.z[v, k].value or 0) > 0.5} for k in d.agents]
     return chosen, loiters
@@ -201,54 +206,58 @@ class ExactResult:
     solver: dict[str, Any]
 
 
-def _mip_start(solver: Highs, values: dict[Any, float]) -> bool:
+def _mip_start(solver: Highs, values: list[tuple[Any, float]]) -> bool:
     """Hand a start solution to HiGHS (setSolution on the persistent highspy model)."""
     try:
         import highspy
 
         h = solver._solver_model
         var_map = solver._pyomo_var_to_solver_var_map
-        idx = [var_map[id(v)] for v in values]
         sol = highspy.HighsSolution()
         col = [0.0] * h.getNumCol()
-        for i, val in zip(idx, values.values()):
-            col[i] = val
+        for var, val in values:
+            col[var_map[id(var)]] = val
         sol.col_value = col
         sol.value_valid = True
-        return h.setSolution(sol) == highspy.HighsStatus.kOk
+        return bool(h.setSolution(sol) == highspy.HighsStatus.kOk)
     except Exception as exc:  # internals of the persistent interface may move
         log.warning("MIP start not passed: %s", exc)
         return False
 
 
-def _start_values(m: pyo.ConcreteModel, d: RoutingData, walks: list[list[int]], loiters: list[set[int]]) -> dict[Any, float] | None:
-    """Variable values of a warm-start route set, or None if the model cannot hold it."""
+def _start_values(
+    m: pyo.ConcreteModel, d: RoutingData, walks: list[list[int]], loiters: list[set[int]]
+) -> list[tuple[Any, float]] | None:
+    """Variable values of a warm-start route set, or None when the model cannot hold it (an
+    arc flown twice in one direction, or a node visited more than ``max_visits`` times)."""
+    from collections import Counter
+
     arcs = set(d.arcs)
-    values: dict[Any, float] = {}
+    values: list[tuple[Any, float]] = []
     for k in d.agents:
         walk = walks[k]
-        if len(set(walk[:-1] if d.source == d.target else walk)) != len(walk) - (
-            1 if d.source == d.target and len(walk) > 1 else 0
-        ):
-            return None  # a node visited twice: not a route of this model
-        used = set(zip(walk, walk[1:]))
-        if not used <= arcs:
+        steps = list(itertools.pairwise(walk))
+        used = set(steps)
+        visits = Counter(walk[:-1] if d.source == d.target else walk)
+        if len(used) != len(steps) or not used <= arcs or max(visits.values()) > d.max_visits:
             return None
-        for i, j in d.arcs:
-            values[m.x[i, j, k]] = 1.0 if (i, j) in used else 0.0
-        for i in range(d.n):
-            values[m.y[i, k]] = 1.0 if i in walk else 0.0
-        for v, _ in d.areas:
-            values[m.z[v, k]] = 1.0 if v in loiters[k] else 0.0
+        values += [(m.x[i, j, k], float((i, j) in used)) for i, j in d.arcs]
+        values += [(m.y[i, k], float(i in walk)) for i in range(d.n)]
+        values += [(m.z[v, k], float(v in loiters[k])) for v, _ in d.areas]
     return values
 
 
-def _warm_start(scenario: Scenario, opts: PlanOptions, g: EnvironmentGraph) -> tuple[list[list[int]], list[set[int]]] | None:
+def _warm_start(
+    scenario: Scenario, opts: PlanOptions, g: EnvironmentGraph
+) -> tuple[list[list[int]], list[set[int]]] | None:
     from feint.solvers.randomized import solve_randomized
 
     res = solve_randomized(
-        scenario, seed=opts.seed, time_limit=min(2.0, (opts.time_limit or 10.0) / 5),
-        workers=opts.workers, graph=g,
+        scenario,
+        seed=opts.seed,
+        time_limit=min(2.0, (opts.time_limit or 10.0) / 5),
+        workers=opts.workers,
+        graph=g,
     )
     if res.plan is None:
         return None
@@ -256,17 +265,24 @@ def _warm_start(scenario: Scenario, opts: PlanOptions, g: EnvironmentGraph) -> t
     areas = {a.node: a.loiter for a in scenario.areas_of_interest}
     for ap in res.plan.agents:
         walks.append([g.index[w.node] for w in ap.waypoints])
-        loiters.append({g.index[w.node] for w in ap.waypoints if w.node in areas and w.wait >= areas[w.node] - 1e-9})
+        loiters.append(
+            {
+                g.index[w.node]
+                for w in ap.waypoints
+                if w.node in areas and w.wait >= areas[w.node] - 1e-9
+            }
+        )
     return walks, loiters
 
 
 def _termination(tc: TerminationCondition) -> str:
-    return {
+    names: dict[TerminationCondition, str] = {
         TerminationCondition.convergenceCriteriaSatisfied: "optimal",
         TerminationCondition.maxTimeLimit: "time_limit",
         TerminationCondition.provenInfeasible: "infeasible",
         TerminationCondition.infeasibleOrUnbounded: "infeasible",
-    }.get(tc, tc.name)
+    }
+    return names.get(tc, str(tc.name))
 
 
 def solve_milp(
@@ -298,8 +314,14 @@ def solve_milp(
     d = routing_data(scenario, g, extra)
     m = build_routing_model(d, objective, subtours)
     solver = Highs()
-    info: dict[str, Any] = {"objective_kind": objective, "subtours": subtours, "cut_rounds": 0,
-                            "cuts_added": 0, "lp_rounds": 0, "arcs": len(d.arcs)}
+    info: dict[str, Any] = {
+        "objective_kind": objective,
+        "subtours": subtours,
+        "cut_rounds": 0,
+        "cuts_added": 0,
+        "lp_rounds": 0,
+        "arcs": len(d.arcs),
+    }
 
     def remaining() -> float | None:
         return None if math.isinf(deadline) else max(0.05, deadline - time.perf_counter())
@@ -309,8 +331,12 @@ def solve_milp(
         for _ in range(100):
             if time.perf_counter() > deadline:
                 break
-            res = solver.solve(m, time_limit=remaining(), load_solutions=False,
-                               raise_exception_on_nonoptimal_result=False)
+            res = solver.solve(
+                m,
+                time_limit=remaining(),
+                load_solutions=False,
+                raise_exception_on_nonoptimal_result=False,
+            )
             if res.termination_condition != TerminationCondition.convergenceCriteriaSatisfied:
                 break
             res.solution_loader.load_vars()
@@ -333,9 +359,14 @@ def solve_milp(
         if start is not None and values is not None and info["cut_rounds"] == 0:
             solver.set_instance(m)
             info["warm_start"] = "accepted" if _mip_start(solver, values) else "rejected"
-        res = solver.solve(m, time_limit=remaining(), rel_gap=gap, load_solutions=False,
-                           raise_exception_on_nonoptimal_result=False,
-                           threads=workers)
+        res = solver.solve(
+            m,
+            time_limit=remaining(),
+            rel_gap=gap,
+            load_solutions=False,
+            raise_exception_on_nonoptimal_result=False,
+            threads=workers,
+        )
         info["cut_rounds"] += 1
         termination = _termination(res.termination_condition)
         if termination == "infeasible":
@@ -363,8 +394,25 @@ def solve_milp(
     has_cycles = any(routes.cycles)
     info["subtours_found"] = [[[d.ids[i] for i in c] for c in cs] for cs in routes.cycles]
     plan = routes_to_plan(scenario, g, routes, "milp", patch=has_cycles and subtours != "none")
-    return _finish(scenario, g, plan, info, objective, objective_value, bound, gap,
-                   proven=(termination == "optimal" and not has_cycles), time_limit=remaining())
+    res = _finish(
+        scenario,
+        g,
+        plan,
+        info,
+        objective,
+        objective_value,
+        bound,
+        gap,
+        proven=(termination == "optimal" and not has_cycles),
+        time_limit=remaining(),
+    )
+    if subtours == "none" and has_cycles:
+        # the model's solution is the route plus detached cycles: it cannot be flown. The plan
+        # of the routes alone stays in the result for inspection (Fig 2-19), not as the answer.
+        solver = res.solver | {"status": "not_found"}
+        assert res.plan is not None
+        return ExactResult("not_found", replace(res.plan, solver=solver), solver)
+    return res
 
 
 def _finish(
@@ -389,7 +437,7 @@ def _finish(
         else:
             c = g.cost_matrix(scenario.agents[k])
             nodes = [g.index[w.node] for w in ap.waypoints]
-            per_agent.append(float(sum(c[a, b] for a, b in zip(nodes, nodes[1:]))))
+            per_agent.append(float(sum(c[a, b] for a, b in itertools.pairwise(nodes))))
     value = max(per_agent) if per_agent else 0.0
     if final.feasible:
         status: Status = "optimal" if proven else "feasible"
@@ -416,7 +464,9 @@ def _finish(
     return ExactResult(status, info_plan, solver)
 
 
-def solve_shortest_path_baseline(scenario: Scenario, graph: EnvironmentGraph | None = None) -> ExactResult:
+def solve_shortest_path_baseline(
+    scenario: Scenario, graph: EnvironmentGraph | None = None
+) -> ExactResult:
     """Model 2.1 (thesis §2.4), the baseline: min–max shortest paths with no coverage, so the
     plan it yields skips the costly reference edges and is infeasible for the mission."""
     g = graph if graph is not None else build_graph(scenario)
@@ -424,17 +474,54 @@ def solve_shortest_path_baseline(scenario: Scenario, graph: EnvironmentGraph | N
     m = build_shortest_path_model(d)
     res = Highs().solve(m, load_solutions=False, raise_exception_on_nonoptimal_result=False)
     if res.solution_status not in (SolutionStatus.feasible, SolutionStatus.optimal):
-        return ExactResult("infeasible", None, {"termination": _termination(res.termination_condition)})
+        return ExactResult(
+            "infeasible", None, {"termination": _termination(res.termination_condition)}
+        )
     res.solution_loader.load_vars()
     chosen, loiters = _selected(m, d)
     plan = routes_to_plan(scenario, g, _walks_from_arcs(d, chosen, loiters), "model-2.1")
     final, _ = finalize_plan(scenario, plan, g)
-    return ExactResult("feasible" if final.feasible else "not_found", final,
-                       {"objective": float(res.incumbent_objective)})
+    return ExactResult(
+        "feasible" if final.feasible else "not_found",
+        final,
+        {"objective": float(res.incumbent_objective)},
+    )
 
 
 # ---------------------------------------------------------------------------------------------
 # CP-SAT
+
+
+def _hint(cm: Any, d: RoutingData, walks: list[list[int]], loiters: list[set[int]]) -> str:
+    """Hint a warm-start route set to CP-SAT: the k-th visit of a node takes its k-th copy."""
+    u = cm.copies
+    hinted = 0
+    for k in d.agents:
+        walk = walks[k]
+        seen: dict[int, int] = {}
+        copies = []
+        for p, node in enumerate(walk):
+            last = p == len(walk) - 1 and p > 0
+            if last and d.source == d.target and node == d.source:
+                copies.append(cm.closing)
+                continue
+            copy = seen.get(node, 0)
+            seen[node] = copy + 1
+            copies.append(node * u + copy)
+        if any(c > u for c in seen.values()):
+            continue  # visits a node more often than the model allows
+        steps = set(itertools.pairwise(copies))
+        if d.source != d.target:
+            steps.add((copies[-1], cm.closing))
+        for tail, heads in cm.succ[k].items():
+            for head, lit in heads:
+                if tail != head and tail != cm.closing:
+                    cm.model.add_hint(lit, (tail, head) in steps)
+        for (v, kk), z in cm.loiter.items():
+            if kk == k:
+                cm.model.add_hint(z, v in loiters[k])
+        hinted += 1
+    return "hinted" if hinted == len(d.agents) else f"hinted {hinted} of {len(d.agents)} agents"
 
 
 def solve_cpsat(
@@ -462,16 +549,7 @@ def solve_cpsat(
     cm = build_cpsat_model(d, objective)
     info: dict[str, Any] = {"objective_kind": objective, "arcs": len(d.arcs)}
     if start is not None:
-        walks, loiters = start
-        for k in d.agents:
-            used = set(zip(walks[k], walks[k][1:]))
-            for (i, j, kk), lit in cm.arc.items():
-                if kk == k and j != cm.closing and i != j:
-                    cm.model.add_hint(lit, (i, j) in used)
-            for (v, kk), z in cm.loiter.items():
-                if kk == k:
-                    cm.model.add_hint(z, v in loiters[k])
-        info["warm_start"] = "hinted"
+        info["warm_start"] = _hint(cm, d, *start)
     solver = cp_model.CpSolver()
     solver.parameters.num_workers = 1
     solver.parameters.linearization_level = 2
@@ -481,32 +559,43 @@ def solve_cpsat(
         solver.parameters.max_time_in_seconds = max(0.1, time_limit - (time.perf_counter() - t0))
     code = solver.solve(cm.model)
     termination = {
-        cp_model.OPTIMAL: "optimal", cp_model.FEASIBLE: "time_limit",
-        cp_model.INFEASIBLE: "infeasible", cp_model.MODEL_INVALID: "model_invalid",
+        cp_model.OPTIMAL: "optimal",
+        cp_model.FEASIBLE: "time_limit",
+        cp_model.INFEASIBLE: "infeasible",
+        cp_model.MODEL_INVALID: "model_invalid",
     }.get(code, "unknown")
-    info.update(termination=termination, wall_s=time.perf_counter() - t0,
-                branches=solver.num_branches, conflicts=solver.num_conflicts)
+    info.update(
+        termination=termination,
+        wall_s=time.perf_counter() - t0,
+        branches=solver.num_branches,
+        conflicts=solver.num_conflicts,
+    )
     if code == cp_model.INFEASIBLE:
         return ExactResult("infeasible", None, info | {"status": "infeasible"})
     if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
         return ExactResult("not_found", None, info | {"status": "not_found"})
-    chosen = [[(i, j) for (i, j, kk), lit in cm.arc.items()
-               if kk == k and i != j and j != cm.closing and solver.value(lit)]
-              for k in d.agents]
-    # arcs redirected to the closing node (s = t) return to the source
-    if d.source == d.target:
-        for k in d.agents:
-            for (i, j, kk), lit in cm.arc.items():
-                if kk == k and j == cm.closing and i != d.source and solver.value(lit):
-                    chosen[k].append((i, d.source))
-    loiters = [{v for (v, kk), z in cm.loiter.items() if kk == k and solver.value(z)}
-               for k in d.agents]
-    routes = _walks_from_arcs(d, chosen, loiters)
+    loiters = [
+        {v for (v, kk), z in cm.loiter.items() if kk == k and solver.value(z)} for k in d.agents
+    ]
+    routes = Routes(
+        tuple(tuple(cm.walk(solver, d, k)) for k in d.agents),
+        tuple(() for _ in d.agents),
+        tuple(frozenset(x) for x in loiters),
+    )
     plan = routes_to_plan(scenario, g, routes, "cpsat")
     remaining = None if time_limit is None else max(1.0, time_limit - (time.perf_counter() - t0))
-    return _finish(scenario, g, plan, info, objective, solver.objective_value / SCALE,
-                   solver.best_objective_bound / SCALE, gap,
-                   proven=code == cp_model.OPTIMAL, time_limit=remaining)
+    return _finish(
+        scenario,
+        g,
+        plan,
+        info,
+        objective,
+        solver.objective_value / SCALE,
+        solver.best_objective_bound / SCALE,
+        gap,
+        proven=code == cp_model.OPTIMAL,
+        time_limit=remaining,
+    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -514,14 +603,19 @@ def solve_cpsat(
 
 
 def _outcome(res: ExactResult) -> PlanOutcome:
-    msg = ""
-    if res.status == "not_found":
-        msg = "no feasible plan within the budget"
-        if res.plan is not None and res.solver.get("subtours_found") and any(
-            res.solver["subtours_found"]
-        ):
-            msg = "the solution holds subtours (cycles detached from the route): infeasible"
-    return PlanOutcome(res.status, res.plan, msg, dict(res.solver))
+    """A method's outcome: a plan only with a feasible status."""
+    if res.status in ("optimal", "feasible"):
+        return PlanOutcome(res.status, res.plan, "", dict(res.solver))
+    msg = (
+        "proven infeasible" if res.status == "infeasible" else "no feasible plan within the budget"
+    )
+    cycles = [c for per_agent in res.solver.get("subtours_found", []) for c in per_agent]
+    if cycles:
+        msg = (
+            f"the solution holds {len(cycles)} subtours (cycles detached from the route, thesis "
+            "Fig 2-19): it cannot be flown"
+        )
+    return PlanOutcome(res.status, None, msg, dict(res.solver))
 
 
 def _check_options(opts: PlanOptions) -> None:
@@ -535,16 +629,33 @@ def _check_options(opts: PlanOptions) -> None:
 
 def _run_milp(scenario: Scenario, opts: PlanOptions) -> PlanOutcome:
     _check_options(opts)
-    return _outcome(solve_milp(scenario, objective=opts.objective, subtours=opts.subtours,
-                               time_limit=opts.time_limit, gap=opts.gap,
-                               warm_start=opts.warm_start, seed=opts.seed, workers=opts.workers))
+    return _outcome(
+        solve_milp(
+            scenario,
+            objective=opts.objective,
+            subtours=opts.subtours,
+            time_limit=opts.time_limit,
+            gap=opts.gap,
+            warm_start=opts.warm_start,
+            seed=opts.seed,
+            workers=opts.workers,
+        )
+    )
 
 
 def _run_cpsat(scenario: Scenario, opts: PlanOptions) -> PlanOutcome:
     _check_options(opts)
-    return _outcome(solve_cpsat(scenario, objective=opts.objective, time_limit=opts.time_limit,
-                                gap=opts.gap, warm_start=opts.warm_start, seed=opts.seed,
-                                workers=opts.workers))
+    return _outcome(
+        solve_cpsat(
+            scenario,
+            objective=opts.objective,
+            time_limit=opts.time_limit,
+            gap=opts.gap,
+            warm_start=opts.warm_start,
+            seed=opts.seed,
+            workers=opts.workers,
+        )
+    )
 
 
 def _available(names: Iterable[str]) -> bool:
@@ -553,7 +664,19 @@ def _available(names: Iterable[str]) -> bool:
     return all(importlib.util.find_spec(n) is not None for n in names)
 
 
-register(Method("milp", "Models 2.2 + 2.3 (thesis §2.4): Pyomo + HiGHS, lazy subtour cuts",
-                _run_milp, lambda: _available(["highspy", "pyomo"])))
-register(Method("cpsat", "Problems 1/2 with OR-Tools CP-SAT (add_circuit per agent) + Model 2.3",
-                _run_cpsat, lambda: _available(["ortools"])))
+register(
+    Method(
+        "milp",
+        "Models 2.2 + 2.3 (thesis §2.4): Pyomo + HiGHS, lazy subtour cuts",
+        _run_milp,
+        lambda: _available(["highspy", "pyomo"]),
+    )
+)
+register(
+    Method(
+        "cpsat",
+        "Problems 1/2 with OR-Tools CP-SAT (add_circuit per agent) + Model 2.3",
+        _run_cpsat,
+        lambda: _available(["ortools"]),
+    )
+)

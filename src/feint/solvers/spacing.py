@@ -76,7 +76,9 @@ def space_plan(
             if q not in added:
                 add_conflict(model, conflicts[q])
                 added.add(q)
-        remaining = None if time_limit is None else max(1.0, time_limit - (time.perf_counter() - t0))
+        remaining = (
+            None if time_limit is None else max(1.0, time_limit - (time.perf_counter() - t0))
+        )
         res = solver.solve(
             model,
             time_limit=remaining,

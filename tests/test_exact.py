@@ -1,0 +1,235 @@
+"""Exact methods (thesis §2.4): a known-optimum battery on every backend and subtour mode,
+Fig 2-19's cycles, Model 2.1, Model 2.3, and a property test across backends."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import replace
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from feint.check import check_plan
+from feint.graph import build_graph
+from feint.scenario import Scenario, load_scenario, parse_scenario
+from feint.solvers.exact import ExactResult, solve_cpsat, solve_milp, solve_shortest_path_baseline
+from feint.solvers.randomized import solve_randomized
+from feint.solvers.spacing import space_plan
+from tests.conftest import CROSS_YAML, make_plan
+
+BACKENDS = ["milp-cuts", "milp-flow", "cpsat"]
+
+
+def solve(backend: str, sc: Scenario, objective: str, **kw: object) -> ExactResult:
+    if backend == "cpsat":
+        return solve_cpsat(sc, objective=objective, **kw)  # type: ignore[arg-type]
+    return solve_milp(sc, objective=objective, subtours=backend.split("-")[1], **kw)  # type: ignore[arg-type]
+
+
+def cross() -> Scenario:
+    return parse_scenario(CROSS_YAML)
+
+
+# (scenario, objective, optimum, why)
+BATTERY = [
+    ("toy-game", "time", 2.0, "one agent must fly Y: two unit edges at 1 m/s"),
+    (
+        "toy-game",
+        "cost",
+        3.0,
+        "Y at a_r = 2 costs 4; endurance 4 leaves two edges: z-t there and back at a_d = -0.5",
+    ),
+    (
+        "cross",
+        "time",
+        2 * math.sqrt(5) * 10 + 20,
+        "someone flies H-N-H (2 x 223.6 m) and loiters 20 s",
+    ),
+    (
+        "fig-2-13",
+        "time",
+        (2 * math.hypot(100, 50) + 200) / 10,
+        "top row s-1-3-5-t, bottom s-2-4-6-t",
+    ),
+]
+
+
+def load(name: str) -> Scenario:
+    return cross() if name == "cross" else load_scenario(name)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize(
+    "name, objective, optimum, why", BATTERY, ids=[b[0] + "-" + b[1] for b in BATTERY]
+)
+def test_known_optimum_battery(
+    backend: str, name: str, objective: str, optimum: float, why: str
+) -> None:
+    """Every backend proves the hand-computed optimum, and its plan passes the checker."""
+    sc = load(name)
+    res = solve(backend, sc, objective, time_limit=60)
+    assert res.status == "optimal", (why, res.solver)
+    assert res.solver["objective"] == pytest.approx(optimum, abs=2e-3 * max(1.0, optimum) / 10), why
+    assert res.plan is not None and res.plan.feasible
+    assert check_plan(sc, res.plan).valid
+
+
+def test_time_objective_is_airborne_time_before_spacing() -> None:
+    """On the cross, spacing 30 s forces a launch delay; delays do not change airborne time."""
+    sc = cross()
+    res = solve_milp(sc, objective="time", time_limit=30)
+    assert res.plan is not None
+    assert max(res.solver["launch_delays"]) > 0
+    assert res.plan.metrics["max_flight_time"] == pytest.approx(res.solver["objective"])
+
+
+def test_subtours_none_reproduces_fig_2_19() -> None:
+    """Without subtour elimination the cost optimum of charles-river holds cycles detached from
+    the routes, along the deception routes: the thesis's trivial cycles, there because their
+    cost is negative (a_d < 0). The result is not a plan (``not_found``)."""
+    from feint.solvers.exact import _outcome
+
+    sc = load_scenario("charles-river")
+    g = build_graph(sc)
+    c = g.cost_matrix(sc.agents[0])
+    res = solve_milp(sc, objective="cost", subtours="none", time_limit=60)
+    cycles = [cyc for per_agent in res.solver["subtours_found"] for cyc in per_agent]
+    assert cycles, "expected the thesis's trivial cycles"
+    for cyc in cycles:
+        assert all(n.startswith("d") for n in cyc)
+        nodes = [g.index[n] for n in (*cyc, cyc[0])]
+        assert sum(c[a, b] for a, b in itertools.pairwise(nodes)) < 0
+    assert res.status == "not_found"
+    assert _outcome(res).plan is None
+
+
+@pytest.mark.parametrize("subtours", ["cuts", "flow"])
+def test_subtour_elimination_removes_the_cycles(subtours: str) -> None:
+    sc = load_scenario("charles-river")
+    res = solve_milp(sc, objective="time", subtours=subtours, time_limit=60)  # type: ignore[arg-type]
+    assert res.status == "optimal" and not any(res.solver["subtours_found"])
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+
+
+def test_model_2_1_skips_the_reference() -> None:
+    """Model 2.1, the shortest-path baseline, leaves reference edges unflown."""
+    sc = load_scenario("charles-river")
+    res = solve_shortest_path_baseline(sc)
+    assert res.plan is not None and not res.plan.feasible
+    report = check_plan(sc, replace(res.plan, feasible=True))
+    assert any(v.kind == "reference" for v in report.violations)
+
+
+def test_proven_infeasible() -> None:
+    """An endurance below the reference's flight time is proved infeasible by both solvers."""
+    sc = load_scenario("toy-game")
+    tight = replace(sc, agents=tuple(replace(a, endurance=1.5) for a in sc.agents))
+    assert solve_milp(tight, objective="time").status == "infeasible"
+    assert solve_cpsat(tight, objective="time").status == "infeasible"
+
+
+def test_spacing_model_delays_only_as_needed(cross: Scenario) -> None:
+    """Model 2.3 on three shared points: C (uav1 at 20 s, uav2 at 25 s), (0, -50) where uav1's
+    E->H leg crosses S-C (41.18 s vs 20 s) and (-50, 0) where uav2's N->H leg crosses W-C
+    (15 s vs 66.18 s). With delta = d1 - d2, ΔT = 30 needs |delta + D| >= 30 for D in
+    {-5, 21.18, -51.18}: no delta >= 0 works below 81.18, and delta = -51.18 (uav2 launched
+    51.18 s later) is the smallest, binding at (0, -50)."""
+    p = make_plan(
+        cross,
+        [
+            [("H", 0, 0), ("W", 10, 10), ("C", 20, 20), ("E", 30, 30), ("H", 52.36, 52.36)],
+            [("H", 0, 0), ("S", 15, 15), ("C", 25, 25), ("N", 35, 55), ("H", 77.36, 77.36)],
+        ],
+        feasible=False,
+    )
+    g = build_graph(cross)
+    spaced = space_plan(p, g, cross.spacing)
+    assert spaced.delays[0] == 0.0
+    assert spaced.delays[1] == pytest.approx(30 + 30 + math.hypot(100, 50) / 10 - 20, abs=1e-3)
+    report = check_plan(cross, replace(spaced.plan, feasible=True))
+    assert not [v for v in report.violations if v.kind == "spacing"]
+    assert report.spacing_margin >= cross.spacing - 1e-6
+
+
+def test_warm_start_runs_and_reports() -> None:
+    """--warm-start hands the randomized plan to HiGHS (MIP start) and CP-SAT (hints)."""
+    sc = load_scenario("charles-river")
+    res = solve_milp(sc, objective="time", warm_start=True, time_limit=60)
+    assert res.solver["warm_start"] in {"accepted", "rejected", "incompatible"}
+    assert res.status == "optimal"
+    small = load_scenario("fig-2-13")
+    cp = solve_cpsat(small, objective="time", warm_start=True, time_limit=30)
+    assert cp.solver["warm_start"].startswith("hinted") and cp.status == "optimal"
+    ref = solve_milp(small, objective="time", time_limit=30)
+    assert cp.solver["objective"] == pytest.approx(ref.solver["objective"], rel=1e-3)
+
+
+@pytest.mark.slow
+def test_cpsat_proves_charles_river_time() -> None:
+    """CP-SAT proves the same Problem 1 optimum as the MILP on charles-river (about a minute)."""
+    sc = load_scenario("charles-river")
+    cp = solve_cpsat(sc, objective="time", time_limit=300)
+    milp = solve_milp(sc, objective="time", time_limit=300)
+    assert cp.status == milp.status == "optimal"
+    assert cp.solver["objective"] == pytest.approx(milp.solver["objective"], abs=0.05)
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+@st.composite
+def small_scenarios(draw: st.DrawFn) -> Scenario:
+    n = draw(st.integers(4, 6))
+    pts = draw(
+        st.lists(
+            st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=n, max_size=n, unique=True
+        )
+    )
+    ids = [f"v{i}" for i in range(n)]
+    ref_len = draw(st.integers(1, 2))
+    ref = ids[: ref_len + 1]
+    areas = draw(st.lists(st.sampled_from(ids[ref_len + 1 :]), max_size=2, unique=True))
+    agents = draw(st.integers(1, 2))
+    lines = ["format: feint-scenario/1", "name: random", "nodes:"]
+    lines += [f"  {i}: [{x * 100}, {y * 100}]" for i, (x, y) in zip(ids, pts)]
+    lines += [
+        f"streets: [{{nodes: [{', '.join(ref)}], military: true}}]",
+        f"reference: [{', '.join(ref)}]",
+    ]
+    if areas:
+        lines.append(
+            "areas_of_interest: [" + ", ".join(f"{{node: {a}, loiter: 15}}" for a in areas) + "]"
+        )
+    lines.append(f"target: {draw(st.sampled_from(ids))}")
+    lines.append(f"agents: {{count: {agents}, speed: 10, endurance: 10000}}")
+    lines.append("costs: {reference: 2.0, deception: 0}")
+    return parse_scenario("\n".join(lines))
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(sc=small_scenarios(), objective=st.sampled_from(["time", "cost"]))
+def test_backends_agree_and_bound_the_randomized_planner(sc: Scenario, objective: str) -> None:
+    """milp (cuts), milp (flow) and cpsat prove the same optimum; every plan passes the
+    checker; the randomized planner's best plan is never better than the proven optimum."""
+    results = {b: solve(b, sc, objective, time_limit=30) for b in BACKENDS}
+    values = []
+    for b, res in results.items():
+        assert res.status == "optimal", (b, res.solver)
+        assert res.plan is not None and check_plan(sc, res.plan).valid, b
+        values.append(res.solver["objective"])
+    # CP-SAT's integer times are rounded up to the millisecond
+    assert max(values) - min(values) <= 0.02 + 1e-6 * abs(max(values))
+    rnd = solve_randomized(sc, seed=1, iterations=3000, workers=1)
+    if rnd.plan is not None:
+        g = build_graph(sc)
+        per_agent = []
+        for k, ap in enumerate(rnd.plan.agents):
+            if objective == "time":
+                per_agent.append(ap.airborne)
+            else:
+                c = g.cost_matrix(sc.agents[k])
+                nodes = [g.index[w.node] for w in ap.waypoints]
+                per_agent.append(sum(c[a, b] for a, b in itertools.pairwise(nodes)))
+        assert max(per_agent) >= min(values) - 0.02
