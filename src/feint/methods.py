@@ -33,6 +33,7 @@ class PlanOptions:
     subtours: Literal["cuts", "flow", "none"] = "cuts"
     warm_start: bool = False
     variant: Literal["band", "wave"] = "band"
+    band: int = 0
     progress: Callable[[float], None] | None = field(default=None, compare=False)
 
 
@@ -60,7 +61,7 @@ class Method:
 
 _REGISTRY: dict[str, Method] = {}
 #: modules that register methods when imported
-_METHOD_MODULES = ("feint.solvers.randomized", "feint.solvers.exact")
+_METHOD_MODULES = ("feint.solvers.randomized", "feint.solvers.exact", "feint.solvers.recursive")
 
 
 def register(method: Method) -> Method:

@@ -1,0 +1,119 @@
+"""Recursive value-function methods and exhaustive search (thesis §2.3, Fig 2-13)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+
+from feint.check import check_plan
+from feint.errors import FeintError
+from feint.graph import build_graph
+from feint.methods import plan
+from feint.scenario import load_scenario, parse_scenario
+from feint.solvers.recursive import solve_band, solve_exhaustive, solve_wave
+
+
+def edges(walk: list[str]) -> set[str]:
+    """Stage-to-stage edges of a walk, without the zero-cost launch and recovery legs."""
+    inner = [n for n in walk if n not in ("s", "t")]
+    return {f"e{a}{b}" for a, b in zip(inner, inner[1:])}
+
+
+def walk_sets(plan_obj) -> list[set[str]]:  # type: ignore[no-untyped-def]
+    return sorted((edges([w.node for w in a.waypoints]) for a in plan_obj.agents), key=sorted)
+
+
+def test_fig_2_13_recursive_gives_100() -> None:
+    """Algorithm 2.2 picks (3, 4) at stage d1 because max(50 + 50, 1 + 1) = 100 < 110."""
+    sc = load_scenario("fig-2-13")
+    out = plan(sc, "recursive")
+    assert out.status == "feasible" and out.plan is not None
+    assert out.plan.solver["objective"] == pytest.approx(100)
+    assert walk_sets(out.plan) == sorted([{"e13", "e35"}, {"e24", "e46"}], key=sorted)
+    assert check_plan(sc, out.plan).valid
+
+
+def test_fig_2_13_exhaustive_gives_61() -> None:
+    """The min–max of totals is 61; of its two optima the balanced one (61 / 61) is returned."""
+    sc = load_scenario("fig-2-13")
+    out = plan(sc, "exhaustive")
+    assert out.plan is not None
+    assert out.plan.solver["objective"] == pytest.approx(61)
+    assert out.plan.solver["spread"] == pytest.approx(0)
+    assert walk_sets(out.plan) == sorted([{"e14", "e45"}, {"e23", "e36"}], key=sorted)
+    assert check_plan(sc, out.plan).valid
+
+
+def test_fig_2_13_recursion_value_is_the_sum_of_stage_maxima() -> None:
+    sc = load_scenario("fig-2-13")
+    res = solve_band(sc)
+    assert res["value"] == res["stage_sum"] == pytest.approx(100)
+    assert res["per_agent"] == pytest.approx([100, 2])
+
+
+def test_fig_2_13_wave_agrees() -> None:
+    """Algorithm 2.1 (times in the state) reaches the same 100 on Fig 2-13."""
+    sc = load_scenario("fig-2-13")
+    res = solve_wave(sc, time_step=5)
+    assert res["value"] == pytest.approx(100)
+
+
+@pytest.mark.parametrize("agents", [2, 3])
+def test_charles_river_plans_pass_the_checker(agents: int) -> None:
+    sc = load_scenario("charles-river").with_agent_count(agents)
+    out = plan(sc, "recursive")
+    assert out.plan is not None and check_plan(sc, out.plan).valid
+    assert len(out.plan.agents) == agents
+    # every area of interest is loitered at, every reference edge flown
+    assert out.plan.feasible
+
+
+def test_wave_on_charles_river() -> None:
+    sc = load_scenario("charles-river")
+    out = plan(sc, "recursive", variant="wave")
+    assert out.plan is not None and check_plan(sc, out.plan).valid
+
+
+def test_band_widens_the_state_space() -> None:
+    sc = load_scenario("charles-river")
+    narrow, wide = solve_band(sc, band=0), solve_band(sc, band=1)
+    assert wide["states"] > narrow["states"]
+    assert wide["value"] <= narrow["value"] + 1e-9  # more controls can only help the recursion
+
+
+def test_refusals_name_the_state_count() -> None:
+    sc = load_scenario("charles-river")
+    with pytest.raises(FeintError, match=r"2 or 3 agents, got 4 \(.* states\); use --method milp"):
+        plan(sc.with_agent_count(4), "recursive")
+    with pytest.raises(FeintError, match="exhaustive search over .* walk sets exceeds"):
+        plan(sc, "exhaustive")
+
+
+def test_reference_must_run_between_consecutive_stages() -> None:
+    sc = load_scenario("toy-game")
+    bad = replace(sc, agents=sc.agents * 2, stages=(("s", "t"), ("y", "z")))
+    with pytest.raises(FeintError, match="stages: the target 't' must be in the last stage"):
+        plan(bad, "recursive")
+    text = """
+format: feint-scenario/1
+name: skip
+nodes: {a: [0, 0], b: [1, 0], c: [2, 0]}
+streets: [{nodes: [a, b, c], military: true}]
+reference: [a, b, c]
+agents: {count: 2, speed: 1, endurance: 100}
+stages: [[a], [b, c]]
+"""
+    sc2 = parse_scenario(text)
+    with pytest.raises(FeintError, match="reference edge b-c is not between consecutive stages"):
+        solve_band(sc2, graph=build_graph(sc2))
+
+
+def test_exhaustive_time_objective() -> None:
+    """On Fig 2-13 with the time objective every stage walk costs about the same; the result
+    is still a valid plan and its value is the agents' largest airborne time."""
+    sc = load_scenario("fig-2-13")
+    res = solve_exhaustive(sc, objective="time")
+    out = plan(sc, "exhaustive", objective="time")
+    assert out.plan is not None
+    assert res["value"] == pytest.approx(out.plan.metrics["max_flight_time"])
