@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import replace
 
 import pytest
@@ -17,7 +18,7 @@ from feint.solvers.recursive import solve_band, solve_exhaustive, solve_wave
 def edges(walk: list[str]) -> set[str]:
     """Stage-to-stage edges of a walk, without the zero-cost launch and recovery legs."""
     inner = [n for n in walk if n not in ("s", "t")]
-    return {f"e{a}{b}" for a, b in zip(inner, inner[1:])}
+    return {f"e{a}{b}" for a, b in itertools.pairwise(inner)}
 
 
 def walk_sets(plan_obj) -> list[set[str]]:  # type: ignore[no-untyped-def]

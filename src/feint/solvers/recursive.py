@@ -93,7 +93,7 @@ def staged_problem(scenario: Scenario, g: EnvironmentGraph, band: int) -> Staged
             raise FeintError("stages", f"reference edge {u}-{v} is not between consecutive stages")
         required[min(da, db)].append((a, b))
     last = len(stages) - 1
-    bands = []
+    bands: list[tuple[int, ...]] = []
     for d in range(len(stages)):
         if d == 0:
             bands.append((g.source,))
@@ -181,7 +181,7 @@ def solve_band(
                     ok |= _covered(p, d, np.full(qs[k].shape, cur_nodes[k]), nxt[qs[k]])
             # all masks at once: m' = m | bits of the next positions
             m_next = masks[:, None] | next_bits[None, :]  # (n_mask, joint)
-            idx = tuple(q[None, :] for q in qs) + (m_next,)
+            idx = (*tuple(q[None, :] for q in qs), m_next)
             to_go = [J[k][idx] + move_cost[k][None, :] for k in range(n_ag)]
             tau = np.maximum.reduce(to_go) if n_ag > 1 else to_go[0]
             tau = np.where(ok[None, :], tau, np.inf)
@@ -203,7 +203,7 @@ def solve_band(
     walks = [[g.source] for _ in range(n_ag)]
     stage_max = 0.0
     for d in range(last):
-        choice = int(policy[d][pos + (mask,)])
+        choice = int(policy[d][(*pos, mask)])
         pn = len(p.bands[d + 1])
         nxt_pos = tuple(int(x) for x in np.unravel_index(choice, (pn,) * n_ag))
         moves = []
@@ -232,7 +232,7 @@ def solve_wave(
     p = staged_problem(scenario, g, band=0)
     n_ag = len(scenario.agents)
     ag = scenario.agents[0]
-    n_bins = int(math.floor(ag.endurance / time_step + 1e-9)) + 1
+    n_bins = math.floor(ag.endurance / time_step + 1e-9) + 1
     n_mask = 1 << len(p.area_bit)
     states = sum(len(b) ** n_ag for b in p.bands) * n_mask * n_bins**n_ag
     _check_agents(n_ag, states, "Algorithm 2.1")
@@ -321,11 +321,11 @@ def solve_wave(
             moves.append(0.0 if a == b else float(p.cost[a, b]))
         stage_sum += max(moves)
         nodes = [p.bands[d + 1][q[0]], p.bands[d + 1][q[1]]]
-        new_a = bool(_fresh(p, nodes[0], np.array([mask]))[0])
-        new_b = bool(_fresh(p, nodes[1], np.array([mask]))[0]) and not (
-            new_a and nodes[0] == nodes[1]
+        fresh_a = bool(_fresh(p, nodes[0], np.array([mask]))[0])
+        fresh_b = bool(_fresh(p, nodes[1], np.array([mask]))[0]) and not (
+            fresh_a and nodes[0] == nodes[1]
         )
-        for k, fresh in enumerate((new_a, new_b)):
+        for k, fresh in enumerate((fresh_a, fresh_b)):
             extra = p.loiter[nodes[k]] if fresh else 0.0
             step = g.distance[walks[k][-1], nodes[k]] / ag.speed + extra
             tt[k] += math.ceil(step / time_step - 1e-9)
@@ -346,7 +346,8 @@ def _fresh(p: StagedProblem, node: int, masks: np.ndarray) -> np.ndarray:
     """Per mask: whether ``node`` is an area of interest not visited yet."""
     if node not in p.area_bit:
         return np.zeros(masks.shape, dtype=bool)
-    return ((masks >> p.area_bit[node]) & 1) == 0
+    out: np.ndarray = ((masks >> p.area_bit[node]) & 1) == 0
+    return out
 
 
 def solve_exhaustive(
