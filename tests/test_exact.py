@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 
 from feint.check import check_plan
 from feint.graph import build_graph
+from feint.metrics import route_costs
 from feint.scenario import Scenario, load_scenario, parse_scenario
 from feint.solvers.exact import ExactResult, solve_cpsat, solve_milp, solve_shortest_path_baseline
 from feint.solvers.randomized import solve_randomized
@@ -223,13 +224,9 @@ def test_backends_agree_and_bound_the_randomized_planner(sc: Scenario, objective
     assert max(values) - min(values) <= 0.02 + 1e-6 * abs(max(values))
     rnd = solve_randomized(sc, seed=1, iterations=3000, workers=1)
     if rnd.plan is not None:
-        g = build_graph(sc)
-        per_agent = []
-        for k, ap in enumerate(rnd.plan.agents):
-            if objective == "time":
-                per_agent.append(ap.airborne)
-            else:
-                c = g.cost_matrix(sc.agents[k])
-                nodes = [g.index[w.node] for w in ap.waypoints]
-                per_agent.append(sum(c[a, b] for a, b in itertools.pairwise(nodes)))
+        per_agent = (
+            [ap.airborne for ap in rnd.plan.agents]
+            if objective == "time"
+            else route_costs(sc, rnd.plan)
+        )
         assert max(per_agent) >= min(values) - 0.02

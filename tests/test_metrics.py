@@ -72,3 +72,23 @@ def test_plan_metrics(cross: Scenario) -> None:
     p = make_plan(cross, [[("H", 0, 5), ("W", 15, 15), ("H", 25, 25)], [("H", 0, 0), ("H", 0, 0)]])
     m = plan_metrics(cross, p)
     assert m["max_flight_time"] == 20 and m["flight_times"] == [20, 0]
+
+
+def test_observation_list_matches_the_score() -> None:
+    """The plot's observation list and the score's sums are the same rule: Pearson's r of the
+    listed observations equals rho_r on random randomized plans."""
+    from feint.metrics import observations
+    from feint.scenario import load_scenario
+    from feint.solvers.randomized import solve_randomized
+
+    sc = load_scenario("urban-sample")
+    for seed in range(3):
+        res = solve_randomized(sc, seed=seed, iterations=30_000, workers=1)
+        assert res.plan is not None
+        obs = observations(sc, res.plan)
+        _, per = correlations(sc, res.plan)
+        assert per, "some route must be observed"
+        for name, rho in per.items():
+            s = np.array([o[1] for o in obs[name]])
+            t = np.array([o[2] for o in obs[name]])
+            assert np.corrcoef(s, t)[0, 1] == pytest.approx(rho, abs=1e-9)

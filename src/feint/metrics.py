@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from feint._kernels.kernels import route_correlations
+from feint._kernels.kernels import route_correlations, route_observations
 from feint.graph import EnvironmentGraph, build_graph
 from feint.plan import Plan
 from feint.scenario import Scenario
@@ -42,15 +42,52 @@ def correlations(
     return float(total), per_route
 
 
+def observations(
+    scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
+) -> dict[str, list[tuple[int, float, float]]]:
+    """What the observers record (CONTRACT §3), per route name: ``(agent, s, t)``."""
+    from feint.check import plan_arrays
+
+    g = graph if graph is not None else build_graph(scenario)
+    pos, s, _, names = g.route_arrays()
+    out: dict[str, list[tuple[int, float, float]]] = {name: [] for name in names}
+    arr = plan_arrays(g, plan)
+    if not names or (arr.node < 0).any():
+        return out
+    for r, a, s_val, t_val in route_observations(
+        arr.node, arr.arrive, arr.depart, arr.start, pos, s
+    ):
+        out[names[r]].append((int(a), float(s_val), float(t_val)))
+    return out
+
+
+def route_costs(
+    scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
+) -> list[float]:
+    """Each agent's Problem 2 cost Σ c_ij over the legs it flies (thesis §2.2); a wait costs 0."""
+    import itertools
+
+    g = graph if graph is not None else build_graph(scenario)
+    out = []
+    for k, ap in enumerate(plan.agents):
+        c = g.cost_matrix(scenario.agents[k] if k < len(scenario.agents) else scenario.agents[0])
+        nodes = [g.index[w.node] for w in ap.waypoints]
+        out.append(float(sum(c[a, b] for a, b in itertools.pairwise(nodes) if a != b)))
+    return out
+
+
 def plan_metrics(
     scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
 ) -> dict[str, Any]:
     """``max_flight_time``, ``correlation`` and ``route_correlation`` of CONTRACT §2–3."""
     total, per_route = correlations(scenario, plan, graph)
     airborne = [a.airborne for a in plan.agents]
+    known = all(w.node in scenario.nodes for a in plan.agents for w in a.waypoints)
+    costs = route_costs(scenario, plan, graph) if known else []
     return {
         "max_flight_time": max(airborne, default=0.0),
         "flight_times": airborne,
+        "max_route_cost": max(costs, default=0.0),
         "correlation": total,
         "route_correlation": per_route,
     }

@@ -588,6 +588,35 @@ def route_correlations(
     return num / den, rho
 
 
+@njit(cache=True, nogil=True)
+def route_observations(
+    node: np.ndarray,
+    arrive: np.ndarray,
+    depart: np.ndarray,
+    start: np.ndarray,
+    route_pos: np.ndarray,
+    route_s: np.ndarray,
+) -> list[tuple[int, int, float, float]]:
+    """The observations of CONTRACT §3 as a list ``(route, agent, s, t)``, for plots: the same
+    rule as :func:`route_correlations` (which only accumulates sums, to stay allocation-free in
+    the planner's hot loop); a test checks that the two agree."""
+    out = [(0, 0, 0.0, 0.0)]
+    out.pop()
+    n_routes = route_pos.shape[0]
+    for a in range(start.shape[0] - 1):
+        for i in range(start[a], start[a + 1] - 1):
+            u = node[i]
+            v = node[i + 1]
+            for r in range(n_routes):
+                pu = route_pos[r, u]
+                pv = route_pos[r, v]
+                if pu < 0 or pv < 0 or abs(pu - pv) != 1:
+                    continue
+                out.append((r, a, route_s[r, pu], depart[i]))
+                out.append((r, a, route_s[r, pv], arrive[i + 1]))
+    return out
+
+
 @njit(cache=True, nogil=True, inline="always")
 def _draw(rng: np.ndarray, values: np.ndarray, cdf: np.ndarray) -> int:
     """A fragment length from a discrete distribution; the index is counted without branches

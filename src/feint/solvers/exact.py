@@ -38,6 +38,7 @@ from feint.check import finalize_plan
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
 from feint.methods import Method, PlanOptions, PlanOutcome, Status, register
+from feint.metrics import route_costs
 from feint.models.cpsat import SCALE, build_cpsat_model
 from feint.models.routing import (
     Objective,
@@ -430,14 +431,11 @@ def _finish(
     spaced = space_plan(plan, g, scenario.spacing, time_limit)
     final, report = finalize_plan(scenario, spaced.plan, g)
     # the objective recomputed in floats from the plan: airborne time or route cost
-    per_agent = []
-    for k, ap in enumerate(final.agents):
-        if objective == "time":
-            per_agent.append(ap.airborne)
-        else:
-            c = g.cost_matrix(scenario.agents[k])
-            nodes = [g.index[w.node] for w in ap.waypoints]
-            per_agent.append(float(sum(c[a, b] for a, b in itertools.pairwise(nodes))))
+    per_agent = (
+        [ap.airborne for ap in final.agents]
+        if objective == "time"
+        else route_costs(scenario, final, g)
+    )
     value = max(per_agent) if per_agent else 0.0
     if final.feasible:
         status: Status = "optimal" if proven else "feasible"
@@ -458,9 +456,10 @@ def _finish(
         "spacing": spaced.info,
         "launch_delays": list(spaced.delays),
     }
-    info_plan = replace(final, solver=solver)
     if not report.rules_hold:
-        log.info("exact plan infeasible: %s", "; ".join(map(str, report.violations[:3])))
+        solver["violations"] = [str(v) for v in report.violations[:5]]
+        log.info("exact plan infeasible: %s", "; ".join(solver["violations"]))
+    info_plan = replace(final, solver=solver)
     return ExactResult(status, info_plan, solver)
 
 
