@@ -36,10 +36,18 @@ def run(backend: str, scenario: str, n: int, objective: str, limit: float) -> di
     wall = time.perf_counter() - t0
     s = res.solver
     return {
-        "scenario": scenario, "agents": n, "objective": objective, "backend": backend,
-        "status": res.status, "value": s.get("objective"), "bound": s.get("bound"),
-        "gap": s.get("gap"), "wall_s": wall, "cut_rounds": s.get("cut_rounds"),
-        "cuts_added": s.get("cuts_added"), "valid": bool(res.plan is not None and res.plan.feasible),
+        "scenario": scenario,
+        "agents": n,
+        "objective": objective,
+        "backend": backend,
+        "status": res.status,
+        "value": s.get("objective"),
+        "bound": s.get("bound"),
+        "gap": s.get("gap"),
+        "wall_s": wall,
+        "cut_rounds": s.get("cut_rounds"),
+        "cuts_added": s.get("cuts_added"),
+        "valid": bool(res.plan is not None and res.plan.feasible),
     }
 
 

@@ -59,8 +59,14 @@ def measure(m: int, agents: int) -> dict[str, Any]:
     wall = time.perf_counter() - t0
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    return {"nodes_per_stage": m, "agents": agents, "states": out["states"], "wall_s": wall,
-            "peak_mb": peak / 2**20, "value": out.get("value")}
+    return {
+        "nodes_per_stage": m,
+        "agents": agents,
+        "states": out["states"],
+        "wall_s": wall,
+        "peak_mb": peak / 2**20,
+        "value": out.get("value"),
+    }
 
 
 def main() -> None:
@@ -87,8 +93,10 @@ def main() -> None:
     fig.savefig(OUT / "recursive.png", dpi=110)
     print("\n| N | nodes/stage | states | wall s | peak MB |\n|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r['agents']} | {r['nodes_per_stage']} | {r['states']:,} | "
-              f"{r['wall_s']:.3f} | {r['peak_mb']:.1f} |")
+        print(
+            f"| {r['agents']} | {r['nodes_per_stage']} | {r['states']:,} | "
+            f"{r['wall_s']:.3f} | {r['peak_mb']:.1f} |"
+        )
 
 
 if __name__ == "__main__":

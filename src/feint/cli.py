@@ -227,6 +227,78 @@ def check_cmd(scenario: str, plan_file: str) -> None:
     sys.exit(EXIT_OK if report.valid else EXIT_VIOLATIONS)
 
 
+@cli.command("plot")
+@click.argument("scenario")
+@click.argument("plan_file", metavar="PLAN")
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="Figure file.")
+@click.option(
+    "--windows",
+    type=int,
+    default=3,
+    show_default=True,
+    help="Consecutive time windows beside the whole mission.",
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["png", "svg", "pdf"]),
+    default=None,
+    help="Image format (default: from the file name, else png).",
+)
+def plot_cmd(scenario: str, plan_file: str, output: str, windows: int, fmt: str | None) -> None:
+    """Draw PLAN on SCENARIO as thesis Figs 3-11 to 3-13 (and 2-19 for subtours)."""
+    from pathlib import Path
+
+    from feint.plots import plot_plan
+
+    if windows < 1:
+        raise FeintError("--windows", f"must be >= 1, got {windows!r}")
+    sc = load_scenario(scenario)
+    p = read_plan(plan_file)
+    report = check_plan(sc, p)
+    if any(v.kind == "node" for v in report.violations):
+        raise FeintError("plan", "names nodes the scenario does not have; nothing to draw")
+    cycles = [c for per in p.solver.get("subtours_found", []) for c in per]
+    fig = plot_plan(sc, p, windows=windows, cycles=cycles or None)
+    out = Path(output)
+    kind = fmt or (out.suffix.lstrip(".").lower() if out.suffix else "png")
+    if kind not in ("png", "svg", "pdf"):
+        raise FeintError("--format", f"unknown image format {kind!r}")
+    tmp = out.with_name(f".{out.name}.tmp")
+    fig.savefig(tmp, format=kind, dpi=90)
+    tmp.replace(out)
+    _err.print(f"figure written to {out}")
+
+
+@cli.command("compare")
+@click.argument("scenario")
+@click.argument("plans", nargs=-1, required=True, metavar="PLAN...")
+@click.option("--csv", "as_csv", is_flag=True, help="CSV on stdout.")
+@click.option("--markdown", "as_md", is_flag=True, help="Markdown on stdout.")
+def compare_cmd(scenario: str, plans: tuple[str, ...], as_csv: bool, as_md: bool) -> None:
+    """Compare plans of SCENARIO: method, status, objective, bound/gap, airborne time, cost,
+    correlation, spacing margin, wall time and validity."""
+    from pathlib import Path
+
+    from rich.table import Table
+
+    from feint.compare import COLUMNS, _cell, compare_plans, to_csv, to_markdown
+
+    sc = load_scenario(scenario)
+    rows = compare_plans(sc, [read_plan(f) for f in plans], [Path(f).name for f in plans])
+    if as_csv:
+        click.echo(to_csv(rows), nl=False)
+    elif as_md:
+        click.echo(to_markdown(rows), nl=False)
+    else:
+        table = Table(title=f"{sc.name}: {len(rows)} plans")
+        for c in COLUMNS:
+            table.add_column(c)
+        for r in rows:
+            table.add_row(*(_cell(r[c]) for c in COLUMNS))
+        Console(width=200).print(table)
+
+
 @cli.command("scenarios")
 def scenarios_cmd() -> None:
     """List the bundled scenarios."""

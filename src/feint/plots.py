@@ -1,0 +1,247 @@
+"""Thesis-style figures of scenarios and plans (matplotlib, no display needed).
+
+* :func:`plot_environment` — Fig 3-11: reference route dark, deception routes light, areas of
+  interest as squares, other streets faint, nodes as circles.
+* :func:`plot_trajectories` — Fig 3-12: the agents' paths, one colour per agent, with direction
+  arrows; optionally only what is flown in a time window.
+* :func:`plot_observations` — Fig 3-13: what the observers record, (s along the route, t) per
+  route, with each route's correlation in the legend.
+* :func:`plot_subtours` — Fig 2-19: cycles detached from the routes, circled.
+* :func:`plot_plan` — the composite: trajectories and observations, whole mission and windows.
+
+Every ``plot_*`` takes an optional ``ax`` and returns it. They see only a scenario and a plan.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.patches import Ellipse
+
+from feint.metrics import correlations, observations
+from feint.plan import Plan
+from feint.scenario import Scenario
+
+AGENT_COLOURS = [plt.get_cmap("tab10")(k) for k in range(10)]
+ROUTE_COLOURS = [plt.get_cmap("Dark2")(k) for k in range(8)]
+
+
+def _xy(sc: Scenario, nodes: Sequence[str]) -> tuple[list[float], list[float]]:
+    return [sc.nodes[n][0] for n in nodes], [sc.nodes[n][1] for n in nodes]
+
+
+def plot_environment(scenario: Scenario, ax: Axes | None = None) -> Axes:
+    """The environment graph as in thesis Fig 3-11."""
+    ax = ax if ax is not None else plt.figure().add_subplot()
+    for st in scenario.streets:
+        xs, ys = _xy(scenario, st.nodes)
+        ax.plot(xs, ys, color="0.75" if st.military else "0.88", lw=1.0, zorder=1)
+    for k, route in enumerate(scenario.deception_routes):
+        xs, ys = _xy(scenario, route)
+        ax.plot(
+            xs,
+            ys,
+            color="tab:cyan",
+            lw=2.2,
+            alpha=0.55,
+            zorder=2,
+            label="deception routes" if k == 0 else None,
+        )
+    if scenario.reference_route:
+        xs, ys = _xy(scenario, scenario.reference_route)
+        ax.plot(xs, ys, color="black", lw=2.8, zorder=3, label="reference route")
+    pts = np.array(list(scenario.nodes.values()))
+    ax.scatter(pts[:, 0], pts[:, 1], s=9, facecolors="white", edgecolors="0.45", lw=0.6, zorder=4)
+    if scenario.areas_of_interest:
+        xs, ys = _xy(scenario, [a.node for a in scenario.areas_of_interest])
+        ax.scatter(
+            xs,
+            ys,
+            marker="s",
+            s=60,
+            facecolors="none",
+            edgecolors="tab:red",
+            lw=1.5,
+            zorder=5,
+            label="areas of interest",
+        )
+    for end, mark in ((scenario.source, "^"), (scenario.target, "v")):
+        x, y = scenario.nodes[end]
+        ax.scatter([x], [y], marker=mark, s=70, color="tab:green", zorder=6)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("east (m)")
+    ax.set_ylabel("north (m)")
+    return ax
+
+
+def _clip(p0: np.ndarray, p1: np.ndarray, t0: float, t1: float, lo: float, hi: float):  # type: ignore[no-untyped-def]
+    """The part of a leg flown within [lo, hi], or None."""
+    a, b = max(t0, lo), min(t1, hi)
+    if b <= a:
+        return None
+    span = t1 - t0
+    f0 = 0.0 if span <= 0 else (a - t0) / span
+    f1 = 1.0 if span <= 0 else (b - t0) / span
+    return p0 + f0 * (p1 - p0), p0 + f1 * (p1 - p0)
+
+
+def plot_trajectories(
+    scenario: Scenario,
+    plan: Plan,
+    ax: Axes | None = None,
+    window: tuple[float, float] | None = None,
+    environment: bool = True,
+) -> Axes:
+    """Each agent's path (Fig 3-12), arrows in the flight direction; with ``window`` only the
+    legs flown within it."""
+    ax = ax if ax is not None else plt.figure().add_subplot()
+    if environment:
+        plot_environment(scenario, ax)
+    lo, hi = window if window is not None else (-np.inf, np.inf)
+    for k, agent in enumerate(plan.agents):
+        colour = AGENT_COLOURS[k % len(AGENT_COLOURS)]
+        first = True
+        for a, b in zip(agent.waypoints, agent.waypoints[1:]):
+            p0, p1 = np.array([a.x, a.y]), np.array([b.x, b.y])
+            part = _clip(p0, p1, a.depart, b.arrive, lo, hi)
+            if part is None or np.allclose(part[0], part[1]):
+                continue
+            q0, q1 = part
+            ax.plot(
+                [q0[0], q1[0]],
+                [q0[1], q1[1]],
+                color=colour,
+                lw=1.6,
+                alpha=0.9,
+                zorder=7,
+                label=agent.name if first else None,
+            )
+            first = False
+            mid = (q0 + q1) / 2
+            d = (q1 - q0) * 0.01
+            ax.annotate(
+                "",
+                xy=mid + d,
+                xytext=mid - d,
+                zorder=8,
+                arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.2},
+            )
+    if window is not None:
+        ax.set_title(f"{window[0] / 60:.0f}–{window[1] / 60:.0f} min", fontsize=9)
+    return ax
+
+
+def plot_observations(
+    scenario: Scenario,
+    plan: Plan,
+    ax: Axes | None = None,
+    window: tuple[float, float] | None = None,
+) -> Axes:
+    """The observers' records (Fig 3-13): s along each route against time; the legend names
+    each route with its correlation ρ_r over the whole mission."""
+    ax = ax if ax is not None else plt.figure().add_subplot()
+    obs = observations(scenario, plan)
+    _, rho = correlations(scenario, plan)
+    lo, hi = window if window is not None else (-np.inf, np.inf)
+    for k, (name, rows) in enumerate(obs.items()):
+        pts = [(t, s) for _, s, t in rows if lo <= t <= hi]
+        r = rho.get(name)
+        label = f"{name} (ρ = {r:+.2f})" if r is not None else f"{name} (ρ n/a)"
+        colour = "black" if name == "reference" else ROUTE_COLOURS[k % len(ROUTE_COLOURS)]
+        if pts:
+            ts, ss = zip(*pts)
+            ax.scatter(
+                np.array(ts) / 60,
+                ss,
+                s=12,
+                color=colour,
+                label=label,
+                marker="o" if name == "reference" else ".",
+            )
+        else:
+            ax.scatter([], [], s=12, color=colour, label=label)
+    ax.set_xlabel("time (min)")
+    ax.set_ylabel("s along route (m)")
+    return ax
+
+
+def plot_subtours(
+    scenario: Scenario, cycles: Sequence[Sequence[str]], ax: Axes | None = None
+) -> Axes:
+    """Circle cycles detached from the agents' routes (thesis Fig 2-19)."""
+    ax = ax if ax is not None else plt.figure().add_subplot()
+    for k, cyc in enumerate(cycles):
+        xs, ys = _xy(scenario, [*cyc, cyc[0]])
+        ax.plot(
+            xs, ys, color="tab:red", lw=1.8, ls="--", zorder=9, label="subtours" if k == 0 else None
+        )
+        cx, cy = float(np.mean(xs)), float(np.mean(ys))
+        w = max(xs) - min(xs) + 120
+        h = max(ys) - min(ys) + 120
+        ax.add_patch(Ellipse((cx, cy), w, h, fill=False, color="tab:red", lw=1.2, zorder=9))
+    return ax
+
+
+def plot_plan(
+    scenario: Scenario,
+    plan: Plan,
+    windows: int = 3,
+    cycles: Sequence[Sequence[str]] | None = None,
+) -> Figure:
+    """Trajectories (top row) and observations (bottom row): the whole mission, then
+    ``windows`` consecutive time windows (default thirds), as thesis Figs 3-12 and 3-13."""
+    end = max((a.waypoints[-1].arrive for a in plan.agents if a.waypoints), default=1.0)
+    edges = np.linspace(0.0, end, windows + 1)
+    cols = 1 + windows
+    fig, axes = plt.subplots(2, cols, figsize=(4.2 * cols, 7.6), squeeze=False)
+    plot_trajectories(scenario, plan, axes[0, 0])
+    if cycles:
+        plot_subtours(scenario, cycles, axes[0, 0])
+    axes[0, 0].set_title(f"(a) {scenario.name}: {plan.method}", fontsize=10)
+    axes[0, 0].legend(fontsize=7, loc="best")
+    plot_observations(scenario, plan, axes[1, 0])
+    axes[1, 0].set_title("observations, whole mission", fontsize=10)
+    if scenario.routes():
+        axes[1, 0].legend(fontsize=6, loc="best")
+    for w in range(windows):
+        win = (float(edges[w]), float(edges[w + 1]))
+        plot_trajectories(scenario, plan, axes[0, w + 1], window=win)
+        plot_observations(scenario, plan, axes[1, w + 1], window=win)
+        axes[0, w + 1].set_title(
+            f"({chr(98 + w)}) {win[0] / 60:.0f}–{win[1] / 60:.0f} min", fontsize=10
+        )
+        axes[1, w + 1].set_title(
+            f"observations {win[0] / 60:.0f}–{win[1] / 60:.0f} min", fontsize=10
+        )
+    corr = plan.metrics.get("correlation")
+    fig.suptitle(
+        f"{scenario.name} — {plan.method}"
+        + (f", correlation {corr:.3f}" if isinstance(corr, float) else ""),
+        fontsize=12,
+    )
+    fig.tight_layout()
+    return fig
+
+
+def legend_labels(ax: Axes) -> list[str]:
+    """The labels an axes' legend shows (for tests and reports)."""
+    leg = ax.get_legend()
+    return [] if leg is None else [t.get_text() for t in leg.get_texts()]
+
+
+__all__: list[Any] = [
+    "legend_labels",
+    "plot_environment",
+    "plot_observations",
+    "plot_plan",
+    "plot_subtours",
+    "plot_trajectories",
+]

@@ -1,0 +1,131 @@
+"""Figures and the comparison table: every bundled scenario renders with plans of two methods;
+the images are not blank and the legends name the routes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+from feint.cli import main
+from feint.compare import compare_plans, to_csv, to_markdown
+from feint.methods import plan
+from feint.plots import legend_labels, plot_observations, plot_plan, plot_subtours
+from feint.scenario import load_scenario
+from feint.solvers.exact import solve_milp
+
+SECOND_METHOD = {
+    "toy-game": "milp",
+    "fig-2-13": "exhaustive",
+    "charles-river": "recursive",
+    "urban-sample": "randomized",
+    "flight-field": "milp",
+}
+
+
+def _plans(name: str):  # type: ignore[no-untyped-def]
+    sc = load_scenario(name)
+    first = plan(sc, "randomized", iterations=20_000, seed=3, workers=1).plan
+    other_method = SECOND_METHOD[name]
+    kw = {"seed": 4, "iterations": 20_000} if other_method == "randomized" else {"time_limit": 60}
+    if other_method == "milp":
+        kw["objective"] = "time"
+    second = plan(sc, other_method, **kw).plan
+    assert first is not None and second is not None
+    return sc, [first, second]
+
+
+def _not_blank(fig) -> bool:  # type: ignore[no-untyped-def]
+    fig.canvas.draw()
+    img = np.asarray(fig.canvas.buffer_rgba())[..., :3].astype(float)
+    return bool(img.std() > 5.0 and (img < 200).mean() > 0.01)
+
+
+@pytest.mark.parametrize("name", sorted(SECOND_METHOD))
+def test_figures_render_for_every_scenario(name: str) -> None:
+    sc, plans = _plans(name)
+    for p in plans:
+        fig = plot_plan(sc, p, windows=3)
+        assert _not_blank(fig)
+        assert len(fig.axes) == 8
+        routes = {n for n, _ in sc.routes()}
+        labels = " ".join(legend_labels(fig.axes[4]))
+        assert all(r in labels for r in routes), (labels, routes)
+        plt.close(fig)
+
+
+def test_observation_legend_carries_correlations() -> None:
+    sc, plans = _plans("urban-sample")
+    ax = plot_observations(sc, plans[0])
+    ax.legend()
+    labels = legend_labels(ax)
+    assert any(lbl.startswith("reference (ρ = ") for lbl in labels)
+    plt.close(ax.figure)
+
+
+def test_subtours_are_circled() -> None:
+    """Fig 2-19: the cycles of --subtours none drawn on the plan."""
+    sc = load_scenario("charles-river")
+    res = solve_milp(sc, objective="cost", subtours="none", time_limit=60)
+    cycles = [c for per in res.solver["subtours_found"] for c in per]
+    assert res.plan is not None and cycles
+    fig = plot_plan(sc, res.plan, cycles=cycles)
+    patches = fig.axes[0].patches
+    assert len(patches) == len(cycles)
+    ax = plot_subtours(sc, cycles)
+    ax.legend()
+    assert "subtours" in legend_labels(ax)
+    plt.close("all")
+
+
+@pytest.mark.parametrize("fmt", ["png", "svg", "pdf"])
+def test_plot_command(fmt: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    p = tmp_path / "plan.json"
+    with pytest.raises(SystemExit) as e:
+        main(["plan", "flight-field", "--iterations", "20000", "-o", str(p)])
+    assert e.value.code == 0
+    out = tmp_path / f"fig.{fmt}"
+    with pytest.raises(SystemExit) as e:
+        main(["plot", "flight-field", str(p), "-o", str(out), "--windows", "2"])
+    assert e.value.code == 0
+    head = out.read_bytes()[:8]
+    assert {"png": b"\x89PNG", "svg": b"<?xml", "pdf": b"%PDF"}[fmt] in head
+    capsys.readouterr()
+
+
+def test_compare_table(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    sc, plans = _plans("charles-river")
+    rows = compare_plans(sc, plans, ["rand", "rec"])
+    assert [r["method"] for r in rows] == ["randomized", "recursive"]
+    assert all(r["valid"] for r in rows)
+    assert rows[0]["correlation"] == plans[0].metrics["correlation"]
+    assert "| rand | randomized |" in to_markdown(rows)
+    assert to_csv(rows).splitlines()[0].startswith("plan,method,status")
+    files = []
+    for k, p in enumerate(plans):
+        f = tmp_path / f"p{k}.json"
+        f.write_text(p.to_json())
+        files.append(str(f))
+    with pytest.raises(SystemExit) as e:
+        main(["compare", "charles-river", *files, "--csv"])
+    assert e.value.code == 0
+    out = capsys.readouterr().out
+    assert out.count("\n") == 3 and "recursive" in out
+    with pytest.raises(SystemExit) as e:
+        main(["compare", "charles-river", *files])
+    assert e.value.code == 0 and "charles-river: 2 plans" in capsys.readouterr().out
+
+
+def test_plot_refuses_foreign_plan(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    _sc, plans = _plans("toy-game")
+    f = tmp_path / "p.json"
+    f.write_text(plans[0].to_json())
+    with pytest.raises(SystemExit) as e:
+        main(["plot", "flight-field", str(f), "-o", str(tmp_path / "x.png")])
+    assert e.value.code == 2
+    assert "plan: names nodes the scenario does not have" in capsys.readouterr().err
