@@ -109,14 +109,22 @@ def test_flight_field_spacing() -> None:
 
 
 @pytest.mark.parametrize("path", MALFORMED, ids=[p.stem for p in MALFORMED])
-def test_malformed_corpus(path: Path) -> None:
-    """Each malformed file is refused with the one-line, field-named message it expects."""
+def test_malformed_corpus(path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Each malformed file is refused by ``feint plan`` with exit 2 and the one-line,
+    field-named message it expects (first line of the file), and by the library with the
+    same message."""
+    from feint.cli import main
+
     expect = path.read_text(encoding="utf-8").splitlines()[0].removeprefix("# expect: ")
     with pytest.raises(FeintError) as info:
         load_scenario(path)
-    msg = str(info.value)
-    assert expect in msg
-    assert "\n" not in msg
+    assert expect in str(info.value) and "\n" not in str(info.value)
+    with pytest.raises(SystemExit) as code:
+        main(["plan", str(path), "--iterations", "10"])
+    out, err = capsys.readouterr()
+    assert code.value.code == 2
+    assert out == ""
+    assert err.count("\n") == 1 and err.startswith("feint: error: ") and expect in err
 
 
 def test_malformed_corpus_size() -> None:

@@ -13,7 +13,7 @@ import time
 from dataclasses import dataclass, replace
 from typing import Any
 
-from pyomo.contrib.solver.common.results import TerminationCondition
+from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
 from pyomo.contrib.solver.solvers.highs import Highs
 
 from feint._kernels.kernels import EPS_S, shared_offsets
@@ -21,6 +21,10 @@ from feint.check import plan_arrays
 from feint.graph import EnvironmentGraph
 from feint.models.spacing import Conflict, add_conflict, build_spacing_model, spacing_horizon
 from feint.plan import Plan, shift_agent
+
+
+#: Seconds for Model 2.3 (at least; a longer method budget extends it).
+SPACING_TIME_LIMIT = 30.0
 
 
 @dataclass(frozen=True)
@@ -71,14 +75,14 @@ def space_plan(
     model = build_spacing_model(n, spacing + 1e-4, horizon, big_m)
     solver = Highs()
     added: set[int] = set()
+    budget = SPACING_TIME_LIMIT if time_limit is None else max(SPACING_TIME_LIMIT, time_limit)
+    info["status"] = "optimal"
     while pending:
         for q in pending:
             if q not in added:
                 add_conflict(model, conflicts[q])
                 added.add(q)
-        remaining = (
-            None if time_limit is None else max(1.0, time_limit - (time.perf_counter() - t0))
-        )
+        remaining = max(1.0, budget - (time.perf_counter() - t0))
         res = solver.solve(
             model,
             time_limit=remaining,
@@ -86,10 +90,23 @@ def space_plan(
             raise_exception_on_nonoptimal_result=False,
         )
         info["rounds"] += 1
-        if res.termination_condition != TerminationCondition.convergenceCriteriaSatisfied:
-            raise RuntimeError(f"spacing model stopped: {res.termination_condition}")
+        optimal = res.termination_condition == TerminationCondition.convergenceCriteriaSatisfied
+        if not optimal and res.solution_status not in (
+            SolutionStatus.feasible,
+            SolutionStatus.optimal,
+        ):
+            # no delays found in time: launch each agent spacing after the previous one lands,
+            # which separates every shared point (the model's horizon H)
+            delays, acc = [], 0.0
+            for a in plan.agents:
+                delays.append(acc)
+                acc += a.airborne + spacing
+            info["status"] = "sequential"
+            break
         res.solution_loader.load_vars()
         delays = [max(0.0, float(model.d[k].value or 0.0)) for k in range(n)]
+        if not optimal:
+            info["status"] = "time_limit"
         pending = _violated(conflicts, delays, spacing)
         if any(q in added for q in pending):
             raise RuntimeError("spacing model returned delays that break a modelled conflict")
