@@ -22,7 +22,6 @@ from feint.graph import EnvironmentGraph
 from feint.models.spacing import Conflict, add_conflict, build_spacing_model, spacing_horizon
 from feint.plan import Plan, shift_agent
 
-
 #: Seconds for Model 2.3 (at least; a longer method budget extends it).
 SPACING_TIME_LIMIT = 30.0
 
