@@ -299,6 +299,102 @@ def compare_cmd(scenario: str, plans: tuple[str, ...], as_csv: bool, as_md: bool
         Console(width=200).print(table)
 
 
+@cli.command("sweep")
+@click.argument("spec")
+@click.option(
+    "-o",
+    "--output",
+    "out",
+    required=True,
+    type=click.Path(file_okay=False),
+    help="Results folder (a Parquet dataset).",
+)
+@click.option("--workers", type=int, default=None, help="Local processes (default: all cores).")
+@click.option("--scheduler", default=None, help="Dask scheduler address, tcp://HOST:PORT.")
+@click.option("--resume", is_flag=True, help="Skip executions already in the results.")
+@click.option("--progress/--no-progress", default=None)
+def sweep_cmd(
+    spec: str,
+    out: str,
+    workers: int | None,
+    scheduler: str | None,
+    resume: bool,
+    progress: bool | None,
+) -> None:
+    """Run the factor study SPEC (thesis §4.1), resumably, on local cores or a Dask cluster."""
+    from rich.progress import MofNCompleteColumn
+
+    from feint.sweep import load_sweep, run_sweep
+
+    sp = load_sweep(spec)
+    if workers is not None and workers < 1:
+        raise FeintError("--workers", f"must be >= 1, got {workers!r}")
+    show = sys.stderr.isatty() if progress is None else progress
+    _err.print(f"{sp.name}: {sp.total:,} executions on {sp.scenario}")
+    if show:
+        with Progress(
+            TextColumn("[bold]sweep"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeRemainingColumn(),
+            console=_err,
+        ) as bar:
+            task = bar.add_task("sweep", total=sp.total)
+            summary = run_sweep(
+                sp,
+                out,
+                workers=workers,
+                scheduler=scheduler,
+                resume=resume,
+                progress=lambda done, total: bar.update(task, completed=done),
+            )
+    else:
+        summary = run_sweep(sp, out, workers=workers, scheduler=scheduler, resume=resume)
+    _err.print(
+        f"  ran {summary['ran']:,}, skipped {summary['skipped']:,} already done, "
+        f"{summary['wall_s']:.1f} s"
+    )
+
+
+@cli.command("analyze")
+@click.argument("results", type=click.Path(file_okay=False))
+@click.option("-o", "--output", "out", required=True, type=click.Path(file_okay=False))
+@click.option(
+    "--exact-time-limit",
+    type=float,
+    default=None,
+    help="Also solve Problem 1 (milp, time) on the sweep's scenario for the findings.",
+)
+@click.option("--scenario", default=None, help="Scenario for the exact minimum (bundled name).")
+def analyze_cmd(
+    results: str, out: str, exact_time_limit: float | None, scenario: str | None
+) -> None:
+    """Write Tables 4.2–4.7, convergence plots and the findings T1, T2 of a sweep."""
+    from feint.analysis import analyze
+    from feint.sweep import ResultStore
+
+    df = ResultStore(results).read()
+    exact = None
+    if exact_time_limit is not None:
+        if scenario is None:
+            raise FeintError("--scenario", "needed with --exact-time-limit")
+        from feint.solvers.exact import solve_milp
+
+        sc = load_scenario(scenario)
+        res = solve_milp(sc, objective="time", time_limit=exact_time_limit)
+        exact = {
+            "status": res.status,
+            "objective": res.solver.get("objective"),
+            "bound": res.solver.get("bound"),
+            "agents": len(sc.agents),
+        }
+    found = analyze(df, out, exact)
+    _err.print(
+        f"{len(df):,} executions analysed; T1 = {found.get('T1')}, T2 = "
+        f"{found.get('T2')}; tables in {out}"
+    )
+
+
 @cli.command("scenarios")
 def scenarios_cmd() -> None:
     """List the bundled scenarios."""

@@ -1,0 +1,156 @@
+"""Analysis of a factor study (thesis §4.1, Tables 4.2–4.7): correlations between factors and
+the data each execution recorded, convergence against T_max, and the findings T1 and T2."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from feint.sweep import FACTORS
+
+DATA = [
+    "candidates",
+    "met_endurance",
+    "met_spacing",
+    "first_feasible",
+    "improvements",
+    "correlation",
+    "converged",
+]
+LABELS = {
+    "candidates": "C_N",
+    "met_endurance": "C_Tmax",
+    "met_spacing": "C_ΔT",
+    "first_feasible": "C_c",
+    "improvements": "C_s",
+    "correlation": "ρ_ST",
+    "converged": "c",
+    "budget_seconds": "T_c",
+    "spacing": "ΔT",
+    "loiter": "t_v",
+    "endurance": "T_max",
+    "deception_probability": "p_n",
+}
+BLANK = 0.4
+
+
+def correlation_table(df: pd.DataFrame) -> pd.DataFrame:
+    """Pearson r between every factor (rows) and every recorded quantity (columns); NaN where
+    a column is constant in the subset."""
+    factors = [f for f in FACTORS if f in df.columns and df[f].nunique() > 1]
+    out = pd.DataFrame(index=factors, columns=DATA, dtype=float)
+    for f in factors:
+        for d in DATA:
+            x, y = df[f].to_numpy(float), df[d].to_numpy(float)
+            if len(x) > 1 and x.std() > 0 and y.std() > 0:
+                out.loc[f, d] = float(np.corrcoef(x, y)[0, 1])
+    return out
+
+
+def _markdown(table: pd.DataFrame, title: str, n: int) -> str:
+    cols = [LABELS.get(c, c) for c in table.columns]
+    lines = [
+        f"### {title} ({n} executions; |r| < {BLANK} blank)",
+        "",
+        "| factor | " + " | ".join(cols) + " |",
+        "|---" * (len(cols) + 1) + "|",
+    ]
+    for f, row in table.iterrows():
+        cells = ["" if (pd.isna(v) or abs(v) < BLANK) else f"{v:.4f}" for v in row]
+        lines.append(f"| {LABELS.get(str(f), f)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def subsets(df: pd.DataFrame) -> list[tuple[str, str, pd.DataFrame]]:
+    """The subsets of Tables 4.2–4.7."""
+    out = [("table-4-2", "Table 4.2: all executions", df)]
+    conv = df[df["converged"] == 1]
+    out.append(("table-4-3", "Table 4.3: converged executions", conv))
+    if "endurance" in df.columns:
+        for k, t in enumerate((2500, 3000, 3500, 4000)):
+            out.append(
+                (
+                    f"table-4-{4 + k}",
+                    f"Table 4.{4 + k}: converged, T_max = {t} s",
+                    conv[conv["endurance"] == t],
+                )
+            )
+    return out
+
+
+def findings(df: pd.DataFrame) -> dict[str, Any]:
+    """T1: the largest T_max that never converges; T2: the smallest that always does."""
+    if "endurance" not in df.columns:
+        return {}
+    rate = df.groupby("endurance")["converged"].mean()
+    never = [t for t, r in rate.items() if r == 0]
+    always = [t for t, r in rate.items() if r == 1]
+    return {
+        "convergence_by_T_max": {float(t): float(r) for t, r in rate.items()},
+        "T1": float(max(never)) if never else None,
+        "T2": float(min(always)) if always else None,
+    }
+
+
+def analyze(
+    df: pd.DataFrame, out: str | Path, exact: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """Write Tables 4.2–4.7 (Markdown and CSV), convergence plots and the findings."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    d = Path(out)
+    d.mkdir(parents=True, exist_ok=True)
+    md = []
+    for stem, title, sub in subsets(df):
+        if len(sub) < 2:
+            continue
+        table = correlation_table(sub)
+        table.rename(columns=LABELS).rename(index=LABELS).to_csv(d / f"{stem}.csv")
+        text = _markdown(table, title, len(sub))
+        (d / f"{stem}.md").write_text(text, encoding="utf-8")
+        md.append(text)
+    for factor, stem in (
+        ("deception_probability", "convergence-pn"),
+        ("spacing", "convergence-spacing"),
+    ):
+        if factor not in df.columns or "endurance" not in df.columns:
+            continue
+        fig, ax = plt.subplots(figsize=(5.5, 3.8))
+        for value, grp in df.groupby(factor):
+            rate = grp.groupby("endurance")["converged"].mean()
+            ax.plot(rate.index, rate.values, marker="o", label=f"{LABELS[factor]} = {value:g}")
+        ax.set(
+            xlabel="T_max (s)",
+            ylabel="convergence rate",
+            ylim=(-0.05, 1.05),
+            title=f"Convergence against T_max by {LABELS[factor]}",
+        )
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(d / f"{stem}.png", dpi=90)
+        plt.close(fig)
+    found = findings(df)
+    if exact:
+        found["exact"] = exact
+        if found.get("T1") is not None and exact.get("agents"):
+            found["N_times_T1"] = exact["agents"] * found["T1"]
+    (d / "findings.json").write_text(json.dumps(found, indent=2) + "\n", encoding="utf-8")
+    summary = ["## Findings", ""]
+    summary.append(f"- T1 (largest T_max that never converges): {found.get('T1')}")
+    summary.append(f"- T2 (smallest T_max that always converges): {found.get('T2')}")
+    if exact:
+        summary.append(
+            f"- Problem 1 (min–max airborne time, {exact.get('status')}): "
+            f"{exact.get('objective')} s (bound {exact.get('bound')}); N × T1 = "
+            f"{found.get('N_times_T1')}"
+        )
+    (d / "README.md").write_text("\n".join(summary) + "\n\n" + "\n".join(md), encoding="utf-8")
+    return found

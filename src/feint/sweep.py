@@ -1,0 +1,339 @@
+"""Batch experiments: the factor study of thesis §4.1 as resumable sweeps, on local cores or a
+Dask cluster.
+
+A sweep spec (YAML, ``format: feint-sweep/1``) names a scenario, a grid of factors,
+repetitions and a master seed. Every execution — one point of the grid and one repetition —
+has its own seed derived from (master seed, execution index), so it is reproducible on its own
+and shares nothing with any other. T_c may run as ``T_c × rate`` iterations (``budget:
+iterations``, the rate defaulting to the thesis's 66,581 candidates/s, so that results do not
+depend on the machine) or as wall-clock seconds (``budget: wall``).
+
+Results are a Parquet dataset: one file per finished batch, written to a temporary name and
+renamed, so an interrupted sweep (SIGINT or SIGKILL) loses only the batches in flight and leaves
+no half-written file; ``--resume`` skips every execution already stored.
+
+Factors: ``deception_probability`` (p_n), ``endurance`` (T_max, s), ``spacing`` (ΔT, s),
+``loiter`` (t_v of every area of interest, s), ``budget_seconds`` (T_c), ``budget_iterations``,
+``agents`` (N), ``speed`` (m/s), ``reference_cost`` (a_r), ``deception_cost`` (a_d).
+
+Note on the thesis's count: Table 4.1's grid is 6 × 9 × 5 × 5 × 5 = 6,750 points, × 10
+repetitions = 67,500 executions. The thesis prints 249,750 and "just over 69 hours": 249,750 is
+the total T_c in seconds (10 × 1,350 × (0.5 + 1 + 2 + 5 + 10)), i.e. 69.4 hours.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+import math
+import os
+import time
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from feint.errors import FeintError
+from feint.scenario import Scenario, load_scenario
+
+log = logging.getLogger(__name__)
+
+FORMAT = "feint-sweep/1"
+THESIS_RATE = 66_581.0
+FACTORS = (
+    "deception_probability",
+    "endurance",
+    "spacing",
+    "loiter",
+    "budget_seconds",
+    "budget_iterations",
+    "agents",
+    "speed",
+    "reference_cost",
+    "deception_cost",
+)
+COUNTERS = ("candidates", "met_endurance", "met_spacing", "first_feasible", "improvements")
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    name: str
+    scenario: str
+    factors: tuple[tuple[str, tuple[float, ...]], ...]
+    repetitions: int = 1
+    seed: int = 0
+    rate: float = THESIS_RATE
+    budget: str = "iterations"
+    batch: int = 25
+
+    @property
+    def points(self) -> int:
+        return math.prod(len(v) for _, v in self.factors)
+
+    @property
+    def total(self) -> int:
+        return self.points * self.repetitions
+
+
+def load_sweep(path: str | Path) -> SweepSpec:
+    """Read and validate a sweep spec; errors name the field (exit 2)."""
+    p = Path(path)
+    try:
+        data = yaml.safe_load(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise FeintError("sweep", f"file not found: {str(p)!r}") from None
+    except yaml.YAMLError as exc:
+        raise FeintError("sweep", f"YAML error: {exc}") from None
+    if not isinstance(data, dict):
+        raise FeintError("sweep", "expected a mapping at the top level")
+    known = {
+        "format",
+        "name",
+        "description",
+        "scenario",
+        "factors",
+        "repetitions",
+        "seed",
+        "rate",
+        "budget",
+        "batch",
+    }
+    for key in data:
+        if key not in known:
+            raise FeintError(str(key), "unknown field")
+    if data.get("format") != FORMAT:
+        raise FeintError("format", f"expected {FORMAT!r}, got {data.get('format')!r}")
+    for key in ("name", "scenario", "factors"):
+        if key not in data:
+            raise FeintError(key, "required field is missing")
+    factors = data["factors"]
+    if not isinstance(factors, dict) or not factors:
+        raise FeintError("factors", "expected a non-empty mapping of factor -> values")
+    grid = []
+    for name, values in factors.items():
+        if name not in FACTORS:
+            raise FeintError(f"factors.{name}", f"unknown factor (known: {', '.join(FACTORS)})")
+        if not isinstance(values, list) or not values:
+            raise FeintError(f"factors.{name}", "expected a non-empty list of values")
+        for k, v in enumerate(values):
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise FeintError(f"factors.{name}[{k}]", f"expected a number, got {v!r}")
+        grid.append((str(name), tuple(float(v) for v in values)))
+    reps, seed, rate = (
+        data.get("repetitions", 1),
+        data.get("seed", 0),
+        data.get("rate", THESIS_RATE),
+    )
+    budget, batch = data.get("budget", "iterations"), data.get("batch", 25)
+    if not isinstance(reps, int) or reps < 1:
+        raise FeintError("repetitions", f"must be an integer >= 1, got {reps!r}")
+    if not isinstance(seed, int):
+        raise FeintError("seed", f"must be an integer, got {seed!r}")
+    if not isinstance(rate, (int, float)) or rate <= 0:
+        raise FeintError("rate", f"must be > 0, got {rate!r}")
+    if budget not in ("iterations", "wall"):
+        raise FeintError("budget", f"must be 'iterations' or 'wall', got {budget!r}")
+    if not isinstance(batch, int) or batch < 1:
+        raise FeintError("batch", f"must be an integer >= 1, got {batch!r}")
+    spec = SweepSpec(
+        str(data["name"]),
+        str(data["scenario"]),
+        tuple(grid),
+        reps,
+        seed,
+        float(rate),
+        budget,
+        batch,
+    )
+    load_scenario(spec.scenario)  # fail early on a bad scenario
+    return spec
+
+
+@dataclass(frozen=True)
+class Execution:
+    index: int
+    repetition: int
+    factors: dict[str, float]
+
+
+def executions(spec: SweepSpec) -> Iterator[Execution]:
+    """Every execution of the grid, in a fixed order (grid points, then repetitions)."""
+    names = [n for n, _ in spec.factors]
+    index = 0
+    for values in itertools.product(*[v for _, v in spec.factors]):
+        for rep in range(spec.repetitions):
+            yield Execution(index, rep, dict(zip(names, values, strict=True)))
+            index += 1
+
+
+def execution_seed(spec: SweepSpec, index: int) -> int:
+    """The seed of one execution: a function of the master seed and its index only."""
+    ss = np.random.SeedSequence(entropy=spec.seed, spawn_key=(index,))
+    return int(ss.generate_state(1, np.uint64)[0] >> np.uint64(1))
+
+
+def apply_factors(sc: Scenario, factors: dict[str, float]) -> Scenario:
+    """The scenario with an execution's factor values."""
+    rz = sc.randomized
+    for name, v in factors.items():
+        if name == "deception_probability":
+            rz = replace(rz, deception_probability=v)
+        elif name == "budget_seconds":
+            rz = replace(rz, budget_seconds=v, budget_iterations=None)
+        elif name == "budget_iterations":
+            rz = replace(rz, budget_iterations=int(v), budget_seconds=None)
+        elif name == "endurance":
+            sc = replace(sc, agents=tuple(replace(a, endurance=v) for a in sc.agents))
+        elif name == "speed":
+            sc = replace(sc, agents=tuple(replace(a, speed=v) for a in sc.agents))
+        elif name == "agents":
+            sc = sc.with_agent_count(int(v))
+        elif name == "spacing":
+            sc = replace(sc, spacing=v)
+        elif name == "loiter":
+            sc = replace(
+                sc, areas_of_interest=tuple(replace(a, loiter=v) for a in sc.areas_of_interest)
+            )
+        elif name == "reference_cost":
+            sc = replace(sc, cost_reference=v)
+        elif name == "deception_cost":
+            sc = replace(sc, cost_deception=v)
+    return replace(sc, randomized=rz)
+
+
+def run_batch(spec: SweepSpec, batch: Sequence[Execution]) -> list[dict[str, Any]]:
+    """Run executions one after the other on one core; a top-level function, so that process
+    pools and Dask workers can run it."""
+    from feint.solvers.randomized import solve_randomized
+
+    base = load_scenario(spec.scenario)
+    rows = []
+    for ex in batch:
+        sc = apply_factors(base, ex.factors)
+        rz = sc.randomized
+        t_c = rz.budget_seconds
+        if rz.budget_iterations is not None:
+            kw: dict[str, Any] = {"iterations": rz.budget_iterations}
+        elif spec.budget == "iterations":
+            kw = {"iterations": max(1, round((t_c or 10.0) * spec.rate))}
+        else:
+            kw = {"time_limit": t_c or 10.0}
+        seed = execution_seed(spec, ex.index)
+        t0 = time.perf_counter()
+        res = solve_randomized(sc, seed=seed, workers=1, **kw)
+        wall = time.perf_counter() - t0
+        c = res.counters
+        rows.append(
+            {
+                "index": ex.index,
+                "repetition": ex.repetition,
+                **ex.factors,
+                "seed": seed,
+                **{k: int(c[k]) for k in COUNTERS},
+                "correlation": float(c["correlation"]),
+                "converged": int(c["met_spacing"] > 0),
+                "wall_s": wall,
+            }
+        )
+    return rows
+
+
+class ResultStore:
+    """A Parquet dataset of finished executions: ``part-<first index>.parquet`` files."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+
+    def parts(self) -> list[Path]:
+        return sorted(self.path.glob("part-*.parquet"))
+
+    def finished(self) -> set[int]:
+        import pyarrow.parquet as pq
+
+        done: set[int] = set()
+        for part in self.parts():
+            done.update(int(i) for i in pq.read_table(part, columns=["index"])["index"].to_pylist())
+        return done
+
+    def write(self, rows: list[dict[str, Any]]) -> Path:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        self.path.mkdir(parents=True, exist_ok=True)
+        first = min(r["index"] for r in rows)
+        final = self.path / f"part-{first:09d}.parquet"
+        tmp = self.path / f".{final.name}.{os.getpid()}.tmp"
+        pq.write_table(pa.Table.from_pylist(rows), tmp)
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, final)
+        return final
+
+    def read(self) -> Any:
+        import pandas as pd
+
+        parts = self.parts()
+        if not parts:
+            raise FeintError("results", f"no results in {str(self.path)!r}")
+        df = pd.concat([pd.read_parquet(p) for p in parts], ignore_index=True)
+        return df.sort_values("index").reset_index(drop=True)
+
+
+def run_sweep(
+    spec: SweepSpec,
+    out: str | Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> dict[str, Any]:
+    """Run (or resume) a sweep; returns counts and wall time.
+
+    ``scheduler`` (``tcp://host:port``) runs the batches on a Dask distributed cluster; else
+    a local process pool of ``workers`` (default: all cores).
+    """
+    store = ResultStore(out)
+    if store.parts() and not resume:
+        raise FeintError("-o", f"{str(store.path)!r} already holds results; use --resume")
+    for tmp in store.path.glob(".part-*.tmp") if store.path.exists() else []:
+        tmp.unlink()  # a batch that was in flight when a previous run was killed
+    done = store.finished() if resume else set()
+    todo = [ex for ex in executions(spec) if ex.index not in done]
+    batches = [todo[i : i + spec.batch] for i in range(0, len(todo), spec.batch)]
+    t0 = time.perf_counter()
+    finished = len(done)
+    if progress:
+        progress(finished, spec.total)
+    if scheduler:
+        from distributed import Client
+        from distributed import as_completed as dask_completed
+
+        with Client(scheduler, timeout="20s") as client:  # type: ignore[no-untyped-call]
+            futures = [client.submit(run_batch, spec, b, pure=False) for b in batches]
+            for fut in dask_completed(futures):  # type: ignore[no-untyped-call]
+                rows = fut.result()
+                store.write(rows)
+                finished += len(rows)
+                if progress:
+                    progress(finished, spec.total)
+    else:
+        n = workers or os.cpu_count() or 1
+        with ProcessPoolExecutor(max_workers=n) as pool:
+            futs = [pool.submit(run_batch, spec, b) for b in batches]
+            for f in as_completed(futs):
+                rows = f.result()
+                store.write(rows)
+                finished += len(rows)
+                if progress:
+                    progress(finished, spec.total)
+    return {
+        "executions": spec.total,
+        "ran": len(todo),
+        "skipped": len(done),
+        "wall_s": time.perf_counter() - t0,
+    }

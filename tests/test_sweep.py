@@ -1,0 +1,203 @@
+"""Sweeps (thesis §4.1): spec validation, reproducible executions, local pool and Dask runs,
+resume after a real SIGKILL, and the analysis tables."""
+
+from __future__ import annotations
+
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from feint.analysis import analyze, correlation_table
+from feint.errors import FeintError
+from feint.sweep import (
+    ResultStore,
+    execution_seed,
+    executions,
+    load_sweep,
+    run_batch,
+    run_sweep,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+QUICK = ROOT / "experiments" / "factor-study-quick.yaml"
+FULL = ROOT / "experiments" / "factor-study.yaml"
+
+
+def test_full_study_is_table_4_1() -> None:
+    """6 x 9 x 5 x 5 x 5 grid points x 10 repetitions = 67,500 executions."""
+    spec = load_sweep(FULL)
+    sizes = {name: len(v) for name, v in spec.factors}
+    assert sizes == {
+        "deception_probability": 6,
+        "endurance": 9,
+        "spacing": 5,
+        "loiter": 5,
+        "budget_seconds": 5,
+    }
+    assert spec.total == 67_500 and spec.rate == 66_581
+    t_c_total = spec.repetitions * (spec.points // 5) * sum(dict(spec.factors)["budget_seconds"])
+    assert t_c_total == 249_750  # the thesis's "249,750 executions" are seconds of T_c
+
+
+def test_executions_are_reproducible_on_their_own(tmp_path: Path) -> None:
+    """An execution's row depends on its index and the master seed only."""
+    spec = load_sweep(QUICK)
+    ex = list(executions(spec))
+    assert [e.index for e in ex] == list(range(spec.total))
+    assert len({execution_seed(spec, e.index) for e in ex}) == spec.total
+    alone = run_batch(spec, [ex[5]])
+    among = run_batch(spec, ex[3:7])
+    assert alone[0] == {**among[2], "wall_s": alone[0]["wall_s"]}
+
+
+@pytest.mark.parametrize(
+    "text, field",
+    [
+        (
+            "format: feint-sweep/1\nname: x\nscenario: urban-sample\nfactors: {speedy: [1]}\n",
+            "factors.speedy: unknown factor",
+        ),
+        (
+            "format: feint-sweep/1\nname: x\nscenario: urban-sample\nfactors: {spacing: [a]}\n",
+            "factors.spacing[0]: expected a number",
+        ),
+        (
+            "format: feint-sweep/1\nname: x\nscenario: nowhere\nfactors: {spacing: [1]}\n",
+            "scenario",
+        ),
+        (
+            "format: feint-sweep/1\nname: x\nscenario: urban-sample\nfactors: {spacing: [1]}\n"
+            "repetitions: 0\n",
+            "repetitions",
+        ),
+        ("name: x\n", "format"),
+    ],
+)
+def test_bad_specs(text: str, field: str, tmp_path: Path) -> None:
+    p = tmp_path / "s.yaml"
+    p.write_text(text)
+    with pytest.raises(FeintError, match=re.escape(field)):
+        load_sweep(p)
+
+
+def test_local_sweep_and_analysis(tmp_path: Path) -> None:
+    spec = load_sweep(QUICK)
+    out = tmp_path / "res"
+    summary = run_sweep(spec, out, workers=2)
+    assert summary["ran"] == spec.total
+    df = ResultStore(out).read()
+    assert list(df["index"]) == list(range(spec.total))
+    assert set(df["candidates"]) == {round(0.05 * 66581), round(0.1 * 66581)}
+    assert (df["met_spacing"] <= df["met_endurance"]).all()
+    assert ((df["converged"] == 1) == (df["met_spacing"] > 0)).all()
+    with pytest.raises(FeintError, match="already holds results"):
+        run_sweep(spec, out, workers=2)
+    assert run_sweep(spec, out, workers=2, resume=True)["ran"] == 0
+    found = analyze(df, tmp_path / "tables")
+    assert (tmp_path / "tables" / "table-4-2.md").exists()
+    assert (tmp_path / "tables" / "convergence-pn.png").exists()
+    assert set(found["convergence_by_T_max"]) == {3000.0, 4800.0}
+    table = correlation_table(df)
+    assert table.loc["budget_seconds", "candidates"] == pytest.approx(1.0)
+
+
+def test_dask_local_cluster_gives_the_same_results(tmp_path: Path) -> None:
+    """The same spec on a real distributed.LocalCluster stores the same rows."""
+    from distributed import LocalCluster
+
+    spec = load_sweep(QUICK)
+    run_sweep(spec, tmp_path / "local", workers=2)
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
+        run_sweep(spec, tmp_path / "dask", scheduler=cluster.scheduler_address)
+    cols = [c for c in ResultStore(tmp_path / "local").read().columns if c != "wall_s"]
+    a = ResultStore(tmp_path / "local").read()[cols]
+    b = ResultStore(tmp_path / "dask").read()[cols]
+    pd.testing.assert_frame_equal(a, b)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def test_dask_scheduler_and_worker_processes(tmp_path: Path) -> None:
+    """`dask scheduler` and `dask worker` started as processes on 127.0.0.1, then stopped."""
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    bindir = Path(sys.executable).parent
+    dask = str(bindir / "dask")
+    sched = subprocess.Popen(
+        [dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    worker = subprocess.Popen(
+        [dask, "worker", address, "--nworkers", "1", "--nthreads", "1", "--no-dashboard"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        spec = load_sweep(QUICK)
+        summary = run_sweep(spec, tmp_path / "res", scheduler=address)
+        assert summary["ran"] == spec.total
+        assert len(ResultStore(tmp_path / "res").read()) == spec.total
+    finally:
+        for proc in (worker, sched):
+            proc.terminate()
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+
+
+def test_killed_sweep_resumes_without_loss(tmp_path: Path) -> None:
+    """SIGKILL a real `feint sweep` once some batches are stored; every stored part stays
+    readable, and --resume completes the study with each execution exactly once."""
+    spec_file = tmp_path / "spec.yaml"
+    spec_file.write_text(
+        QUICK.read_text()
+        .replace("budget_seconds: [0.05, 0.1]", "budget_seconds: [0.5, 1.0]")
+        .replace("repetitions: 2", "repetitions: 4")
+        .replace("batch: 2", "batch: 1")
+    )
+    out = tmp_path / "res"
+    cmd = [
+        sys.executable,
+        "-m",
+        "feint.cli",
+        "sweep",
+        str(spec_file),
+        "-o",
+        str(out),
+        "--workers",
+        "2",
+        "--no-progress",
+    ]
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(out.glob("part-*.parquet"))) < 3:
+        time.sleep(0.1)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    store = ResultStore(out)
+    stored = store.finished()
+    spec = load_sweep(spec_file)
+    assert 3 <= len(stored) < spec.total
+    store.read()  # every part is a whole Parquet file
+    summary = run_sweep(spec, out, workers=2, resume=True)
+    assert summary["skipped"] == len(stored)
+    df = store.read()
+    assert sorted(df["index"]) == list(range(spec.total))
