@@ -264,6 +264,23 @@ def piece_offsets(
 
 
 @njit(cache=True, nogil=True, inline="always")
+def gap_from_offsets(
+    dmin: float, dmax: float, x0: float, y0: float, x1: float, y1: float
+) -> tuple[float, float, float]:
+    """The smallest |t_a - t_b| of an offset range (the distance from 0 to [dmin, dmax]) and
+    where it is attained; ``(inf, nan, nan)`` for the empty range (NaN)."""
+    if dmin != dmin:  # nan: nothing shared
+        return _INF, np.nan, np.nan
+    if dmin > 0.0:
+        return dmin, x0, y0
+    if dmax < 0.0:
+        return -dmax, x1, y1
+    # 0 lies in the range: where the difference vanishes (linear between the two ends)
+    w = -dmin / (dmax - dmin) if dmax > dmin else 0.0
+    return 0.0, x0 + w * (x1 - x0), y0 + w * (y1 - y0)
+
+
+@njit(cache=True, nogil=True, inline="always")
 def piece_gap(
     ax0: float,
     ay0: float,
@@ -285,15 +302,7 @@ def piece_gap(
     dmin, dmax, x0, y0, x1, y1 = piece_offsets(
         ax0, ay0, ax1, ay1, at0, at1, bx0, by0, bx1, by1, bt0, bt1, ex
     )
-    if dmin != dmin:  # nan: nothing shared
-        return _INF, np.nan, np.nan
-    if dmin > 0.0:
-        return dmin, x0, y0
-    if dmax < 0.0:
-        return -dmax, x1, y1
-    # 0 lies in the range: where the difference vanishes (linear between the two ends)
-    w = -dmin / (dmax - dmin) if dmax > dmin else 0.0
-    return 0.0, x0 + w * (x1 - x0), y0 + w * (y1 - y0)
+    return gap_from_offsets(dmin, dmax, x0, y0, x1, y1)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -383,27 +392,27 @@ def spacing_ok(
 
 
 @njit(cache=True, nogil=True)
-def spacing_conflicts(
+def shared_offsets(
     x: np.ndarray,
     y: np.ndarray,
     arrive: np.ndarray,
     depart: np.ndarray,
     start: np.ndarray,
-    spacing: float,
     ex: np.ndarray,
-) -> tuple[float, list[tuple[int, int, int, int, float, float, float]]]:
-    """Smallest gap over all shared points of all agent pairs, and every piece pair below spacing.
+) -> list[tuple[int, int, int, int, float, float, float, float, float, float]]:
+    """Every pair of pieces of two agents that share a point, with the range [dmin, dmax] of
+    ``t_a - t_b`` over the shared set (:func:`piece_offsets`) and where its ends are attained:
+    the conflicts of Model 2.3, and the checker's spacing test (:func:`spacing_conflicts`).
 
-    Tests every pair of pieces (no time pruning), so it also serves plans whose times are not
-    ordered. Each conflict is ``(agent_a, piece_a, agent_b, piece_b, gap, x, y)``; a piece
-    index, relative to the agent's first waypoint, is ``2 j`` for the wait at waypoint j and
-    ``2 j + 1`` for the move from j to j + 1.
+    Tests every pair (no time pruning), so it also serves plans whose times are not ordered.
+    Each entry is ``(agent_a, piece_a, agent_b, piece_b, dmin, dmax, x_min, y_min, x_max,
+    y_max)``; a piece index, relative to the agent's first waypoint, is ``2 j`` for the wait at
+    waypoint j and ``2 j + 1`` for the move from j to j + 1.
     """
     exs = (ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1])
     n_agents = start.shape[0] - 1
-    out = [(0, 0, 0, 0, 0.0, 0.0, 0.0)]
+    out = [(0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)]
     out.pop()
-    best = _INF
     for a in range(n_agents):
         sa = start[a]
         a_lo, a_hi = _piece_range(sa, start[a + 1])
@@ -416,7 +425,7 @@ def spacing_conflicts(
                 at0 = depart[j] if i & 1 else arrive[j]
                 at1 = arrive[j2] if i & 1 else depart[j]
                 if at1 <= at0 and not i & 1:
-                    continue
+                    continue  # a zero-length wait adds no point-time the moves lack
                 for k in range(b_lo, b_hi):
                     jb = sb + (k >> 1)
                     jb2 = jb + (k & 1)
@@ -424,80 +433,37 @@ def spacing_conflicts(
                     bt1 = arrive[jb2] if k & 1 else depart[jb]
                     if bt1 <= bt0 and not k & 1:
                         continue
-                    g, px, py = piece_gap(
-                        x[j],
-                        y[j],
-                        x[j2],
-                        y[j2],
-                        at0,
-                        at1,
-                        x[jb],
-                        y[jb],
-                        x[jb2],
-                        y[jb2],
-                        bt0,
-                        bt1,
-                        exs,
-                    )
-                    best = min(best, g)
-                    if g < spacing - EPS_S:
-                        out.append((a, i, b, k, g, px, py))
-    return best, out
+                    dmin, dmax, x0, y0, x1, y1 = piece_offsets(
+                        x[j], y[j], x[j2], y[j2], at0, at1,
+                        x[jb], y[jb], x[jb2], y[jb2], bt0, bt1, exs,
+                    )  # fmt: skip
+                    if dmin == dmin:
+                        out.append((a, i, b, k, dmin, dmax, x0, y0, x1, y1))
+    return out
 
 
 @njit(cache=True, nogil=True)
-def shared_offsets(
+def spacing_conflicts(
     x: np.ndarray,
     y: np.ndarray,
     arrive: np.ndarray,
     depart: np.ndarray,
     start: np.ndarray,
+    spacing: float,
     ex: np.ndarray,
-) -> list[tuple[int, int, int, int, float, float]]:
-    """Every pair of pieces of two agents that share a point, with the range [dmin, dmax] of
-    ``t_a - t_b`` over the shared set (:func:`piece_offsets`): the conflicts of Model 2.3.
-
-    Each entry is ``(agent_a, piece_a, agent_b, piece_b, dmin, dmax)``, pieces numbered as in
-    :func:`spacing_conflicts`.
-    """
-    exs = (ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1])
-    n_agents = start.shape[0] - 1
-    out = [(0, 0, 0, 0, 0.0, 0.0)]
+) -> tuple[float, list[tuple[int, int, int, int, float, float, float]]]:
+    """Smallest gap over all shared points of all agent pairs, and every piece pair below
+    spacing, each ``(agent_a, piece_a, agent_b, piece_b, gap, x, y)`` (pieces numbered as in
+    :func:`shared_offsets`)."""
+    out = [(0, 0, 0, 0, 0.0, 0.0, 0.0)]
     out.pop()
-    for a in range(n_agents):
-        sa = start[a]
-        a_lo, a_hi = _piece_range(sa, start[a + 1])
-        for b in range(a + 1, n_agents):
-            sb = start[b]
-            b_lo, b_hi = _piece_range(sb, start[b + 1])
-            for i in range(a_lo, a_hi):
-                j = sa + (i >> 1)
-                j2 = j + (i & 1)
-                at0 = depart[j] if i & 1 else arrive[j]
-                at1 = arrive[j2] if i & 1 else depart[j]
-                for k in range(b_lo, b_hi):
-                    jb = sb + (k >> 1)
-                    jb2 = jb + (k & 1)
-                    bt0 = depart[jb] if k & 1 else arrive[jb]
-                    bt1 = arrive[jb2] if k & 1 else depart[jb]
-                    dmin, dmax, _, _, _, _ = piece_offsets(
-                        x[j],
-                        y[j],
-                        x[j2],
-                        y[j2],
-                        at0,
-                        at1,
-                        x[jb],
-                        y[jb],
-                        x[jb2],
-                        y[jb2],
-                        bt0,
-                        bt1,
-                        exs,
-                    )
-                    if dmin == dmin:
-                        out.append((a, i, b, k, dmin, dmax))
-    return out
+    best = _INF
+    for a, i, b, k, dmin, dmax, x0, y0, x1, y1 in shared_offsets(x, y, arrive, depart, start, ex):
+        g, px, py = gap_from_offsets(dmin, dmax, x0, y0, x1, y1)
+        best = min(best, g)
+        if g < spacing - EPS_S:
+            out.append((a, i, b, k, g, px, py))
+    return best, out
 
 
 @njit(cache=True, nogil=True)

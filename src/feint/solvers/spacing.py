@@ -59,7 +59,7 @@ def space_plan(
     arr = plan_arrays(graph, plan)
     conflicts: list[Conflict] = [
         (a, b, dmin, dmax)
-        for a, _, b, _, dmin, dmax in shared_offsets(
+        for a, _, b, _, dmin, dmax, *_ in shared_offsets(
             arr.x, arr.y, arr.arrive, arr.depart, arr.start, graph.exempt_points()
         )
     ]
