@@ -120,3 +120,39 @@ def test_console_script_runs() -> None:
     )
     assert proc.returncode == 2
     assert proc.stderr.strip().count("\n") == 0 and "YAML syntax error" in proc.stderr
+
+
+def test_exact_methods_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """milp/cpsat plans exit 0 and pass feint check; a proven-infeasible mission exits 4 and
+    writes nothing; --subtours none (Fig 2-19) exits 3 naming the subtours."""
+    for method in ("milp", "cpsat", "recursive", "exhaustive"):
+        out = tmp_path / f"{method}.json"
+        code, _, err = run(
+            ["plan", "fig-2-13", "--method", method, "--objective", "time", "-o", str(out)], capsys
+        )
+        assert code == 0, (method, err)
+        code, _, _ = run(["check", "fig-2-13", str(out)], capsys)
+        assert code == 0, method
+    tight = tmp_path / "tight.yaml"
+    text = (Path(__file__).resolve().parents[1] / "scenarios" / "toy-game.yaml").read_text()
+    tight.write_text(text.replace("endurance: 4", "endurance: 1.5"))
+    out = tmp_path / "none.json"
+    for method in ("milp", "cpsat"):
+        code, _, err = run(["plan", str(tight), "--method", method, "-o", str(out)], capsys)
+        assert code == 4 and "proven infeasible" in err and not out.exists()
+    code, _, err = run(
+        [
+            "plan",
+            "charles-river",
+            "--method",
+            "milp",
+            "--subtours",
+            "none",
+            "--time-limit",
+            "60",
+            "-o",
+            str(out),
+        ],
+        capsys,
+    )
+    assert code == 3 and "subtours" in err and not out.exists()

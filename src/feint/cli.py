@@ -186,19 +186,14 @@ def plan_cmd(
     if outcome.status == "infeasible":
         _err.print("[red]proven infeasible[/]: no plan written")
         sys.exit(EXIT_INFEASIBLE)
-    if outcome.plan is None:
+    if outcome.plan is None or not outcome.plan.feasible:
         _err.print("[yellow]no feasible plan found within the budget[/]: no plan written")
         sys.exit(EXIT_NOT_FOUND)
-    # an exact method's infeasible solution (e.g. --subtours none, Fig 2-19) is written with
-    # "feasible": false so that it can be inspected; the exit code still says 3
     if output:
         write_plan(outcome.plan, output)
         _err.print(f"  plan written to {output}")
     else:
         sys.stdout.write(outcome.plan.to_json())
-    if not outcome.plan.feasible:
-        _err.print('[yellow]the plan is not feasible[/] ("feasible": false)')
-        sys.exit(EXIT_NOT_FOUND)
     sys.exit(EXIT_OK)
 
 
