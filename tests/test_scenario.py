@@ -37,7 +37,7 @@ def test_bundled_round_trip(name: str, tmp_path: Path) -> None:
     out = tmp_path / f"{name}.yaml"
     write_scenario(sc, out)
     assert load_scenario(out) == sc
-    assert not list(tmp_path.glob("*.tmp"))
+    assert [p.name for p in tmp_path.iterdir()] == [f"{name}.yaml"]  # no temporary left
 
 
 def test_authoring_script_reproduces_committed_files() -> None:

@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -19,6 +17,7 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationError
 
+from feint._io import write_text_atomic
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph
 from feint.scenario import Agent
@@ -188,19 +187,6 @@ def read_plan(path: str | Path) -> Plan:
     except json.JSONDecodeError as exc:
         raise FeintError("plan", f"JSON syntax error at line {exc.lineno}: {exc.msg}") from None
     return plan_from_dict(data)
-
-
-def write_text_atomic(path: str | Path, text: str) -> None:
-    """Write a file through a temporary name in the same folder: never half a file."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or Path("."))
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def write_plan(plan: Plan, path: str | Path) -> None:

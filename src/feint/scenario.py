@@ -36,6 +36,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from feint._io import write_text_atomic
 from feint.errors import FeintError
 
 FORMAT = "feint-scenario/1"
@@ -709,8 +710,4 @@ def write_scenario(sc: Scenario, path: str | Path, header: str | None = None) ->
 
     The file is written to a temporary name and renamed, so a failure leaves nothing half-way.
     """
-    path = Path(path)
-    text = dump_scenario(sc, header)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
+    write_text_atomic(path, dump_scenario(sc, header))
