@@ -11,8 +11,9 @@ Subtour elimination for the MILP (``subtours``):
   the persistent Pyomo/HiGHS model.
 * ``flow`` — the compact single-commodity flow of :mod:`feint.models.routing`.
 * ``none`` — the thesis's Model 2.2 as it was: solutions may hold cycles detached from the
-  route (Fig 2-19). Such a plan flies only the route from the source and is reported
-  infeasible, with the cycles in ``solver.subtours``.
+  route (Fig 2-19). Such a solution cannot be flown: it is reported ``not_found`` (no plan is
+  presented), with the cycles in ``solver["subtours_found"]`` and the plan of the routes alone
+  kept in the :class:`ExactResult` for inspection.
 
 When a time limit stops the cut loop with subtours left, they are spliced into the agent's
 route at the cheapest place, and the plan is kept if the checker accepts it.
@@ -276,6 +277,13 @@ def _warm_start(
     return walks, loiters
 
 
+def _start_arcs(
+    start: tuple[list[list[int]], list[set[int]]] | None,
+) -> list[tuple[int, int]]:
+    """The arcs a warm start flies: added to the model's arc set so that it can hold them."""
+    return [a for w in (start[0] if start else []) for a in itertools.pairwise(w)]
+
+
 def _termination(tc: TerminationCondition) -> str:
     names: dict[TerminationCondition, str] = {
         TerminationCondition.convergenceCriteriaSatisfied: "optimal",
@@ -311,8 +319,7 @@ def solve_milp(
     g = graph if graph is not None else build_graph(scenario)
     opts = PlanOptions(seed=seed, time_limit=time_limit, workers=workers)
     start = _warm_start(scenario, opts, g) if warm_start else None
-    extra = [(w[i], w[i + 1]) for w in (start[0] if start else []) for i in range(len(w) - 1)]
-    d = routing_data(scenario, g, extra)
+    d = routing_data(scenario, g, _start_arcs(start))
     m = build_routing_model(d, objective, subtours)
     solver = Highs()
     info: dict[str, Any] = {
@@ -543,8 +550,7 @@ def solve_cpsat(
     g = graph if graph is not None else build_graph(scenario)
     opts = PlanOptions(seed=seed, time_limit=time_limit, workers=workers)
     start = _warm_start(scenario, opts, g) if warm_start else None
-    extra = [(w[i], w[i + 1]) for w in (start[0] if start else []) for i in range(len(w) - 1)]
-    d = routing_data(scenario, g, extra)
+    d = routing_data(scenario, g, _start_arcs(start))
     cm = build_cpsat_model(d, objective)
     info: dict[str, Any] = {"objective_kind": objective, "arcs": len(d.arcs)}
     if start is not None:

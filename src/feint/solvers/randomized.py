@@ -22,7 +22,7 @@ import threading
 import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -384,8 +384,6 @@ def _plan_from_arrays(scenario: Scenario, g: EnvironmentGraph, b: _Best, seed: i
 def _with_solver(
     plan: Plan, counters: dict[str, Any], termination: str, wall: float, workers: int, chunk: int
 ) -> Plan:
-    from dataclasses import replace
-
     solver = {
         "termination": termination,
         "status": "feasible",

@@ -34,7 +34,7 @@ from __future__ import annotations
 import itertools
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -462,8 +462,6 @@ def _plan(
     solver["objective"] = out["value"]
     solver["status"] = "feasible" if res.status in ("optimal", "feasible") else res.status
     status: Status = "feasible" if res.plan.feasible else "not_found"
-    from dataclasses import replace
-
     plan_out = replace(res.plan, solver=solver)
     msg = (
         ""
