@@ -4,8 +4,9 @@ file of each function) is invalidated whenever any of them changes.
 Random numbers
 --------------
 A small, fast, reproducible random generator for the numba kernels: xoshiro256+ seeded by
-splitmix64 (Blackman & Vigna). Its state is a ``uint64[4]`` array owned by the caller, so a
-stream depends only on its seed, never on numba's global generator or on threads.
+splitmix64 (Blackman & Vigna). :func:`seed_state` expands a seed into four words, which the
+kernel then holds in local variables and advances with :func:`step`, so a stream depends only
+on its seed, never on numba's global generator or on threads.
 
 Plan evaluation
 ---------------
@@ -45,14 +46,17 @@ one (memory stays flat). Per candidate:
    the running time exceeds the endurance (early exit);
 5. only for candidates within endurance: lay out the timed waypoints (all agents launch at
    t = 0 from the source) and run the spacing test of CONTRACT §2
-   (:func:`feint._kernels.geometry.spacing_ok`);
-6. only for fully feasible candidates: the eq. 3.1 score
-   (:func:`feint._kernels.geometry.route_correlations`); keep the lowest.
+   (:func:`fill_pieces` and :func:`pieces_ok`, the body of :func:`spacing_ok`);
+6. only for fully feasible candidates: the eq. 3.1 score (:func:`correlate`, the body of
+   :func:`route_correlations`); keep the lowest.
 
 Step 4 draws the rest of a shuffle and agent k's draws only while the candidate is still within
 endurance; the draws are independent of everything else, so the distribution of a complete
-candidate is that of drawing everything up front (which the pure-Python oracle does). Random
-numbers come from :mod:`feint._kernels.rng` (xoshiro256+, state seeded from ``seed``).
+candidate is that of drawing everything up front (which the pure-Python oracle does).
+
+Numba reference-counts every array passed to a function, inlined or not (an atomic operation
+each), so the hot loop calls array-taking helpers once per candidate, never once per piece or
+per draw.
 """
 
 from __future__ import annotations
@@ -85,29 +89,37 @@ def seed_state(seed: int) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True, inline="always")
-def next_u64(s: np.ndarray) -> np.uint64:
-    result = s[0] + s[3]
-    t = s[1] << _U64(17)
-    s[2] ^= s[0]
-    s[3] ^= s[1]
-    s[1] ^= s[2]
-    s[0] ^= s[3]
-    s[2] ^= t
-    s[3] = _rotl(s[3], 45)
-    return result  # type: ignore[no-any-return]
+def step(
+    s0: np.uint64, s1: np.uint64, s2: np.uint64, s3: np.uint64
+) -> tuple[np.uint64, np.uint64, np.uint64, np.uint64, np.uint64]:
+    """One xoshiro256+ step on a state held in four scalars (which stay in registers in the
+    hot loop, where an array state went through memory on every draw): ``(output, state)``."""
+    result = s0 + s3
+    t = s1 << _U64(17)
+    s2 ^= s0
+    s3 ^= s1
+    s1 ^= s2
+    s0 ^= s3
+    s2 ^= t
+    s3 = _rotl(s3, 45)
+    return result, s0, s1, s2, s3
 
 
 @njit(cache=True, nogil=True, inline="always")
-def uniform(s: np.ndarray) -> float:
-    """A float uniform on [0, 1) with 53 random bits."""
-    return float(next_u64(s) >> _U64(11)) * (1.0 / 9007199254740992.0)
+def unit(r: np.uint64) -> float:
+    """A float uniform on [0, 1) from the 53 high bits of an output."""
+    return float(r >> _U64(11)) * (1.0 / 9007199254740992.0)
 
 
 @njit(cache=True, nogil=True, inline="always")
-def below(s: np.ndarray, n: int) -> int:
-    """An integer uniform on {0, …, n-1} for 1 <= n < 2**32 (Lemire's multiply-shift; the bias
-    is at most n / 2**32, below 1e-8 for the sizes used here)."""
-    return int(((next_u64(s) >> _U64(32)) * _U64(n)) >> _U64(32))
+def below32(r32: np.uint64, n: int) -> int:
+    """An integer uniform on {0, …, n-1} from 32 random bits ``r32 < 2**32``, for
+    1 <= n < 2**32 (Lemire's multiply-shift; the bias is at most n / 2**32, below 1e-8 for the
+    sizes used here). An output's two halves give two independent draws."""
+    return int((r32 * _U64(n)) >> _U64(32))
+
+
+_LOW32 = _U64(0xFFFFFFFF)
 
 
 #: Geometric tolerance in metres: points closer than this are the same point.
@@ -314,6 +326,113 @@ def _piece_range(s: int, e: int) -> tuple[int, int]:
     return 1, 2 * (n - 1)
 
 
+#: Columns of a piece row in the hot-loop spacing test: ends, times, bounding box.
+_PX0, _PY0, _PX1, _PY1, _PT0, _PT1, _XMIN, _XMAX, _YMIN, _YMAX = range(10)
+PIECE_COLS = 10
+
+
+@njit(cache=True, nogil=True, inline="always")
+def fill_pieces(
+    x: np.ndarray,
+    y: np.ndarray,
+    arrive: np.ndarray,
+    depart: np.ndarray,
+    start: np.ndarray,
+    pc: np.ndarray,
+    pstart: np.ndarray,
+) -> None:
+    """The pieces of every agent as rows of ``pc`` (``PIECE_COLS`` columns: ends, times and
+    bounding box), agent ``a``'s in rows ``pstart[a]:pstart[a + 1]``, in time order.
+
+    The same pieces as :func:`shared_offsets` numbers: the move from each waypoint to the next,
+    and the wait at every waypoint strictly between the first and the last one, left out where
+    it lasts no time (a zero-length wait adds no point-time the moves lack). ``pc`` needs at
+    least ``2 * len(x)`` rows. (One store site, no helper: numba reference-counts every
+    array passed to a function, inlined or not, which cost more than the stores.)"""
+    n_agents = start.shape[0] - 1
+    m = 0
+    for a in range(n_agents):
+        pstart[a] = m
+        s = start[a]
+        for j in range(s, start[a + 1] - 1):
+            for kind in range(2):
+                if kind == 0:  # the wait at j
+                    if j == s or depart[j] <= arrive[j]:
+                        continue
+                    x1, y1, t0, t1 = x[j], y[j], arrive[j], depart[j]
+                else:  # the move from j
+                    x1, y1, t0, t1 = x[j + 1], y[j + 1], depart[j], arrive[j + 1]
+                x0, y0 = x[j], y[j]
+                pc[m, _PX0] = x0
+                pc[m, _PY0] = y0
+                pc[m, _PX1] = x1
+                pc[m, _PY1] = y1
+                pc[m, _PT0] = t0
+                pc[m, _PT1] = t1
+                xmin, xmax, ymin, ymax = min(x0, x1), max(x0, x1), min(y0, y1), max(y0, y1)
+                pc[m, _XMIN] = xmin
+                pc[m, _XMAX] = xmax
+                pc[m, _YMIN] = ymin
+                pc[m, _YMAX] = ymax
+                m += 1
+    pstart[n_agents] = m
+
+
+@njit(cache=True, nogil=True, inline="always")
+def pieces_ok(
+    pc: np.ndarray,
+    pstart: np.ndarray,
+    cursor: np.ndarray,
+    spacing: float,
+    exs: tuple[float, float, float, float],
+) -> bool:
+    """The verdict of :func:`spacing_ok` on pieces laid out by :func:`fill_pieces`.
+
+    Every piece k of every agent b is tested against the agents a < b. Each agent's pieces are
+    in time order: ``cursor[a]`` is the first piece of agent a that does not end before piece
+    k's start minus ``spacing`` (those, too early for k, are too early for all later pieces of
+    b), and the scan stops at the first piece that starts after k's end plus ``spacing``. Of
+    the pieces between, only those whose bounding boxes meet (the box test of
+    :func:`piece_offsets`, on precomputed boxes) get the exact test."""
+    if spacing <= 0.0:
+        return True
+    for b in range(1, pstart.shape[0] - 1):
+        for a in range(b):
+            cursor[a] = pstart[a]
+        for k in range(pstart[b], pstart[b + 1]):
+            bt0 = pc[k, _PT0]
+            bt1 = pc[k, _PT1]
+            lo_t = bt0 - spacing
+            hi_t = bt1 + spacing
+            xmin = pc[k, _XMIN] - EPS_M
+            xmax = pc[k, _XMAX] + EPS_M
+            ymin = pc[k, _YMIN] - EPS_M
+            ymax = pc[k, _YMAX] + EPS_M
+            for a in range(b):
+                i = cursor[a]
+                a_hi = pstart[a + 1]
+                while i < a_hi and pc[i, _PT1] < lo_t:
+                    i += 1
+                cursor[a] = i
+                while i < a_hi and pc[i, _PT0] <= hi_t:
+                    if not (
+                        pc[i, _XMIN] > xmax
+                        or pc[i, _XMAX] < xmin
+                        or pc[i, _YMIN] > ymax
+                        or pc[i, _YMAX] < ymin
+                    ):
+                        # the earlier agent's piece first, as the checker orders every pair
+                        g, _, _ = piece_gap(
+                            pc[i, _PX0], pc[i, _PY0], pc[i, _PX1], pc[i, _PY1],
+                            pc[i, _PT0], pc[i, _PT1],
+                            pc[k, _PX0], pc[k, _PY0], pc[k, _PX1], pc[k, _PY1], bt0, bt1, exs,
+                        )  # fmt: skip
+                        if g < spacing - EPS_S:
+                            return False
+                    i += 1
+    return True
+
+
 @njit(cache=True, nogil=True)
 def spacing_ok(
     x: np.ndarray,
@@ -329,66 +448,19 @@ def spacing_ok(
     The hot-loop form of :func:`spacing_conflicts`, for plans whose times never decrease along
     an agent (``arrive[i] <= depart[i] <= arrive[i + 1]``, as every method lays them out). Two
     pieces whose time spans are more than ``spacing`` apart cannot conflict, and an agent's
-    pieces come in time order, so a sweep over time tests only the pieces of agent b that
-    overlap each piece of agent a widened by ``spacing``: the same verdict as testing all
-    pairs, at a fraction of the cost. Stops at the first conflict.
-
-    Piece k of an agent whose waypoints start at ``s`` is the wait at waypoint ``s + k // 2``
-    for even k and the move from it to the next waypoint for odd k; the loads are written out
-    here rather than in a helper because numba reference-counts arrays passed to functions.
+    pieces come in time order, so a sweep over time tests only the pieces of agent a that
+    overlap each piece of agent b widened by ``spacing``, and of those only the ones whose
+    bounding boxes meet: the same verdict as testing all pairs, at a fraction of the cost.
+    Stops at the first conflict. The randomized planner calls :func:`fill_pieces` and
+    :func:`pieces_ok` itself, on buffers it keeps.
     """
     if spacing <= 0.0:
         return True
-    exs = (ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1])
-    n_agents = start.shape[0] - 1
-    for a in range(n_agents):
-        sa = start[a]
-        a_lo, a_hi = _piece_range(sa, start[a + 1])
-        for b in range(a + 1, n_agents):
-            sb = start[b]
-            b_lo, b_hi = _piece_range(sb, start[b + 1])
-            k0 = b_lo
-            for i in range(a_lo, a_hi):
-                j = sa + (i >> 1)
-                j2 = j + (i & 1)
-                at0 = depart[j] if i & 1 else arrive[j]
-                at1 = arrive[j2] if i & 1 else depart[j]
-                if at1 <= at0 and not i & 1:
-                    continue  # a zero-length wait adds no point-time the moves lack
-                # pieces of b ending before at0 - spacing are too early for this and later i
-                while k0 < b_hi:
-                    jb = sb + (k0 >> 1)
-                    end = arrive[jb + 1] if k0 & 1 else depart[jb]
-                    if end >= at0 - spacing:
-                        break
-                    k0 += 1
-                for k in range(k0, b_hi):
-                    jb = sb + (k >> 1)
-                    jb2 = jb + (k & 1)
-                    bt0 = depart[jb] if k & 1 else arrive[jb]
-                    if bt0 > at1 + spacing:
-                        break
-                    bt1 = arrive[jb2] if k & 1 else depart[jb]
-                    if bt1 <= bt0 and not k & 1:
-                        continue
-                    g, _, _ = piece_gap(
-                        x[j],
-                        y[j],
-                        x[j2],
-                        y[j2],
-                        at0,
-                        at1,
-                        x[jb],
-                        y[jb],
-                        x[jb2],
-                        y[jb2],
-                        bt0,
-                        bt1,
-                        exs,
-                    )
-                    if g < spacing - EPS_S:
-                        return False
-    return True
+    pc = np.empty((2 * x.shape[0] + 1, PIECE_COLS))
+    pstart = np.empty(start.shape[0], np.int64)
+    cursor = np.empty(start.shape[0], np.int64)
+    fill_pieces(x, y, arrive, depart, start, pc, pstart)
+    return pieces_ok(pc, pstart, cursor, spacing, (ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1]))
 
 
 @njit(cache=True, nogil=True)
@@ -467,6 +539,134 @@ def spacing_conflicts(
 
 
 @njit(cache=True, nogil=True)
+def route_adjacency(
+    route_pos: np.ndarray, route_s: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Each node's neighbours along the routes, for :func:`correlate`: entries
+    ``ptr[u]:ptr[u + 1]`` are ``(nb, r, s_u, s_nb)`` — node ``nb`` follows or precedes ``u``
+    on route ``r``, at distances ``s_u`` and ``s_nb`` along it — in increasing ``r``.
+
+    A move u → v is observed on route r exactly when some entry of u has ``nb == v`` and that
+    ``r`` (CONTRACT §3: consecutive waypoints that are consecutive nodes of the route); a node
+    lies on few routes, so the scan is short where a test of every route was not.
+    """
+    n_routes, n_nodes = route_pos.shape
+    inv = np.full((n_routes, route_s.shape[1] + 1), -1, np.int64)
+    deg = np.zeros(n_nodes + 1, np.int64)
+    for r in range(n_routes):
+        for u in range(n_nodes):
+            p = route_pos[r, u]
+            if p >= 0:
+                inv[r, p] = u
+    for r in range(n_routes):
+        for u in range(n_nodes):
+            p = route_pos[r, u]
+            if p >= 0:
+                deg[u + 1] += (p > 0) + (inv[r, p + 1] >= 0)
+    ptr = np.cumsum(deg)
+    fill = ptr[:-1].copy()
+    nb = np.empty(ptr[-1], np.int64)
+    rr = np.empty(ptr[-1], np.int64)
+    su = np.empty(ptr[-1])
+    sv = np.empty(ptr[-1])
+    for u in range(n_nodes):
+        for r in range(n_routes):
+            p = route_pos[r, u]
+            if p < 0:
+                continue
+            for q in (p - 1, p + 1):
+                if q < 0 or inv[r, q] < 0:
+                    continue
+                k = fill[u]
+                nb[k] = inv[r, q]
+                rr[k] = r
+                su[k] = route_s[r, p]
+                sv[k] = route_s[r, q]
+                fill[u] += 1
+    return ptr, nb, rr, su, sv
+
+
+@njit(cache=True, nogil=True, inline="always")
+def correlate(
+    node: np.ndarray,
+    arrive: np.ndarray,
+    depart: np.ndarray,
+    start: np.ndarray,
+    ptr: np.ndarray,
+    nb: np.ndarray,
+    rr: np.ndarray,
+    su: np.ndarray,
+    sv: np.ndarray,
+    route_len: np.ndarray,
+    obs_s: np.ndarray,
+    obs_t: np.ndarray,
+    cnt: np.ndarray,
+    rho: np.ndarray,
+) -> float:
+    """Eq. 3.1 on buffers the caller owns (the planner's hot loop allocates nothing): the
+    routes from :func:`route_adjacency`; ``obs_s``, ``obs_t`` (R, ≥ 2 × waypoints) and ``cnt``
+    (R,) receive each route's observations in order; ``rho`` receives ρ_r. Returns the total of
+    :func:`route_correlations`.
+
+    Observations are first sorted into their routes, then each route's sums run in local
+    variables, shifted by the route's first observation (which keeps the variance exact when
+    all values are equal)."""
+    n_routes = route_len.shape[0]
+    for r in range(n_routes):
+        cnt[r] = 0
+    n_agents = start.shape[0] - 1
+    for a in range(n_agents):
+        for i in range(start[a], start[a + 1] - 1):
+            u = node[i]
+            v = node[i + 1]
+            for q in range(ptr[u], ptr[u + 1]):
+                if nb[q] != v:
+                    continue
+                r = rr[q]
+                c = cnt[r]
+                obs_s[r, c] = su[q]
+                obs_t[r, c] = depart[i]
+                obs_s[r, c + 1] = sv[q]
+                obs_t[r, c + 1] = arrive[i + 1]
+                cnt[r] = c + 2
+    num = 0.0
+    den = 0.0
+    for r in range(n_routes):
+        rho[r] = np.nan
+        m = cnt[r]
+        if m < 2:
+            continue
+        ks = obs_s[r, 0]
+        kt = obs_t[r, 0]
+        ss = 0.0
+        st = 0.0
+        sss = 0.0
+        stt = 0.0
+        sst = 0.0
+        for c in range(m):
+            ds = obs_s[r, c] - ks
+            dt = obs_t[r, c] - kt
+            ss += ds
+            st += dt
+            sss += ds * ds
+            stt += dt * dt
+            sst += ds * dt
+        vs = sss - ss * ss / m
+        vt = stt - st * st / m
+        # relative thresholds: cancellation leaves ~1e-16 of the raw sums when values coincide
+        if vs <= 1e-12 * (sss + 1e-300) or vt <= 1e-12 * (stt + 1e-300):
+            continue
+        value = (sst - ss * st / m) / math.sqrt(vs * vt)
+        value = min(1.0, max(-1.0, value))
+        rho[r] = value
+        num += route_len[r] * abs(value)
+        den += route_len[r]
+    if den == 0.0:
+        return 1.0
+    return num / den
+
+
+@njit(cache=True, nogil=True)
 def route_correlations(
     node: np.ndarray,
     arrive: np.ndarray,
@@ -493,65 +693,16 @@ def route_correlations(
         ``total`` = Σ L_r |ρ_r| / Σ L_r over qualifying routes (1.0 when none qualifies);
         ``rho[r]`` is ρ_r, NaN where the route does not qualify.
     """
-    n_routes = route_pos.shape[0]
-    # shifted sums (shift = first observation) keep the variance exact when values are equal
-    cnt = np.zeros(n_routes, np.int64)
-    ks = np.zeros(n_routes)
-    kt = np.zeros(n_routes)
-    ss = np.zeros(n_routes)
-    st = np.zeros(n_routes)
-    sss = np.zeros(n_routes)
-    stt = np.zeros(n_routes)
-    sst = np.zeros(n_routes)
-    n_agents = start.shape[0] - 1
-    for a in range(n_agents):
-        for i in range(start[a], start[a + 1] - 1):
-            u = node[i]
-            v = node[i + 1]
-            for r in range(n_routes):
-                pu = route_pos[r, u]
-                pv = route_pos[r, v]
-                if pu < 0 or pv < 0 or abs(pu - pv) != 1:
-                    continue
-                for obs in range(2):
-                    if obs == 0:
-                        s_val = route_s[r, pu]
-                        t_val = depart[i]
-                    else:
-                        s_val = route_s[r, pv]
-                        t_val = arrive[i + 1]
-                    if cnt[r] == 0:
-                        ks[r] = s_val
-                        kt[r] = t_val
-                    ds = s_val - ks[r]
-                    dt = t_val - kt[r]
-                    cnt[r] += 1
-                    ss[r] += ds
-                    st[r] += dt
-                    sss[r] += ds * ds
-                    stt[r] += dt * dt
-                    sst[r] += ds * dt
-    rho = np.full(n_routes, np.nan)
-    num = 0.0
-    den = 0.0
-    for r in range(n_routes):
-        m = cnt[r]
-        if m < 2:
-            continue
-        vs = sss[r] - ss[r] * ss[r] / m
-        vt = stt[r] - st[r] * st[r] / m
-        # relative thresholds: cancellation leaves ~1e-16 of the raw sums when values coincide
-        if vs <= 1e-12 * (sss[r] + 1e-300) or vt <= 1e-12 * (stt[r] + 1e-300):
-            continue
-        c = sst[r] - ss[r] * st[r] / m
-        value = c / math.sqrt(vs * vt)
-        value = min(1.0, max(-1.0, value))
-        rho[r] = value
-        num += route_len[r] * abs(value)
-        den += route_len[r]
-    if den == 0.0:
-        return 1.0, rho
-    return num / den, rho
+    ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
+    n_routes = route_len.shape[0]
+    rho = np.empty(n_routes)
+    obs_s = np.empty((n_routes, 2 * node.shape[0] + 2))
+    obs_t = np.empty((n_routes, 2 * node.shape[0] + 2))
+    cnt = np.empty(n_routes, np.int64)
+    total = correlate(
+        node, arrive, depart, start, ptr, nb, rr, su, sv, route_len, obs_s, obs_t, cnt, rho
+    )
+    return total, rho
 
 
 @njit(cache=True, nogil=True)
@@ -584,10 +735,9 @@ def route_observations(
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _draw(rng: np.ndarray, values: np.ndarray, cdf: np.ndarray) -> int:
-    """A fragment length from a discrete distribution; the index is counted without branches
-    (a data-dependent branch here mispredicts half the time and dominated the kernel)."""
-    u = uniform(rng)
+def _draw(u: float, values: np.ndarray, cdf: np.ndarray) -> int:
+    """A fragment length from a discrete distribution, for a uniform ``u``; the index is
+    counted without branches (a data-dependent branch here mispredicts half the time)."""
     idx = 0
     for k in range(cdf.shape[0] - 1):
         idx += u >= cdf[k]
@@ -638,33 +788,66 @@ def run_chunk(
     of this call's own best, starting from +inf (at most ``records.size``; later ones overwrite
     the last slot).
 
+    Every element — a fragment or an area of interest — is held as the node where it is
+    entered and the node where it is left in its forward orientation, its internal length and
+    its loiter, so that step 4 needs no branch on the kind of element. Step 5 lays out the
+    waypoints and, in the same pass, the pieces of the spacing test (:func:`fill_pieces`'s
+    rows, in its order).
+
     Returns
     -------
     (candidates, met_endurance, met_spacing, first_feasible, n_records, best_score, best_len)
         ``first_feasible`` is the 0-based index of the first feasible candidate, -1 if none;
         ``best_len`` the number of waypoints written (0 if nothing was copied).
     """
-    rng = seed_state(seed)
+    st = seed_state(seed)
+    s0, s1, s2, s3 = st[0], st[1], st[2], st[3]
     n_agents = speed.shape[0]
     n_routes = route_off.shape[0] - 1
     n_aoi = aoi_nodes.shape[0]
-    total_edges = route_nodes.shape[0] - n_routes
+    n_rn = route_nodes.shape[0]
+    total_edges = n_rn - n_routes
     max_elems = total_edges + n_aoi + 1
-    # element e: kind 0 fragment (route, a, b: node positions a < b on it), 1 area (index)
-    e_kind = np.zeros(max_elems, np.int64)
-    e_route = np.zeros(max_elems, np.int64)
+    # the nodes an element passes: its route's nodes for a fragment, one node for an area
+    # (after the routes) and for the target (last)
+    seq = np.empty(n_rn + n_aoi + 1, np.int64)
+    seq[:n_rn] = route_nodes
+    seq[n_rn : n_rn + n_aoi] = aoi_nodes
+    seq[n_rn + n_aoi] = target
+    # element e: entered at e_n0 and left at e_n1 (forward), internal length, loiter, and its
+    # node run seq[e_base + e_a .. e_base + e_b]; areas of interest are elements 0..n_aoi-1
+    e_n0 = np.zeros(max_elems, np.int64)
+    e_n1 = np.zeros(max_elems, np.int64)
+    e_len = np.zeros(max_elems)
+    e_wait = np.zeros(max_elems)
+    e_base = np.zeros(max_elems, np.int64)
     e_a = np.zeros(max_elems, np.int64)
     e_b = np.zeros(max_elems, np.int64)
     e_flip = np.zeros(max_elems, np.bool_)
+    for v in range(n_aoi):
+        e_n0[v] = aoi_nodes[v]
+        e_n1[v] = aoi_nodes[v]
+        e_wait[v] = aoi_loiter[v]
+        e_base[v] = n_rn + v
     lists = np.zeros((n_agents, max_elems), np.int64)
     a_len = np.zeros(n_agents, np.int64)
-    max_wp = route_nodes.shape[0] + 2 * max_elems + 2 * n_agents + 2
+    max_wp = n_rn + 2 * max_elems + 2 * n_agents + 2
     w_node = np.zeros(max_wp, np.int64)
     w_x = np.zeros(max_wp)
     w_y = np.zeros(max_wp)
     w_arr = np.zeros(max_wp)
     w_dep = np.zeros(max_wp)
     w_start = np.zeros(n_agents + 1, np.int64)
+    pc = np.zeros((2 * max_wp + 1, PIECE_COLS))
+    pstart = np.zeros(n_agents + 1, np.int64)
+    cursor = np.zeros(n_agents + 1, np.int64)
+    exs = (ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1])
+    need_pieces = spacing > 0.0
+    ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
+    obs_s = np.zeros((route_len.shape[0], 2 * max_wp))
+    obs_t = np.zeros((route_len.shape[0], 2 * max_wp))
+    cnt = np.zeros(route_len.shape[0], np.int64)
+    rho = np.zeros(route_len.shape[0])
 
     met_end = 0
     met_spc = 0
@@ -674,67 +857,67 @@ def run_chunk(
     best_len = 0
     for it in range(iterations):
         # 1-2. fragments of the reference and of the selected deception routes
-        n_el = 0
+        n_el = n_aoi
         for r in range(n_routes):
             is_ref = has_reference and r == 0
-            if not is_ref and uniform(rng) >= p_n:
-                continue
-            n_edges = route_off[r + 1] - route_off[r] - 1
+            if not is_ref:
+                x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
+                if unit(x_) >= p_n:
+                    continue
+            base = route_off[r]
+            n_edges = route_off[r + 1] - base - 1
             k = 0
             while k < n_edges:
-                f = _draw(rng, ref_vals, ref_cdf) if is_ref else _draw(rng, dec_vals, dec_cdf)
+                x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
+                u01 = unit(x_)
+                f = _draw(u01, ref_vals, ref_cdf) if is_ref else _draw(u01, dec_vals, dec_cdf)
                 k2 = min(k + f, n_edges)
-                e_kind[n_el] = 0
-                e_route[n_el] = r
+                e_n0[n_el] = route_nodes[base + k]
+                e_n1[n_el] = route_nodes[base + k2]
+                e_len[n_el] = route_cum[base + k2] - route_cum[base + k]
+                e_base[n_el] = base
                 e_a[n_el] = k
                 e_b[n_el] = k2
                 n_el += 1
                 k = k2
-        for v in range(n_aoi):
-            e_kind[n_el] = 1
-            e_a[n_el] = v
-            n_el += 1
-        # 3. assignment to agents: each agent's elements in its row of `lists`
+        # 3. assignment to agents (two draws per output): each agent's elements in its row
         for q in range(n_agents):
             a_len[q] = 0
-        for e in range(n_el):
-            ag = below(rng, n_agents)
+        for e in range(0, n_el, 2):
+            x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
+            ag = below32(x_ >> _U64(32), n_agents)
             lists[ag, a_len[ag]] = e
             a_len[ag] += 1
-        # 4. per agent: forward Fisher-Yates over order[lo:hi], each element's orientation and
-        #    the running airborne time, stopping as soon as the agent is over its endurance
+            if e + 1 < n_el:
+                ag = below32(x_ & _LOW32, n_agents)
+                lists[ag, a_len[ag]] = e + 1
+                a_len[ag] += 1
+        # 4. per agent: forward Fisher-Yates over its row, each element's orientation (bit 31
+        #    of the same output) and the running airborne distance (loiters scaled by speed),
+        #    stopping as soon as the agent is over its endurance
         ok = True
         for ag in range(n_agents):
-            order = lists[ag]
-            lo = 0
             hi = a_len[ag]
-            t = 0.0
             pos = source
             sp = speed[ag]
-            limit = endurance[ag] * sp  # compare distances (loiters scaled by speed)
+            limit = endurance[ag] * sp
             d_acc = 0.0
-            for q in range(lo, hi):
-                j = q + below(rng, hi - q)
-                e = order[j]
-                order[j] = order[q]
-                order[q] = e
-                if e_kind[e] == 0:
-                    flip = uniform(rng) < 0.5
-                    e_flip[e] = flip
-                    base = route_off[e_route[e]]
-                    u = route_nodes[base + (e_b[e] if flip else e_a[e])]
-                    w = route_nodes[base + (e_a[e] if flip else e_b[e])]
-                    d_acc += dist[pos, u] + route_cum[base + e_b[e]] - route_cum[base + e_a[e]]
-                    pos = w
-                else:
-                    node = aoi_nodes[e_a[e]]
-                    d_acc += dist[pos, node] + aoi_loiter[e_a[e]] * sp
-                    pos = node
+            for q in range(hi):
+                x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
+                j = q + below32(x_ >> _U64(32), hi - q)
+                e = lists[ag, j]
+                lists[ag, j] = lists[ag, q]
+                lists[ag, q] = e
+                flip = ((x_ >> _U64(31)) & _U64(1)) == _U64(1)
+                e_flip[e] = flip
+                u = e_n1[e] if flip else e_n0[e]
+                w = e_n0[e] if flip else e_n1[e]
+                d_acc += dist[pos, u] + e_len[e] + e_wait[e] * sp
+                pos = w
                 if d_acc > limit:
                     break
-            t = (d_acc + dist[pos, target]) / sp
             # stricter than the checker by its 1e-6 s slack
-            if d_acc > limit or t > endurance[ag]:
+            if d_acc > limit or (d_acc + dist[pos, target]) / sp > endurance[ag]:
                 ok = False
                 break
         if not ok:
@@ -746,54 +929,45 @@ def run_chunk(
             w_start[ag] = m
             sp = speed[ag]
             w_node[m] = source
+            w_x[m] = xy[source, 0]
+            w_y[m] = xy[source, 1]
             w_arr[m] = 0.0
             w_dep[m] = 0.0
             m += 1
             t = 0.0
             for q in range(a_len[ag] + 1):
-                if q == a_len[ag]:
-                    kind = 2  # the flight to the target
+                if q == a_len[ag]:  # the flight to the target
+                    base, p0, dp, count, wait = n_rn + n_aoi, 0, 1, 1, 0.0
                 else:
                     e = lists[ag, q]
-                    kind = e_kind[e]
-                if kind == 0:
-                    base = route_off[e_route[e]]
-                    steps = e_b[e] - e_a[e]
-                    for s_ in range(steps + 1):
-                        p = e_b[e] - s_ if e_flip[e] else e_a[e] + s_
-                        node = route_nodes[base + p]
-                        prev = w_node[m - 1]
-                        if node == prev:
-                            continue
-                        t += dist[prev, node] / sp
-                        w_node[m] = node
-                        w_arr[m] = t
-                        w_dep[m] = t
-                        m += 1
-                else:
-                    node = target if kind == 2 else aoi_nodes[e_a[e]]
-                    wait = 0.0 if kind == 2 else aoi_loiter[e_a[e]]
+                    base, count, wait = e_base[e], e_b[e] - e_a[e] + 1, e_wait[e]
+                    p0, dp = (e_b[e], -1) if e_flip[e] else (e_a[e], 1)
+                for c in range(count):
+                    node = seq[base + p0 + c * dp]
                     prev = w_node[m - 1]
-                    if node != prev:
-                        t += dist[prev, node] / sp
-                        w_node[m] = node
-                        w_arr[m] = t
-                        w_dep[m] = t
-                        m += 1
-                    t += wait
-                    w_dep[m - 1] = t
+                    if node == prev:
+                        continue
+                    t += dist[prev, node] / sp
+                    w_node[m] = node
+                    w_x[m] = xy[node, 0]
+                    w_y[m] = xy[node, 1]
+                    w_arr[m] = t
+                    w_dep[m] = t
+                    m += 1
+                t += wait
+                w_dep[m - 1] = t
         w_start[n_agents] = m
-        for q in range(m):
-            w_x[q] = xy[w_node[q], 0]
-            w_y[q] = xy[w_node[q], 1]
-        if not spacing_ok(w_x[:m], w_y[:m], w_arr[:m], w_dep[:m], w_start, spacing, ex):
-            continue
+        # the spacing test of CONTRACT §2 (the same functions as spacing_ok)
+        if need_pieces:
+            fill_pieces(w_x, w_y, w_arr, w_dep, w_start, pc, pstart)
+            if not pieces_ok(pc, pstart, cursor, spacing, exs):
+                continue
         met_spc += 1
         if first < 0:
             first = it
         # 6. eq. 3.1 score; keep the lowest
-        score, _ = route_correlations(
-            w_node[:m], w_arr[:m], w_dep[:m], w_start, route_pos, route_s, route_len
+        score = correlate(
+            w_node, w_arr, w_dep, w_start, ptr, nb, rr, su, sv, route_len, obs_s, obs_t, cnt, rho
         )
         if score < chunk_best:
             chunk_best = score
