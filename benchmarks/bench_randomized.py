@@ -89,7 +89,8 @@ def main() -> None:
     print("| measure | value |\n|---|---|")
     print(f"| kernel, 1 worker | {rate1:,.0f} candidates/s |")
     print(
-        f"| kernel, {cores} workers | {rate_all:,.0f} candidates/s ({rate_all / cores:,.0f} per core) |"
+        f"| kernel, {cores} workers | {rate_all:,.0f} candidates/s "
+        f"({rate_all / cores:,.0f} per core) |"
     )
     print(f"| pure-Python oracle, 1 core | {rate_or:,.0f} candidates/s |")
     print(f"| kernel / oracle, per core | {rate1 / rate_or:,.0f}x |")

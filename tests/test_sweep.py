@@ -3,6 +3,7 @@ resume after a real SIGKILL, and the analysis tables."""
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import signal
@@ -17,6 +18,7 @@ import pytest
 
 from feint.analysis import analyze, correlation_table
 from feint.errors import FeintError
+from feint.scenario import load_scenario
 from feint.sweep import (
     ResultStore,
     execution_seed,
@@ -101,8 +103,18 @@ def test_local_sweep_and_analysis(tmp_path: Path) -> None:
     with pytest.raises(FeintError, match="already holds results"):
         run_sweep(spec, out, workers=2)
     assert run_sweep(spec, out, workers=2, resume=True)["ran"] == 0
-    found = analyze(df, tmp_path / "tables")
+    sc = load_scenario(spec.scenario)
+    found = analyze(df, tmp_path / "tables", scenario=sc)
     assert (tmp_path / "tables" / "table-4-2.md").exists()
+    # per t_v: T1/T2 and one agent's L(p_r)/v + |V_A| t_v, by hand from the scenario
+    assert set(found["by_loiter"]) == {"120"}
+    ref = (
+        sum(math.dist(sc.nodes[u], sc.nodes[v]) for u, v in sc.reference_edges) / sc.agents[0].speed
+    )
+    for tv, v in found["by_loiter"].items():
+        bound = ref + len(sc.areas_of_interest) * float(tv)
+        assert v["one_agent_bound"] == pytest.approx(bound)
+    assert "one agent's L(p_r)/v" in (tmp_path / "tables" / "README.md").read_text()
     assert (tmp_path / "tables" / "convergence-pn.png").exists()
     assert set(found["convergence_by_T_max"]) == {3000.0, 4800.0}
     table = correlation_table(df)

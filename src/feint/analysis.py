@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from feint.scenario import Scenario
 from feint.sweep import FACTORS
 
 DATA = [
@@ -82,22 +83,53 @@ def subsets(df: pd.DataFrame) -> list[tuple[str, str, pd.DataFrame]]:
     return out
 
 
-def findings(df: pd.DataFrame) -> dict[str, Any]:
-    """T1: the largest T_max that never converges; T2: the smallest that always does."""
+def _t1_t2(df: pd.DataFrame) -> tuple[float | None, float | None, dict[float, float]]:
+    rate = df.groupby("endurance")["converged"].mean()
+    never = [float(t) for t, r in rate.items() if r == 0]
+    always = [float(t) for t, r in rate.items() if r == 1]
+    return (
+        max(never) if never else None,
+        min(always) if always else None,
+        {float(t): float(r) for t, r in rate.items()},
+    )
+
+
+def one_agent_bound(scenario: Scenario, loiter: float) -> float:
+    """The thesis's reading of T1 (§4.1, observation 1): the time for one agent to fly all of
+    p_r and loiter at every area of interest, L(p_r) / v + |V_A| · t_v — a lower bound on
+    one agent's mission (the flights between them come on top)."""
+    nodes = scenario.nodes
+    length = sum(
+        float(np.hypot(nodes[u][0] - nodes[v][0], nodes[u][1] - nodes[v][1]))
+        for u, v in scenario.reference_edges
+    )
+    return length / scenario.agents[0].speed + len(scenario.areas_of_interest) * loiter
+
+
+def findings(df: pd.DataFrame, scenario: Scenario | None = None) -> dict[str, Any]:
+    """T1: the largest T_max that never converges; T2: the smallest that always does — over
+    all executions and for each loiter time t_v (observation 3 of §4.1 makes t_v the factor
+    that moves them), beside :func:`one_agent_bound` when the scenario is given."""
     if "endurance" not in df.columns:
         return {}
-    rate = df.groupby("endurance")["converged"].mean()
-    never = [t for t, r in rate.items() if r == 0]
-    always = [t for t, r in rate.items() if r == 1]
-    return {
-        "convergence_by_T_max": {float(t): float(r) for t, r in rate.items()},
-        "T1": float(max(never)) if never else None,
-        "T2": float(min(always)) if always else None,
-    }
+    t1, t2, rate = _t1_t2(df)
+    out: dict[str, Any] = {"convergence_by_T_max": rate, "T1": t1, "T2": t2}
+    if "loiter" in df.columns:
+        by: dict[str, Any] = {}
+        for tv, grp in df.groupby("loiter"):
+            a, b, _ = _t1_t2(grp)
+            by[f"{float(tv):g}"] = {"T1": a, "T2": b}
+            if scenario is not None:
+                by[f"{float(tv):g}"]["one_agent_bound"] = one_agent_bound(scenario, float(tv))
+        out["by_loiter"] = by
+    return out
 
 
 def analyze(
-    df: pd.DataFrame, out: str | Path, exact: dict[str, Any] | None = None
+    df: pd.DataFrame,
+    out: str | Path,
+    exact: dict[str, Any] | None = None,
+    scenario: Scenario | None = None,
 ) -> dict[str, Any]:
     """Write Tables 4.2–4.7 (Markdown and CSV), convergence plots and the findings."""
     import matplotlib
@@ -137,7 +169,7 @@ def analyze(
         fig.tight_layout()
         fig.savefig(d / f"{stem}.png", dpi=90)
         plt.close(fig)
-    found = findings(df)
+    found = findings(df, scenario)
     if exact:
         found["exact"] = exact
         if found.get("T1") is not None and exact.get("agents"):
@@ -146,6 +178,10 @@ def analyze(
     summary = ["## Findings", ""]
     summary.append(f"- T1 (largest T_max that never converges): {found.get('T1')}")
     summary.append(f"- T2 (smallest T_max that always converges): {found.get('T2')}")
+    for tv, v in found.get("by_loiter", {}).items():
+        bound = v.get("one_agent_bound")
+        extra = f"; one agent's L(p_r)/v + |V_A| t_v = {bound:.0f} s" if bound is not None else ""
+        summary.append(f"- t_v = {tv} s: T1 = {v['T1']}, T2 = {v['T2']}{extra}")
     if exact:
         summary.append(
             f"- Problem 1 (min–max airborne time, {exact.get('status')}): "

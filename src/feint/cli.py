@@ -360,7 +360,11 @@ def sweep_cmd(
     default=None,
     help="Also solve Problem 1 (milp, time) on the sweep's scenario for the findings.",
 )
-@click.option("--scenario", default=None, help="Scenario for the exact minimum (bundled name).")
+@click.option(
+    "--scenario",
+    default=None,
+    help="The sweep's scenario: one-agent bounds per t_v, and the exact minimum.",
+)
 def analyze_cmd(
     results: str, out: str, exact_time_limit: float | None, scenario: str | None
 ) -> None:
@@ -370,12 +374,12 @@ def analyze_cmd(
 
     df = ResultStore(results).read()
     exact = None
+    sc = load_scenario(scenario) if scenario is not None else None
     if exact_time_limit is not None:
-        if scenario is None:
+        if sc is None:
             raise FeintError("--scenario", "needed with --exact-time-limit")
         from feint.solvers.exact import solve_milp
 
-        sc = load_scenario(scenario)
         res = solve_milp(sc, objective="time", time_limit=exact_time_limit)
         exact = {
             "status": res.status,
@@ -383,7 +387,7 @@ def analyze_cmd(
             "bound": res.solver.get("bound"),
             "agents": len(sc.agents),
         }
-    found = analyze(df, out, exact)
+    found = analyze(df, out, exact, sc)
     _err.print(
         f"{len(df):,} executions analysed; T1 = {found.get('T1')}, T2 = "
         f"{found.get('T2')}; tables in {out}"
