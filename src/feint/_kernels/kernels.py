@@ -715,22 +715,19 @@ def route_observations(
     route_s: np.ndarray,
 ) -> list[tuple[int, int, float, float]]:
     """The observations of CONTRACT §3 as a list ``(route, agent, s, t)``, for plots: the same
-    rule as :func:`route_correlations` (which only accumulates sums, to stay allocation-free in
-    the planner's hot loop); a test checks that the two agree."""
+    rule and the same order as :func:`correlate` (through :func:`route_adjacency`), which only
+    sorts them into buffers, to stay allocation-free in the planner's hot loop; a test checks
+    that the two agree."""
+    ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
     out = [(0, 0, 0.0, 0.0)]
     out.pop()
-    n_routes = route_pos.shape[0]
     for a in range(start.shape[0] - 1):
         for i in range(start[a], start[a + 1] - 1):
-            u = node[i]
             v = node[i + 1]
-            for r in range(n_routes):
-                pu = route_pos[r, u]
-                pv = route_pos[r, v]
-                if pu < 0 or pv < 0 or abs(pu - pv) != 1:
-                    continue
-                out.append((r, a, route_s[r, pu], depart[i]))
-                out.append((r, a, route_s[r, pv], arrive[i + 1]))
+            for q in range(ptr[node[i]], ptr[node[i] + 1]):
+                if nb[q] == v:
+                    out.append((rr[q], a, su[q], depart[i]))
+                    out.append((rr[q], a, sv[q], arrive[i + 1]))
     return out
 
 
@@ -791,8 +788,7 @@ def run_chunk(
     Every element — a fragment or an area of interest — is held as the node where it is
     entered and the node where it is left in its forward orientation, its internal length and
     its loiter, so that step 4 needs no branch on the kind of element. Step 5 lays out the
-    waypoints and, in the same pass, the pieces of the spacing test (:func:`fill_pieces`'s
-    rows, in its order).
+    waypoints, then runs :func:`fill_pieces` and :func:`pieces_ok` once on the candidate.
 
     Returns
     -------
