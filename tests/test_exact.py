@@ -86,6 +86,19 @@ def test_time_objective_is_airborne_time_before_spacing() -> None:
     assert res.plan.metrics["max_flight_time"] == pytest.approx(res.solver["objective"])
 
 
+def test_thread_counts_may_change_between_solves(cross: Scenario) -> None:
+    """HiGHS sizes one thread scheduler per process at its first solve; a later run asking for
+    another thread count (``--workers 1`` after a default run, as in a notebook or a test
+    session) used to stop with status unknown and no plan. Every run here proves the optimum,
+    lazy cuts (LP rounds first, then the MIP) included."""
+    values = []
+    for workers in (None, 1, 2, 1):
+        res = solve_milp(cross, objective="time", subtours="cuts", time_limit=30, workers=workers)
+        assert res.status == "optimal", (workers, res.solver)
+        values.append(res.solver["objective"])
+    assert max(values) - min(values) < 1e-6
+
+
 def test_subtours_none_reproduces_fig_2_19() -> None:
     """Without subtour elimination the cost optimum of charles-river holds cycles detached from
     the routes, along the deception routes: the thesis's trivial cycles, there because their

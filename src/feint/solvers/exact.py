@@ -284,6 +284,19 @@ def _start_arcs(
     return [a for w in (start[0] if start else []) for a in itertools.pairwise(w)]
 
 
+def _highs_threads(workers: int | None) -> int | None:
+    """The ``threads`` option for every HiGHS solve of one run. HiGHS keeps one thread
+    scheduler per process, sized by the first solve; a later solve asking for another size
+    fails ("the scheduler has already been initialized"), so an explicit thread count resets
+    it first (no other solve runs in this process meanwhile: the sweep uses processes)."""
+    if workers is None:
+        return None
+    import highspy
+
+    highspy.Highs.resetThreadScheduler(False)
+    return workers
+
+
 def _termination(tc: TerminationCondition) -> str:
     names: dict[TerminationCondition, str] = {
         TerminationCondition.convergenceCriteriaSatisfied: "optimal",
@@ -322,6 +335,7 @@ def solve_milp(
     d = routing_data(scenario, g, _start_arcs(start))
     m = build_routing_model(d, objective, subtours)
     solver = Highs()
+    threads = _highs_threads(workers)
     info: dict[str, Any] = {
         "objective_kind": objective,
         "subtours": subtours,
@@ -344,6 +358,7 @@ def solve_milp(
                 time_limit=remaining(),
                 load_solutions=False,
                 raise_exception_on_nonoptimal_result=False,
+                threads=threads,
             )
             if res.termination_condition != TerminationCondition.convergenceCriteriaSatisfied:
                 break
@@ -373,7 +388,7 @@ def solve_milp(
             rel_gap=gap,
             load_solutions=False,
             raise_exception_on_nonoptimal_result=False,
-            threads=workers,
+            threads=threads,
         )
         info["cut_rounds"] += 1
         termination = _termination(res.termination_condition)
