@@ -226,9 +226,26 @@ def piece_offsets(
     day = ay1 - ay0
     dbx = bx1 - bx0
     dby = by1 - by0
-    la = math.sqrt(dax * dax + day * day)
-    lb = math.sqrt(dbx * dbx + dby * dby)
+    # most pairs whose boxes meet share no point: one segment lies wholly on one side of the
+    # other's line, by more than 2 EPS_M (sqrt-free, in squares). Every pair rejected here is
+    # rejected by the exact tests below, which allow EPS_M: b's ends off a's line fail the
+    # collinearity test (parallel) or put b's parameter μ out of range (crossing); a's ends off
+    # b's line put λ out of range, used only where the lines surely cross (twice the angle)
+    laa = dax * dax + day * day
+    lbb = dbx * dbx + dby * dby
+    far = 4.0 * EPS_M * EPS_M
+    s0 = dax * (by0 - ay0) - day * (bx0 - ax0)  # b's ends against a's line, times |a|
+    s1 = dax * (by1 - ay0) - day * (bx1 - ax0)
+    if (s0 > 0.0) == (s1 > 0.0) and s0 * s0 > far * laa and s1 * s1 > far * laa:
+        return nan, nan, nan, nan, nan, nan
     cross = dax * dby - day * dbx
+    if cross * cross > 4e-18 * laa * lbb:
+        r0 = dbx * (ay0 - by0) - dby * (ax0 - bx0)  # a's ends against b's line, times |b|
+        r1 = dbx * (ay1 - by0) - dby * (ax1 - bx0)
+        if (r0 > 0.0) == (r1 > 0.0) and r0 * r0 > far * lbb and r1 * r1 > far * lbb:
+            return nan, nan, nan, nan, nan, nan
+    la = math.sqrt(laa)
+    lb = math.sqrt(lbb)
     wx = bx0 - ax0
     wy = by0 - ay0
     if abs(cross) > 1e-9 * la * lb:
@@ -731,16 +748,6 @@ def route_observations(
     return out
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _draw(u: float, values: np.ndarray, cdf: np.ndarray) -> int:
-    """A fragment length from a discrete distribution, for a uniform ``u``; the index is
-    counted without branches (a data-dependent branch here mispredicts half the time)."""
-    idx = 0
-    for k in range(cdf.shape[0] - 1):
-        idx += u >= cdf[k]
-    return int(values[idx])
-
-
 @njit(cache=True, nogil=True)
 def run_chunk(
     seed: int,
@@ -785,10 +792,13 @@ def run_chunk(
     of this call's own best, starting from +inf (at most ``records.size``; later ones overwrite
     the last slot).
 
-    Every element — a fragment or an area of interest — is held as the node where it is
-    entered and the node where it is left in its forward orientation, its internal length and
-    its loiter, so that step 4 needs no branch on the kind of element. Step 5 lays out the
-    waypoints, then runs :func:`fill_pieces` and :func:`pieces_ok` once on the candidate.
+    Every element — a fragment or an area of interest — is held as the first and last index
+    of its run of nodes in ``seq`` (the routes' nodes, then the areas', then the target), so
+    that drawing it costs two stores and steps 4-5 need no branch on the kind of element:
+    its entry and exit nodes, internal length and loiter are read through the two indices.
+    Each fragment takes one random output: its length from the high half, its agent from the
+    low half. Step 5 lays out the waypoints, then runs :func:`fill_pieces` and
+    :func:`pieces_ok` once on the candidate.
 
     Returns
     -------
@@ -810,21 +820,23 @@ def run_chunk(
     seq[:n_rn] = route_nodes
     seq[n_rn : n_rn + n_aoi] = aoi_nodes
     seq[n_rn + n_aoi] = target
-    # element e: entered at e_n0 and left at e_n1 (forward), internal length, loiter, and its
-    # node run seq[e_base + e_a .. e_base + e_b]; areas of interest are elements 0..n_aoi-1
-    e_n0 = np.zeros(max_elems, np.int64)
-    e_n1 = np.zeros(max_elems, np.int64)
-    e_len = np.zeros(max_elems)
-    e_wait = np.zeros(max_elems)
-    e_base = np.zeros(max_elems, np.int64)
-    e_a = np.zeros(max_elems, np.int64)
-    e_b = np.zeros(max_elems, np.int64)
+    # per seq index: distance along its route (0 for an area) and loiter (0 on a route)
+    seq_cum = np.zeros(n_rn + n_aoi + 1)
+    seq_cum[:n_rn] = route_cum
+    seq_wait = np.zeros(n_rn + n_aoi + 1)
+    seq_wait[n_rn : n_rn + n_aoi] = aoi_loiter
+    # element e passes the nodes seq[e_g0[e] .. e_g1[e]] (forward); its internal length is
+    # seq_cum[e_g1] - seq_cum[e_g0], its loiter seq_wait[e_g0]; the areas of interest are
+    # elements 0..n_aoi-1. Two indices per element keep the generation loop to two stores.
+    e_g0 = np.zeros(max_elems, np.int64)
+    e_g1 = np.zeros(max_elems, np.int64)
     e_flip = np.zeros(max_elems, np.bool_)
     for v in range(n_aoi):
-        e_n0[v] = aoi_nodes[v]
-        e_n1[v] = aoi_nodes[v]
-        e_wait[v] = aoi_loiter[v]
-        e_base[v] = n_rn + v
+        e_g0[v] = n_rn + v
+        e_g1[v] = n_rn + v
+    # fragment lengths drawn by comparing 32 random bits with the CDF scaled to 2^32
+    ref_thr = np.ceil(ref_cdf[:-1] * 4294967296.0).astype(np.int64)
+    dec_thr = np.ceil(dec_cdf[:-1] * 4294967296.0).astype(np.int64)
     lists = np.zeros((n_agents, max_elems), np.int64)
     a_len = np.zeros(n_agents, np.int64)
     max_wp = n_rn + 2 * max_elems + 2 * n_agents + 2
@@ -852,7 +864,21 @@ def run_chunk(
     chunk_best = np.inf
     best_len = 0
     for it in range(iterations):
-        # 1-2. fragments of the reference and of the selected deception routes
+        # 1-3. the areas of interest (two assignment draws per output), then the fragments of
+        #    the reference and of the selected deception routes, each assigned to an agent as
+        #    it is drawn (its length from the high half of one output, its agent from the low
+        #    half): each agent's elements in its row
+        for q in range(n_agents):
+            a_len[q] = 0
+        for e in range(0, n_aoi, 2):
+            x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
+            ag = below32(x_ >> _U64(32), n_agents)
+            lists[ag, a_len[ag]] = e
+            a_len[ag] += 1
+            if e + 1 < n_aoi:
+                ag = below32(x_ & _LOW32, n_agents)
+                lists[ag, a_len[ag]] = e + 1
+                a_len[ag] += 1
         n_el = n_aoi
         for r in range(n_routes):
             is_ref = has_reference and r == 0
@@ -860,34 +886,25 @@ def run_chunk(
                 x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
                 if unit(x_) >= p_n:
                     continue
+            vals = ref_vals if is_ref else dec_vals
+            thr = ref_thr if is_ref else dec_thr
             base = route_off[r]
             n_edges = route_off[r + 1] - base - 1
             k = 0
             while k < n_edges:
                 x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
-                u01 = unit(x_)
-                f = _draw(u01, ref_vals, ref_cdf) if is_ref else _draw(u01, dec_vals, dec_cdf)
-                k2 = min(k + f, n_edges)
-                e_n0[n_el] = route_nodes[base + k]
-                e_n1[n_el] = route_nodes[base + k2]
-                e_len[n_el] = route_cum[base + k2] - route_cum[base + k]
-                e_base[n_el] = base
-                e_a[n_el] = k
-                e_b[n_el] = k2
+                hi32 = np.int64(x_ >> _U64(32))
+                idx = 0
+                for c in range(thr.shape[0]):  # branch-free: a data-dependent branch here
+                    idx += hi32 >= thr[c]  # mispredicts half the time
+                k2 = min(k + vals[idx], n_edges)
+                e_g0[n_el] = base + k
+                e_g1[n_el] = base + k2
+                ag = below32(x_ & _LOW32, n_agents)
+                lists[ag, a_len[ag]] = n_el
+                a_len[ag] += 1
                 n_el += 1
                 k = k2
-        # 3. assignment to agents (two draws per output): each agent's elements in its row
-        for q in range(n_agents):
-            a_len[q] = 0
-        for e in range(0, n_el, 2):
-            x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
-            ag = below32(x_ >> _U64(32), n_agents)
-            lists[ag, a_len[ag]] = e
-            a_len[ag] += 1
-            if e + 1 < n_el:
-                ag = below32(x_ & _LOW32, n_agents)
-                lists[ag, a_len[ag]] = e + 1
-                a_len[ag] += 1
         # 4. per agent: forward Fisher-Yates over its row, each element's orientation (bit 31
         #    of the same output) and the running airborne distance (loiters scaled by speed),
         #    stopping as soon as the agent is over its endurance
@@ -906,9 +923,11 @@ def run_chunk(
                 lists[ag, q] = e
                 flip = ((x_ >> _U64(31)) & _U64(1)) == _U64(1)
                 e_flip[e] = flip
-                u = e_n1[e] if flip else e_n0[e]
-                w = e_n0[e] if flip else e_n1[e]
-                d_acc += dist[pos, u] + e_len[e] + e_wait[e] * sp
+                g0 = e_g0[e]
+                g1 = e_g1[e]
+                u = seq[g1] if flip else seq[g0]
+                w = seq[g0] if flip else seq[g1]
+                d_acc += dist[pos, u] + (seq_cum[g1] - seq_cum[g0]) + seq_wait[g0] * sp
                 pos = w
                 if d_acc > limit:
                     break
@@ -933,13 +952,15 @@ def run_chunk(
             t = 0.0
             for q in range(a_len[ag] + 1):
                 if q == a_len[ag]:  # the flight to the target
-                    base, p0, dp, count, wait = n_rn + n_aoi, 0, 1, 1, 0.0
+                    p0, dp, count, wait = n_rn + n_aoi, 1, 1, 0.0
                 else:
                     e = lists[ag, q]
-                    base, count, wait = e_base[e], e_b[e] - e_a[e] + 1, e_wait[e]
-                    p0, dp = (e_b[e], -1) if e_flip[e] else (e_a[e], 1)
+                    g0 = e_g0[e]
+                    g1 = e_g1[e]
+                    count, wait = g1 - g0 + 1, seq_wait[g0]
+                    p0, dp = (g1, -1) if e_flip[e] else (g0, 1)
                 for c in range(count):
-                    node = seq[base + p0 + c * dp]
+                    node = seq[p0 + c * dp]
                     prev = w_node[m - 1]
                     if node == prev:
                         continue
