@@ -213,3 +213,19 @@ def test_killed_sweep_resumes_without_loss(tmp_path: Path) -> None:
     assert summary["skipped"] == len(stored)
     df = store.read()
     assert sorted(df["index"]) == list(range(spec.total))
+
+
+def test_base_scenario_is_parsed_once_per_process_and_again_when_its_file_changes(
+    tmp_path: Path,
+) -> None:
+    from feint.sweep import base_scenario
+
+    path = tmp_path / "mission.yaml"
+    text = (Path(__file__).parent.parent / "scenarios" / "fig-2-13.yaml").read_text()
+    path.write_text(text)
+    first = base_scenario(str(path))
+    assert base_scenario(str(path)) is first  # cached: no second parse
+    path.write_text(text.replace("\nname: ", "\nname: renamed-", 1))
+    os.utime(path, ns=(path.stat().st_atime_ns, path.stat().st_mtime_ns + 1_000_000))
+    again = base_scenario(str(path))
+    assert again is not first and again.name == "renamed-" + first.name

@@ -23,6 +23,7 @@ the total T_c in seconds (10 × 1,350 × (0.5 + 1 + 2 + 5 + 10)), i.e. 69.4 hour
 
 from __future__ import annotations
 
+import functools
 import itertools
 import logging
 import math
@@ -205,15 +206,33 @@ def apply_factors(sc: Scenario, factors: dict[str, float]) -> Scenario:
     return replace(sc, randomized=rz)
 
 
+@functools.lru_cache(maxsize=8)
+def _parsed_scenario(ref: str, stamp: int) -> Scenario:
+    return load_scenario(ref)
+
+
+def base_scenario(ref: str) -> Scenario:
+    """The sweep's scenario, parsed once per process (and again if its file changes): parsing
+    the YAML took 0.2 s, as long as a whole batch of short executions."""
+    path = Path(ref)
+    return _parsed_scenario(ref, path.stat().st_mtime_ns if path.is_file() else 0)
+
+
 def run_batch(spec: SweepSpec, batch: Sequence[Execution]) -> list[dict[str, Any]]:
     """Run executions one after the other on one core; a top-level function, so that process
-    pools and Dask workers can run it."""
+    pools and Dask workers can run it. Consecutive executions of one grid point (its
+    repetitions) share the scenario and its graph."""
+    from feint.graph import build_graph
     from feint.solvers.randomized import solve_randomized
 
-    base = load_scenario(spec.scenario)
+    base = base_scenario(spec.scenario)
     rows = []
+    last: dict[str, float] | None = None
     for ex in batch:
-        sc = apply_factors(base, ex.factors)
+        if ex.factors != last:
+            sc = apply_factors(base, ex.factors)
+            graph = build_graph(sc)
+            last = ex.factors
         rz = sc.randomized
         t_c = rz.budget_seconds
         if rz.budget_iterations is not None:
@@ -224,7 +243,7 @@ def run_batch(spec: SweepSpec, batch: Sequence[Execution]) -> list[dict[str, Any
             kw = {"time_limit": t_c or 10.0}
         seed = execution_seed(spec, ex.index)
         t0 = time.perf_counter()
-        res = solve_randomized(sc, seed=seed, workers=1, **kw)
+        res = solve_randomized(sc, seed=seed, workers=1, graph=graph, **kw)
         wall = time.perf_counter() - t0
         c = res.counters
         rows.append(
