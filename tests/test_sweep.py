@@ -229,3 +229,43 @@ def test_base_scenario_is_parsed_once_per_process_and_again_when_its_file_change
     os.utime(path, ns=(path.stat().st_atime_ns, path.stat().st_mtime_ns + 1_000_000))
     again = base_scenario(str(path))
     assert again is not first and again.name == "renamed-" + first.name
+
+
+def test_resume_refuses_rows_of_another_stream_or_spec(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Every part records the random stream and the spec that drew it; --resume into results
+    of another stream, another grid or an older feint stops with exit 2 before running."""
+    import dataclasses
+
+    import pyarrow.parquet as pq
+
+    from feint.cli import main
+    from feint.solvers.randomized import STREAM
+    from feint.sweep import provenance
+
+    spec = load_sweep(QUICK)
+    out = tmp_path / "res"
+    run_sweep(spec, out, workers=1)
+    store = ResultStore(out)
+    assert set(map(str, store.provenances().values())) == {str(provenance(spec))}
+    assert provenance(spec)["stream"] == STREAM
+    assert run_sweep(spec, out, workers=1, resume=True)["ran"] == 0
+    other = dataclasses.replace(spec, seed=spec.seed + 1)
+    assert provenance(other)["spec"] != provenance(spec)["spec"]
+    assert provenance(dataclasses.replace(spec, batch=spec.batch + 1)) == provenance(spec)
+    with pytest.raises(FeintError, match=r"--resume.*for spec") as err:
+        run_sweep(other, out, workers=1, resume=True)
+    assert err.value.field == "--resume"
+    # a part from an older feint (no provenance): refused, named, nothing written
+    first = store.parts()[0]
+    pq.write_table(pq.read_table(first).replace_schema_metadata({}), first)
+    before = sorted(p.name for p in out.iterdir())
+    with pytest.raises(SystemExit) as info:
+        main(["sweep", str(QUICK), "-o", str(out), "--resume", "--workers", "1"])
+    err_text = capsys.readouterr().err
+    lines = err_text.strip().splitlines()  # the sweep's header line, then the error
+    assert info.value.code == 2 and len(lines) == 2
+    assert lines[-1].startswith("feint: error: --resume: ")
+    assert "without provenance" in lines[-1]
+    assert sorted(p.name for p in out.iterdir()) == before

@@ -24,7 +24,9 @@ the total T_c in seconds (10 × 1,350 × (0.5 + 1 + 2 + 5 + 10)), i.e. 69.4 hour
 from __future__ import annotations
 
 import functools
+import hashlib
 import itertools
+import json
 import logging
 import math
 import os
@@ -262,11 +264,42 @@ def run_batch(spec: SweepSpec, batch: Sequence[Execution]) -> list[dict[str, Any
     return rows
 
 
+def provenance(spec: SweepSpec) -> dict[str, Any]:
+    """What a results row depends on besides its own index: the random stream of the planner
+    (:data:`feint.solvers.randomized.STREAM`) and the spec's grid, repetitions, seed and
+    budget (not its batch size). Stored with every part, so that ``--resume`` never mixes rows
+    of another stream or another grid under the same indices."""
+    from feint.solvers.randomized import STREAM
+
+    key = {
+        "scenario": spec.scenario,
+        "factors": [[n, list(v)] for n, v in spec.factors],
+        "repetitions": spec.repetitions,
+        "seed": spec.seed,
+        "rate": spec.rate,
+        "budget": spec.budget,
+    }
+    digest = hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:16]
+    return {"stream": STREAM, "spec": digest}
+
+
 class ResultStore:
-    """A Parquet dataset of finished executions: ``part-<first index>.parquet`` files."""
+    """A Parquet dataset of finished executions: ``part-<first index>.parquet`` files, each
+    carrying the :func:`provenance` of its rows in the Parquet metadata (key ``feint``)."""
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
+
+    def provenances(self) -> dict[Path, dict[str, Any] | None]:
+        """Each part's provenance; None for parts written before provenance was stored."""
+        import pyarrow.parquet as pq
+
+        out: dict[Path, dict[str, Any] | None] = {}
+        for part in self.parts():
+            meta = pq.read_schema(part).metadata or {}
+            raw = meta.get(b"feint")
+            out[part] = json.loads(raw) if raw else None
+        return out
 
     def parts(self) -> list[Path]:
         return sorted(self.path.glob("part-*.parquet"))
@@ -279,7 +312,7 @@ class ResultStore:
             done.update(int(i) for i in pq.read_table(part, columns=["index"])["index"].to_pylist())
         return done
 
-    def write(self, rows: list[dict[str, Any]]) -> Path:
+    def write(self, rows: list[dict[str, Any]], origin: dict[str, Any] | None = None) -> Path:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
@@ -287,7 +320,10 @@ class ResultStore:
         first = min(r["index"] for r in rows)
         final = self.path / f"part-{first:09d}.parquet"
         tmp = self.path / f".{final.name}.{os.getpid()}.tmp"
-        pq.write_table(pa.Table.from_pylist(rows), tmp)
+        table = pa.Table.from_pylist(rows)
+        if origin is not None:
+            table = table.replace_schema_metadata({b"feint": json.dumps(origin).encode()})
+        pq.write_table(table, tmp)
         with open(tmp, "rb") as fh:
             os.fsync(fh.fileno())
         os.replace(tmp, final)
@@ -322,6 +358,21 @@ def run_sweep(
         raise FeintError("-o", f"{str(store.path)!r} already holds results; use --resume")
     for tmp in store.path.glob(".part-*.tmp") if store.path.exists() else []:
         tmp.unlink()  # a batch that was in flight when a previous run was killed
+    origin = provenance(spec)
+    if resume:
+        for part, found in store.provenances().items():
+            if found != origin:
+                raise FeintError(
+                    "--resume",
+                    f"{part.name} in {str(store.path)!r} was written "
+                    + (
+                        f"by stream {found.get('stream')} for spec {found.get('spec')}"
+                        if found
+                        else "without provenance (an older feint)"
+                    )
+                    + f"; this run is stream {origin['stream']} for spec {origin['spec']}: "
+                    "its rows would not match, so write to a new directory",
+                )
     done = store.finished() if resume else set()
     todo = [ex for ex in executions(spec) if ex.index not in done]
     batches = [todo[i : i + spec.batch] for i in range(0, len(todo), spec.batch)]
@@ -337,7 +388,7 @@ def run_sweep(
             futures = [client.submit(run_batch, spec, b, pure=False) for b in batches]
             for fut in dask_completed(futures):  # type: ignore[no-untyped-call]
                 rows = fut.result()
-                store.write(rows)
+                store.write(rows, origin)
                 finished += len(rows)
                 if progress:
                     progress(finished, spec.total)
@@ -347,7 +398,7 @@ def run_sweep(
             futs = [pool.submit(run_batch, spec, b) for b in batches]
             for f in as_completed(futs):
                 rows = f.result()
-                store.write(rows)
+                store.write(rows, origin)
                 finished += len(rows)
                 if progress:
                     progress(finished, spec.total)

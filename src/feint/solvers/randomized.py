@@ -39,6 +39,12 @@ log = logging.getLogger(__name__)
 
 #: Candidates per chunk: ~30 ms of work, short enough to honour a time budget.
 CHUNK_SIZE = 1 << 16
+#: Version of the random stream: what a seed draws. Raised whenever a change to the kernel makes
+#: a seed give other candidates (equally distributed, but not the same rows), so that stored
+#: results say which stream drew them. 1: kernel of 2026-12-12; 2: RNG state in registers
+#: (2026-12-14, drew experiments/results/factor-study); 3: one output per fragment (length
+#: and agent) and integer CDF thresholds.
+STREAM = 3
 _RECORDS = 1024
 
 
