@@ -146,3 +146,32 @@ def test_hot_spacing_test_agrees_with_full_test() -> None:
         assert fast == (not conflicts)
         verdicts.append(fast)
     assert 0 < np.mean(verdicts) < 1  # both verdicts occur
+
+
+@pytest.mark.parametrize("agents, spacing", [(2, 300.0), (2, 60.0), (3, 120.0)])
+def test_time_ordered_and_whole_layouts_agree(agents: int, spacing: float) -> None:
+    """Step 5's two layouts — agents in time order with each piece tested as it comes, or
+    whole candidates tested once — give the same verdicts, the same first feasible candidate
+    and the same best plan; the kernel switches between them on the pass rate, so any mix of
+    the two must agree too."""
+    from feint.solvers.randomized import _Best, _run_one, randomized_problem
+
+    sc = load_scenario("urban-sample").with_agent_count(agents)
+    sc = replace(sc, spacing=spacing, agents=tuple(replace(a, endurance=6000.0) for a in sc.agents))
+    prob = randomized_problem(sc)
+    runs = {}
+    priors = {"time order": (10**12, 0), "whole": (1, 10**9), "switching": (0, 0)}
+    for mode, prior in priors.items():
+        best = _Best()
+        best.met_endurance, best.met_spacing = prior
+        stats = [_run_one(prob, 11, c, 20_000, best) for c in range(2)]
+        assert best.node is not None
+        runs[mode] = (
+            [(s.met_endurance, s.met_spacing, s.first_feasible, s.records) for s in stats],
+            best.score,
+            best.node.tolist(),
+            best.arrive.tolist(),
+        )
+    assert runs["time order"] == runs["whole"] == runs["switching"]
+    met_end, met_spc = runs["whole"][0][0][:2]
+    assert 0 < met_spc < met_end  # the spacing test decided something

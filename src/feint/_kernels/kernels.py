@@ -128,6 +128,9 @@ EPS_M = 1e-6
 EPS_S = 1e-6
 
 _INF = np.inf
+#: Share of the candidates meeting T_max that also meet ΔT below which :func:`run_chunk` lays
+#: a candidate out in time order, testing spacing piece by piece (cheaper when most fail ΔT).
+INTERLEAVE_BELOW = 0.35
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -775,6 +778,8 @@ def run_chunk(
     route_len: np.ndarray,
     has_reference: bool,
     copy_below: float,
+    prior_endurance: int,
+    prior_spacing: int,
     best_node: np.ndarray,
     best_arrive: np.ndarray,
     best_depart: np.ndarray,
@@ -797,8 +802,12 @@ def run_chunk(
     that drawing it costs two stores and steps 4-5 need no branch on the kind of element:
     its entry and exit nodes, internal length and loiter are read through the two indices.
     Each fragment takes one random output: its length from the high half, its agent from the
-    low half. Step 5 lays out the waypoints, then runs :func:`fill_pieces` and
-    :func:`pieces_ok` once on the candidate.
+    low half. Step 5 either lays out the agents in time order and tests each piece as it
+    comes, dropping the candidate at its first conflict, or lays out all waypoints and then
+    runs :func:`fill_pieces` and :func:`pieces_ok` once on the candidate. Both give the same
+    verdicts and draw nothing at random; a candidate takes the first unless more than
+    ``INTERLEAVE_BELOW`` of those that met T_max so far (``prior_*``: in earlier chunks of
+    the same worker) also met ΔT, where whole layouts tested once are cheaper.
 
     Returns
     -------
@@ -840,17 +849,26 @@ def run_chunk(
     lists = np.zeros((n_agents, max_elems), np.int64)
     a_len = np.zeros(n_agents, np.int64)
     max_wp = n_rn + 2 * max_elems + 2 * n_agents + 2
-    w_node = np.zeros(max_wp, np.int64)
-    w_x = np.zeros(max_wp)
-    w_y = np.zeros(max_wp)
-    w_arr = np.zeros(max_wp)
-    w_dep = np.zeros(max_wp)
+    # interleaved, agent ag lays out into waypoints ag * max_wp.. and pieces ag * p_cap..;
+    # one agent after the other, into waypoints 0.. and pieces 0..
+    w_node = np.zeros(n_agents * max_wp, np.int64)
+    w_x = np.zeros(n_agents * max_wp)
+    w_y = np.zeros(n_agents * max_wp)
+    w_arr = np.zeros(n_agents * max_wp)
+    w_dep = np.zeros(n_agents * max_wp)
     w_start = np.zeros(n_agents + 1, np.int64)
-    pc = np.zeros((2 * max_wp + 1, PIECE_COLS))
+    p_cap = 2 * max_wp
+    pc = np.zeros((n_agents * p_cap + 1, PIECE_COLS))
     pstart = np.zeros(n_agents + 1, np.int64)
-    cursor = np.zeros(n_agents + 1, np.int64)
+    st_m = np.zeros(n_agents, np.int64)  # next free waypoint slot
+    st_t = np.zeros(n_agents)  # time after the elements laid out so far
+    st_q = np.zeros(n_agents, np.int64)  # next element (a_len: the flight to the target)
+    st_p = np.zeros(n_agents, np.int64)  # next free piece slot
+    # interleaved: [ag * n_agents + a2], the first piece of a2 to test for ag's next piece
+    cursor = np.zeros(max(n_agents * n_agents, n_agents + 1), np.int64)
     exs = (ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1])
     need_pieces = spacing > 0.0
+    test_spacing = need_pieces and n_agents > 1
     ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
     obs_s = np.zeros((route_len.shape[0], 2 * max_wp))
     obs_t = np.zeros((route_len.shape[0], 2 * max_wp))
@@ -938,27 +956,53 @@ def run_chunk(
         if not ok:
             continue
         met_end += 1
-        # 5. timed waypoints, every agent launching at t = 0
-        m = 0
-        for ag in range(n_agents):
-            w_start[ag] = m
-            sp = speed[ag]
-            w_node[m] = source
-            w_x[m] = xy[source, 0]
-            w_y[m] = xy[source, 1]
-            w_arr[m] = 0.0
-            w_dep[m] = 0.0
-            m += 1
-            t = 0.0
-            for q in range(a_len[ag] + 1):
+        if met_spc + prior_spacing <= INTERLEAVE_BELOW * (met_end + prior_endurance):
+            # 5a. (most candidates fail ΔT) timed waypoints, every agent launching at t = 0,
+            #    laid out in time order: the agent furthest behind lays out its next element,
+            #    and every piece (CONTRACT §2) is tested against the other agents' pieces laid
+            #    out so far as soon as it is final, so a candidate is dropped at its first
+            #    conflict in time (for most that fail, within the first fifth of the mission)
+            #    instead of after its full layout.
+            #    Every pair of pieces is tested once, when the later of the two is laid out;
+            #    each agent lays out into its own region of the waypoint and piece buffers.
+            for ag in range(n_agents):
+                m0 = ag * max_wp
+                w_node[m0] = source
+                w_x[m0] = xy[source, 0]
+                w_y[m0] = xy[source, 1]
+                w_arr[m0] = 0.0
+                w_dep[m0] = 0.0
+                st_m[ag] = m0 + 1
+                st_t[ag] = 0.0
+                st_q[ag] = 0
+                st_p[ag] = ag * p_cap
+                for a2 in range(n_agents):
+                    cursor[ag * n_agents + a2] = a2 * p_cap
+            left = n_agents
+            clash = False
+            while left > 0 and not clash:
+                ag = 0
+                t_lo = _INF
+                for a2 in range(n_agents):
+                    if st_q[a2] <= a_len[a2] and st_t[a2] < t_lo:
+                        t_lo = st_t[a2]
+                        ag = a2
+                q = st_q[ag]
                 if q == a_len[ag]:  # the flight to the target
                     p0, dp, count, wait = n_rn + n_aoi, 1, 1, 0.0
+                    left -= 1
                 else:
                     e = lists[ag, q]
                     g0 = e_g0[e]
                     g1 = e_g1[e]
                     count, wait = g1 - g0 + 1, seq_wait[g0]
                     p0, dp = (g1, -1) if e_flip[e] else (g0, 1)
+                st_q[ag] = q + 1
+                sp = speed[ag]
+                m = st_m[ag]
+                t = st_t[ag]
+                p = st_p[ag]
+                m_first = ag * max_wp
                 for c in range(count):
                     node = seq[p0 + c * dp]
                     prev = w_node[m - 1]
@@ -971,14 +1015,137 @@ def run_chunk(
                     w_arr[m] = t
                     w_dep[m] = t
                     m += 1
+                    if not test_spacing:
+                        continue
+                    # waypoint j's pieces are final now: its wait (none at the first waypoint or
+                    # where it lasts no time; the last waypoint has no pieces) and its move to j + 1
+                    j = m - 2
+                    for kind in range(2):
+                        if kind == 0:
+                            if j == m_first or w_dep[j] <= w_arr[j]:
+                                continue
+                            x1, y1, t0, t1 = w_x[j], w_y[j], w_arr[j], w_dep[j]
+                        else:
+                            x1, y1, t0, t1 = w_x[j + 1], w_y[j + 1], w_dep[j], w_arr[j + 1]
+                        x0, y0 = w_x[j], w_y[j]
+                        pc[p, _PX0] = x0
+                        pc[p, _PY0] = y0
+                        pc[p, _PX1] = x1
+                        pc[p, _PY1] = y1
+                        pc[p, _PT0] = t0
+                        pc[p, _PT1] = t1
+                        xmin, xmax, ymin, ymax = min(x0, x1), max(x0, x1), min(y0, y1), max(y0, y1)
+                        pc[p, _XMIN] = xmin
+                        pc[p, _XMAX] = xmax
+                        pc[p, _YMIN] = ymin
+                        pc[p, _YMAX] = ymax
+                        p += 1
+                        # the other agents' pieces within spacing in time (each agent's are in
+                        # time order; the cursor skips those ending too early for this piece, so
+                        # too early for the later ones), bounding boxes first
+                        lo_t = t0 - spacing
+                        hi_t = t1 + spacing
+                        xmin -= EPS_M
+                        xmax += EPS_M
+                        ymin -= EPS_M
+                        ymax += EPS_M
+                        for a2 in range(n_agents):
+                            if a2 == ag:
+                                continue
+                            i = cursor[ag * n_agents + a2]
+                            i_hi = st_p[a2]
+                            while i < i_hi and pc[i, _PT1] < lo_t:
+                                i += 1
+                            cursor[ag * n_agents + a2] = i
+                            while i < i_hi and pc[i, _PT0] <= hi_t:
+                                if not (
+                                    pc[i, _XMIN] > xmax
+                                    or pc[i, _XMAX] < xmin
+                                    or pc[i, _YMIN] > ymax
+                                    or pc[i, _YMAX] < ymin
+                                ):
+                                    # the lower-numbered agent's piece first, as the checker
+                                    # orders every pair
+                                    if a2 < ag:
+                                        g, _, _ = piece_gap(
+                                            pc[i, _PX0], pc[i, _PY0], pc[i, _PX1], pc[i, _PY1],
+                                            pc[i, _PT0], pc[i, _PT1], x0, y0, x1, y1, t0, t1, exs,
+                                        )  # fmt: skip
+                                    else:
+                                        g, _, _ = piece_gap(
+                                            x0, y0, x1, y1, t0, t1, pc[i, _PX0], pc[i, _PY0],
+                                            pc[i, _PX1], pc[i, _PY1], pc[i, _PT0], pc[i, _PT1], exs,
+                                        )  # fmt: skip
+                                    if g < spacing - EPS_S:
+                                        clash = True
+                                        break
+                                i += 1
+                            if clash:
+                                break
+                        if clash:
+                            break
+                    if clash:
+                        break
                 t += wait
                 w_dep[m - 1] = t
-        w_start[n_agents] = m
-        # the spacing test of CONTRACT §2 (the same functions as spacing_ok)
-        if need_pieces:
-            fill_pieces(w_x, w_y, w_arr, w_dep, w_start, pc, pstart)
-            if not pieces_ok(pc, pstart, cursor, spacing, exs):
+                st_m[ag] = m
+                st_t[ag] = t
+                st_p[ag] = p
+            if clash:
                 continue
+            # the agents' waypoints, contiguous (moved down in place: regions are in order)
+            m = 0
+            for ag in range(n_agents):
+                w_start[ag] = m
+                for i in range(ag * max_wp, st_m[ag]):
+                    w_node[m] = w_node[i]
+                    w_arr[m] = w_arr[i]
+                    w_dep[m] = w_dep[i]
+                    m += 1
+            w_start[n_agents] = m
+        else:
+            # 5b. timed waypoints, every agent launching at t = 0, one agent after the other,
+            #    then the spacing test on the whole candidate (cheaper when most candidates pass)
+            m = 0
+            for ag in range(n_agents):
+                w_start[ag] = m
+                sp = speed[ag]
+                w_node[m] = source
+                w_x[m] = xy[source, 0]
+                w_y[m] = xy[source, 1]
+                w_arr[m] = 0.0
+                w_dep[m] = 0.0
+                m += 1
+                t = 0.0
+                for q in range(a_len[ag] + 1):
+                    if q == a_len[ag]:  # the flight to the target
+                        p0, dp, count, wait = n_rn + n_aoi, 1, 1, 0.0
+                    else:
+                        e = lists[ag, q]
+                        g0 = e_g0[e]
+                        g1 = e_g1[e]
+                        count, wait = g1 - g0 + 1, seq_wait[g0]
+                        p0, dp = (g1, -1) if e_flip[e] else (g0, 1)
+                    for c in range(count):
+                        node = seq[p0 + c * dp]
+                        prev = w_node[m - 1]
+                        if node == prev:
+                            continue
+                        t += dist[prev, node] / sp
+                        w_node[m] = node
+                        w_x[m] = xy[node, 0]
+                        w_y[m] = xy[node, 1]
+                        w_arr[m] = t
+                        w_dep[m] = t
+                        m += 1
+                    t += wait
+                    w_dep[m - 1] = t
+            w_start[n_agents] = m
+            # the spacing test of CONTRACT §2 (the same functions as spacing_ok)
+            if need_pieces:
+                fill_pieces(w_x, w_y, w_arr, w_dep, w_start, pc, pstart)
+                if not pieces_ok(pc, pstart, cursor, spacing, exs):
+                    continue
         met_spc += 1
         if first < 0:
             first = it

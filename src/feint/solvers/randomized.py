@@ -152,6 +152,9 @@ class _Best:
     arrive: np.ndarray | None = None
     depart: np.ndarray | None = None
     start: np.ndarray | None = None
+    # this worker's counts so far: the kernel picks the cheaper layout from them
+    met_endurance: int = 0
+    met_spacing: int = 0
 
 
 @dataclass(frozen=True)
@@ -199,12 +202,16 @@ def _run_one(
         prob.route_len,
         prob.has_reference,
         best.score,
+        best.met_endurance,
+        best.met_spacing,
         node,
         arrive,
         depart,
         start,
         records,
     )
+    best.met_endurance += met_end
+    best.met_spacing += met_spc
     if m > 0 and score < best.score:
         best.score, best.chunk = score, chunk
         best.node, best.arrive, best.depart, best.start = node[:m], arrive[:m], depart[:m], start
