@@ -346,6 +346,28 @@ def _piece_range(s: int, e: int) -> tuple[int, int]:
     return 1, 2 * (n - 1)
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _waypoint_piece(
+    kind: int,
+    first: bool,
+    x: float,
+    y: float,
+    arrive: float,
+    depart: float,
+    x_next: float,
+    y_next: float,
+    arrive_next: float,
+) -> tuple[bool, float, float, float, float, float, float]:
+    """Piece ``kind`` of a waypoint that is not its agent's last, as (exists, x0, y0, x1, y1,
+    t0, t1): kind 0 its wait (none at the first waypoint, nor where it lasts no time: a
+    zero-length wait adds no point-time the moves lack), kind 1 its move to the next one.
+    The one rule :func:`fill_pieces` and :func:`run_chunk`'s piece-by-piece test share;
+    scalars only, since numba reference-counts every array passed to a function."""
+    if kind == 0:
+        return (not first) and depart > arrive, x, y, x, y, arrive, depart
+    return True, x, y, x_next, y_next, depart, arrive_next
+
+
 #: Columns of a piece row in the hot-loop spacing test: ends, times, bounding box.
 _PX0, _PY0, _PX1, _PY1, _PT0, _PT1, _XMIN, _XMAX, _YMIN, _YMAX = range(10)
 PIECE_COLS = 10
@@ -376,13 +398,12 @@ def fill_pieces(
         s = start[a]
         for j in range(s, start[a + 1] - 1):
             for kind in range(2):
-                if kind == 0:  # the wait at j
-                    if j == s or depart[j] <= arrive[j]:
-                        continue
-                    x1, y1, t0, t1 = x[j], y[j], arrive[j], depart[j]
-                else:  # the move from j
-                    x1, y1, t0, t1 = x[j + 1], y[j + 1], depart[j], arrive[j + 1]
-                x0, y0 = x[j], y[j]
+                has, x0, y0, x1, y1, t0, t1 = _waypoint_piece(
+                    kind, j == s, x[j], y[j], arrive[j], depart[j], x[j + 1], y[j + 1],
+                    arrive[j + 1],
+                )  # fmt: skip
+                if not has:
+                    continue
                 pc[m, _PX0] = x0
                 pc[m, _PY0] = y0
                 pc[m, _PX1] = x1
@@ -1017,17 +1038,15 @@ def run_chunk(
                     m += 1
                     if not test_spacing:
                         continue
-                    # waypoint j's pieces are final now: its wait (none at the first waypoint or
-                    # where it lasts no time; the last waypoint has no pieces) and its move to j + 1
+                    # waypoint j's pieces are final now (the last waypoint has none)
                     j = m - 2
                     for kind in range(2):
-                        if kind == 0:
-                            if j == m_first or w_dep[j] <= w_arr[j]:
-                                continue
-                            x1, y1, t0, t1 = w_x[j], w_y[j], w_arr[j], w_dep[j]
-                        else:
-                            x1, y1, t0, t1 = w_x[j + 1], w_y[j + 1], w_dep[j], w_arr[j + 1]
-                        x0, y0 = w_x[j], w_y[j]
+                        has, x0, y0, x1, y1, t0, t1 = _waypoint_piece(
+                            kind, j == m_first, w_x[j], w_y[j], w_arr[j], w_dep[j],
+                            w_x[j + 1], w_y[j + 1], w_arr[j + 1],
+                        )  # fmt: skip
+                        if not has:
+                            continue
                         pc[p, _PX0] = x0
                         pc[p, _PY0] = y0
                         pc[p, _PX1] = x1
@@ -1105,7 +1124,9 @@ def run_chunk(
             w_start[n_agents] = m
         else:
             # 5b. timed waypoints, every agent launching at t = 0, one agent after the other,
-            #    then the spacing test on the whole candidate (cheaper when most candidates pass)
+            #    then the spacing test on the whole candidate (cheaper when most candidates
+            #    pass; laying these out through 5a's time-ordered loop, without its tests, and
+            #    compacting was 1.5-3.6 % slower over the factor study in three A/B runs)
             m = 0
             for ag in range(n_agents):
                 w_start[ag] = m
