@@ -39,20 +39,28 @@ one (memory stays flat). Per candidate:
    cut at the end of the route when the drawn count overruns it);
 2. select each deception route with probability p_n and fragment it the same way with P_d;
 3. give every fragment and every area of interest to a uniformly drawn agent (P′, P_A);
-4. agent by agent: shuffle its elements uniformly (forward Fisher–Yates, which fixes the
-   sequence one position at a time), draw each fragment's orientation, and add up its airborne
-   time — straight E2 flights from the source to the first element, between elements and from
-   the last one to the target, the fragments' street edges, the loiters — stopping as soon as
-   the running time exceeds the endurance (early exit);
+4. agent by agent: shuffle its elements uniformly, draw each fragment's orientation, and add
+   up its airborne time — straight E2 flights from the source to the first element, between
+   elements and from the last one to the target, the fragments' street edges, the loiters —
+   stopping as soon as the running time exceeds the endurance (early exit);
 5. only for candidates within endurance: lay out the timed waypoints (all agents launch at
    t = 0 from the source) and run the spacing test of CONTRACT §2
    (:func:`fill_pieces` and :func:`pieces_ok`, the body of :func:`spacing_ok`);
 6. only for fully feasible candidates: the eq. 3.1 score (:func:`correlate`, the body of
    :func:`route_correlations`); keep the lowest.
 
-Step 4 draws the rest of a shuffle and agent k's draws only while the candidate is still within
-endurance; the draws are independent of everything else, so the distribution of a complete
-candidate is that of drawing everything up front (which the pure-Python oracle does).
+Steps 3 and 4 draw the same law in another order. Giving each of M elements to a uniformly
+drawn agent and shuffling each agent's elements uniformly makes an agent's ordered list of
+k_a elements have probability N^-M / Π k_a!; drawing the counts first, (k_1, …, k_N)
+multinomial (for two agents: k_1 = the set bits of M random bits), and then one uniform
+permutation of all M elements (a forward Fisher–Yates, which fixes it one position at a
+time), of which agent 1 flies the first k_1, agent 2 the next k_2, …, gives each such
+outcome M! / Π k_a! · N^-M · 1 / M! — the same. It lets step 4 draw agent 1's positions of
+the permutation, test its endurance, and only then draw the next agent's: the draws of an
+agent and the rest of the permutation are made only while the candidate is still within
+endurance, and since they are independent of everything else the distribution of a complete
+candidate is that of drawing everything up front (which the pure-Python oracle does, agent by
+agent, in the thesis's order).
 
 Numba reference-counts every array passed to a function, inlined or not (an atomic operation
 each), so the hot loop calls array-taking helpers once per candidate, never once per piece or
@@ -120,6 +128,15 @@ def below32(r32: np.uint64, n: int) -> int:
 
 
 _LOW32 = _U64(0xFFFFFFFF)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def popcount64(x: np.uint64) -> int:
+    """The number of set bits of ``x`` (SWAR; LLVM emits one ``popcnt`` where it can)."""
+    x = x - ((x >> _U64(1)) & _U64(0x5555555555555555))
+    x = (x & _U64(0x3333333333333333)) + ((x >> _U64(2)) & _U64(0x3333333333333333))
+    x = (x + (x >> _U64(4))) & _U64(0x0F0F0F0F0F0F0F0F)
+    return int((x * _U64(0x0101010101010101)) >> _U64(56))
 
 
 #: Geometric tolerance in metres: points closer than this are the same point.
@@ -818,14 +835,15 @@ def run_chunk(
     of this call's own best, starting from +inf (at most ``records.size``; later ones overwrite
     the last slot).
 
-    Every element — a fragment or an area of interest — is held as the first and last index
-    of its run of nodes in ``seq`` (the routes' nodes, then the areas', then the target), so
-    that drawing it costs two stores and steps 4-5 need no branch on the kind of element:
-    its entry and exit nodes, internal length and loiter are read through the two indices.
-    Each fragment takes one random output: its length from the high half, its agent from the
-    low half. Step 5 either lays out the agents in time order and tests each piece as it
-    comes, dropping the candidate at its first conflict, or lays out all waypoints and then
-    runs :func:`fill_pieces` and :func:`pieces_ok` once on the candidate. Both give the same
+    Every element — a fragment or an area of interest — is an id in a catalogue fixed per
+    call (every area, and every fragment a route's start edge and length can give), so that
+    drawing it costs one store and steps 4-5 need no branch on the kind of element: step 4
+    reads its entry and exit nodes (by orientation), internal length and loiter from tables,
+    step 5 its run of nodes in ``seq`` (the routes' nodes, then the areas', then the target).
+    Each fragment takes one random output (its length from the high half). Step 5 either
+    lays out the agents in time order and tests each piece as it comes, dropping the
+    candidate at its first conflict, or lays out all waypoints and then runs
+    :func:`fill_pieces` and :func:`pieces_ok` once on the candidate. Both give the same
     verdicts and draw nothing at random; a candidate takes the first unless more than
     ``INTERLEAVE_BELOW`` of those that met T_max so far (``prior_*``: in earlier chunks of
     the same worker) also met ΔT, where whole layouts tested once are cheaper.
@@ -855,20 +873,57 @@ def run_chunk(
     seq_cum[:n_rn] = route_cum
     seq_wait = np.zeros(n_rn + n_aoi + 1)
     seq_wait[n_rn : n_rn + n_aoi] = aoi_loiter
-    # element e passes the nodes seq[e_g0[e] .. e_g1[e]] (forward); its internal length is
-    # seq_cum[e_g1] - seq_cum[e_g0], its loiter seq_wait[e_g0]; the areas of interest are
-    # elements 0..n_aoi-1. Two indices per element keep the generation loop to two stores.
-    e_g0 = np.zeros(max_elems, np.int64)
-    e_g1 = np.zeros(max_elems, np.int64)
-    e_flip = np.zeros(max_elems, np.bool_)
+    # fragment lengths drawn by comparing 32 random bits with the CDF scaled to 2^32; row 0
+    # the reference's, row 1 the deception routes' (padded: a threshold of 2^32 is never met)
+    n_len = max(ref_vals.shape[0], dec_vals.shape[0])
+    thr2 = np.full((2, max(n_len - 1, 1)), np.int64(4294967296))
+    thr2[0, : ref_vals.shape[0] - 1] = np.ceil(ref_cdf[:-1] * 4294967296.0).astype(np.int64)
+    thr2[1, : dec_vals.shape[0] - 1] = np.ceil(dec_cdf[:-1] * 4294967296.0).astype(np.int64)
+    vals2 = np.zeros((2, n_len), np.int64)
+    vals2[0, : ref_vals.shape[0]] = ref_vals
+    vals2[1, : dec_vals.shape[0]] = dec_vals
+    # the catalogue of every element a candidate can hold: the areas of interest (ids
+    # 0..n_aoi-1), then for each route r, start edge k and length index i the fragment
+    # cat_base[r] + k * n_len + i (cut at the route's end); element e passes the nodes
+    # seq[cat_g0[e] .. cat_g1[e]] (forward): internal length seq_cum[g1] - seq_cum[g0],
+    # loiter seq_wait[g0]. A candidate holds each element at most once.
+    cat_base = np.zeros(n_routes + 1, np.int64)
+    cat_base[0] = n_aoi
+    for r in range(n_routes):
+        cat_base[r + 1] = cat_base[r] + (route_off[r + 1] - route_off[r] - 1) * n_len
+    n_cat = cat_base[n_routes]
+    cat_g0 = np.zeros(n_cat, np.int64)
+    cat_g1 = np.zeros(n_cat, np.int64)
     for v in range(n_aoi):
-        e_g0[v] = n_rn + v
-        e_g1[v] = n_rn + v
-    # fragment lengths drawn by comparing 32 random bits with the CDF scaled to 2^32
-    ref_thr = np.ceil(ref_cdf[:-1] * 4294967296.0).astype(np.int64)
-    dec_thr = np.ceil(dec_cdf[:-1] * 4294967296.0).astype(np.int64)
-    lists = np.zeros((n_agents, max_elems), np.int64)
+        cat_g0[v] = n_rn + v
+        cat_g1[v] = n_rn + v
+    for r in range(n_routes):
+        kind = 0 if has_reference and r == 0 else 1
+        n_edges = route_off[r + 1] - route_off[r] - 1
+        for k in range(n_edges):
+            for i in range(n_len):
+                e = cat_base[r] + k * n_len + i
+                cat_g0[e] = route_off[r] + k
+                cat_g1[e] = route_off[r] + min(k + vals2[kind, i], n_edges)
+    e_flip = np.zeros(n_cat, np.bool_)
+    # per element, for step 4: entry and exit nodes by orientation ([2 e] forward, [2 e + 1]
+    # reversed), internal length and loiter
+    cat_io = np.zeros((2 * n_cat, 2), np.int64)
+    cat_len = np.zeros(n_cat)
+    cat_wait = np.zeros(n_cat)
+    for e in range(n_cat):
+        g0 = cat_g0[e]
+        g1 = cat_g1[e]
+        cat_io[2 * e, 0] = seq[g0]
+        cat_io[2 * e, 1] = seq[g1]
+        cat_io[2 * e + 1, 0] = seq[g1]
+        cat_io[2 * e + 1, 1] = seq[g0]
+        cat_len[e] = seq_cum[g1] - seq_cum[g0]
+        cat_wait[e] = seq_wait[g0]
+    # a candidate's elements in one array; agent ag flies perm[a_start[ag]:a_start[ag + 1]]
+    perm = np.zeros(max_elems, np.int64)
     a_len = np.zeros(n_agents, np.int64)
+    a_start = np.zeros(n_agents + 1, np.int64)
     max_wp = n_rn + 2 * max_elems + 2 * n_agents + 2
     # interleaved, agent ag lays out into waypoints ag * max_wp.. and pieces ag * p_cap..;
     # one agent after the other, into waypoints 0.. and pieces 0..
@@ -903,71 +958,77 @@ def run_chunk(
     chunk_best = np.inf
     best_len = 0
     for it in range(iterations):
-        # 1-3. the areas of interest (two assignment draws per output), then the fragments of
-        #    the reference and of the selected deception routes, each assigned to an agent as
-        #    it is drawn (its length from the high half of one output, its agent from the low
-        #    half): each agent's elements in its row
-        for q in range(n_agents):
-            a_len[q] = 0
-        for e in range(0, n_aoi, 2):
-            x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
-            ag = below32(x_ >> _U64(32), n_agents)
-            lists[ag, a_len[ag]] = e
-            a_len[ag] += 1
-            if e + 1 < n_aoi:
-                ag = below32(x_ & _LOW32, n_agents)
-                lists[ag, a_len[ag]] = e + 1
-                a_len[ag] += 1
+        # 1-2. the elements: the areas of interest, then the fragments of the reference and of
+        #    the selected deception routes (one random output per fragment, its length from
+        #    the high half)
+        for v in range(n_aoi):
+            perm[v] = v
         n_el = n_aoi
         for r in range(n_routes):
-            is_ref = has_reference and r == 0
-            if not is_ref:
+            kind = 0
+            if not (has_reference and r == 0):
+                kind = 1
                 x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
                 if unit(x_) >= p_n:
                     continue
-            vals = ref_vals if is_ref else dec_vals
-            thr = ref_thr if is_ref else dec_thr
-            base = route_off[r]
-            n_edges = route_off[r + 1] - base - 1
+            cb = cat_base[r]
+            n_edges = route_off[r + 1] - route_off[r] - 1
             k = 0
             while k < n_edges:
                 x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
                 hi32 = np.int64(x_ >> _U64(32))
                 idx = 0
-                for c in range(thr.shape[0]):  # branch-free: a data-dependent branch here
-                    idx += hi32 >= thr[c]  # mispredicts half the time
-                k2 = min(k + vals[idx], n_edges)
-                e_g0[n_el] = base + k
-                e_g1[n_el] = base + k2
-                ag = below32(x_ & _LOW32, n_agents)
-                lists[ag, a_len[ag]] = n_el
-                a_len[ag] += 1
+                for c in range(n_len - 1):  # branch-free: a data-dependent branch here
+                    idx += hi32 >= thr2[kind, c]  # mispredicts half the time
+                perm[n_el] = cb + k * n_len + idx
                 n_el += 1
-                k = k2
-        # 4. per agent: forward Fisher-Yates over its row, each element's orientation (bit 31
-        #    of the same output) and the running airborne distance (loiters scaled by speed),
-        #    stopping as soon as the agent is over its endurance
+                k = min(k + vals2[kind, idx], n_edges)
+        # 3. how many elements each agent gets (every element to a uniformly drawn agent: for
+        #    two agents the set bits of n_el random bits); which ones, and in which order,
+        #    step 4 draws as one uniform shuffle of all elements, agent 0 taking its count
+        #    first, then agent 1, ... (the same law as shuffling each agent's own draws)
+        if n_agents == 2:
+            c0 = 0
+            for b in range(0, n_el, 64):
+                x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
+                if n_el - b < 64:
+                    x_ &= (_U64(1) << _U64(n_el - b)) - _U64(1)
+                c0 += popcount64(x_)
+            a_len[0] = c0
+            a_len[1] = n_el - c0
+        else:
+            for q in range(n_agents):
+                a_len[q] = 0
+            for e in range(0, n_el, 2):
+                x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
+                a_len[below32(x_ >> _U64(32), n_agents)] += 1
+                if e + 1 < n_el:
+                    a_len[below32(x_ & _LOW32, n_agents)] += 1
+        for q in range(n_agents):
+            a_start[q + 1] = a_start[q] + a_len[q]
+        # 4. per agent: its positions of a forward Fisher-Yates over all elements (each draw
+        #    among those not yet taken), each element's orientation (bit 31 of the same output)
+        #    and the running airborne distance (loiters scaled by speed), stopping as soon as
+        #    the agent is over its endurance
         ok = True
         for ag in range(n_agents):
-            hi = a_len[ag]
+            lo = a_start[ag]
+            hi = a_start[ag + 1]
             pos = source
             sp = speed[ag]
             limit = endurance[ag] * sp
             d_acc = 0.0
-            for q in range(hi):
+            for q in range(lo, hi):
                 x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
-                j = q + below32(x_ >> _U64(32), hi - q)
-                e = lists[ag, j]
-                lists[ag, j] = lists[ag, q]
-                lists[ag, q] = e
-                flip = ((x_ >> _U64(31)) & _U64(1)) == _U64(1)
-                e_flip[e] = flip
-                g0 = e_g0[e]
-                g1 = e_g1[e]
-                u = seq[g1] if flip else seq[g0]
-                w = seq[g0] if flip else seq[g1]
-                d_acc += dist[pos, u] + (seq_cum[g1] - seq_cum[g0]) + seq_wait[g0] * sp
-                pos = w
+                j = q + below32(x_ >> _U64(32), n_el - q)
+                e = perm[j]
+                perm[j] = perm[q]
+                perm[q] = e
+                f = np.int64((x_ >> _U64(31)) & _U64(1))
+                e_flip[e] = f == 1
+                o = 2 * e + f
+                d_acc += dist[pos, cat_io[o, 0]] + cat_len[e] + cat_wait[e] * sp
+                pos = cat_io[o, 1]
                 if d_acc > limit:
                     break
             # stricter than the checker by its 1e-6 s slack
@@ -1013,9 +1074,9 @@ def run_chunk(
                     p0, dp, count, wait = n_rn + n_aoi, 1, 1, 0.0
                     left -= 1
                 else:
-                    e = lists[ag, q]
-                    g0 = e_g0[e]
-                    g1 = e_g1[e]
+                    e = perm[a_start[ag] + q]
+                    g0 = cat_g0[e]
+                    g1 = cat_g1[e]
                     count, wait = g1 - g0 + 1, seq_wait[g0]
                     p0, dp = (g1, -1) if e_flip[e] else (g0, 1)
                 st_q[ag] = q + 1
@@ -1142,9 +1203,9 @@ def run_chunk(
                     if q == a_len[ag]:  # the flight to the target
                         p0, dp, count, wait = n_rn + n_aoi, 1, 1, 0.0
                     else:
-                        e = lists[ag, q]
-                        g0 = e_g0[e]
-                        g1 = e_g1[e]
+                        e = perm[a_start[ag] + q]
+                        g0 = cat_g0[e]
+                        g1 = cat_g1[e]
                         count, wait = g1 - g0 + 1, seq_wait[g0]
                         p0, dp = (g1, -1) if e_flip[e] else (g0, 1)
                     for c in range(count):

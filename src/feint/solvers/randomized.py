@@ -43,8 +43,10 @@ CHUNK_SIZE = 1 << 16
 #: a seed give other candidates (equally distributed, but not the same rows), so that stored
 #: results say which stream drew them. 1: kernel of 2026-12-12; 2: RNG state in registers
 #: (2026-12-14, drew experiments/results/factor-study); 3: one output per fragment (length
-#: and agent) and integer CDF thresholds.
-STREAM = 3
+#: and agent) and integer CDF thresholds; 4: agents' element counts drawn first (for two
+#: agents the set bits of one output), their elements and order as one shuffle of all
+#: elements (2026-12-14, night).
+STREAM = 4
 _RECORDS = 1024
 
 
