@@ -81,6 +81,22 @@ def test_executions_are_reproducible_on_their_own(tmp_path: Path) -> None:
             "repetitions",
         ),
         ("name: x\n", "format"),
+        # values the scenario's own rules refuse, named by their place in the grid
+        (
+            "format: feint-sweep/1\nname: x\nscenario: urban-sample\n"
+            "factors: {endurance: [3000, -5]}\n",
+            "factors.endurance[1]: -5 is not allowed: agents.endurance: must be > 0",
+        ),
+        (
+            "format: feint-sweep/1\nname: x\nscenario: urban-sample\n"
+            "factors: {deception_probability: [1.5]}\n",
+            "factors.deception_probability[0]: 1.5 is not allowed",
+        ),
+        (
+            "format: feint-sweep/1\nname: x\nscenario: urban-sample\n"
+            "factors: {budget_seconds: [0.5, 0]}\n",
+            "factors.budget_seconds[1]: 0 is not allowed",
+        ),
     ],
 )
 def test_bad_specs(text: str, field: str, tmp_path: Path) -> None:
@@ -88,6 +104,13 @@ def test_bad_specs(text: str, field: str, tmp_path: Path) -> None:
     p.write_text(text)
     with pytest.raises(FeintError, match=re.escape(field)):
         load_sweep(p)
+    # the command line: one line naming the field, exit 2, no results folder
+    out = tmp_path / "res"
+    cmd = [sys.executable, "-m", "feint.cli", "sweep", str(p), "-o", str(out), "--no-progress"]
+    run = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2
+    assert run.stderr.count("\n") == 1 and field.split(":")[0] in run.stderr
+    assert not out.exists()
 
 
 def test_local_sweep_and_analysis(tmp_path: Path) -> None:
@@ -213,6 +236,60 @@ def test_killed_sweep_resumes_without_loss(tmp_path: Path) -> None:
     assert summary["skipped"] == len(stored)
     df = store.read()
     assert sorted(df["index"]) == list(range(spec.total))
+
+
+def test_errors_cross_process_boundaries() -> None:
+    """A FeintError raised in a worker process is pickled back to the sweep unchanged."""
+    import pickle
+
+    err = pickle.loads(pickle.dumps(FeintError("factors.spacing[0]", "must be >= 0")))
+    assert isinstance(err, FeintError)
+    assert (err.field, err.detail, str(err)) == (
+        "factors.spacing[0]",
+        "must be >= 0",
+        "factors.spacing[0]: must be >= 0",
+    )
+
+
+def test_interrupted_sweep_stops_at_once(tmp_path: Path) -> None:
+    """Ctrl-C (SIGINT to the sweep's whole process group) stops a real `feint sweep` within
+    seconds with exit 130 and no process of it left, although ~a minute of batches remains
+    (it used to wait for every queued batch, then drop their rows); the stored parts stay
+    readable (resuming them is the SIGKILL test's)."""
+    spec_file = tmp_path / "spec.yaml"
+    spec_file.write_text(
+        QUICK.read_text()
+        .replace("budget_seconds: [0.05, 0.1]", "budget_seconds: [30.0, 60.0]")
+        .replace("repetitions: 2", "repetitions: 8")
+        .replace("batch: 2", "batch: 1")
+    )  # 64 executions of 2-4 M candidates: a minute or more on two cores
+    out = tmp_path / "res"
+    cmd = [sys.executable, "-m", "feint.cli", "sweep", str(spec_file), "-o", str(out)]
+    cmd += ["--workers", "2", "--no-progress"]
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True
+    )
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(out.glob("part-*.parquet"))) < 2:
+        time.sleep(0.1)
+    stored_before = len(list(out.glob("part-*.parquet")))
+    t0 = time.time()
+    os.killpg(proc.pid, signal.SIGINT)
+    try:
+        rc = proc.wait(timeout=15)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.stderr is not None
+    assert rc == 130, proc.stderr.read()
+    assert time.time() - t0 < 15
+    with pytest.raises(ProcessLookupError):  # no worker of the group outlives the sweep
+        os.killpg(proc.pid, 0)
+    store = ResultStore(out)
+    stored = store.finished()
+    spec = load_sweep(spec_file)
+    assert stored_before <= len(stored) < spec.total / 2
+    store.read()  # every part is a whole Parquet file
 
 
 def test_base_scenario_is_parsed_once_per_process_and_again_when_its_file_changes(

@@ -20,3 +20,8 @@ class FeintError(Exception):
         self.field = field
         self.detail = message
         super().__init__(f"{field}: {message}" if field else message)
+
+    def __reduce__(self) -> tuple[type[FeintError], tuple[str, str]]:
+        # picklable with its two arguments: an error raised in a sweep's worker process
+        # reaches the parent as itself (the default pickling would call __init__ with one)
+        return (type(self), (self.field, self.detail))

@@ -661,7 +661,7 @@ def scenario_to_dict(sc: Scenario) -> dict[str, Any]:
     budget: dict[str, Any] = (
         {"iterations": rz.budget_iterations}
         if rz.budget_iterations is not None
-        else {"seconds": _number(rz.budget_seconds or 10.0)}
+        else {"seconds": _number(10.0 if rz.budget_seconds is None else rz.budget_seconds)}
     )
     d["randomized"] = {
         "reference_fragment_edges": rz.reference_fragment_edges.to_yaml(),

@@ -29,10 +29,11 @@ import itertools
 import json
 import logging
 import math
+import multiprocessing
 import os
+import signal
 import time
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -41,7 +42,7 @@ import numpy as np
 import yaml
 
 from feint.errors import FeintError
-from feint.scenario import Scenario, load_scenario
+from feint.scenario import Scenario, load_scenario, scenario_from_dict, scenario_to_dict
 
 log = logging.getLogger(__name__)
 
@@ -152,7 +153,15 @@ def load_sweep(path: str | Path) -> SweepSpec:
         budget,
         batch,
     )
-    load_scenario(spec.scenario)  # fail early on a bad scenario
+    base = load_scenario(spec.scenario)  # fail early on a bad scenario
+    for name, values in spec.factors:
+        for k, v in enumerate(values):
+            # each value through the scenario's own rules (endurance > 0, p_n in [0, 1], a
+            # budget >= 1 iteration, ...), before any execution runs with it
+            try:
+                scenario_from_dict(scenario_to_dict(apply_factors(base, {name: v})))
+            except FeintError as exc:
+                raise FeintError(f"factors.{name}[{k}]", f"{v:g} is not allowed: {exc}") from None
     return spec
 
 
@@ -339,6 +348,12 @@ class ResultStore:
         return df.sort_values("index").reset_index(drop=True)
 
 
+def _ignore_interrupts() -> None:
+    """Pool workers leave SIGINT to the parent, which stops them all at once (a worker that
+    took it would drop its batch and then take the next one)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def run_sweep(
     spec: SweepSpec,
     out: str | Path,
@@ -394,14 +409,22 @@ def run_sweep(
                     progress(finished, spec.total)
     else:
         n = workers or os.cpu_count() or 1
-        with ProcessPoolExecutor(max_workers=n) as pool:
-            futs = [pool.submit(run_batch, spec, b) for b in batches]
-            for f in as_completed(futs):
-                rows = f.result()
+        pool = multiprocessing.get_context().Pool(n, initializer=_ignore_interrupts)
+        try:
+            for rows in pool.imap_unordered(functools.partial(run_batch, spec), batches):
                 store.write(rows, origin)
                 finished += len(rows)
                 if progress:
                     progress(finished, spec.total)
+        except BaseException:
+            # an interrupt (SIGINT to the sweep or, as with Ctrl-C, to its whole process group)
+            # or a failed batch: stop the workers now. The rows already stored stay; only the
+            # batches in flight are lost, and --resume runs them again.
+            pool.terminate()
+            raise
+        finally:
+            pool.close()
+            pool.join()
     return {
         "executions": spec.total,
         "ran": len(todo),
