@@ -14,7 +14,7 @@ from feint._kernels.kernels import spacing_conflicts, spacing_ok
 from feint.check import check_plan, plan_arrays
 from feint.graph import build_graph
 from feint.metrics import correlations
-from feint.scenario import load_scenario
+from feint.scenario import FragmentLengths, load_scenario
 from feint.solvers.randomized import merge_counters, solve_randomized
 from feint.solvers.randomized_oracle import draw_candidate, lay_out, solve_randomized_oracle
 
@@ -90,15 +90,24 @@ def test_ten_agents() -> None:
     assert check_plan(sc, res.plan).valid
 
 
-@pytest.mark.parametrize("agents, endurance", [(2, 150.0), (3, 120.0)])
-def test_kernel_and_oracle_sample_the_same_distribution(agents: int, endurance: float) -> None:
+@pytest.mark.parametrize(
+    "agents, endurance, lengths", [(2, 150.0, None), (3, 120.0, None), (2, 150.0, (1, 7))]
+)
+def test_kernel_and_oracle_sample_the_same_distribution(
+    agents: int, endurance: float, lengths: tuple[int, int] | None
+) -> None:
     """The fractions meeting endurance and spacing agree within 5 standard errors of the
     oracle's estimate (n = 4000; the kernel's 400,000 draws make its own error negligible).
     The oracle gives every element to an agent and shuffles each agent's own; the kernel draws
     the agents' counts first (two agents: set bits; three: one draw per element) and one
-    shuffle of all elements — the same law, checked here for both of its branches."""
+    shuffle of all elements — the same law, checked here for both of its branches, and for
+    seven fragment lengths (the kernel's fixed four comparisons, then its loop)."""
     sc = load_scenario("flight-field").with_agent_count(agents)
     sc = replace(sc, agents=tuple(replace(a, endurance=endurance) for a in sc.agents))
+    if lengths is not None:
+        wide = FragmentLengths.uniform(*lengths)
+        rz = replace(sc.randomized, reference_fragment_edges=wide, deception_fragment_edges=wide)
+        sc = replace(sc, randomized=rz)
     n_oracle = 4000
     oracle = solve_randomized_oracle(sc, seed=1, iterations=n_oracle)
     kernel = solve_randomized(sc, seed=1, iterations=400_000, workers=2)

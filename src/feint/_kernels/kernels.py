@@ -876,7 +876,7 @@ def run_chunk(
     # fragment lengths drawn by comparing 32 random bits with the CDF scaled to 2^32; row 0
     # the reference's, row 1 the deception routes' (padded: a threshold of 2^32 is never met)
     n_len = max(ref_vals.shape[0], dec_vals.shape[0])
-    thr2 = np.full((2, max(n_len - 1, 1)), np.int64(4294967296))
+    thr2 = np.full((2, max(n_len - 1, 4)), np.int64(4294967296))
     thr2[0, : ref_vals.shape[0] - 1] = np.ceil(ref_cdf[:-1] * 4294967296.0).astype(np.int64)
     thr2[1, : dec_vals.shape[0] - 1] = np.ceil(dec_cdf[:-1] * 4294967296.0).astype(np.int64)
     vals2 = np.zeros((2, n_len), np.int64)
@@ -977,9 +977,16 @@ def run_chunk(
             while k < n_edges:
                 x_, s0, s1, s2, s3 = step(s0, s1, s2, s3)
                 hi32 = np.int64(x_ >> _U64(32))
-                idx = 0
-                for c in range(n_len - 1):  # branch-free: a data-dependent branch here
-                    idx += hi32 >= thr2[kind, c]  # mispredicts half the time
+                # branch-free: a data-dependent branch here mispredicts half the time; up to
+                # five lengths in four fixed comparisons (unused thresholds are never met)
+                idx = (
+                    (hi32 >= thr2[kind, 0])
+                    + (hi32 >= thr2[kind, 1])
+                    + (hi32 >= thr2[kind, 2])
+                    + (hi32 >= thr2[kind, 3])
+                )
+                for c in range(4, n_len - 1):
+                    idx += hi32 >= thr2[kind, c]
                 perm[n_el] = cb + k * n_len + idx
                 n_el += 1
                 k = min(k + vals2[kind, idx], n_edges)
