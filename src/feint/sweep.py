@@ -29,11 +29,11 @@ import itertools
 import json
 import logging
 import math
-import multiprocessing
 import os
 import signal
 import time
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -348,6 +348,18 @@ class ResultStore:
         return df.sort_values("index").reset_index(drop=True)
 
 
+def _stop_now(pool: ProcessPoolExecutor) -> None:
+    """Drop the queued batches and end the running ones at once. The executor has no public
+    way to end running work (``shutdown`` waits for it), so its worker processes, held in
+    CPython's ``_processes``, are terminated."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in procs:
+        proc.terminate()
+    for proc in procs:
+        proc.join(timeout=10)
+
+
 def _ignore_interrupts() -> None:
     """Pool workers leave SIGINT to the parent, which stops them all at once (a worker that
     took it would drop its batch and then take the next one)."""
@@ -409,9 +421,13 @@ def run_sweep(
                     progress(finished, spec.total)
     else:
         n = workers or os.cpu_count() or 1
-        pool = multiprocessing.get_context().Pool(n, initializer=_ignore_interrupts)
+        # (a process pool that notices a worker killed from outside — the OOM killer — and
+        # fails with BrokenProcessPool, where multiprocessing.Pool would wait forever)
+        pool = ProcessPoolExecutor(max_workers=n, initializer=_ignore_interrupts)
         try:
-            for rows in pool.imap_unordered(functools.partial(run_batch, spec), batches):
+            futs = [pool.submit(run_batch, spec, b) for b in batches]
+            for f in as_completed(futs):
+                rows = f.result()
                 store.write(rows, origin)
                 finished += len(rows)
                 if progress:
@@ -420,11 +436,9 @@ def run_sweep(
             # an interrupt (SIGINT to the sweep or, as with Ctrl-C, to its whole process group)
             # or a failed batch: stop the workers now. The rows already stored stay; only the
             # batches in flight are lost, and --resume runs them again.
-            pool.terminate()
+            _stop_now(pool)
             raise
-        finally:
-            pool.close()
-            pool.join()
+        pool.shutdown()
     return {
         "executions": spec.total,
         "ran": len(todo),
