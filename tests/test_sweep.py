@@ -283,7 +283,14 @@ def test_interrupted_sweep_stops_at_once(tmp_path: Path) -> None:
     assert proc.stderr is not None
     assert rc == 130, proc.stderr.read()
     assert time.time() - t0 < 15
-    with pytest.raises(ProcessLookupError):  # no worker of the group outlives the sweep
+    gone_by = time.time() + 5  # no process of the group outlives the sweep (helpers such as
+    while time.time() < gone_by:  # multiprocessing's resource tracker may take a moment)
+        try:
+            os.killpg(proc.pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.05)
+    with pytest.raises(ProcessLookupError):
         os.killpg(proc.pid, 0)
     store = ResultStore(out)
     stored = store.finished()
