@@ -63,8 +63,9 @@ candidate is that of drawing everything up front (which the pure-Python oracle d
 agent, in the thesis's order).
 
 Numba reference-counts every array passed to a function, inlined or not (an atomic operation
-each), so the hot loop calls array-taking helpers once per candidate, never once per piece or
-per draw.
+each), so the hot loop calls array-taking helpers once per candidate, not once per draw; the
+one called once per piece, :func:`_store_piece`, was measured and costs nothing visible
+(A/B 81.8 vs 81.5 min estimated for the factor study).
 """
 
 from __future__ import annotations
@@ -391,6 +392,25 @@ PIECE_COLS = 10
 
 
 @njit(cache=True, nogil=True, inline="always")
+def _store_piece(
+    pc: np.ndarray, p: int, x0: float, y0: float, x1: float, y1: float, t0: float, t1: float
+) -> tuple[float, float, float, float]:
+    """Row ``p`` of ``pc``: a piece's ends, times and bounding box (returned)."""
+    pc[p, _PX0] = x0
+    pc[p, _PY0] = y0
+    pc[p, _PX1] = x1
+    pc[p, _PY1] = y1
+    pc[p, _PT0] = t0
+    pc[p, _PT1] = t1
+    xmin, xmax, ymin, ymax = min(x0, x1), max(x0, x1), min(y0, y1), max(y0, y1)
+    pc[p, _XMIN] = xmin
+    pc[p, _XMAX] = xmax
+    pc[p, _YMIN] = ymin
+    pc[p, _YMAX] = ymax
+    return xmin, xmax, ymin, ymax
+
+
+@njit(cache=True, nogil=True, inline="always")
 def fill_pieces(
     x: np.ndarray,
     y: np.ndarray,
@@ -406,8 +426,9 @@ def fill_pieces(
     The same pieces as :func:`shared_offsets` numbers: the move from each waypoint to the next,
     and the wait at every waypoint strictly between the first and the last one, left out where
     it lasts no time (a zero-length wait adds no point-time the moves lack). ``pc`` needs at
-    least ``2 * len(x)`` rows. (One store site, no helper: numba reference-counts every
-    array passed to a function, inlined or not, which cost more than the stores.)"""
+    least ``2 * len(x)`` rows. A row is written by :func:`_store_piece`, shared with
+    :func:`run_chunk`'s piece-by-piece test (once per piece, that array-taking helper measured
+    free: A/B over 200 sampled study executions, 81.8 vs 81.5 min estimated)."""
     n_agents = start.shape[0] - 1
     m = 0
     for a in range(n_agents):
@@ -421,17 +442,7 @@ def fill_pieces(
                 )  # fmt: skip
                 if not has:
                     continue
-                pc[m, _PX0] = x0
-                pc[m, _PY0] = y0
-                pc[m, _PX1] = x1
-                pc[m, _PY1] = y1
-                pc[m, _PT0] = t0
-                pc[m, _PT1] = t1
-                xmin, xmax, ymin, ymax = min(x0, x1), max(x0, x1), min(y0, y1), max(y0, y1)
-                pc[m, _XMIN] = xmin
-                pc[m, _XMAX] = xmax
-                pc[m, _YMIN] = ymin
-                pc[m, _YMAX] = ymax
+                _store_piece(pc, m, x0, y0, x1, y1, t0, t1)
                 m += 1
     pstart[n_agents] = m
 
@@ -1115,17 +1126,7 @@ def run_chunk(
                         )  # fmt: skip
                         if not has:
                             continue
-                        pc[p, _PX0] = x0
-                        pc[p, _PY0] = y0
-                        pc[p, _PX1] = x1
-                        pc[p, _PY1] = y1
-                        pc[p, _PT0] = t0
-                        pc[p, _PT1] = t1
-                        xmin, xmax, ymin, ymax = min(x0, x1), max(x0, x1), min(y0, y1), max(y0, y1)
-                        pc[p, _XMIN] = xmin
-                        pc[p, _XMAX] = xmax
-                        pc[p, _YMIN] = ymin
-                        pc[p, _YMAX] = ymax
+                        xmin, xmax, ymin, ymax = _store_piece(pc, p, x0, y0, x1, y1, t0, t1)
                         p += 1
                         # the other agents' pieces within spacing in time (each agent's are in
                         # time order; the cursor skips those ending too early for this piece, so
