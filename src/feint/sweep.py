@@ -153,7 +153,7 @@ def load_sweep(path: str | Path) -> SweepSpec:
         budget,
         batch,
     )
-    base = load_scenario(spec.scenario)  # fail early on a bad scenario
+    base = base_scenario(spec.scenario)  # fail early on a bad scenario (and parse it once)
     for name, values in spec.factors:
         for k, v in enumerate(values):
             # each value through the scenario's own rules (endurance > 0, p_n in [0, 1], a
