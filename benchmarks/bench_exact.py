@@ -7,8 +7,10 @@ One run, the same machine and instances for every backend:
 2. charles-river and urban-sample, N = 3, 5, 10, a 60 s limit each: the same columns.
 
 Usage: ``python benchmarks/bench_exact.py [--limit SEC] [--objectives time,cost]
-[--scale 3,5,10] [--scale-objectives cost]``; writes ``benchmarks/results/exact.json`` as it
-goes (a finished run is never lost) and prints a Markdown table.
+[--scale 3,5,10] [--scale-objectives cost] [--backends cuts,flow,cpsat] [--out FILE]``;
+a backend ``cuts+sum`` or ``flow+sum`` runs HiGHS with ``--sum-bound``. Writes
+``benchmarks/results/exact.json`` as it goes (a finished run is never lost) and prints a
+Markdown table.
 """
 
 from __future__ import annotations
@@ -32,7 +34,14 @@ def run(backend: str, scenario: str, n: int, objective: str, limit: float) -> di
     if backend == "cpsat":
         res = solve_cpsat(sc, objective=objective, time_limit=limit)  # type: ignore[arg-type]
     else:
-        res = solve_milp(sc, objective=objective, subtours=backend, time_limit=limit)  # type: ignore[arg-type]
+        subtours, _, extra = backend.partition("+")
+        res = solve_milp(
+            sc,
+            objective=objective,  # type: ignore[arg-type]
+            subtours=subtours,  # type: ignore[arg-type]
+            time_limit=limit,
+            sum_bound=extra == "sum",
+        )
     wall = time.perf_counter() - t0
     s = res.solver
     return {
@@ -47,6 +56,8 @@ def run(backend: str, scenario: str, n: int, objective: str, limit: float) -> di
         "wall_s": wall,
         "cut_rounds": s.get("cut_rounds"),
         "cuts_added": s.get("cuts_added"),
+        "sum_bound": s.get("sum_bound"),
+        "sum_wall_s": (s.get("sum_phase") or {}).get("wall_s"),
         "valid": bool(res.plan is not None and res.plan.feasible),
     }
 
@@ -61,6 +72,7 @@ def main() -> None:
     ap.add_argument("--objectives", default="time,cost")
     ap.add_argument("--scale", default="3,5,10", help="agent counts of part 2 ('' to skip)")
     ap.add_argument("--scale-objectives", default="cost", help="objectives of part 2")
+    ap.add_argument("--backends", default="cuts,flow,cpsat", help="also cuts+sum, flow+sum")
     ap.add_argument("--out", type=Path, default=OUT)
     args = ap.parse_args()
     objectives = args.objectives.split(",")
@@ -74,7 +86,7 @@ def main() -> None:
             for o in args.scale_objectives.split(",")
         ]
     for scenario, n, objective in plan:
-        for backend in ("cuts", "flow", "cpsat"):
+        for backend in args.backends.split(","):
             row = run(backend, scenario, n, objective, args.limit)
             rows.append(row)
             args.out.write_text(json.dumps(rows, indent=2) + "\n")

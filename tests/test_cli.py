@@ -133,6 +133,14 @@ def test_exact_methods_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[
         assert code == 0, (method, err)
         code, _, _ = run(["check", "fig-2-13", str(out)], capsys)
         assert code == 0, method
+    out = tmp_path / "sum.json"
+    code, _, err = run(
+        ["plan", "fig-2-13", "--method", "milp", "--sum-bound", "-o", str(out)], capsys
+    )
+    assert code == 0, err
+    assert json.loads(out.read_text())["solver"]["sum_phase"]["termination"] == "optimal"
+    code, _, _ = run(["check", "fig-2-13", str(out)], capsys)
+    assert code == 0
     tight = tmp_path / "tight.yaml"
     text = (Path(__file__).resolve().parents[1] / "scenarios" / "toy-game.yaml").read_text()
     tight.write_text(text.replace("endurance: 4", "endurance: 1.5"))

@@ -77,6 +77,45 @@ def test_known_optimum_battery(
     assert check_plan(sc, res.plan).valid
 
 
+@pytest.mark.parametrize("subtours", ["cuts", "flow"])
+@pytest.mark.parametrize(
+    "name, objective",
+    [("cross", "time"), ("cross", "cost"), ("fig-2-13", "time"), ("fig-2-13", "cost")],
+)
+def test_sum_bound_keeps_the_optimum(subtours: str, name: str, objective: str) -> None:
+    """--sum-bound: the aggregate problem's bound S is at most N times the min–max optimum,
+    the reported bound is at least S / N, and the proven optimum is the one found without it;
+    the plan passes the checker."""
+    sc = load(name)
+    plain = solve_milp(sc, objective=objective, subtours=subtours, time_limit=60)  # type: ignore[arg-type]
+    res = solve_milp(
+        sc,
+        objective=objective,
+        subtours=subtours,
+        time_limit=60,
+        sum_bound=True,  # type: ignore[arg-type]
+    )
+    assert plain.status == res.status == "optimal", res.solver
+    opt = plain.solver["model_objective"]
+    assert res.solver["model_objective"] == pytest.approx(opt, rel=2e-4, abs=1e-3)
+    assert res.solver["sum_phase"]["termination"] == "optimal"
+    s = res.solver["sum_bound"]
+    n = len(sc.agents)
+    assert n == 2 and s / n <= opt + 1e-4 * max(1.0, abs(opt))
+    assert res.solver["bound"] >= s / n - 1e-6 * max(1.0, abs(s))
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+
+
+def test_sum_bound_proves_infeasibility() -> None:
+    """An infeasible mission is proved so by the aggregate problem, before the min–max one."""
+    sc = cross()
+    tight = replace(sc, agents=tuple(replace(a, endurance=5.0) for a in sc.agents))
+    res = solve_milp(tight, objective="cost", sum_bound=True)
+    assert res.status == "infeasible" and res.plan is None
+    assert res.solver["sum_phase"]["termination"] == "infeasible"
+    assert res.solver["cut_rounds"] == 0  # the min–max model was never solved
+
+
 def test_time_objective_is_airborne_time_before_spacing() -> None:
     """On the cross, spacing 30 s forces a launch delay; delays do not change airborne time."""
     sc = cross()

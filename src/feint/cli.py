@@ -126,6 +126,11 @@ def _summary(scenario: Scenario, outcome: PlanOutcome, method: str) -> None:
 )
 @click.option("--warm-start", is_flag=True, help="Seed exact methods with a randomized plan.")
 @click.option(
+    "--sum-bound",
+    is_flag=True,
+    help="MILP: bound the min-max by the aggregate problem min sum (up to half the time).",
+)
+@click.option(
     "--variant",
     type=click.Choice(["band", "wave"]),
     default="band",
@@ -156,6 +161,7 @@ def plan_cmd(
     gap: float,
     subtours: str,
     warm_start: bool,
+    sum_bound: bool,
     variant: str,
     output: str | None,
     progress: bool | None,
@@ -178,6 +184,7 @@ def plan_cmd(
         gap=gap,
         subtours=subtours,
         warm_start=warm_start,
+        sum_bound=sum_bound,
         variant=variant,
     )
     with _progress(show) as cb:

@@ -32,6 +32,7 @@ class PlanOptions:
     gap: float = 1e-4
     subtours: Literal["cuts", "flow", "none"] = "cuts"
     warm_start: bool = False
+    sum_bound: bool = False
     variant: Literal["band", "wave"] = "band"
     band: int = 0
     progress: Callable[[float], None] | None = field(default=None, compare=False)

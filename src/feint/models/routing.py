@@ -206,6 +206,33 @@ def define_objective(m: pyo.ConcreteModel, d: RoutingData, objective: Objective)
     m.objective = pyo.Objective(expr=m.w, sense=pyo.minimize)
 
 
+def define_sum_objective(m: pyo.ConcreteModel, d: RoutingData, objective: Objective) -> None:
+    """The aggregate problem behind ``--sum-bound``: minimise Σ_k T_k (``time``) or Σ_k C_k
+    (``cost``) over the same constraints, in place of the min–max objective. Since
+    max_k v_k ≥ (1/N) Σ_k v_k for every solution, its optimum S* (or any lower bound of it)
+    gives w ≥ S*/N for the min–max problem: the Lagrangian bound of w ≥ v_k with equal
+    multipliers 1/N, solved as an integer programme rather than relaxed. Symmetry breaking
+    is dropped: the aggregate problem over more solutions has the same optimum."""
+    value = airborne_time if objective == "time" else route_cost
+    m.objective.deactivate()
+    m.minmax.deactivate()
+    if hasattr(m, "symmetry"):
+        # the order T_1 ≥ T_2 ≥ … keeps the same optimum here (any permutation of a solution
+        # has its sum) but slowed HiGHS: round 1 of charles-river's Problem 2 took 43 s with it,
+        # 27 s without
+        m.symmetry.deactivate()
+    m.sum_objective = pyo.Objective(expr=sum(value(m, d, k) for k in d.agents), sense=pyo.minimize)
+
+
+def add_sum_bound(m: pyo.ConcreteModel, d: RoutingData, objective: Objective, bound: float) -> None:
+    """A lower bound S ≤ S* of the aggregate problem (:func:`define_sum_objective`) as two
+    valid inequalities of the min–max model: Σ_k v_k ≥ S (every feasible solution is one of
+    the aggregate problem's) and w ≥ S / N (w ≥ v_k for every k)."""
+    value = airborne_time if objective == "time" else route_cost
+    m.sum_bound = pyo.Constraint(expr=sum(value(m, d, k) for k in d.agents) >= bound)
+    m.sum_bound_w = pyo.Constraint(expr=m.w >= bound / len(d.agents))
+
+
 def define_symmetry_constraints(m: pyo.ConcreteModel, d: RoutingData, objective: Objective) -> None:
     """Identical agents are interchangeable: order them by the objective's own quantity,
     T_1 ≥ T_2 ≥ … (or C_1 ≥ C_2 ≥ …), which keeps one of the N! copies of each solution."""
@@ -246,6 +273,7 @@ def add_connectivity_cut(
     s_set = set(inside)
     crossing = [m.x[u, v, k] for u, v in d.arcs if u not in s_set and v in s_set]
     m.cuts.add(sum(crossing) >= m.y[node, k])
+    m.cut_log.append((k, frozenset(s_set), node))
 
 
 def build_routing_model(
@@ -268,6 +296,7 @@ def build_routing_model(
     if subtours == "flow":
         define_single_commodity_flow(m, d)
     m.cuts = pyo.ConstraintList()
+    m.cut_log = []  # (agent, S, node) of every cut added, to hand them to another model
     return m
 
 
@@ -281,4 +310,5 @@ def build_shortest_path_model(d: RoutingData) -> pyo.ConcreteModel:
     define_visit_constraints(m, d)
     define_objective(m, d, "cost")
     m.cuts = pyo.ConstraintList()
+    m.cut_log = []
     return m

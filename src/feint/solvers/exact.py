@@ -27,7 +27,7 @@ import math
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, Literal
 
 import networkx as nx
 import pyomo.environ as pyo
@@ -46,8 +46,10 @@ from feint.models.routing import (
     RoutingData,
     Subtours,
     add_connectivity_cut,
+    add_sum_bound,
     build_routing_model,
     build_shortest_path_model,
+    define_sum_objective,
     routing_data,
 )
 from feint.plan import Plan, schedule_walk
@@ -307,6 +309,144 @@ def _termination(tc: TerminationCondition) -> str:
     return names.get(tc, str(tc.name))
 
 
+def _remaining(deadline: float) -> float | None:
+    return None if math.isinf(deadline) else max(0.05, deadline - time.perf_counter())
+
+
+def _lp_cut_rounds(
+    m: pyo.ConcreteModel,
+    d: RoutingData,
+    solver: Highs,
+    threads: int | None,
+    deadline: float,
+    info: dict[str, Any],
+) -> None:
+    """The root loop of ``cuts``: solve the LP relaxation, add the violated fractional cutset
+    inequalities, repeat until none is violated (or 100 rounds, or the deadline)."""
+    _relax(m, True)
+    for _ in range(100):
+        if time.perf_counter() > deadline:
+            break
+        res = solver.solve(
+            m,
+            time_limit=_remaining(deadline),
+            load_solutions=False,
+            raise_exception_on_nonoptimal_result=False,
+            threads=threads,
+        )
+        if res.termination_condition != TerminationCondition.convergenceCriteriaSatisfied:
+            break
+        res.solution_loader.load_vars()
+        info["lp_rounds"] += 1
+        info["lp_bound"] = float(res.incumbent_objective)
+        n_cuts = separate_fractional(m, d)
+        info["cuts_added"] += n_cuts
+        if not n_cuts:
+            break
+    _relax(m, False)
+
+
+def _mip_cut_rounds(
+    m: pyo.ConcreteModel,
+    d: RoutingData,
+    solver: Highs,
+    threads: int | None,
+    deadline: float,
+    gap: float,
+    subtours: Subtours,
+    info: dict[str, Any],
+    start: list[tuple[Any, float]] | None = None,
+) -> tuple[str, Status, float | None, float | None, Routes | None]:
+    """Solve the MIP; with ``cuts``, add the cutsets of the incumbent's detached components
+    and solve again until it has none (or the deadline). ``start`` is a MIP start for the
+    first solve.
+
+    Returns (termination, status, objective, bound, routes): status ``infeasible`` when
+    proved, else ``not_found`` (the caller grades a solution); the bound is the best over the
+    rounds, each round's model being a relaxation of the full one."""
+    status: Status = "not_found"
+    termination = "unknown"
+    objective_value = bound = None
+    routes: Routes | None = None
+    while True:
+        if start is not None and info["cut_rounds"] == 0:
+            solver.set_instance(m)
+            info["warm_start"] = "accepted" if _mip_start(solver, start) else "rejected"
+        res = solver.solve(
+            m,
+            time_limit=_remaining(deadline),
+            rel_gap=gap,
+            load_solutions=False,
+            raise_exception_on_nonoptimal_result=False,
+            threads=threads,
+        )
+        info["cut_rounds"] += 1
+        termination = _termination(res.termination_condition)
+        if termination == "infeasible":
+            return termination, "infeasible", None, None, None
+        if res.objective_bound is not None and math.isfinite(res.objective_bound):
+            bound = max(float(res.objective_bound), -math.inf if bound is None else bound)
+        if res.solution_status not in (SolutionStatus.feasible, SolutionStatus.optimal):
+            break
+        res.solution_loader.load_vars()
+        objective_value = float(res.incumbent_objective)
+        chosen, loiters = _selected(m, d)
+        routes = _walks_from_arcs(d, chosen, loiters)
+        if subtours != "cuts" or time.perf_counter() >= deadline:
+            break
+        n_cuts = separate_integer(m, d)
+        info["cuts_added"] += n_cuts
+        if not n_cuts:
+            break
+    return termination, status, objective_value, bound, routes
+
+
+def _aggregate_bound(
+    d: RoutingData,
+    objective: Objective,
+    subtours: Subtours,
+    gap: float,
+    threads: int | None,
+    deadline: float,
+    info: dict[str, Any],
+) -> tuple[float, list[tuple[int, frozenset[int], int]]] | Literal["infeasible"] | None:
+    """``--sum-bound``: solve the aggregate problem min Σ_k v_k (:func:`define_sum_objective`)
+    with the same subtour handling until ``deadline``; its best proven bound S gives the
+    min–max model Σ_k v_k ≥ S and w ≥ S / N (:func:`add_sum_bound`).
+
+    Returns (S, cuts) — S less a relative 1e-6 for the solver's tolerances, and the cutsets
+    found, each valid for every agent — or ``"infeasible"`` (the constraints are the min–max
+    model's, so it is infeasible too), or None when no bound above -inf was proved."""
+    t0 = time.perf_counter()
+    ms = build_routing_model(d, objective, subtours)
+    define_sum_objective(ms, d, objective)
+    solver = Highs()
+    sub: dict[str, Any] = {"cut_rounds": 0, "cuts_added": 0, "lp_rounds": 0}
+    if subtours == "cuts":
+        _lp_cut_rounds(ms, d, solver, threads, deadline, sub)
+    termination, status, value, bound, _ = _mip_cut_rounds(
+        ms, d, solver, threads, deadline, gap, subtours, sub
+    )
+    info["sum_phase"] = {
+        "termination": termination,
+        "objective": value,
+        "bound": bound,
+        "lp_bound": sub.get("lp_bound"),
+        "cut_rounds": sub["cut_rounds"],
+        "cuts_added": sub["cuts_added"],
+        "wall_s": time.perf_counter() - t0,
+    }
+    if status == "infeasible":
+        return "infeasible"
+    if bound is None:
+        return None
+    lb = bound - 1e-6 * max(1.0, abs(bound))
+    info["sum_bound"] = lb
+    found = {(inside, node) for _, inside, node in ms.cut_log}
+    cuts = [(k, inside, node) for inside, node in found for k in d.agents]
+    return lb, cuts
+
+
 def solve_milp(
     scenario: Scenario,
     *,
@@ -318,8 +458,14 @@ def solve_milp(
     seed: int = 0,
     workers: int | None = None,
     graph: EnvironmentGraph | None = None,
+    sum_bound: bool = False,
 ) -> ExactResult:
     """Problems 1/2 by Model 2.2 with Pyomo + HiGHS, then the spacing step (Fig 2-18).
+
+    ``sum_bound`` first solves the aggregate problem min Σ_k v_k (at most half of
+    ``time_limit``) and adds its bound S as Σ_k v_k ≥ S and w ≥ S / N, with its cutsets
+    (:func:`_aggregate_bound`): on Problem 2 the min–max LP bound averages two identical
+    agents' routes, while the aggregate problem's integer optimum is close to the min–max one.
 
     Returns
     -------
@@ -345,70 +491,29 @@ def solve_milp(
         "arcs": len(d.arcs),
     }
 
-    def remaining() -> float | None:
-        return None if math.isinf(deadline) else max(0.05, deadline - time.perf_counter())
+    if sum_bound and len(d.agents) > 1:
+        sum_deadline = deadline if time_limit is None else t0 + 0.5 * time_limit
+        found = _aggregate_bound(d, objective, subtours, gap, threads, sum_deadline, info)
+        if found == "infeasible":
+            info.update(termination="infeasible", status="infeasible")
+            info["wall_s"] = time.perf_counter() - t0
+            return ExactResult("infeasible", None, info)
+        if found is not None:
+            lb, cuts = found
+            for k, inside, node in cuts:
+                add_connectivity_cut(m, d, k, inside, node)
+            add_sum_bound(m, d, objective, lb)
 
     if subtours == "cuts":
-        _relax(m, True)
-        for _ in range(100):
-            if time.perf_counter() > deadline:
-                break
-            res = solver.solve(
-                m,
-                time_limit=remaining(),
-                load_solutions=False,
-                raise_exception_on_nonoptimal_result=False,
-                threads=threads,
-            )
-            if res.termination_condition != TerminationCondition.convergenceCriteriaSatisfied:
-                break
-            res.solution_loader.load_vars()
-            info["lp_rounds"] += 1
-            info["lp_bound"] = float(res.incumbent_objective)
-            n_cuts = separate_fractional(m, d)
-            info["cuts_added"] += n_cuts
-            if not n_cuts:
-                break
-        _relax(m, False)
+        _lp_cut_rounds(m, d, solver, threads, deadline, info)
 
+    values = None
     if start is not None:
         values = _start_values(m, d, *start)
         info["warm_start"] = "incompatible" if values is None else "given"
-    status: Status = "not_found"
-    termination = "unknown"
-    objective_value = bound = None
-    routes: Routes | None = None
-    while True:
-        if start is not None and values is not None and info["cut_rounds"] == 0:
-            solver.set_instance(m)
-            info["warm_start"] = "accepted" if _mip_start(solver, values) else "rejected"
-        res = solver.solve(
-            m,
-            time_limit=remaining(),
-            rel_gap=gap,
-            load_solutions=False,
-            raise_exception_on_nonoptimal_result=False,
-            threads=threads,
-        )
-        info["cut_rounds"] += 1
-        termination = _termination(res.termination_condition)
-        if termination == "infeasible":
-            status = "infeasible"
-            routes = None
-            break
-        if res.solution_status not in (SolutionStatus.feasible, SolutionStatus.optimal):
-            break
-        res.solution_loader.load_vars()
-        objective_value = float(res.incumbent_objective)
-        bound = float(res.objective_bound) if res.objective_bound is not None else None
-        chosen, loiters = _selected(m, d)
-        routes = _walks_from_arcs(d, chosen, loiters)
-        if subtours != "cuts" or time.perf_counter() >= deadline:
-            break
-        n_cuts = separate_integer(m, d)
-        info["cuts_added"] += n_cuts
-        if not n_cuts:
-            break
+    termination, status, objective_value, bound, routes = _mip_cut_rounds(
+        m, d, solver, threads, deadline, gap, subtours, info, values
+    )
 
     info.update(termination=termination, wall_s=time.perf_counter() - t0)
     if routes is None:
@@ -427,7 +532,7 @@ def solve_milp(
         bound,
         gap,
         proven=(termination == "optimal" and not has_cycles),
-        time_limit=remaining(),
+        time_limit=_remaining(deadline),
     )
     if subtours == "none" and has_cycles:
         # the model's solution is the route plus detached cycles: it cannot be flown. The plan
@@ -659,6 +764,7 @@ def _run_milp(scenario: Scenario, opts: PlanOptions) -> PlanOutcome:
             warm_start=opts.warm_start,
             seed=opts.seed,
             workers=opts.workers,
+            sum_bound=opts.sum_bound,
         )
     )
 
