@@ -356,15 +356,14 @@ def _mip_cut_rounds(
     subtours: Subtours,
     info: dict[str, Any],
     start: list[tuple[Any, float]] | None = None,
-) -> tuple[str, Status, float | None, float | None, Routes | None]:
+) -> tuple[str, float | None, float | None, Routes | None]:
     """Solve the MIP; with ``cuts``, add the cutsets of the incumbent's detached components
     and solve again until it has none (or the deadline). ``start`` is a MIP start for the
     first solve.
 
-    Returns (termination, status, objective, bound, routes): status ``infeasible`` when
-    proved, else ``not_found`` (the caller grades a solution); the bound is the best over the
-    rounds, each round's model being a relaxation of the full one."""
-    status: Status = "not_found"
+    Returns (termination, objective, bound, routes), routes None when proved ``infeasible``
+    or when no round found a solution; the bound is the best over the rounds, each round's
+    model being a relaxation of the full one."""
     termination = "unknown"
     objective_value = bound = None
     routes: Routes | None = None
@@ -383,7 +382,7 @@ def _mip_cut_rounds(
         info["cut_rounds"] += 1
         termination = _termination(res.termination_condition)
         if termination == "infeasible":
-            return termination, "infeasible", None, None, None
+            return termination, None, None, None
         if res.objective_bound is not None and math.isfinite(res.objective_bound):
             bound = max(float(res.objective_bound), -math.inf if bound is None else bound)
         if res.solution_status not in (SolutionStatus.feasible, SolutionStatus.optimal):
@@ -398,7 +397,7 @@ def _mip_cut_rounds(
         info["cuts_added"] += n_cuts
         if not n_cuts:
             break
-    return termination, status, objective_value, bound, routes
+    return termination, objective_value, bound, routes
 
 
 def _aggregate_bound(
@@ -424,7 +423,7 @@ def _aggregate_bound(
     sub: dict[str, Any] = {"cut_rounds": 0, "cuts_added": 0, "lp_rounds": 0}
     if subtours == "cuts":
         _lp_cut_rounds(ms, d, solver, threads, deadline, sub)
-    termination, status, value, bound, _ = _mip_cut_rounds(
+    termination, value, bound, _ = _mip_cut_rounds(
         ms, d, solver, threads, deadline, gap, subtours, sub
     )
     info["sum_phase"] = {
@@ -436,7 +435,7 @@ def _aggregate_bound(
         "cuts_added": sub["cuts_added"],
         "wall_s": time.perf_counter() - t0,
     }
-    if status == "infeasible":
+    if termination == "infeasible":
         return "infeasible"
     if bound is None:
         return None
@@ -511,12 +510,13 @@ def solve_milp(
     if start is not None:
         values = _start_values(m, d, *start)
         info["warm_start"] = "incompatible" if values is None else "given"
-    termination, status, objective_value, bound, routes = _mip_cut_rounds(
+    termination, objective_value, bound, routes = _mip_cut_rounds(
         m, d, solver, threads, deadline, gap, subtours, info, values
     )
 
     info.update(termination=termination, wall_s=time.perf_counter() - t0)
     if routes is None:
+        status: Status = "infeasible" if termination == "infeasible" else "not_found"
         info.update(status=status)
         return ExactResult(status, None, info)
     has_cycles = any(routes.cycles)
