@@ -42,10 +42,10 @@ CHUNK_SIZE = 1 << 16
 #: Version of the random stream: what a seed draws. Raised whenever a change to the kernel makes
 #: a seed give other candidates (equally distributed, but not the same rows), so that stored
 #: results say which stream drew them. 1: kernel of 2026-12-12; 2: RNG state in registers
-#: (2026-12-14, drew experiments/results/factor-study); 3: one output per fragment (length
+#: (2026-12-14, drew the first factor study, 106.2 min); 3: one output per fragment (length
 #: and agent) and integer CDF thresholds; 4: agents' element counts drawn first (for two
 #: agents the set bits of one output), their elements and order as one shuffle of all
-#: elements (2026-12-14, night).
+#: elements (2026-12-14, night; drew experiments/results/factor-study, 59.5 min).
 STREAM = 4
 _RECORDS = 1024
 
