@@ -13,14 +13,13 @@ up so that an integer-feasible route is feasible in floats. Min–max through
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass
 from typing import Any
 
 from ortools.sat.python import cp_model
 
-from feint.models.routing import Objective, RoutingData
+from feint.models.routing import Objective, RoutingData, symmetry_scheme
 
 SCALE = 1000
 
@@ -135,7 +134,7 @@ def build_cpsat_model(d: RoutingData, objective: Objective = "cost") -> CpsatMod
     for v, _ in d.areas:
         m.add_exactly_one(loiter[v, k] for k in d.agents)
 
-    # objective: min–max, identical agents ordered
+    # objective: min–max; identical agents told apart as in the MILP (symmetry_scheme)
     bound = (
         sum(abs(round(c * SCALE)) for c in d.cost.values())
         + sum(math.ceil(x * SCALE) for x in d.time.values())
@@ -147,9 +146,11 @@ def build_cpsat_model(d: RoutingData, objective: Objective = "cost") -> CpsatMod
         value_k = m.new_int_var(-bound, bound, f"value[{k}]")
         m.add(value_k == per_agent[k])
         values.append(value_k)
-    if d.identical_agents:
-        for before, after in itertools.pairwise(values):
-            m.add(before >= after)
+    fixed, ordered = symmetry_scheme(d)
+    for v, k in fixed:
+        m.add(loiter[v, k] == 0)
+    for before, after in ordered:
+        m.add(values[before] >= values[after])
     obj = m.new_int_var(-bound, bound, "objective")
     m.add_max_equality(obj, values)
     m.minimize(obj)

@@ -143,12 +143,16 @@ def define_conservation_constraints(m: pyo.ConcreteModel, d: RoutingData) -> Non
 
 def define_visit_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
     """A node is visited only when flown into (or is the source): y_ik ≤ Σ_j x_jik for
-    i ≠ s, and y_sk = 1 when s ≠ t (every agent takes off); y_sk ≥ y_ik when s = t (an agent
-    that flies leaves from the source)."""
+    i ≠ s, and y_sk = y_tk = 1 when s ≠ t (every agent takes off and lands); y_sk ≥ y_ik when
+    s = t (an agent that flies leaves from the source). y_tk = 1 is implied for integer
+    points (the landing flies into t) but not in the LP, where the degree bound alone lets
+    y_tk fall to 1/U and weakens every cutset around the target."""
 
     def rule(m: pyo.ConcreteModel, i: int, k: int) -> object:
         if i == d.source:
             return m.y[i, k] == 1 if d.source != d.target else pyo.Constraint.Skip
+        if i == d.target and d.source != d.target:
+            return m.y[i, k] == 1
         return m.y[i, k] <= sum(m.x[a, b, k] for a, b in d.in_arcs(i))
 
     m.visit = pyo.Constraint(m.V, m.K, rule=rule)
@@ -212,7 +216,8 @@ def define_sum_objective(m: pyo.ConcreteModel, d: RoutingData, objective: Object
     max_k v_k ≥ (1/N) Σ_k v_k for every solution, its optimum S* (or any lower bound of it)
     gives w ≥ S*/N for the min–max problem: the Lagrangian bound of w ≥ v_k with equal
     multipliers 1/N, solved as an integer programme rather than relaxed. Symmetry breaking
-    is dropped: the aggregate problem over more solutions has the same optimum."""
+    by value order is dropped (the area fixings stay): the aggregate problem over more
+    solutions has the same optimum."""
     value = airborne_time if objective == "time" else route_cost
     m.objective.deactivate()
     m.minmax.deactivate()
@@ -233,17 +238,40 @@ def add_sum_bound(m: pyo.ConcreteModel, d: RoutingData, objective: Objective, bo
     m.sum_bound_w = pyo.Constraint(expr=m.w >= bound / len(d.agents))
 
 
-def define_symmetry_constraints(m: pyo.ConcreteModel, d: RoutingData, objective: Objective) -> None:
-    """Identical agents are interchangeable: order them by the objective's own quantity,
-    T_1 ≥ T_2 ≥ … (or C_1 ≥ C_2 ≥ …), which keeps one of the N! copies of each solution."""
+def symmetry_scheme(d: RoutingData) -> tuple[list[tuple[int, int]], list[tuple[int, int]]]:
+    """How identical agents are told apart, shared by the MILP and the CP-SAT model: the
+    (area, agent) assignments ruled out, and the pairs (k, k + 1) ordered by value.
+
+    Relabel the agents of any solution in the order of the first area of interest (in the
+    scenario's order) each loiters at, agents loitering nowhere last and sorted by value.
+    Then the j-th area's agent has index ≤ j (j = 0, 1, …): z_vjk = 0 for k > j; and agents
+    k ≥ |V_A| loiter nowhere, so v_k ≥ v_(k+1) among them. Every solution has such a copy
+    with the same objective, min–max or sum. Unlike the value order alone, the fixings bind
+    the LP: it cannot split the first area's loiter between the agents."""
     if not d.identical_agents or len(d.agents) < 2:
-        return
-    value = airborne_time if objective == "time" else route_cost
-    pairs = list(zip(d.agents, d.agents[1:]))
-    m.symmetry = pyo.Constraint(
-        range(len(pairs)),
-        rule=lambda m, q: value(m, d, pairs[q][0]) >= value(m, d, pairs[q][1]),
-    )
+        return [], []
+    fixed = [(v, k) for j, (v, _) in enumerate(d.areas) for k in d.agents if k > j]
+    first_free = min(len(d.areas), len(d.agents))
+    ordered = [(k, k + 1) for k in d.agents[first_free:-1]]
+    return fixed, ordered
+
+
+def define_symmetry_constraints(m: pyo.ConcreteModel, d: RoutingData, objective: Objective) -> None:
+    """Identical agents are interchangeable; keep one of the N! copies of each solution
+    (:func:`symmetry_scheme`): z_vjk = 0 for k > j for the j-th area of interest, and the
+    objective's own quantity ordered among the agents that loiter nowhere,
+    T_k ≥ T_(k+1) (or C_k ≥ C_(k+1)) for k ≥ |V_A| — all agents when there is no area."""
+    fixed, ordered = symmetry_scheme(d)
+    if fixed:
+        m.symmetry_areas = pyo.Constraint(
+            range(len(fixed)), rule=lambda m, q: m.z[fixed[q][0], fixed[q][1]] == 0
+        )
+    if ordered:
+        value = airborne_time if objective == "time" else route_cost
+        m.symmetry = pyo.Constraint(
+            range(len(ordered)),
+            rule=lambda m, q: value(m, d, ordered[q][0]) >= value(m, d, ordered[q][1]),
+        )
 
 
 def define_single_commodity_flow(m: pyo.ConcreteModel, d: RoutingData) -> None:
@@ -266,13 +294,22 @@ def define_single_commodity_flow(m: pyo.ConcreteModel, d: RoutingData) -> None:
 
 
 def add_connectivity_cut(
-    m: pyo.ConcreteModel, d: RoutingData, k: int, inside: Iterable[int], node: int
+    m: pyo.ConcreteModel,
+    d: RoutingData,
+    k: int,
+    inside: Iterable[int],
+    node: int | tuple[int, int],
 ) -> None:
-    """A lazily separated cutset inequality (``--subtours cuts``): for S ⊆ V \\ {s} and i ∈ S,
-    Σ_{(u, v) ∈ A, u ∉ S, v ∈ S} x_uvk ≥ y_ik — agent k enters S if it visits any node of S."""
+    """A lazily separated cutset inequality (``--subtours cuts``): for S ⊆ V \\ {s},
+    Σ_{(u, v) ∈ A, u ∉ S, v ∈ S} x_uvk ≥ y_ik for a node i ∈ S (``node`` an int) — agent k
+    enters S if it visits any node of S — or ≥ x_abk for an arc (a, b) with a or b in S
+    (``node`` a pair): flying that arc visits S. The arc form is the stronger one in the LP,
+    where y_ik may sit at 1/U of the flow through i (the degree bound) while an arc at i is
+    flown in full."""
     s_set = set(inside)
     crossing = [m.x[u, v, k] for u, v in d.arcs if u not in s_set and v in s_set]
-    m.cuts.add(sum(crossing) >= m.y[node, k])
+    rhs = m.x[node[0], node[1], k] if isinstance(node, tuple) else m.y[node, k]
+    m.cuts.add(sum(crossing) >= rhs)
     m.cut_log.append((k, frozenset(s_set), node))
 
 
@@ -296,7 +333,7 @@ def build_routing_model(
     if subtours == "flow":
         define_single_commodity_flow(m, d)
     m.cuts = pyo.ConstraintList()
-    m.cut_log = []  # (agent, S, node) of every cut added, to hand them to another model
+    m.cut_log = []  # (agent, S, node or arc) of every cut added, to hand them to another model
     return m
 
 

@@ -57,6 +57,7 @@ from feint.scenario import Scenario
 from feint.solvers.spacing import space_plan
 
 log = logging.getLogger(__name__)
+Cut = tuple[int, frozenset[int], int | tuple[int, int]]  # (agent, S, node or arc): a cutset
 _EPS = 1e-6
 
 
@@ -156,44 +157,66 @@ def _selected(
 
 def separate_integer(m: pyo.ConcreteModel, d: RoutingData) -> int:
     """Cutset inequalities for the components of each agent's route not reached from the
-    source; returns how many were added."""
+    source; returns how many were added.
+
+    A component C found for one agent yields x_k(δ⁻(C)) ≥ y_ik for every node i of C and
+    every agent k: each is valid whatever the agent (every route is connected to the
+    source), and a component one agent flies detached is one the others may fly next round
+    (on charles-river's aggregate problem the union of two deception routes came back for
+    the other agent). One row per node also rules out a later subtour on part of C."""
     chosen, loiters = _selected(m, d)
     routes = _walks_from_arcs(d, chosen, loiters)
+    components = {frozenset(cyc) for k in d.agents for cyc in routes.cycles[k]}
     added = 0
-    for k in d.agents:
-        for cyc in routes.cycles[k]:
-            add_connectivity_cut(m, d, k, cyc, cyc[0])
-            added += 1
+    for comp in sorted(components, key=sorted):
+        for k in d.agents:
+            for node in sorted(comp):
+                add_connectivity_cut(m, d, k, comp, node)
+                added += 1
     return added
 
 
 def separate_fractional(m: pyo.ConcreteModel, d: RoutingData, tol: float = 1e-4) -> int:
-    """Cutset inequalities violated by an LP solution: for every agent k and node i with
-    y_ik > 0, the max flow from the source to i in the graph with capacities x_ijk; when it
-    is below y_ik, the sink side of the min cut is a violated set S."""
+    """Cutset inequalities violated by an LP solution: for every agent k and node i ≠ s, the
+    max flow from the source to i in the graph with capacities x_ijk; when it is below
+    r_i = max(y_ik, x_ak over the arcs a at i), the sink side S of the min cut is violated.
+    Of the cut's valid right-hand sides (y_jk for j ∈ S, x_ak for an arc a touching S:
+    :func:`add_connectivity_cut`) the largest in the LP point is taken. With y_ik alone the
+    LP kept y_ik at half the flow through i; on charles-river's Problem 2 the arc form lifts
+    the min–max root bound from 304.2 to 336.9."""
+    touching: dict[int, list[tuple[int, int]]] = {i: [] for i in range(d.n)}
+    for a in d.arcs:
+        touching[a[0]].append(a)
+        touching[a[1]].append(a)
     added = 0
     for k in d.agents:
+        x = {a: m.x[a[0], a[1], k].value or 0.0 for a in d.arcs}
+        y = [m.y[i, k].value or 0.0 for i in range(d.n)]
         g = nx.DiGraph()
         g.add_nodes_from(range(d.n))
-        for i, j in d.arcs:
-            val = m.x[i, j, k].value or 0.0
-            if val > _EPS:
-                g.add_edge(i, j, capacity=val)
+        g.add_edges_from((i, j, {"capacity": val}) for (i, j), val in x.items() if val > _EPS)
         seen: set[frozenset[int]] = set()
         for i in range(d.n):
             if i == d.source:
                 continue
-            yi = m.y[i, k].value or 0.0
-            if yi <= tol:
+            need = max([y[i]] + [x[a] for a in touching[i]])
+            if need <= tol:
                 continue
             value, (_, sink_side) = nx.minimum_cut(g, d.source, i)
-            if value < yi - tol:
-                key = frozenset(sink_side)
-                if key in seen:
-                    continue
-                seen.add(key)
-                add_connectivity_cut(m, d, k, sink_side, i)
-                added += 1
+            if value >= need - tol:
+                continue
+            key = frozenset(sink_side)
+            if key in seen:
+                continue
+            seen.add(key)
+            best_node = max(key, key=lambda j: y[j])
+            arcs = {a for j in key for a in touching[j]}
+            best_arc = max(arcs, key=lambda a: x[a], default=None)
+            if best_arc is not None and x[best_arc] > y[best_node]:
+                add_connectivity_cut(m, d, k, key, best_arc)
+            else:
+                add_connectivity_cut(m, d, k, key, best_node)
+            added += 1
     return added
 
 
@@ -408,7 +431,7 @@ def _aggregate_bound(
     threads: int | None,
     deadline: float,
     info: dict[str, Any],
-) -> tuple[float, list[tuple[int, frozenset[int], int]]] | Literal["infeasible"] | None:
+) -> tuple[float, list[Cut]] | Literal["infeasible"] | None:
     """``--sum-bound``: solve the aggregate problem min Σ_k v_k (:func:`define_sum_objective`)
     with the same subtour handling until ``deadline``; its best proven bound S gives the
     min–max model Σ_k v_k ≥ S and w ≥ S / N (:func:`add_sum_bound`).
@@ -441,8 +464,8 @@ def _aggregate_bound(
         return None
     lb = bound - 1e-6 * max(1.0, abs(bound))
     info["sum_bound"] = lb
-    found = {(inside, node) for _, inside, node in ms.cut_log}
-    cuts = [(k, inside, node) for inside, node in found for k in d.agents]
+    found = {(inside, rhs) for _, inside, rhs in ms.cut_log}
+    cuts = [(k, inside, rhs) for inside, rhs in found for k in d.agents]
     return lb, cuts
 
 
@@ -499,8 +522,8 @@ def solve_milp(
             return ExactResult("infeasible", None, info)
         if found is not None:
             lb, cuts = found
-            for k, inside, node in cuts:
-                add_connectivity_cut(m, d, k, inside, node)
+            for k, inside, rhs in cuts:
+                add_connectivity_cut(m, d, k, inside, rhs)
             add_sum_bound(m, d, objective, lb)
 
     if subtours == "cuts":
