@@ -69,13 +69,13 @@ def fmt(x: Any, spec: str = ".2f") -> str:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--limit", type=float, default=60.0)
-    ap.add_argument("--objectives", default="time,cost")
+    ap.add_argument("--objectives", default="time,cost", help="of part 1 ('' to skip)")
     ap.add_argument("--scale", default="3,5,10", help="agent counts of part 2 ('' to skip)")
     ap.add_argument("--scale-objectives", default="cost", help="objectives of part 2")
     ap.add_argument("--backends", default="cuts,flow,cpsat", help="also cuts+sum, flow+sum")
     ap.add_argument("--out", type=Path, default=OUT)
     args = ap.parse_args()
-    objectives = args.objectives.split(",")
+    objectives = [o for o in args.objectives.split(",") if o]  # "" skips part 1
     rows: list[dict[str, Any]] = []
     args.out.parent.mkdir(exist_ok=True)
     plan = [("charles-river", 2, o) for o in objectives]

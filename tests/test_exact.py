@@ -14,6 +14,8 @@ from hypothesis import strategies as st
 from feint.check import check_plan
 from feint.graph import build_graph
 from feint.metrics import route_costs
+from feint.models import routing
+from feint.models.routing import routing_data, symmetry_scheme
 from feint.scenario import Scenario, load_scenario, parse_scenario
 from feint.solvers.exact import ExactResult, solve_cpsat, solve_milp, solve_shortest_path_baseline
 from feint.solvers.randomized import solve_randomized
@@ -104,6 +106,53 @@ def test_sum_bound_keeps_the_optimum(subtours: str, name: str, objective: str) -
     assert n == 2 and s / n <= opt + 1e-4 * max(1.0, abs(opt))
     assert res.solver["bound"] >= s / n - 1e-6 * max(1.0, abs(s))
     assert res.plan is not None and check_plan(sc, res.plan).valid
+
+
+def test_symmetry_scheme_fixes_areas_and_orders_the_rest() -> None:
+    """Identical agents: the j-th area of interest goes to an agent k ≤ j, and the agents
+    that can loiter nowhere (k ≥ |V_A|) are ordered by value; different agents: nothing."""
+    sc = cross()
+    n_areas = len(sc.areas_of_interest)
+    four = replace(sc, agents=tuple(replace(sc.agents[0], name=f"u{i}") for i in range(4)))
+    d = routing_data(four, build_graph(four))
+    fixed, ordered = symmetry_scheme(d)
+    areas = [v for v, _ in d.areas]
+    assert sorted(fixed) == sorted((areas[j], k) for j in range(n_areas) for k in range(j + 1, 4))
+    assert ordered == [(k, k + 1) for k in range(n_areas, 3)]
+    slow = replace(sc.agents[1], speed=sc.agents[1].speed / 2)
+    mixed = replace(sc, agents=(sc.agents[0], slow))
+    assert symmetry_scheme(routing_data(mixed, build_graph(mixed))) == ([], [])
+
+
+@pytest.mark.parametrize(
+    "name, objective", [("cross", "time"), ("cross", "cost"), ("fig-2-13", "cost")]
+)
+def test_symmetry_breaking_keeps_the_optimum(
+    monkeypatch: pytest.MonkeyPatch, name: str, objective: str
+) -> None:
+    """The optimum with the symmetry scheme is the optimum without it, for three identical
+    agents (more agents than one area: fixings and value order both apply)."""
+    sc = load(name)
+    sc = replace(sc, agents=tuple(replace(sc.agents[0], name=f"u{i}") for i in range(3)))
+    with_scheme = solve_milp(sc, objective=objective, time_limit=60)  # type: ignore[arg-type]
+    monkeypatch.setattr(routing, "define_symmetry_constraints", lambda m, d, objective: None)
+    without = solve_milp(sc, objective=objective, time_limit=60)  # type: ignore[arg-type]
+    assert with_scheme.status == without.status == "optimal"
+    a, b = with_scheme.solver["model_objective"], without.solver["model_objective"]
+    assert a == pytest.approx(b, rel=2e-4, abs=1e-3)
+    assert with_scheme.plan is not None and check_plan(sc, with_scheme.plan).valid
+
+
+def test_arc_cutsets_lift_the_root_bound() -> None:
+    """charles-river, Problem 2, N = 2: the LP with the arc form of the cutsets (and y_t = 1)
+    reaches 336.9; with y_ik on the right-hand side alone it stopped at 304.2. The bound of
+    the LP after the cut loop is a relaxation of the optimum 381.43."""
+    sc = load_scenario("charles-river")
+    res = solve_milp(sc, objective="cost", time_limit=8)
+    assert 330.0 < res.solver["lp_bound"] <= 381.43
+    assert res.solver["lp_rounds"] > 1
+    if res.plan is not None:
+        assert check_plan(sc, res.plan).valid == (res.status in ("optimal", "feasible"))
 
 
 def test_sum_bound_proves_infeasibility() -> None:

@@ -13,13 +13,14 @@ up so that an integer-feasible route is feasible in floats. Min–max through
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from typing import Any
 
 from ortools.sat.python import cp_model
 
-from feint.models.routing import Objective, RoutingData, symmetry_scheme
+from feint.models.routing import Objective, RoutingData
 
 SCALE = 1000
 
@@ -134,7 +135,7 @@ def build_cpsat_model(d: RoutingData, objective: Objective = "cost") -> CpsatMod
     for v, _ in d.areas:
         m.add_exactly_one(loiter[v, k] for k in d.agents)
 
-    # objective: min–max; identical agents told apart as in the MILP (symmetry_scheme)
+    # objective: min–max, identical agents ordered
     bound = (
         sum(abs(round(c * SCALE)) for c in d.cost.values())
         + sum(math.ceil(x * SCALE) for x in d.time.values())
@@ -146,11 +147,12 @@ def build_cpsat_model(d: RoutingData, objective: Objective = "cost") -> CpsatMod
         value_k = m.new_int_var(-bound, bound, f"value[{k}]")
         m.add(value_k == per_agent[k])
         values.append(value_k)
-    fixed, ordered = symmetry_scheme(d)
-    for v, k in fixed:
-        m.add(loiter[v, k] == 0)
-    for before, after in ordered:
-        m.add(values[before] >= values[after])
+    if d.identical_agents:
+        # the value order, not the MILP's area fixings (symmetry_scheme): with the fixings
+        # CP-SAT no longer proved charles-river's N = 2 `time` optimum within 120 s (51.9 s
+        # with the order)
+        for before, after in itertools.pairwise(values):
+            m.add(before >= after)
     obj = m.new_int_var(-bound, bound, "objective")
     m.add_max_equality(obj, values)
     m.minimize(obj)

@@ -239,8 +239,9 @@ def add_sum_bound(m: pyo.ConcreteModel, d: RoutingData, objective: Objective, bo
 
 
 def symmetry_scheme(d: RoutingData) -> tuple[list[tuple[int, int]], list[tuple[int, int]]]:
-    """How identical agents are told apart, shared by the MILP and the CP-SAT model: the
-    (area, agent) assignments ruled out, and the pairs (k, k + 1) ordered by value.
+    """How the MILP tells identical agents apart: the (area, agent) assignments ruled out,
+    and the pairs (k, k + 1) ordered by value. (CP-SAT keeps the value order of all agents,
+    which served it better: :mod:`feint.models.cpsat`.)
 
     Relabel the agents of any solution in the order of the first area of interest (in the
     scenario's order) each loiters at, agents loitering nowhere last and sorted by value.
