@@ -10,14 +10,21 @@ from dataclasses import replace
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from pyomo.contrib.solver.solvers.highs import Highs
 
 from feint.check import check_plan
 from feint.graph import build_graph
 from feint.metrics import route_costs
 from feint.models import routing
-from feint.models.routing import routing_data, symmetry_scheme
+from feint.models.routing import build_routing_model, routing_data, symmetry_scheme
 from feint.scenario import Scenario, load_scenario, parse_scenario
-from feint.solvers.exact import ExactResult, solve_cpsat, solve_milp, solve_shortest_path_baseline
+from feint.solvers.exact import (
+    ExactResult,
+    _lp_cut_rounds,
+    solve_cpsat,
+    solve_milp,
+    solve_shortest_path_baseline,
+)
 from feint.solvers.randomized import solve_randomized
 from feint.solvers.spacing import space_plan
 from tests.conftest import CROSS_YAML, make_plan
@@ -144,15 +151,18 @@ def test_symmetry_breaking_keeps_the_optimum(
 
 
 def test_arc_cutsets_lift_the_root_bound() -> None:
-    """charles-river, Problem 2, N = 2: the LP with the arc form of the cutsets (and y_t = 1)
-    reaches 336.9; with y_ik on the right-hand side alone it stopped at 304.2. The bound of
-    the LP after the cut loop is a relaxation of the optimum 381.43."""
+    """charles-river, Problem 2, N = 2: the LP cut loop with the arc form of the cutsets (and
+    y_t = 1) reaches 336.9; with y_ik on the right-hand side alone it stopped at 304.2. The
+    LP stays a relaxation: below the proven optimum 381.43. No deadline, so the loop runs to
+    its end whatever the machine's speed."""
     sc = load_scenario("charles-river")
-    res = solve_milp(sc, objective="cost", time_limit=8)
-    assert 330.0 < res.solver["lp_bound"] <= 381.43
-    assert res.solver["lp_rounds"] > 1
-    if res.plan is not None:
-        assert check_plan(sc, res.plan).valid == (res.status in ("optimal", "feasible"))
+    d = routing_data(sc, build_graph(sc))
+    m = build_routing_model(d, "cost", "cuts")
+    info = {"lp_rounds": 0, "cuts_added": 0}
+    _lp_cut_rounds(m, d, Highs(), None, math.inf, info)
+    assert 330.0 < info["lp_bound"] <= 381.43
+    assert info["lp_rounds"] > 1 and info["cuts_added"] == len(m.cut_log)
+    assert any(isinstance(rhs, tuple) for _, _, rhs in m.cut_log)  # arc right-hand sides used
 
 
 def test_sum_bound_proves_infeasibility() -> None:
