@@ -21,6 +21,7 @@ from feint.scenario import Scenario, load_scenario, parse_scenario
 from feint.solvers.exact import (
     ExactResult,
     _lp_cut_rounds,
+    _splice,
     solve_cpsat,
     solve_milp,
     solve_shortest_path_baseline,
@@ -215,6 +216,22 @@ def test_subtours_none_reproduces_fig_2_19() -> None:
         assert sum(c[a, b] for a, b in itertools.pairwise(nodes)) < 0
     assert res.status == "not_found"
     assert _outcome(res).plan is None
+
+
+def test_splicing_a_subtour_keeps_the_reference_edges() -> None:
+    """A detached cycle is spliced in where it is cheapest, but never in place of a reference
+    hop: on a line 0 - 1 - 2 with the cycle (5, 6) next to the middle of 0 - 1, replacing that
+    hop would be cheapest and would drop the edge (charles-river N = 3, a 60-s run: the plan
+    lost r1-r2 and the checker refused it); with {0, 1} kept, the detour leaves from a node and
+    comes back."""
+    pts = {0: (0.0, 0.0), 1: (10.0, 0.0), 2: (20.0, 0.0), 5: (5.0, 1.0), 6: (5.0, 2.0)}
+    dist = {(a, b): math.dist(pts[a], pts[b]) for a in pts for b in pts}
+    free = _splice([0, 1, 2], (5, 6), dist)
+    assert free == [0, 5, 6, 5, 1, 2]  # the hop 0 → 1 replaced: 0 no longer next to 1
+    kept = _splice([0, 1, 2], (5, 6), dist, frozenset({frozenset((0, 1))}))
+    assert any({a, b} == {0, 1} for a, b in itertools.pairwise(kept))
+    # next cheapest: in place of the free hop 1 → 2 (+10.1), before out-and-back from 0 (+10.2)
+    assert kept == [0, 1, 5, 6, 5, 2]
 
 
 @pytest.mark.parametrize("subtours", ["cuts", "flow"])

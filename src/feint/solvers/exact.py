@@ -102,18 +102,30 @@ def _walks_from_arcs(
     return Routes(tuple(walks), tuple(cycles), tuple(frozenset(x) for x in loiters))
 
 
-def _splice(walk: list[int], cycle: tuple[int, ...], dist: Any) -> list[int]:
-    """Insert a closed cycle into a walk where the detour is cheapest (patching a subtour)."""
-    best = (math.inf, 0, 0)
-    for p in range(len(walk) - 1):
-        u, w = walk[p], walk[p + 1]
+def _splice(
+    walk: list[int],
+    cycle: tuple[int, ...],
+    dist: Any,
+    keep: frozenset[frozenset[int]] = frozenset(),
+) -> list[int]:
+    """Insert a closed cycle into a walk where the detour is cheapest (patching a subtour):
+    in place of a hop u → w (u → cycle → w), or as an out-and-back from u (u → cycle → u → w).
+    A hop whose edge {u, w} is in ``keep`` (a reference edge: it must stay flown) is never
+    replaced; replacing one dropped the edge from the plan, which the checker then refused."""
+    best = (math.inf, 0, 0, False)
+    for p, u in enumerate(walk):
+        w = walk[p + 1] if p + 1 < len(walk) else None
         for r, c in enumerate(cycle):
-            extra = dist[u, c] + dist[c, w] - dist[u, w]
-            if extra < best[0]:
-                best = (extra, p, r)
-    _, p, r = best
-    rotated = [*list(cycle[r:] + cycle[:r]), cycle[r]]
-    return walk[: p + 1] + rotated + walk[p + 1 :]
+            if w is not None and frozenset((u, w)) not in keep:
+                extra = dist[u, c] + dist[c, w] - dist[u, w]
+                if extra < best[0]:
+                    best = (extra, p, r, False)
+            back = dist[u, c] + dist[c, u]
+            if back < best[0]:
+                best = (back, p, r, True)
+    _, p, r, out_and_back = best
+    rotated = [*cycle[r:], *cycle[:r], cycle[r]]
+    return walk[: p + 1] + rotated + ([walk[p]] if out_and_back else []) + walk[p + 1 :]
 
 
 def routes_to_plan(
@@ -126,12 +138,13 @@ def routes_to_plan(
     """Timed plan of a routing solution at full speed, launch 0, loiter at the assigned areas
     (first visit); with ``patch`` the detached cycles are spliced into the walks."""
     loiter = dict(g.areas)
+    reference = frozenset(frozenset((g.index[u], g.index[v])) for u, v in scenario.reference_edges)
     agents = []
     for k, ag in enumerate(scenario.agents):
         walk = list(routes.walks[k])
         if patch:
             for cyc in routes.cycles[k]:
-                walk = _splice(walk, cyc, g.distance)
+                walk = _splice(walk, cyc, g.distance, reference)
         waits = []
         done: set[int] = set()
         for node in walk:
@@ -593,7 +606,10 @@ def _finish(
         status = "not_found"
     rel_gap = None
     if bound is not None and objective_value is not None:
-        rel_gap = abs(objective_value - bound) / max(1e-9, abs(objective_value))
+        # the gap of the plan returned: a plan patched from a solution with subtours is worth
+        # more than the model's objective of that solution
+        ref = value if per_agent else objective_value
+        rel_gap = abs(ref - bound) / max(1e-9, abs(ref))
     solver = {
         "termination": info.get("termination"),
         "status": status,
