@@ -7,6 +7,7 @@ import itertools
 import math
 from dataclasses import replace
 
+import networkx as nx
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -22,6 +23,7 @@ from feint.solvers.exact import (
     ExactResult,
     _lp_cut_rounds,
     _splice,
+    seed_component_cuts,
     solve_cpsat,
     solve_milp,
     solve_shortest_path_baseline,
@@ -151,19 +153,31 @@ def test_symmetry_breaking_keeps_the_optimum(
     assert with_scheme.plan is not None and check_plan(sc, with_scheme.plan).valid
 
 
-def test_arc_cutsets_lift_the_root_bound() -> None:
+def test_arc_cutsets_lift_the_root_bound_and_seed_the_mip() -> None:
     """charles-river, Problem 2, N = 2: the LP cut loop with the arc form of the cutsets (and
     y_t = 1) reaches 336.9; with y_ik on the right-hand side alone it stopped at 304.2. The
     LP stays a relaxation: below the proven optimum 381.43. No deadline, so the loop runs to
     its end whatever the machine's speed."""
     sc = load_scenario("charles-river")
-    d = routing_data(sc, build_graph(sc))
+    g = build_graph(sc)
+    d = routing_data(sc, g)
     m = build_routing_model(d, "cost", "cuts")
     info = {"lp_rounds": 0, "cuts_added": 0}
     _lp_cut_rounds(m, d, Highs(), None, math.inf, info)
     assert 330.0 < info["lp_bound"] <= 381.43
     assert info["lp_rounds"] > 1 and info["cuts_added"] == len(m.cut_log)
     assert any(isinstance(rhs, tuple) for _, _, rhs in m.cut_log)  # arc right-hand sides used
+    # then the seeds: sets flown in full by the LP point, away from the source and the target
+    before = len(m.cut_log)
+    added = seed_component_cuts(m, d)
+    seeded = m.cut_log[before:]
+    assert added == len(seeded) > 0
+    arcs = nx.Graph(list(d.arcs))
+    for _, inside, node in seeded:
+        assert d.source not in inside and d.target not in inside and node in inside
+        assert nx.is_connected(arcs.subgraph(inside))
+    routes = [frozenset(g.index[v] for v in route) for route in sc.deception_routes]
+    assert any(r <= inside for r in routes for _, inside, _ in seeded)  # out-and-back routes
 
 
 def test_sum_bound_proves_infeasibility() -> None:

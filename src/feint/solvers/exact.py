@@ -4,11 +4,12 @@ CP-SAT counterpart, rebuild each agent's walk, space the walks (Model 2.3), chec
 Subtour elimination for the MILP (``subtours``):
 
 * ``cuts`` (default) — cutset inequalities added lazily (:func:`add_connectivity_cut`). First a
-  root loop on the LP relaxation separates fractional cuts (for every agent and visited node, a
-  max-flow from the source; a flow below y_ik gives the violated set), for a stronger bound;
-  then a MIP loop separates integer incumbents (connected components not reached from the
-  source). highspy has no working lazy-constraint callback, so "lazy" is a re-solve loop on
-  the persistent Pyomo/HiGHS model.
+  root loop on the LP relaxation separates fractional cuts (for every agent and node, a
+  max-flow from the source; a flow below y_ik or below an arc's x_ak at the node gives the
+  violated set), for a stronger bound; :func:`seed_component_cuts` then adds the cutsets of the
+  LP point's likely subtours; then a MIP loop separates integer incumbents (connected
+  components not reached from the source, for every agent). highspy has no working
+  lazy-constraint callback, so "lazy" is a re-solve loop on the persistent Pyomo/HiGHS model.
 * ``flow`` — the compact single-commodity flow of :mod:`feint.models.routing`.
 * ``none`` — the thesis's Model 2.2 as it was: solutions may hold cycles detached from the
   route (Fig 2-19). Such a solution cannot be flown: it is reported ``not_found`` (no plan is
@@ -16,7 +17,8 @@ Subtour elimination for the MILP (``subtours``):
   kept in the :class:`ExactResult` for inspection.
 
 When a time limit stops the cut loop with subtours left, they are spliced into the agent's
-route at the cheapest place, and the plan is kept if the checker accepts it.
+route at the cheapest place that keeps every reference hop, and the plan is kept if the checker
+accepts it.
 """
 
 from __future__ import annotations
@@ -230,6 +232,40 @@ def separate_fractional(m: pyo.ConcreteModel, d: RoutingData, tol: float = 1e-4)
             else:
                 add_connectivity_cut(m, d, k, key, best_node)
             added += 1
+    return added
+
+
+def seed_component_cuts(m: pyo.ConcreteModel, d: RoutingData) -> int:
+    """Cutsets on likely subtours, added once after the LP loop, before the first MIP solve.
+
+    For every agent, the arcs the LP point flies in full (x_ijk = 1) form components; those
+    without the source and the target, and the unions of two of them joined by an arc, are
+    the detached cycles the first MIP round would otherwise find (on charles-river: single
+    deception routes out and back, and pairs of neighbouring ones). Each set S gets
+    x_k(δ⁻(S)) ≥ y_ik for every node i ∈ S and every agent: valid, since S ∌ s. Returns how
+    many were added. On charles-river's Problem 2 (N = 2) this saved the first of two lazy
+    rounds: 50.8 s to the proof instead of 92.5 s with single components only, 61.9 s with
+    unions of three (more rows)."""
+    arcs = set(d.arcs)
+    sets: set[frozenset[int]] = set()
+    for k in d.agents:
+        full = nx.Graph()
+        full.add_edges_from(a for a in d.arcs if (m.x[a[0], a[1], k].value or 0.0) > 1 - _EPS)
+        comps = [
+            frozenset(c)
+            for c in nx.connected_components(full)
+            if d.source not in c and d.target not in c and len(c) > 1
+        ]
+        sets.update(comps)
+        for a, b in itertools.combinations(comps, 2):
+            if any((i, j) in arcs for i in a for j in b):
+                sets.add(a | b)
+    added = 0
+    for inside in sorted(sets, key=sorted):
+        for k in d.agents:
+            for node in sorted(inside):
+                add_connectivity_cut(m, d, k, inside, node)
+                added += 1
     return added
 
 
@@ -541,6 +577,8 @@ def solve_milp(
 
     if subtours == "cuts":
         _lp_cut_rounds(m, d, solver, threads, deadline, info)
+        info["seed_cuts"] = seed_component_cuts(m, d)
+        info["cuts_added"] += info["seed_cuts"]
 
     values = None
     if start is not None:
