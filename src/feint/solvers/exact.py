@@ -482,8 +482,10 @@ def _aggregate_bound(
     info: dict[str, Any],
 ) -> tuple[float, list[Cut]] | Literal["infeasible"] | None:
     """``--sum-bound``: solve the aggregate problem min Σ_k v_k (:func:`define_sum_objective`)
-    with the same subtour handling until ``deadline``; its best proven bound S gives the
-    min–max model Σ_k v_k ≥ S and w ≥ S / N (:func:`add_sum_bound`).
+    with the same subtour handling (lazy cuts without the seeding of
+    :func:`seed_component_cuts`, which was measured on the min–max model only) until
+    ``deadline``; its best proven bound S gives the min–max model Σ_k v_k ≥ S and
+    w ≥ S / N (:func:`add_sum_bound`).
 
     Returns (S, cuts) — S less a relative 1e-6 for the solver's tolerances, and the cutsets
     found, each valid for every agent — or ``"infeasible"`` (the constraints are the min–max
