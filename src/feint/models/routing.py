@@ -196,6 +196,12 @@ def route_cost(m: pyo.ConcreteModel, d: RoutingData, k: int) -> Any:
     return sum(d.cost[i, j, k] * m.x[i, j, k] for i, j in d.arcs)
 
 
+def per_agent_value(objective: Objective) -> Any:
+    """The quantity the objective takes the max of: :func:`airborne_time` (``time``) or
+    :func:`route_cost` (``cost``)."""
+    return airborne_time if objective == "time" else route_cost
+
+
 def define_endurance_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
     """Airborne time within endurance: T_k ≤ T_max,k."""
     m.endurance = pyo.Constraint(m.K, rule=lambda m, k: airborne_time(m, d, k) <= d.endurance[k])
@@ -205,7 +211,7 @@ def define_objective(m: pyo.ConcreteModel, d: RoutingData, objective: Objective)
     """min–max: minimise w with w ≥ T_k (Problem 1, ``time``) or w ≥ C_k (Problem 2,
     ``cost``) for every agent."""
     m.w = pyo.Var(domain=pyo.Reals)
-    value = airborne_time if objective == "time" else route_cost
+    value = per_agent_value(objective)
     m.minmax = pyo.Constraint(m.K, rule=lambda m, k: m.w >= value(m, d, k))
     m.objective = pyo.Objective(expr=m.w, sense=pyo.minimize)
 
@@ -218,7 +224,7 @@ def define_sum_objective(m: pyo.ConcreteModel, d: RoutingData, objective: Object
     multipliers 1/N, solved as an integer programme rather than relaxed. Symmetry breaking
     by value order is dropped (the area fixings stay): the aggregate problem over more
     solutions has the same optimum."""
-    value = airborne_time if objective == "time" else route_cost
+    value = per_agent_value(objective)
     m.objective.deactivate()
     m.minmax.deactivate()
     if hasattr(m, "symmetry"):
@@ -233,7 +239,7 @@ def add_sum_bound(m: pyo.ConcreteModel, d: RoutingData, objective: Objective, bo
     """A lower bound S ≤ S* of the aggregate problem (:func:`define_sum_objective`) as two
     valid inequalities of the min–max model: Σ_k v_k ≥ S (every feasible solution is one of
     the aggregate problem's) and w ≥ S / N (w ≥ v_k for every k)."""
-    value = airborne_time if objective == "time" else route_cost
+    value = per_agent_value(objective)
     m.sum_bound = pyo.Constraint(expr=sum(value(m, d, k) for k in d.agents) >= bound)
     m.sum_bound_w = pyo.Constraint(expr=m.w >= bound / len(d.agents))
 
@@ -268,7 +274,7 @@ def define_symmetry_constraints(m: pyo.ConcreteModel, d: RoutingData, objective:
             range(len(fixed)), rule=lambda m, q: m.z[fixed[q][0], fixed[q][1]] == 0
         )
     if ordered:
-        value = airborne_time if objective == "time" else route_cost
+        value = per_agent_value(objective)
         m.symmetry = pyo.Constraint(
             range(len(ordered)),
             rule=lambda m, q: value(m, d, ordered[q][0]) >= value(m, d, ordered[q][1]),

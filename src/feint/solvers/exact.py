@@ -170,25 +170,29 @@ def _selected(
     return chosen, loiters
 
 
-def separate_integer(m: pyo.ConcreteModel, d: RoutingData) -> int:
-    """Cutset inequalities for the components of each agent's route not reached from the
-    source; returns how many were added.
-
-    A component C found for one agent yields x_k(δ⁻(C)) ≥ y_ik for every node i of C and
-    every agent k: each is valid whatever the agent (every route is connected to the
-    source), and a component one agent flies detached is one the others may fly next round
-    (on charles-river's aggregate problem the union of two deception routes came back for
-    the other agent). One row per node also rules out a later subtour on part of C."""
-    chosen, loiters = _selected(m, d)
-    routes = _walks_from_arcs(d, chosen, loiters)
-    components = {frozenset(cyc) for k in d.agents for cyc in routes.cycles[k]}
+def _cut_every_agent(m: pyo.ConcreteModel, d: RoutingData, sets: Iterable[frozenset[int]]) -> int:
+    """For each set C ∌ s, x_k(δ⁻(C)) ≥ y_ik for every node i of C and every agent k (valid
+    whatever the agent: every route is connected to the source); returns how many."""
     added = 0
-    for comp in sorted(components, key=sorted):
+    for inside in sorted(sets, key=sorted):
         for k in d.agents:
-            for node in sorted(comp):
-                add_connectivity_cut(m, d, k, comp, node)
+            for node in sorted(inside):
+                add_connectivity_cut(m, d, k, inside, node)
                 added += 1
     return added
+
+
+def separate_integer(m: pyo.ConcreteModel, d: RoutingData, routes: Routes) -> int:
+    """Cutset inequalities for the components of an integer solution's routes not reached
+    from the source (``routes``, rebuilt from the loaded solution); returns how many were
+    added.
+
+    A component C found for one agent is cut for every agent and every node of C
+    (:func:`_cut_every_agent`): a component one agent flies detached is one the others may
+    fly next round (on charles-river's aggregate problem the union of two deception routes
+    came back for the other agent), and one row per node also rules out a later subtour on
+    part of C."""
+    return _cut_every_agent(m, d, {frozenset(cyc) for cs in routes.cycles for cyc in cs})
 
 
 def separate_fractional(m: pyo.ConcreteModel, d: RoutingData, tol: float = 1e-4) -> int:
@@ -242,10 +246,10 @@ def seed_component_cuts(m: pyo.ConcreteModel, d: RoutingData) -> int:
     without the source and the target, and the unions of two of them joined by an arc, are
     the detached cycles the first MIP round would otherwise find (on charles-river: single
     deception routes out and back, and pairs of neighbouring ones). Each set S gets
-    x_k(δ⁻(S)) ≥ y_ik for every node i ∈ S and every agent: valid, since S ∌ s. Returns how
-    many were added. On charles-river's Problem 2 (N = 2) this saved the first of two lazy
-    rounds: 50.8 s to the proof instead of 92.5 s with single components only, 61.9 s with
-    unions of three (more rows)."""
+    x_k(δ⁻(S)) ≥ y_ik for every node i ∈ S and every agent (:func:`_cut_every_agent`;
+    S ∌ s). Returns how many were added. On charles-river's Problem 2 (N = 2) this saved the
+    first of two lazy rounds: 50.8 s to the proof instead of 92.5 s with single components
+    only, 61.9 s with unions of three (more rows)."""
     arcs = set(d.arcs)
     sets: set[frozenset[int]] = set()
     for k in d.agents:
@@ -260,13 +264,7 @@ def seed_component_cuts(m: pyo.ConcreteModel, d: RoutingData) -> int:
         for a, b in itertools.combinations(comps, 2):
             if any((i, j) in arcs for i in a for j in b):
                 sets.add(a | b)
-    added = 0
-    for inside in sorted(sets, key=sorted):
-        for k in d.agents:
-            for node in sorted(inside):
-                add_connectivity_cut(m, d, k, inside, node)
-                added += 1
-    return added
+    return _cut_every_agent(m, d, sets)
 
 
 def _relax(m: pyo.ConcreteModel, relaxed: bool) -> None:
@@ -465,7 +463,7 @@ def _mip_cut_rounds(
         routes = _walks_from_arcs(d, chosen, loiters)
         if subtours != "cuts" or time.perf_counter() >= deadline:
             break
-        n_cuts = separate_integer(m, d)
+        n_cuts = separate_integer(m, d, routes)
         info["cuts_added"] += n_cuts
         if not n_cuts:
             break
