@@ -8,7 +8,8 @@ One run, the same machine and instances for every backend:
 
 Usage: ``python benchmarks/bench_exact.py [--limit SEC] [--objectives time,cost]
 [--scale 3,5,10] [--scale-objectives cost] [--backends cuts,flow,cpsat] [--out FILE]``;
-a backend ``cuts+sum`` or ``flow+sum`` runs HiGHS with ``--sum-bound``. Writes
+a backend ``cuts+sum`` or ``flow+sum`` runs HiGHS with ``--sum-bound``, and ``+warm``
+(``cuts+warm``, ``cpsat+warm``) adds ``--warm-start``. Writes
 ``benchmarks/results/exact.json`` as it goes (a finished run is never lost) and prints a
 Markdown table.
 """
@@ -31,16 +32,18 @@ def run(backend: str, scenario: str, n: int, objective: str, limit: float) -> di
     sc = load_scenario(scenario).with_agent_count(n)
     t0 = time.perf_counter()
     res: ExactResult
-    if backend == "cpsat":
-        res = solve_cpsat(sc, objective=objective, time_limit=limit)  # type: ignore[arg-type]
+    base, *extras = backend.split("+")
+    warm = "warm" in extras
+    if base == "cpsat":
+        res = solve_cpsat(sc, objective=objective, time_limit=limit, warm_start=warm)  # type: ignore[arg-type]
     else:
-        subtours, _, extra = backend.partition("+")
         res = solve_milp(
             sc,
             objective=objective,  # type: ignore[arg-type]
-            subtours=subtours,  # type: ignore[arg-type]
+            subtours=base,  # type: ignore[arg-type]
             time_limit=limit,
-            sum_bound=extra == "sum",
+            sum_bound="sum" in extras,
+            warm_start=warm,
         )
     wall = time.perf_counter() - t0
     s = res.solver
@@ -58,6 +61,7 @@ def run(backend: str, scenario: str, n: int, objective: str, limit: float) -> di
         "cuts_added": s.get("cuts_added"),
         "sum_bound": s.get("sum_bound"),
         "sum_wall_s": (s.get("sum_phase") or {}).get("wall_s"),
+        "warm_start": s.get("warm_start"),
         "valid": bool(res.plan is not None and res.plan.feasible),
     }
 
@@ -72,7 +76,9 @@ def main() -> None:
     ap.add_argument("--objectives", default="time,cost", help="of part 1 ('' to skip)")
     ap.add_argument("--scale", default="3,5,10", help="agent counts of part 2 ('' to skip)")
     ap.add_argument("--scale-objectives", default="cost", help="objectives of part 2")
-    ap.add_argument("--backends", default="cuts,flow,cpsat", help="also cuts+sum, flow+sum")
+    ap.add_argument(
+        "--backends", default="cuts,flow,cpsat", help="also cuts+sum, cuts+warm, cpsat+warm"
+    )
     ap.add_argument("--out", type=Path, default=OUT)
     args = ap.parse_args()
     objectives = [o for o in args.objectives.split(",") if o]  # "" skips part 1

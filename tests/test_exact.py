@@ -199,6 +199,30 @@ def test_time_objective_is_airborne_time_before_spacing() -> None:
     assert res.plan.metrics["max_flight_time"] == pytest.approx(res.solver["objective"])
 
 
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("target, area", [("H", "H"), ("E", "E"), ("E", "H")])
+def test_loiter_at_the_source_or_target_is_not_airborne(
+    backend: str, target: str, area: str
+) -> None:
+    """CONTRACT §2 counts airborne time from the first depart to the last arrive, so the plan
+    loiters at an area of interest at the source before the take-off and at one at the target
+    after the landing. The models count no airborne time for it: the `time` optimum is the one
+    without the area, the model's value is the plan's, and the area is covered (the checker
+    passes). The old models counted the loiter, overstating the optimum by up to t_v."""
+    base = replace(cross(), target=target)
+    with_area = replace(base, areas_of_interest=(replace(base.areas_of_interest[0], node=area),))
+    without = replace(base, areas_of_interest=())
+    res = solve(backend, with_area, "time", time_limit=30)
+    ref = solve(backend, without, "time", time_limit=30)
+    assert res.status == ref.status == "optimal", res.solver
+    assert res.solver["objective"] == pytest.approx(ref.solver["objective"], abs=0.02)
+    assert res.solver["model_objective"] == pytest.approx(res.solver["objective"], abs=0.02)
+    assert res.plan is not None and check_plan(with_area, res.plan).valid
+    loiter = with_area.areas_of_interest[0].loiter
+    ends = [ap.waypoints[0 if area != target else -1] for ap in res.plan.agents]
+    assert any(w.node == area and w.depart - w.arrive >= loiter - 1e-6 for w in ends)
+
+
 def test_thread_counts_may_change_between_solves(cross: Scenario) -> None:
     """HiGHS sizes one thread scheduler per process at its first solve; a later run asking for
     another thread count (``--workers 1`` after a default run, as in a notebook or a test
@@ -351,16 +375,7 @@ def small_scenarios(draw: st.DrawFn) -> Scenario:
     return parse_scenario("\n".join(lines))
 
 
-# derandomize: the same 12 scenarios every run. A random draw in CI (2026-12-15) found an area
-# of interest at the target, where the models count the loiter as airborne time but the plan
-# (CONTRACT: last arrive − first depart) does not, so tied optima differ in the recomputed
-# objective (32.36 vs 34.14 for model value 35.0). Recorded on issue 4; not fixed here.
-@settings(
-    max_examples=12,
-    deadline=None,
-    suppress_health_check=[HealthCheck.too_slow],
-    derandomize=True,
-)
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(sc=small_scenarios(), objective=st.sampled_from(["time", "cost"]))
 def test_backends_agree_and_bound_the_randomized_planner(sc: Scenario, objective: str) -> None:
     """milp (cuts), milp (flow) and cpsat prove the same optimum; every plan passes the

@@ -105,6 +105,15 @@ class EnvironmentGraph:
         """V_A as (node index, loiter seconds)."""
         return tuple((self.index[a.node], a.loiter) for a in self.scenario.areas_of_interest)
 
+    @cached_property
+    def airborne_loiter(self) -> dict[int, float]:
+        """The loiter of each area of interest that counts as airborne time. An area at the
+        source is loitered on the first waypoint (before the take-off) and one at the target on
+        the last (after the landing): CONTRACT §2 counts airborne time from the first
+        ``depart`` to the last ``arrive``, so their loiter is 0 here."""
+        ends = (self.source, self.target)
+        return {v: (0.0 if v in ends else t) for v, t in self.areas}
+
     def arcs(self) -> list[tuple[int, int]]:
         """Directed arcs (i, j), i ≠ j, of the exact models: pairs within ``adjacency_radius``
         (all pairs when it is null) and every street edge, both directions."""

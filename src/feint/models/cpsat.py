@@ -112,12 +112,12 @@ def build_cpsat_model(d: RoutingData, objective: Objective = "cost") -> CpsatMod
                 if (i * u + a) in skip:
                     m.add_implication(skip[i * u + a], skip[i * u + a + 1])
         m.add_circuit(circuit)
-        for v, t_v in d.areas:
+        for v, _ in d.areas:
             z = m.new_bool_var(f"z[{d.ids[v]},{k}]")
             loiter[v, k] = z
             if v * u in skip:
                 m.add_implication(z, skip[v * u].Not())
-            t_terms.append(math.ceil(t_v * SCALE - 1e-9) * z)
+            t_terms.append(math.ceil(d.airborne_loiter[v] * SCALE - 1e-9) * z)
         time_k = sum(t_terms)
         m.add(time_k <= math.floor(d.endurance[k] * SCALE + 1e-9))
         per_agent.append(time_k if objective == "time" else sum(c_terms))

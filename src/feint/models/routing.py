@@ -44,6 +44,7 @@ class RoutingData:
     endurance: tuple[float, ...]
     reference_edges: tuple[tuple[int, int], ...]
     areas: tuple[tuple[int, float], ...]
+    airborne_loiter: dict[int, float]  # t_v, 0 at the source and the target
     identical_agents: bool
     max_visits: int = 2
 
@@ -86,6 +87,7 @@ def routing_data(
             (graph.index[u], graph.index[v]) for u, v in scenario.reference_edges
         ),
         areas=graph.areas,
+        airborne_loiter=graph.airborne_loiter,
         identical_agents=all(
             (a.speed, a.endurance) == (first.speed, first.endurance) for a in scenario.agents
         ),
@@ -184,10 +186,12 @@ def define_area_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
 
 
 def airborne_time(m: pyo.ConcreteModel, d: RoutingData, k: int) -> Any:
-    """T_k = Σ_(i,j) t_ij x_ijk + Σ_v t_v z_vk (thesis §2.2)."""
-    loiter = dict(d.areas)
+    """T_k = Σ_(i,j) t_ij x_ijk + Σ_v t_v z_vk (thesis §2.2), where t_v = 0 for an area at the
+    source or the target: the plan loiters there before the take-off or after the landing,
+    outside airborne time (CONTRACT §2, :attr:`EnvironmentGraph.airborne_loiter`)."""
+    loiter = d.airborne_loiter
     return sum(d.time[i, j, k] * m.x[i, j, k] for i, j in d.arcs) + sum(
-        loiter[v] * m.z[v, k] for v in loiter
+        loiter[v] * m.z[v, k] for v in loiter if loiter[v]
     )
 
 

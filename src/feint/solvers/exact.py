@@ -138,7 +138,9 @@ def routes_to_plan(
     patch: bool = False,
 ) -> Plan:
     """Timed plan of a routing solution at full speed, launch 0, loiter at the assigned areas
-    (first visit); with ``patch`` the detached cycles are spliced into the walks."""
+    (first visit; an area at the target on the last waypoint, where, like one at the source
+    on the first, its loiter is outside airborne time); with ``patch`` the detached cycles
+    are spliced into the walks."""
     loiter = dict(g.areas)
     reference = frozenset(frozenset((g.index[u], g.index[v])) for u, v in scenario.reference_edges)
     agents = []
@@ -147,13 +149,11 @@ def routes_to_plan(
         if patch:
             for cyc in routes.cycles[k]:
                 walk = _splice(walk, cyc, g.distance, reference)
-        waits = []
-        done: set[int] = set()
-        for node in walk:
-            take = node in routes.loiters[k] and node not in done
-            waits.append(loiter[node] if take else 0.0)
-            if take:
-                done.add(node)
+        waits = [0.0] * len(walk)
+        for v in routes.loiters[k]:
+            at = [p for p, node in enumerate(walk) if node == v]
+            if at:
+                waits[at[-1] if v == g.target else at[0]] = loiter[v]
         agents.append(schedule_walk(g, ag, ag.name, walk, waits))
     return Plan(scenario.name, method, tuple(agents))
 

@@ -60,7 +60,7 @@ class StagedProblem:
     bands: tuple[tuple[int, ...], ...]
     required: tuple[tuple[tuple[int, int], ...], ...]  # per transition d -> d + 1
     area_bit: dict[int, int]
-    loiter: dict[int, float]
+    loiter: dict[int, float]  # airborne loiter: 0 at the source and the target
     cost: np.ndarray
 
     @property
@@ -108,7 +108,7 @@ def staged_problem(scenario: Scenario, g: EnvironmentGraph, band: int) -> Staged
         bands=tuple(bands),
         required=tuple(tuple(r) for r in required),
         area_bit={v: q for q, (v, _) in enumerate(g.areas)},
-        loiter=dict(g.areas),
+        loiter=g.airborne_loiter,
         cost=g.cost_matrix(scenario.agents[0]),
     )
 
