@@ -320,12 +320,101 @@ def test_spacing_model_delays_only_as_needed(cross: Scenario) -> None:
     assert report.spacing_margin >= cross.spacing - 1e-6
 
 
+def test_spacing_without_delays_in_time_launches_one_after_another(
+    cross: Scenario, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """When HiGHS returns no delays within the budget, the agents launch in turn, each
+    ΔT after the previous one lands: status ``sequential``, and the plan keeps the spacing."""
+    from types import SimpleNamespace
+
+    from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
+
+    import feint.solvers.spacing as spacing_mod
+
+    class OutOfTime:
+        def solve(self, *args: object, **kw: object) -> SimpleNamespace:
+            return SimpleNamespace(
+                termination_condition=TerminationCondition.maxTimeLimit,
+                solution_status=SolutionStatus.noSolution,
+            )
+
+    monkeypatch.setattr(spacing_mod, "Highs", OutOfTime)
+    p = make_plan(
+        cross,
+        [
+            [("H", 0, 0), ("W", 10, 10), ("C", 20, 20), ("E", 30, 30), ("H", 52.36, 52.36)],
+            [("H", 0, 0), ("S", 15, 15), ("C", 25, 25), ("N", 35, 55), ("H", 77.36, 77.36)],
+        ],
+        feasible=False,
+    )
+    spaced = space_plan(p, build_graph(cross), cross.spacing, time_limit=0.5)
+    assert spaced.info["status"] == "sequential"
+    assert spaced.delays == pytest.approx((0.0, 52.36 + cross.spacing), abs=1e-3)
+    report = check_plan(cross, replace(spaced.plan, feasible=True))
+    assert not [v for v in report.violations if v.kind == "spacing"]
+
+
+@pytest.mark.parametrize("method", ["milp", "cpsat"])
+def test_time_limit_keeps_a_share_for_spacing(method: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A run stopped by its time limit (charles-river N = 2 `cost` is not proved in 6 s; the
+    warm start gives it a plan) leaves the spacing step only what is left of the limit, the
+    routing having stopped at 90 % of it; before, spacing took up to 30 s more. The plan
+    passes the checker."""
+    import feint.solvers.exact as exact_mod
+
+    budgets: list[float | None] = []
+    real = exact_mod.space_plan
+
+    def spy(plan: object, g: object, spacing: float, time_limit: float | None = None) -> object:
+        budgets.append(time_limit)
+        return real(plan, g, spacing, time_limit)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(exact_mod, "space_plan", spy)
+    sc = load_scenario("charles-river")
+    limit = 6.0
+    solve_fn = solve_milp if method == "milp" else solve_cpsat
+    res = solve_fn(sc, objective="cost", time_limit=limit, warm_start=True)
+    assert res.status == "feasible", res.solver
+    assert res.solver["incumbent"] in {"solver", "warm_start"}
+    assert len(budgets) == 1 and budgets[0] is not None
+    assert budgets[0] <= exact_mod.SPACING_SHARE * limit + 1e-9
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+
+
+def test_warm_start_plan_stands_in_when_the_solver_has_none(
+    cross: Scenario, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A MILP run that ends with no incumbent of its own (here: every round stubbed to end at
+    the time limit with a bound only) returns the warm start's plan, checked and not proven,
+    with the solver's bound and the plan's gap; without a warm start it finds none (exit 3)."""
+    import feint.solvers.exact as exact_mod
+
+    monkeypatch.setattr(
+        exact_mod, "_mip_cut_rounds", lambda *a, **kw: ("time_limit", None, 10.0, None)
+    )
+    res = solve_milp(cross, objective="time", warm_start=True, time_limit=30)
+    assert res.status == "feasible" and res.solver["incumbent"] == "warm_start"
+    assert res.plan is not None and check_plan(cross, res.plan).valid
+    value = max(ap.airborne for ap in res.plan.agents)
+    assert res.solver["objective"] == pytest.approx(value)
+    assert res.solver["bound"] == 10.0
+    assert res.solver["gap"] == pytest.approx((value - 10.0) / value)
+    bare = solve_milp(cross, objective="time", time_limit=30)
+    assert bare.status == "not_found" and bare.plan is None
+    monkeypatch.undo()
+    # unstubbed: the start (one agent stays on the ground at H = s = t, which crashed the
+    # start's visit count) is handed over and the optimum proved
+    full = solve_milp(cross, objective="time", warm_start=True, time_limit=30)
+    assert full.status == "optimal" and full.solver["incumbent"] == "solver"
+    assert full.solver["objective"] == pytest.approx(2 * math.sqrt(5) * 10 + 20, abs=1e-3)
+
+
 def test_warm_start_runs_and_reports() -> None:
     """--warm-start hands the randomized plan to HiGHS (MIP start) and CP-SAT (hints)."""
     sc = load_scenario("charles-river")
     res = solve_milp(sc, objective="time", warm_start=True, time_limit=60)
     assert res.solver["warm_start"] in {"accepted", "rejected", "incompatible"}
-    assert res.status == "optimal"
+    assert res.status == "optimal" and res.solver["incumbent"] == "solver"
     small = load_scenario("fig-2-13")
     cp = solve_cpsat(small, objective="time", warm_start=True, time_limit=30)
     assert cp.solver["warm_start"].startswith("hinted") and cp.status == "optimal"

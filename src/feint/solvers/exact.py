@@ -313,7 +313,11 @@ def _start_values(
         steps = list(itertools.pairwise(walk))
         used = set(steps)
         visits = Counter(walk[:-1] if d.source == d.target else walk)
-        if len(used) != len(steps) or not used <= arcs or max(visits.values()) > d.max_visits:
+        if (
+            len(used) != len(steps)
+            or not used <= arcs
+            or max(visits.values(), default=0) > d.max_visits
+        ):
             return None
         values += [(m.x[i, j, k], float((i, j) in used)) for i, j in d.arcs]
         values += [(m.y[i, k], float(i in walk)) for i in range(d.n)]
@@ -356,6 +360,51 @@ def _start_arcs(
     return [a for w in (start[0] if start else []) for a in itertools.pairwise(w)]
 
 
+def plan_value(scenario: Scenario, g: EnvironmentGraph, plan: Plan, objective: Objective) -> float:
+    """The objective of a plan, recomputed in floats: the max over the agents of the airborne
+    time (``time``) or the route cost (``cost``); spacing changes neither."""
+    per_agent = (
+        [ap.airborne for ap in plan.agents]
+        if objective == "time"
+        else route_costs(scenario, plan, g)
+    )
+    return max(per_agent) if per_agent else 0.0
+
+
+def _prefer_warm_start(
+    scenario: Scenario,
+    g: EnvironmentGraph,
+    objective: Objective,
+    plan: Plan | None,
+    start: tuple[list[list[int]], list[set[int]]] | None,
+    method: str,
+    info: dict[str, Any],
+) -> tuple[Plan | None, bool]:
+    """With ``--warm-start``, the randomized planner's plan replaces the solver's when the
+    solver has none (stopped before its first incumbent, or the start did not fit the model:
+    ``warm_start`` ``incompatible``) or when it is worth less: a run with a warm start never
+    returns less than the randomized planner found. Returns the plan and whether it is the
+    start's (then it is not proven optimal); ``info["incumbent"]`` says which."""
+    if start is None:
+        return plan, False
+    walks, loiters = start
+    start_plan = routes_to_plan(
+        scenario,
+        g,
+        Routes(
+            tuple(tuple(w) for w in walks),
+            tuple(() for _ in walks),
+            tuple(frozenset(x) for x in loiters),
+        ),
+        method,
+    )
+    take = plan is None or plan_value(scenario, g, start_plan, objective) < plan_value(
+        scenario, g, plan, objective
+    )
+    info["incumbent"] = "warm_start" if take else "solver"
+    return (start_plan, True) if take else (plan, False)
+
+
 def _highs_threads(workers: int | None) -> int | None:
     """The ``threads`` option for every HiGHS solve of one run. HiGHS keeps one thread
     scheduler per process, sized by the first solve; a later solve asking for another size
@@ -377,6 +426,18 @@ def _termination(tc: TerminationCondition) -> str:
         TerminationCondition.infeasibleOrUnbounded: "infeasible",
     }
     return names.get(tc, str(tc.name))
+
+
+#: Share of a method's ``time_limit`` kept for the spacing step (Model 2.3) after the routing:
+#: the whole run, routing and spacing, ends within the limit.
+SPACING_SHARE = 0.1
+
+
+def _deadlines(t0: float, time_limit: float | None) -> tuple[float, float]:
+    """(routing deadline, end of the run) of a run started at ``t0``; ``inf`` without limit."""
+    if time_limit is None:
+        return math.inf, math.inf
+    return t0 + (1.0 - SPACING_SHARE) * time_limit, t0 + time_limit
 
 
 def _remaining(deadline: float) -> float | None:
@@ -545,7 +606,7 @@ def solve_milp(
         ``not_found`` or ``infeasible`` (proved), and the finalized plan.
     """
     t0 = time.perf_counter()
-    deadline = t0 + time_limit if time_limit is not None else math.inf
+    deadline, end = _deadlines(t0, time_limit)
     g = graph if graph is not None else build_graph(scenario)
     opts = PlanOptions(seed=seed, time_limit=time_limit, workers=workers)
     start = _warm_start(scenario, opts, g) if warm_start else None
@@ -589,13 +650,18 @@ def solve_milp(
     )
 
     info.update(termination=termination, wall_s=time.perf_counter() - t0)
-    if routes is None:
+    plan, has_cycles = None, False
+    if routes is not None:
+        has_cycles = any(routes.cycles)
+        info["subtours_found"] = [[[d.ids[i] for i in c] for c in cs] for cs in routes.cycles]
+        plan = routes_to_plan(scenario, g, routes, "milp", patch=has_cycles and subtours != "none")
+    from_start = False
+    if subtours != "none":  # `none` shows the model's own solution, cycles and all (Fig 2-19)
+        plan, from_start = _prefer_warm_start(scenario, g, objective, plan, start, "milp", info)
+    if plan is None:
         status: Status = "infeasible" if termination == "infeasible" else "not_found"
         info.update(status=status)
         return ExactResult(status, None, info)
-    has_cycles = any(routes.cycles)
-    info["subtours_found"] = [[[d.ids[i] for i in c] for c in cs] for cs in routes.cycles]
-    plan = routes_to_plan(scenario, g, routes, "milp", patch=has_cycles and subtours != "none")
     res = _finish(
         scenario,
         g,
@@ -605,8 +671,8 @@ def solve_milp(
         objective_value,
         bound,
         gap,
-        proven=(termination == "optimal" and not has_cycles),
-        time_limit=_remaining(deadline),
+        proven=(termination == "optimal" and not has_cycles and not from_start),
+        time_limit=_remaining(end),
     )
     if subtours == "none" and has_cycles:
         # the model's solution is the route plus detached cycles: it cannot be flown. The plan
@@ -631,23 +697,18 @@ def _finish(
 ) -> ExactResult:
     spaced = space_plan(plan, g, scenario.spacing, time_limit)
     final, report = finalize_plan(scenario, spaced.plan, g)
-    # the objective recomputed in floats from the plan: airborne time or route cost
-    per_agent = (
-        [ap.airborne for ap in final.agents]
-        if objective == "time"
-        else route_costs(scenario, final, g)
-    )
-    value = max(per_agent) if per_agent else 0.0
+    value = plan_value(scenario, g, final, objective)  # recomputed in floats from the plan
     if final.feasible:
         status: Status = "optimal" if proven else "feasible"
     else:
         status = "not_found"
     rel_gap = None
-    if bound is not None and objective_value is not None:
+    if bound is not None:
         # the gap of the plan returned: a plan patched from a solution with subtours is worth
         # more than the model's objective of that solution
-        ref = value if per_agent else objective_value
-        rel_gap = abs(ref - bound) / max(1e-9, abs(ref))
+        ref = value if final.agents else objective_value
+        if ref is not None:
+            rel_gap = abs(ref - bound) / max(1e-9, abs(ref))
     solver = {
         "termination": info.get("termination"),
         "status": status,
@@ -744,6 +805,7 @@ def solve_cpsat(
     portfolio has no LP-based subsolver and the routing bound stays weak.
     """
     t0 = time.perf_counter()
+    deadline, end = _deadlines(t0, time_limit)
     g = graph if graph is not None else build_graph(scenario)
     opts = PlanOptions(seed=seed, time_limit=time_limit, workers=workers)
     start = _warm_start(scenario, opts, g) if warm_start else None
@@ -758,7 +820,7 @@ def solve_cpsat(
     solver.parameters.random_seed = seed
     solver.parameters.relative_gap_limit = gap
     if time_limit is not None:
-        solver.parameters.max_time_in_seconds = max(0.1, time_limit - (time.perf_counter() - t0))
+        solver.parameters.max_time_in_seconds = max(0.1, deadline - time.perf_counter())
     code = solver.solve(cm.model)
     termination = {
         cp_model.OPTIMAL: "optimal",
@@ -772,31 +834,33 @@ def solve_cpsat(
         branches=solver.num_branches,
         conflicts=solver.num_conflicts,
     )
-    if code == cp_model.INFEASIBLE:
-        return ExactResult("infeasible", None, info | {"status": "infeasible"})
-    if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-        return ExactResult("not_found", None, info | {"status": "not_found"})
-    loiters = [
-        {v for (v, kk), z in cm.loiter.items() if kk == k and solver.value(z)} for k in d.agents
-    ]
-    routes = Routes(
-        tuple(tuple(cm.walk(solver, d, k)) for k in d.agents),
-        tuple(() for _ in d.agents),
-        tuple(frozenset(x) for x in loiters),
-    )
-    plan = routes_to_plan(scenario, g, routes, "cpsat")
-    remaining = None if time_limit is None else max(1.0, time_limit - (time.perf_counter() - t0))
+    plan = None
+    found = code in (cp_model.OPTIMAL, cp_model.FEASIBLE)
+    if found:
+        loiters = [
+            {v for (v, kk), z in cm.loiter.items() if kk == k and solver.value(z)} for k in d.agents
+        ]
+        routes = Routes(
+            tuple(tuple(cm.walk(solver, d, k)) for k in d.agents),
+            tuple(() for _ in d.agents),
+            tuple(frozenset(x) for x in loiters),
+        )
+        plan = routes_to_plan(scenario, g, routes, "cpsat")
+    plan, from_start = _prefer_warm_start(scenario, g, objective, plan, start, "cpsat", info)
+    if plan is None:
+        status: Status = "infeasible" if code == cp_model.INFEASIBLE else "not_found"
+        return ExactResult(status, None, info | {"status": status})
     return _finish(
         scenario,
         g,
         plan,
         info,
         objective,
-        solver.objective_value / SCALE,
-        solver.best_objective_bound / SCALE,
+        solver.objective_value / SCALE if found else None,
+        solver.best_objective_bound / SCALE if code != cp_model.INFEASIBLE else None,
         gap,
-        proven=code == cp_model.OPTIMAL,
-        time_limit=remaining,
+        proven=code == cp_model.OPTIMAL and not from_start,
+        time_limit=_remaining(end),
     )
 
 

@@ -22,8 +22,10 @@ from feint.graph import EnvironmentGraph
 from feint.models.spacing import Conflict, add_conflict, build_spacing_model, spacing_horizon
 from feint.plan import Plan, shift_agent
 
-#: Seconds for Model 2.3 (at least; a longer method budget extends it).
+#: Seconds for Model 2.3 when the caller gives no time limit.
 SPACING_TIME_LIMIT = 30.0
+#: The shortest HiGHS solve of a round, whatever is left of the budget.
+MIN_ROUND_S = 0.2
 
 
 @dataclass(frozen=True)
@@ -47,7 +49,10 @@ def _violated(conflicts: list[Conflict], delays: list[float], spacing: float) ->
 def space_plan(
     plan: Plan, graph: EnvironmentGraph, spacing: float, time_limit: float | None = None
 ) -> SpacingResult:
-    """Delay agents' launches (Model 2.3) so that ``plan`` keeps temporal ``spacing``.
+    """Delay agents' launches (Model 2.3) so that ``plan`` keeps temporal ``spacing``, within
+    ``time_limit`` seconds (default :data:`SPACING_TIME_LIMIT`). When no delays are found in
+    time, the agents launch one after the other (status ``sequential``), which always keeps
+    the spacing.
 
     Returns the shifted plan, the delays and ``info`` (rounds, conflicts modelled, max delay).
     """
@@ -74,14 +79,14 @@ def space_plan(
     model = build_spacing_model(n, spacing + 1e-4, horizon, big_m)
     solver = Highs()
     added: set[int] = set()
-    budget = SPACING_TIME_LIMIT if time_limit is None else max(SPACING_TIME_LIMIT, time_limit)
+    budget = SPACING_TIME_LIMIT if time_limit is None else time_limit
     info["status"] = "optimal"
     while pending:
         for q in pending:
             if q not in added:
                 add_conflict(model, conflicts[q])
                 added.add(q)
-        remaining = max(1.0, budget - (time.perf_counter() - t0))
+        remaining = max(MIN_ROUND_S, budget - (time.perf_counter() - t0))
         res = solver.solve(
             model,
             time_limit=remaining,
