@@ -62,6 +62,7 @@ def run(backend: str, scenario: str, n: int, objective: str, limit: float) -> di
         "sum_bound": s.get("sum_bound"),
         "sum_wall_s": (s.get("sum_phase") or {}).get("wall_s"),
         "warm_start": s.get("warm_start"),
+        "incumbent": s.get("incumbent"),
         "valid": bool(res.plan is not None and res.plan.feasible),
     }
 

@@ -384,21 +384,22 @@ def test_time_limit_keeps_a_share_for_spacing(method: str, monkeypatch: pytest.M
 def test_warm_start_plan_stands_in_when_the_solver_has_none(
     cross: Scenario, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """A MILP run that ends with no incumbent of its own (here: every round stubbed to end at
-    the time limit with a bound only) returns the warm start's plan, checked and not proven,
-    with the solver's bound and the plan's gap; without a warm start it finds none (exit 3)."""
+    """A MILP run whose MIP ends with no incumbent and no bound (here: stubbed to end at the
+    time limit) returns the warm start's plan, checked and not proven, with the cut loop's LP
+    bound and the plan's gap; without a warm start it finds none (exit 3)."""
     import feint.solvers.exact as exact_mod
 
     monkeypatch.setattr(
-        exact_mod, "_mip_cut_rounds", lambda *a, **kw: ("time_limit", None, 10.0, None)
+        exact_mod, "_mip_cut_rounds", lambda *a, **kw: ("time_limit", None, None, None)
     )
     res = solve_milp(cross, objective="time", warm_start=True, time_limit=30)
     assert res.status == "feasible" and res.solver["incumbent"] == "warm_start"
     assert res.plan is not None and check_plan(cross, res.plan).valid
     value = max(ap.airborne for ap in res.plan.agents)
     assert res.solver["objective"] == pytest.approx(value)
-    assert res.solver["bound"] == 10.0
-    assert res.solver["gap"] == pytest.approx((value - 10.0) / value)
+    lp = res.solver["lp_bound"]
+    assert res.solver["bound"] == lp and 0 < lp <= 2 * math.sqrt(5) * 10 + 20 + 1e-6
+    assert res.solver["gap"] == pytest.approx((value - lp) / value)
     bare = solve_milp(cross, objective="time", time_limit=30)
     assert bare.status == "not_found" and bare.plan is None
     monkeypatch.undo()

@@ -649,6 +649,9 @@ def solve_milp(
         m, d, solver, threads, deadline, gap, subtours, info, values
     )
 
+    lp_bound = info.get("lp_bound")
+    if lp_bound is not None and (bound is None or bound < lp_bound):
+        bound = lp_bound  # the cut loop's LP relaxation, when the MIP stopped without a bound
     info.update(termination=termination, wall_s=time.perf_counter() - t0)
     plan, has_cycles = None, False
     if routes is not None:
@@ -857,7 +860,9 @@ def solve_cpsat(
         info,
         objective,
         solver.objective_value / SCALE if found else None,
-        solver.best_objective_bound / SCALE if code != cp_model.INFEASIBLE else None,
+        solver.best_objective_bound / SCALE
+        if code not in (cp_model.INFEASIBLE, cp_model.MODEL_INVALID)
+        else None,
         gap,
         proven=code == cp_model.OPTIMAL and not from_start,
         time_limit=_remaining(end),
