@@ -272,6 +272,43 @@ def test_splicing_a_subtour_keeps_the_reference_edges() -> None:
     assert kept == [0, 1, 5, 6, 5, 2]
 
 
+@pytest.mark.parametrize(
+    "objective, endurance, loiters, flies_n",
+    [
+        ("time", 200.0, frozenset(), False),  # optional loop: only adds airborne time
+        ("cost", 200.0, frozenset(), True),  # C-N-C at a_d < 0 lowers the cost: spliced
+        ("cost", 60.0, frozenset(), False),  # ... unless it breaks the endurance
+        ("time", 200.0, frozenset({"N"}), True),  # holds the agent's area of interest
+    ],
+)
+def test_patching_splices_required_cycles_and_weighs_optional_ones(
+    cross: Scenario, objective: str, endurance: float, loiters: frozenset[str], flies_n: bool
+) -> None:
+    """A time-limited incumbent's walk H-W-C-H with detached cycles C-E-C (reference edge C-E:
+    required) and C-N-C (deception edge at a_d = -0.5, area N): the required cycle is always
+    spliced, the other by the objective, the endurance and whether the agent loiters at N."""
+    from feint.solvers.exact import _patch_walk
+
+    sc = replace(cross, cost_deception=-0.5)
+    g = build_graph(sc)
+    ix = g.index
+    agent = replace(sc.agents[0], endurance=endurance)
+    reference = frozenset(frozenset((ix[u], ix[v])) for u, v in sc.reference_edges)
+    walk = _patch_walk(
+        [ix["H"], ix["W"], ix["C"], ix["H"]],
+        ((ix["C"], ix["E"]), (ix["C"], ix["N"])),
+        frozenset(ix[v] for v in loiters),
+        g,
+        agent,
+        reference,
+        objective,  # type: ignore[arg-type]
+    )
+    hops = {frozenset(h) for h in itertools.pairwise(walk)}
+    assert walk[0] == walk[-1] == ix["H"]
+    assert {frozenset((ix["W"], ix["C"])), frozenset((ix["C"], ix["E"]))} <= hops
+    assert (ix["N"] in walk) is flies_n
+
+
 @pytest.mark.parametrize("subtours", ["cuts", "flow"])
 def test_subtour_elimination_removes_the_cycles(subtours: str) -> None:
     sc = load_scenario("charles-river")

@@ -32,10 +32,13 @@ from dataclasses import dataclass, replace
 from typing import Any, Literal
 
 import networkx as nx
+import numpy as np
 import pyomo.environ as pyo
 from ortools.sat.python import cp_model
 from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
 from pyomo.contrib.solver.solvers.highs import Highs
+from scipy.sparse import csr_array
+from scipy.sparse.csgraph import breadth_first_order, maximum_flow
 
 from feint.check import finalize_plan
 from feint.errors import FeintError
@@ -55,7 +58,7 @@ from feint.models.routing import (
     routing_data,
 )
 from feint.plan import Plan, schedule_walk
-from feint.scenario import Scenario
+from feint.scenario import Agent, Scenario
 from feint.solvers.spacing import space_plan
 
 log = logging.getLogger(__name__)
@@ -130,25 +133,74 @@ def _splice(
     return walk[: p + 1] + rotated + ([walk[p]] if out_and_back else []) + walk[p + 1 :]
 
 
+def _patch_walk(
+    walk: list[int],
+    cycles: tuple[tuple[int, ...], ...],
+    loiters: frozenset[int],
+    g: EnvironmentGraph,
+    agent: Agent,
+    reference: frozenset[frozenset[int]],
+    objective: Objective,
+) -> list[int]:
+    """Patch an agent's detached cycles into its walk (a time-limited incumbent with
+    subtours). A cycle that flies a reference edge or holds an area the agent loiters at, and
+    is not on the walk, is required: it is spliced (:func:`_splice`). The others are optional:
+    under ``time`` they are dropped (they only add airborne time); under ``cost`` one is spliced
+    when that lowers the walk's cost (a deception loop whose negative cost outweighs the
+    detour) and keeps its airborne time within the endurance, and is dropped otherwise.
+    Splicing every cycle, as before, could break the endurance: the checker then refused the
+    plan (urban-sample, N = 3, 60 s: uav1 5,226 s > 4,800 s)."""
+    cost = g.cost_matrix(agent)
+    loiter = g.airborne_loiter
+
+    def edges(seq: tuple[int, ...] | list[int], closed: bool) -> set[frozenset[int]]:
+        hops = list(itertools.pairwise(seq)) + ([(seq[-1], seq[0])] if closed else [])
+        return {frozenset(h) for h in hops if h[0] != h[1]}
+
+    def value(w: list[int], of: Any) -> float:
+        return float(sum(of[a, b] for a, b in itertools.pairwise(w) if a != b))
+
+    def airborne(w: list[int]) -> float:
+        extra = sum(loiter[v] for v in loiters if v in w)
+        return value(w, g.distance) / agent.speed + extra
+
+    required: list[tuple[int, ...]] = []
+    optional: list[tuple[int, ...]] = []
+    for cyc in cycles:
+        missing = (edges(cyc, True) & reference) - edges(walk, False)
+        held = any(v in loiters and v not in walk for v in cyc)
+        (required if missing or held else optional).append(cyc)
+    for cyc in required:
+        walk = _splice(walk, cyc, g.distance, reference)
+    if objective == "cost":
+        for cyc in optional:
+            trial = _splice(walk, cyc, g.distance, reference)
+            if value(trial, cost) < value(walk, cost) and airborne(trial) <= agent.endurance:
+                walk = trial
+    return walk
+
+
 def routes_to_plan(
     scenario: Scenario,
     g: EnvironmentGraph,
     routes: Routes,
     method: str,
     patch: bool = False,
+    objective: Objective = "cost",
 ) -> Plan:
     """Timed plan of a routing solution at full speed, launch 0, loiter at the assigned areas
     (first visit; an area at the target on the last waypoint, where, like one at the source
     on the first, its loiter is outside airborne time); with ``patch`` the detached cycles
-    are spliced into the walks."""
+    are patched into the walks for ``objective`` (:func:`_patch_walk`)."""
     loiter = dict(g.areas)
     reference = frozenset(frozenset((g.index[u], g.index[v])) for u, v in scenario.reference_edges)
     agents = []
     for k, ag in enumerate(scenario.agents):
         walk = list(routes.walks[k])
         if patch:
-            for cyc in routes.cycles[k]:
-                walk = _splice(walk, cyc, g.distance, reference)
+            walk = _patch_walk(
+                walk, routes.cycles[k], routes.loiters[k], g, ag, reference, objective
+            )
         waits = [0.0] * len(walk)
         for v in routes.loiters[k]:
             at = [p for p, node in enumerate(walk) if node == v]
@@ -195,6 +247,41 @@ def separate_integer(m: pyo.ConcreteModel, d: RoutingData, routes: Routes) -> in
     return _cut_every_agent(m, d, {frozenset(cyc) for cs in routes.cycles for cyc in cs})
 
 
+#: Capacities of the separation's max-flow problems are x_ijk in units of 1/FLOW_SCALE.
+FLOW_SCALE = 1_000_000
+
+
+class _MinCuts:
+    """Minimum s → i cuts in one agent's LP support graph (capacities x_ijk), by SciPy's
+    Dinic max flow (``scipy.sparse.csgraph.maximum_flow``, integer capacities in units of
+    1/:data:`FLOW_SCALE`). The sink side returned is the set of nodes that reach i in the
+    residual graph: the smallest sink side of a minimum cut, the same whichever maximum flow
+    is found, and the one ``networkx.minimum_cut`` returns, which this replaces (on
+    urban-sample, N = 3, its min cuts took ~1 s of each ~1.3-s round of the LP loop). The
+    largest sink side (the complement of what s reaches) made weaker cuts: 199 rounds to a
+    bound of 183.6 there, against 85 rounds to 198.0."""
+
+    def __init__(self, n: int, x: dict[tuple[int, int], float]) -> None:
+        arcs = [(a, round(v * FLOW_SCALE)) for a, v in x.items() if v > _EPS]
+        arcs = [(a, c) for a, c in arcs if c > 0]
+        rows = np.array([a[0] for a, _ in arcs], dtype=np.int32)
+        cols = np.array([a[1] for a, _ in arcs], dtype=np.int32)
+        caps = np.array([c for _, c in arcs], dtype=np.int32)
+        self.n = n
+        self.cap = csr_array((caps, (rows, cols)), shape=(n, n))
+
+    def cut(self, s: int, i: int) -> tuple[float, frozenset[int]]:
+        """(value of a minimum s → i cut, its sink side)."""
+        res = maximum_flow(self.cap, s, i)
+        residual = (self.cap - res.flow).tocsr()
+        residual.data[residual.data < 0] = 0
+        residual.eliminate_zeros()
+        reach_i = breadth_first_order(
+            residual.T.tocsr(), i, directed=True, return_predecessors=False
+        )
+        return res.flow_value / FLOW_SCALE, frozenset(int(v) for v in reach_i)
+
+
 def separate_fractional(m: pyo.ConcreteModel, d: RoutingData, tol: float = 1e-4) -> int:
     """Cutset inequalities violated by an LP solution: for every agent k and node i ≠ s, the
     max flow from the source to i in the graph with capacities x_ijk; when it is below
@@ -211,9 +298,7 @@ def separate_fractional(m: pyo.ConcreteModel, d: RoutingData, tol: float = 1e-4)
     for k in d.agents:
         x = {a: m.x[a[0], a[1], k].value or 0.0 for a in d.arcs}
         y = [m.y[i, k].value or 0.0 for i in range(d.n)]
-        g = nx.DiGraph()
-        g.add_nodes_from(range(d.n))
-        g.add_edges_from((i, j, {"capacity": val}) for (i, j), val in x.items() if val > _EPS)
+        cuts = _MinCuts(d.n, x)
         seen: set[frozenset[int]] = set()
         for i in range(d.n):
             if i == d.source:
@@ -221,10 +306,9 @@ def separate_fractional(m: pyo.ConcreteModel, d: RoutingData, tol: float = 1e-4)
             need = max([y[i]] + [x[a] for a in touching[i]])
             if need <= tol:
                 continue
-            value, (_, sink_side) = nx.minimum_cut(g, d.source, i)
+            value, key = cuts.cut(d.source, i)
             if value >= need - tol:
                 continue
-            key = frozenset(sink_side)
             if key in seen:
                 continue
             seen.add(key)
@@ -239,17 +323,43 @@ def separate_fractional(m: pyo.ConcreteModel, d: RoutingData, tol: float = 1e-4)
     return added
 
 
+#: How many neighbouring full components :func:`seed_component_cuts` unites at most.
+SEED_DEPTH = 3
+#: Share of the routing time left after the set-up that the root cut loop may take.
+LP_SHARE = 0.5
+
+
+def _connected_unions(
+    comps: list[frozenset[int]], joined: set[tuple[int, int]], depth: int
+) -> list[frozenset[int]]:
+    """Unions of up to ``depth`` components that are connected through ``joined`` (pairs of
+    component indices a < b joined by an arc)."""
+    nbrs: dict[int, set[int]] = {q: set() for q in range(len(comps))}
+    for a, b in joined:
+        nbrs[a].add(b)
+        nbrs[b].add(a)
+    found: set[frozenset[int]] = {frozenset([q]) for q in nbrs}
+    frontier = set(found)
+    for _ in range(depth - 1):
+        frontier = {grp | {r} for grp in frontier for q in grp for r in nbrs[q] if r not in grp}
+        found |= frontier
+    return [frozenset().union(*(comps[q] for q in grp)) for grp in found]
+
+
 def seed_component_cuts(m: pyo.ConcreteModel, d: RoutingData) -> int:
     """Cutsets on likely subtours, added once after the LP loop, before the first MIP solve.
 
     For every agent, the arcs the LP point flies in full (x_ijk = 1) form components; those
-    without the source and the target, and the unions of two of them joined by an arc, are
-    the detached cycles the first MIP round would otherwise find (on charles-river: single
-    deception routes out and back, and pairs of neighbouring ones). Each set S gets
-    x_k(δ⁻(S)) ≥ y_ik for every node i ∈ S and every agent (:func:`_cut_every_agent`;
-    S ∌ s). Returns how many were added. On charles-river's Problem 2 (N = 2) this saved the
-    first of two lazy rounds: 50.8 s to the proof instead of 92.5 s with single components
-    only, 61.9 s with unions of three (more rows)."""
+    without the source and the target, and the unions of up to :data:`SEED_DEPTH` of them
+    connected by arcs, are the detached cycles the first MIP round would otherwise find (on
+    charles-river: single deception routes out and back, and chains of neighbouring ones).
+    Each set S gets x_k(δ⁻(S)) ≥ y_ik for every node i ∈ S and every agent
+    (:func:`_cut_every_agent`; S ∌ s). Returns how many were added. Charles-river's Problem 2
+    (N = 2), with the networkx separation of before: unions of two saved the first of two
+    lazy rounds (50.8 s to the proof, against 92.5 s with single components; unions of three
+    61.9 s). With the SciPy separation (same bound, other cuts at ties) the first incumbent
+    held unions of three deception routes: depth 2 took three rounds (85.7–102.5 s), depth 3
+    two rounds (82.2 s)."""
     arcs = set(d.arcs)
     sets: set[frozenset[int]] = set()
     for k in d.agents:
@@ -260,10 +370,12 @@ def seed_component_cuts(m: pyo.ConcreteModel, d: RoutingData) -> int:
             for c in nx.connected_components(full)
             if d.source not in c and d.target not in c and len(c) > 1
         ]
-        sets.update(comps)
-        for a, b in itertools.combinations(comps, 2):
-            if any((i, j) in arcs for i in a for j in b):
-                sets.add(a | b)
+        joined = {
+            (p, q)
+            for (p, a), (q, b) in itertools.combinations(enumerate(comps), 2)
+            if any((i, j) in arcs for i in a for j in b)
+        }
+        sets.update(_connected_unions(comps, joined, SEED_DEPTH))
     return _cut_every_agent(m, d, sets)
 
 
@@ -637,7 +749,10 @@ def solve_milp(
             add_sum_bound(m, d, objective, lb)
 
     if subtours == "cuts":
-        _lp_cut_rounds(m, d, solver, threads, deadline, info)
+        # the root cut loop may take at most half of what is left for the routing, so that
+        # the MIP has time to find a plan (urban-sample, N = 3, 60 s: the loop took 52.5 s)
+        lp_deadline = time.perf_counter() + LP_SHARE * (deadline - time.perf_counter())
+        _lp_cut_rounds(m, d, solver, threads, lp_deadline, info)
         info["seed_cuts"] = seed_component_cuts(m, d)
         info["cuts_added"] += info["seed_cuts"]
 
@@ -657,7 +772,8 @@ def solve_milp(
     if routes is not None:
         has_cycles = any(routes.cycles)
         info["subtours_found"] = [[[d.ids[i] for i in c] for c in cs] for cs in routes.cycles]
-        plan = routes_to_plan(scenario, g, routes, "milp", patch=has_cycles and subtours != "none")
+        patch = has_cycles and subtours != "none"
+        plan = routes_to_plan(scenario, g, routes, "milp", patch=patch, objective=objective)
     from_start = False
     if subtours != "none":  # `none` shows the model's own solution, cycles and all (Fig 2-19)
         plan, from_start = _prefer_warm_start(scenario, g, objective, plan, start, "milp", info)
