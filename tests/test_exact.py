@@ -256,6 +256,34 @@ def test_subtours_none_reproduces_fig_2_19() -> None:
     assert _outcome(res).plan is None
 
 
+def test_min_cuts_match_networkx() -> None:
+    """The separation's SciPy min cuts (`_MinCuts`) against `networkx.minimum_cut` on random
+    digraphs with capacities in thousandths: the same cut value and the same (smallest) sink
+    side, for every sink."""
+    import random
+
+    from feint.solvers.exact import _MinCuts
+
+    rnd = random.Random(4)
+    for _ in range(40):
+        n = rnd.randint(3, 9)
+        x = {
+            (i, j): rnd.randint(1, 1000) / 1000
+            for i in range(n)
+            for j in range(n)
+            if i != j and rnd.random() < 0.35
+        }
+        cuts = _MinCuts(n, x)
+        g = nx.DiGraph()
+        g.add_nodes_from(range(n))
+        g.add_edges_from((i, j, {"capacity": c}) for (i, j), c in x.items())
+        for t in range(1, n):
+            value, sink = cuts.cut(0, t)
+            ref_value, (_, ref_sink) = nx.minimum_cut(g, 0, t)
+            assert value == pytest.approx(ref_value, abs=1e-5)
+            assert sink == frozenset(ref_sink), (x, t)
+
+
 def test_splicing_a_subtour_keeps_the_reference_edges() -> None:
     """A detached cycle is spliced in where it is cheapest, but never in place of a reference
     hop: on a line 0 - 1 - 2 with the cycle (5, 6) next to the middle of 0 - 1, replacing that
