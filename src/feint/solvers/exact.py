@@ -75,6 +75,12 @@ class Routes:
     cycles: tuple[tuple[tuple[int, ...], ...], ...]
     loiters: tuple[frozenset[int], ...]
 
+    @classmethod
+    def connected(cls, walks: Iterable[Iterable[int]], loiters: Iterable[Iterable[int]]) -> Routes:
+        """Walks with no detached cycle (CP-SAT's circuits, a warm start, the staged methods)."""
+        ws = tuple(tuple(w) for w in walks)
+        return cls(ws, tuple(() for _ in ws), tuple(frozenset(x) for x in loiters))
+
 
 def _walks_from_arcs(
     d: RoutingData, chosen: list[list[tuple[int, int]]], loiters: list[set[int]]
@@ -499,17 +505,7 @@ def _prefer_warm_start(
     start's (then it is not proven optimal); ``info["incumbent"]`` says which."""
     if start is None:
         return plan, False
-    walks, loiters = start
-    start_plan = routes_to_plan(
-        scenario,
-        g,
-        Routes(
-            tuple(tuple(w) for w in walks),
-            tuple(() for _ in walks),
-            tuple(frozenset(x) for x in loiters),
-        ),
-        method,
-    )
+    start_plan = routes_to_plan(scenario, g, Routes.connected(*start), method)
     take = plan is None or plan_value(scenario, g, start_plan, objective) < plan_value(
         scenario, g, plan, objective
     )
@@ -959,11 +955,7 @@ def solve_cpsat(
         loiters = [
             {v for (v, kk), z in cm.loiter.items() if kk == k and solver.value(z)} for k in d.agents
         ]
-        routes = Routes(
-            tuple(tuple(cm.walk(solver, d, k)) for k in d.agents),
-            tuple(() for _ in d.agents),
-            tuple(frozenset(x) for x in loiters),
-        )
+        routes = Routes.connected((cm.walk(solver, d, k) for k in d.agents), loiters)
         plan = routes_to_plan(scenario, g, routes, "cpsat")
     plan, from_start = _prefer_warm_start(scenario, g, objective, plan, start, "cpsat", info)
     if plan is None:

@@ -437,12 +437,7 @@ def _plan(
             if v in w:
                 loiters[k].add(v)
                 break
-    routes = Routes(
-        tuple(tuple(w) for w in walks),
-        tuple(() for _ in walks),
-        tuple(frozenset(x) for x in loiters),
-    )
-    plan = routes_to_plan(scenario, g, routes, method)
+    plan = routes_to_plan(scenario, g, Routes.connected(walks, loiters), method)
     res = _finish(
         scenario,
         g,
