@@ -424,25 +424,35 @@ def test_time_limit_keeps_a_share_for_spacing(method: str, monkeypatch: pytest.M
     """A run stopped by its time limit (charles-river N = 2 `cost` is not proved in 6 s; the
     warm start gives it a plan) leaves the spacing step only what is left of the limit, the
     routing having stopped at 90 % of it; before, spacing took up to 30 s more. The plan
-    passes the checker."""
+    passes the checker. The two facts are asserted apart: CP-SAT may stop a few ms before its
+    own limit, which left spacing 0.6027 s of 0.6 and failed a single combined bound."""
+    import time as time_mod
+
     import feint.solvers.exact as exact_mod
 
-    budgets: list[float | None] = []
+    calls: list[tuple[float | None, float]] = []  # (spacing budget, when spacing started)
     real = exact_mod.space_plan
 
     def spy(plan: object, g: object, spacing: float, time_limit: float | None = None) -> object:
-        budgets.append(time_limit)
+        calls.append((time_limit, time_mod.perf_counter()))
         return real(plan, g, spacing, time_limit)  # type: ignore[arg-type]
 
     monkeypatch.setattr(exact_mod, "space_plan", spy)
     sc = load_scenario("charles-river")
     limit = 6.0
     solve_fn = solve_milp if method == "milp" else solve_cpsat
+    t_start = time_mod.perf_counter()
     res = solve_fn(sc, objective="cost", time_limit=limit, warm_start=True)
     assert res.status == "feasible", res.solver
     assert res.solver["incumbent"] in {"solver", "warm_start"}
-    assert len(budgets) == 1 and budgets[0] is not None
-    assert budgets[0] <= exact_mod.SPACING_SHARE * limit + 1e-9
+    assert len(calls) == 1 and calls[0][0] is not None
+    budget, when = calls[0]
+    elapsed = when - t_start
+    # the routing ran to its 90 % deadline (less a solver's early stop) ...
+    assert elapsed >= (1 - exact_mod.SPACING_SHARE) * limit - 0.05
+    # ... and spacing gets only what is left of the limit (the run's clock starts a little
+    # after t_start and reads the remainder a little before the spy does)
+    assert budget <= limit - elapsed + 0.01
     assert res.plan is not None and check_plan(sc, res.plan).valid
 
 
