@@ -81,6 +81,10 @@ def test_no_plan_found_exits_3(tmp_path: Path, capsys: pytest.CaptureFixture[str
         (["plan", "toy-game", "--seed", "x"], "--seed"),
         (["check", "toy-game", "no-such-plan.json"], "plan: file not found"),
         (["plan", "no-such-scenario"], "scenario"),
+        (["plan", "toy-game", "--write-model", "m.mps"], "--write-model: method 'randomized'"),
+        (["plan", "toy-game", "--method", "milp", "--write-model", "m.pb"], "--write-model"),
+        (["plan", "toy-game", "--method", "cpsat", "--write-model", "m.lp"], "--write-model"),
+        (["plan", "toy-game", "--method", "milp", "--write-model", "no/m.mps"], "folder"),
     ],
 )
 def test_bad_input_is_one_line_exit_2(
@@ -96,6 +100,8 @@ def test_bad_input_is_one_line_exit_2(
     assert code == 2
     assert err.count("\n") == 1 and err.startswith("feint: error: ") and field in err
     assert not out_file.exists()
+    if "--write-model" in argv:
+        assert not Path(argv[argv.index("--write-model") + 1]).exists()
 
 
 def test_malformed_plan_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -164,3 +170,17 @@ def test_exact_methods_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[
         capsys,
     )
     assert code == 3 and "subtours" in err and not out.exists()
+
+
+def test_write_model(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """--write-model writes the solver's model beside the plan, and nothing else is left in
+    the folder (no temporary file)."""
+    for method, name in (("milp", "m.mps"), ("milp", "m.lp"), ("cpsat", "m.pbtxt")):
+        model = tmp_path / name
+        argv = ["plan", "fig-2-13", "--method", method, "--write-model", str(model)]
+        code, _, err = run([*argv, "-o", str(tmp_path / "p.json")], capsys)
+        assert code == 0, err
+        assert f"model written to {model}" in err and model.stat().st_size > 1000
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.lp", "m.mps", "m.pbtxt", "p.json"]
+    head = (tmp_path / "m.mps").read_text().splitlines()
+    assert any(line.startswith("NAME") and "model-2.2-cost-cuts" in line for line in head)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import networkx as nx
 import pytest
@@ -561,3 +562,51 @@ def test_backends_agree_and_bound_the_randomized_planner(sc: Scenario, objective
             else route_costs(sc, rnd.plan)
         )
         assert max(per_agent) >= min(values) - 0.02
+
+
+def test_written_model_is_the_one_solved_last(tmp_path: Path) -> None:
+    """``--write-model``: the MILP file of ``cuts`` (MPS or LP) holds every cutset found, so
+    HiGHS re-solving it alone reaches the reported optimum, with exactly ``cuts_added`` rows
+    more than the file of ``none``, whose optimum is the thesis's model with its detached
+    cycles (Fig 2-19), below the optimum. CP-SAT's binary and text files hold the same model,
+    and re-solving it gives the same optimum."""
+    import highspy
+    from google.protobuf import text_format
+    from ortools.sat import cp_model_pb2
+    from ortools.sat.python import cp_model
+
+    from feint.models.cpsat import SCALE
+
+    def resolve(path: Path) -> tuple[float, int]:
+        h = highspy.Highs()
+        h.setOptionValue("output_flag", False)
+        assert h.readModel(str(path)) == highspy.HighsStatus.kOk
+        h.run()
+        assert h.getModelStatus() == highspy.HighsModelStatus.kOptimal
+        return h.getInfo().objective_function_value, h.getNumRow()
+
+    sc = cross()
+    rows = {}
+    for subtours, suffix in (("cuts", "mps"), ("cuts", "lp"), ("none", "mps")):
+        path = tmp_path / f"{subtours}.{suffix}"
+        res = solve_milp(sc, objective="cost", subtours=subtours, write_model=path)  # type: ignore[arg-type]
+        value, rows[subtours, suffix] = resolve(path)
+        assert value == pytest.approx(res.solver["model_objective"], abs=1e-6)
+        if subtours == "cuts":
+            assert res.status == "optimal" and res.solver["cuts_added"] > 0
+            cuts_added = res.solver["cuts_added"]
+        else:
+            assert res.solver["subtours_found"] and value < 40.0 - 1
+    assert rows["cuts", "mps"] == rows["cuts", "lp"] == rows["none", "mps"] + cuts_added
+
+    res = solve_cpsat(sc, objective="cost", write_model=tmp_path / "m.pb")
+    solve_cpsat(sc, objective="cost", write_model=tmp_path / "m.pbtxt")
+    binary, text = cp_model_pb2.CpModelProto(), cp_model_pb2.CpModelProto()
+    binary.ParseFromString((tmp_path / "m.pb").read_bytes())
+    text_format.Parse((tmp_path / "m.pbtxt").read_text(), text)
+    assert binary == text and len(binary.variables) > 0
+    model = cp_model.CpModel()
+    assert model.proto.parse_text_format((tmp_path / "m.pbtxt").read_text())
+    solver = cp_model.CpSolver()
+    assert solver.solve(model) == cp_model.OPTIMAL
+    assert solver.objective_value / SCALE == pytest.approx(res.solver["model_objective"], abs=1e-6)

@@ -4,17 +4,27 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 
-def write_text_atomic(path: str | Path, text: str) -> None:
-    """Write a file through a temporary name in the same folder, then rename it."""
+def write_atomic(path: str | Path, write: Callable[[Path], object]) -> None:
+    """Have ``write`` fill a temporary file in the same folder, then rename it to ``path``.
+    The temporary name keeps the suffix, for writers that choose their format by it (Pyomo's
+    ``.mps`` / ``.lp``, CP-SAT's ``.pb`` / ``.pbtxt``)."""
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or Path("."))
+    fd, tmp = tempfile.mkstemp(
+        prefix=f".{path.name}.", suffix=path.suffix, dir=path.parent or Path(".")
+    )
+    os.close(fd)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        write(Path(tmp))
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def write_text_atomic(path: str | Path, text: str) -> None:
+    """Write a text file through a temporary name in the same folder, then rename it."""
+    write_atomic(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))

@@ -131,6 +131,12 @@ def _summary(scenario: Scenario, outcome: PlanOutcome, method: str) -> None:
     help="MILP: bound the min-max by the aggregate problem min sum (up to half the time).",
 )
 @click.option(
+    "--write-model",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Exact methods: write the solver model (milp: .mps/.lp with its cuts; cpsat: .pb/.pbtxt).",
+)
+@click.option(
     "--variant",
     type=click.Choice(["band", "wave"]),
     default="band",
@@ -162,6 +168,7 @@ def plan_cmd(
     subtours: str,
     warm_start: bool,
     sum_bound: bool,
+    write_model: str | None,
     variant: str,
     output: str | None,
     progress: bool | None,
@@ -185,11 +192,14 @@ def plan_cmd(
         subtours=subtours,
         warm_start=warm_start,
         sum_bound=sum_bound,
+        write_model=write_model,
         variant=variant,
     )
     with _progress(show) as cb:
         outcome = run_plan(sc, method, progress=cb, **opts)
     _summary(sc, outcome, method)
+    if write_model:
+        _err.print(f"  model written to {write_model}")
     if outcome.status == "infeasible":
         _err.print("[red]proven infeasible[/]: no plan written")
         sys.exit(EXIT_INFEASIBLE)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Literal
 
 from feint.errors import FeintError
@@ -35,6 +36,7 @@ class PlanOptions:
     sum_bound: bool = False
     variant: Literal["band", "wave"] = "band"
     band: int = 0
+    write_model: str | None = None
     progress: Callable[[float], None] | None = field(default=None, compare=False)
 
 
@@ -58,6 +60,9 @@ class Method:
     description: str
     run: Callable[[Scenario, PlanOptions], PlanOutcome]
     is_available: Callable[[], bool] = lambda: True
+    #: suffixes ``--write-model`` may take: the model files this method can write (none for
+    #: methods without a solver model)
+    model_formats: tuple[str, ...] = ()
 
 
 _REGISTRY: dict[str, Method] = {}
@@ -97,4 +102,22 @@ def plan(scenario: Scenario, method: str = "randomized", **options: Any) -> Plan
         opts = PlanOptions(**options)
     except TypeError as exc:
         raise FeintError("options", str(exc)) from None
+    if opts.write_model is not None:
+        _check_model_file(m, opts.write_model)
     return m.run(scenario, opts)
+
+
+def _check_model_file(m: Method, path: str) -> None:
+    """``--write-model`` is checked before any solving: a method with a model, a suffix it
+    writes, an existing folder."""
+    if not m.model_formats:
+        with_model = ", ".join(n for n, k in _REGISTRY.items() if k.model_formats)
+        raise FeintError("--write-model", f"method {m.name!r} has no solver model ({with_model})")
+    p = Path(path)
+    if p.suffix.lower() not in m.model_formats:
+        raise FeintError(
+            "--write-model",
+            f"{path}: method {m.name!r} writes {' or '.join(m.model_formats)} files",
+        )
+    if not p.parent.is_dir():
+        raise FeintError("--write-model", f"{path}: folder {str(p.parent)!r} does not exist")

@@ -29,6 +29,7 @@ import math
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any, Literal
 
 import networkx as nx
@@ -40,6 +41,7 @@ from pyomo.contrib.solver.solvers.highs import Highs
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import breadth_first_order, maximum_flow
 
+from feint._io import write_atomic
 from feint.check import finalize_plan
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
@@ -699,8 +701,14 @@ def solve_milp(
     workers: int | None = None,
     graph: EnvironmentGraph | None = None,
     sum_bound: bool = False,
+    write_model: str | Path | None = None,
 ) -> ExactResult:
     """Problems 1/2 by Model 2.2 with Pyomo + HiGHS, then the spacing step (Fig 2-18).
+
+    ``write_model`` (``--write-model``, ``.mps`` or ``.lp``) writes the routing model as
+    HiGHS solved it last, every cutset found included (:func:`write_routing_model`), once the
+    routing has stopped, whatever it found (not when ``--sum-bound``'s aggregate problem has
+    already proved infeasibility).
 
     ``sum_bound`` first solves the aggregate problem min Σ_k v_k (at most half of
     ``time_limit``) and adds its bound S as Σ_k v_k ≥ S and w ≥ S / N, with its cutsets
@@ -759,6 +767,8 @@ def solve_milp(
     termination, objective_value, bound, routes = _mip_cut_rounds(
         m, d, solver, threads, deadline, gap, subtours, info, values
     )
+    if write_model is not None:
+        write_routing_model(m, write_model)
 
     lp_bound = info.get("lp_bound")
     if lp_bound is not None and (bound is None or bound < lp_bound):
@@ -796,6 +806,19 @@ def solve_milp(
         assert res.plan is not None
         return ExactResult("not_found", replace(res.plan, solver=solver), solver)
     return res
+
+
+def write_routing_model(m: pyo.ConcreteModel, path: str | Path) -> None:
+    """Write a routing model (Model 2.2 with its cutsets) as MPS (``.mps``) or CPLEX LP
+    (``.lp``), with the model's names (``x(i_j_k)`` for x_ijk, node indices in
+    ``EnvironmentGraph.ids`` order), atomically. The file is the MILP HiGHS solved last, for
+    another solver or a re-solve: a cut found on the last incumbent after the deadline is not
+    in it, and ``--sum-bound``'s aggregate model is not written (its bound rows are)."""
+    fmt = {".mps": "mps", ".lp": "lp"}[Path(path).suffix.lower()]
+    write_atomic(
+        path,
+        lambda tmp: m.write(str(tmp), format=fmt, io_options={"symbolic_solver_labels": True}),
+    )
 
 
 def _finish(
@@ -903,6 +926,11 @@ def _hint(cm: Any, d: RoutingData, walks: list[list[int]], loiters: list[set[int
     return "hinted" if hinted == len(d.agents) else f"hinted {hinted} of {len(d.agents)} agents"
 
 
+def _export_cpsat(model: cp_model.CpModel, path: Path) -> None:
+    if not model.export_to_file(str(path)):
+        raise OSError(f"CP-SAT could not write its model to {path}")
+
+
 def solve_cpsat(
     scenario: Scenario,
     *,
@@ -913,11 +941,14 @@ def solve_cpsat(
     seed: int = 0,
     workers: int | None = None,
     graph: EnvironmentGraph | None = None,
+    write_model: str | Path | None = None,
 ) -> ExactResult:
     """Problems 1/2 with OR-Tools CP-SAT (one circuit per agent), then the spacing step.
 
     CP-SAT runs with one worker and ``linearization_level = 2``: with two workers its default
-    portfolio has no LP-based subsolver and the routing bound stays weak.
+    portfolio has no LP-based subsolver and the routing bound stays weak. ``write_model``
+    (``--write-model``) writes the CP-SAT model, hints included, as a protocol buffer
+    before solving: text for ``.pbtxt``, binary for ``.pb``.
     """
     t0 = time.perf_counter()
     deadline, end = _deadlines(t0, time_limit)
@@ -929,6 +960,8 @@ def solve_cpsat(
     info: dict[str, Any] = {"objective_kind": objective, "arcs": len(d.arcs)}
     if start is not None:
         info["warm_start"] = _hint(cm, d, *start)
+    if write_model is not None:
+        write_atomic(write_model, lambda tmp: _export_cpsat(cm.model, tmp))
     solver = cp_model.CpSolver()
     solver.parameters.num_workers = 1
     solver.parameters.linearization_level = 2
@@ -1019,6 +1052,7 @@ def _run_milp(scenario: Scenario, opts: PlanOptions) -> PlanOutcome:
             seed=opts.seed,
             workers=opts.workers,
             sum_bound=opts.sum_bound,
+            write_model=opts.write_model,
         )
     )
 
@@ -1034,6 +1068,7 @@ def _run_cpsat(scenario: Scenario, opts: PlanOptions) -> PlanOutcome:
             warm_start=opts.warm_start,
             seed=opts.seed,
             workers=opts.workers,
+            write_model=opts.write_model,
         )
     )
 
@@ -1050,6 +1085,7 @@ register(
         "Models 2.2 + 2.3 (thesis §2.4): Pyomo + HiGHS, lazy subtour cuts",
         _run_milp,
         lambda: _available(["highspy", "pyomo"]),
+        model_formats=(".mps", ".lp"),
     )
 )
 register(
@@ -1058,5 +1094,6 @@ register(
         "Problems 1/2 with OR-Tools CP-SAT (add_circuit per agent) + Model 2.3",
         _run_cpsat,
         lambda: _available(["ortools"]),
+        model_formats=(".pb", ".pbtxt"),
     )
 )
