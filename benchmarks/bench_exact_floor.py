@@ -18,12 +18,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import multiprocessing
 import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
 import highspy
+import numpy as np
 
 from feint.scenario import load_scenario
 from feint.solvers.exact import solve_milp
@@ -47,7 +49,13 @@ def _value(text: str) -> bool | int | float | str:
 
 
 def resolve(path: Path, setting: str, limit: float, relax: bool = False) -> dict[str, Any]:
-    """Solve the model file with highspy under one option set (or its LP relaxation)."""
+    """Solve the model file with highspy under one option set (or its LP relaxation), in a
+    fresh process: HiGHS's thread pool is global and ignores a later ``threads``."""
+    with multiprocessing.get_context("spawn").Pool(1) as pool:
+        return pool.apply(_resolve, (path, setting, limit, relax))
+
+
+def _resolve(path: Path, setting: str, limit: float, relax: bool) -> dict[str, Any]:
     h = highspy.Highs()
     h.setOptionValue("output_flag", False)
     if h.readModel(str(path)) != highspy.HighsStatus.kOk:
@@ -61,9 +69,14 @@ def resolve(path: Path, setting: str, limit: float, relax: bool = False) -> dict
     h.setOptionValue("time_limit", float(limit))
     n = h.getNumCol()
     if relax:
-        h.changeColsIntegrality(n, list(range(n)), [highspy.HighsVarType.kContinuous] * n)
+        h.changeColsIntegrality(
+            n,
+            np.arange(n, dtype=np.int32),
+            np.zeros(n, dtype=np.uint8),  # kContinuous = 0
+        )
     t0 = time.perf_counter()
-    h.run()
+    if h.run() != highspy.HighsStatus.kOk:
+        raise SystemExit(f"HiGHS failed on {path} with {setting!r}")
     wall = time.perf_counter() - t0
     info = h.getInfo()
     return {
