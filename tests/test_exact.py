@@ -355,12 +355,38 @@ def test_model_2_1_skips_the_reference() -> None:
     assert any(v.kind == "reference" for v in report.violations)
 
 
-def test_proven_infeasible() -> None:
-    """An endurance below the reference's flight time is proved infeasible by both solvers."""
+def test_proven_infeasible(tmp_path: Path) -> None:
+    """An endurance below the reference's flight time is proved infeasible by both solvers;
+    also by ``--sum-bound``'s aggregate phase, after which ``--write-model`` still writes the
+    (infeasible) min–max model."""
+    import highspy
+
     sc = load_scenario("toy-game")
     tight = replace(sc, agents=tuple(replace(a, endurance=1.5) for a in sc.agents))
     assert solve_milp(tight, objective="time").status == "infeasible"
     assert solve_cpsat(tight, objective="time").status == "infeasible"
+    two = tight.with_agent_count(2)
+    res = solve_milp(two, objective="time", sum_bound=True, write_model=tmp_path / "m.lp")
+    assert res.status == "infeasible" and res.solver["sum_phase"]["termination"] == "infeasible"
+    h = highspy.Highs()
+    h.setOptionValue("output_flag", False)
+    h.readModel(str(tmp_path / "m.lp"))
+    h.run()
+    assert h.getModelStatus() == highspy.HighsModelStatus.kInfeasible
+
+
+@pytest.mark.parametrize("solve_exact, suffix", [(solve_milp, ".mps"), (solve_cpsat, ".pb")])
+def test_write_model_checked_before_solving(
+    solve_exact: object, suffix: str, tmp_path: Path
+) -> None:
+    """The Python API checks ``write_model`` as the CLI does, before any solving."""
+    from feint.errors import FeintError
+
+    sc = load_scenario("toy-game")
+    for bad, what in ((tmp_path / "m.txt", "writes"), (tmp_path / "no" / f"m{suffix}", "folder")):
+        with pytest.raises(FeintError, match=what):
+            solve_exact(sc, objective="time", write_model=bad)  # type: ignore[operator]
+    assert not list(tmp_path.rglob("*"))
 
 
 def test_spacing_model_delays_only_as_needed(cross: Scenario) -> None:

@@ -102,22 +102,19 @@ def plan(scenario: Scenario, method: str = "randomized", **options: Any) -> Plan
         opts = PlanOptions(**options)
     except TypeError as exc:
         raise FeintError("options", str(exc)) from None
-    if opts.write_model is not None:
-        _check_model_file(m, opts.write_model)
+    if opts.write_model is not None and not m.model_formats:
+        with_model = ", ".join(n for n, k in _REGISTRY.items() if k.model_formats)
+        raise FeintError("--write-model", f"method {m.name!r} has no solver model ({with_model})")
     return m.run(scenario, opts)
 
 
-def _check_model_file(m: Method, path: str) -> None:
-    """``--write-model`` is checked before any solving: a method with a model, a suffix it
-    writes, an existing folder."""
-    if not m.model_formats:
-        with_model = ", ".join(n for n, k in _REGISTRY.items() if k.model_formats)
-        raise FeintError("--write-model", f"method {m.name!r} has no solver model ({with_model})")
+def check_model_file(path: str | Path, formats: tuple[str, ...], method: str) -> None:
+    """``--write-model``, checked before any solving: a suffix the method writes, an existing
+    folder."""
     p = Path(path)
-    if p.suffix.lower() not in m.model_formats:
+    if p.suffix.lower() not in formats:
         raise FeintError(
-            "--write-model",
-            f"{path}: method {m.name!r} writes {' or '.join(m.model_formats)} files",
+            "--write-model", f"{path}: method {method!r} writes {' or '.join(formats)} files"
         )
     if not p.parent.is_dir():
         raise FeintError("--write-model", f"{path}: folder {str(p.parent)!r} does not exist")

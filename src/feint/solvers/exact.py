@@ -45,7 +45,14 @@ from feint._io import write_atomic
 from feint.check import finalize_plan
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
-from feint.methods import Method, PlanOptions, PlanOutcome, Status, register
+from feint.methods import (
+    Method,
+    PlanOptions,
+    PlanOutcome,
+    Status,
+    check_model_file,
+    register,
+)
 from feint.metrics import route_costs
 from feint.models.cpsat import SCALE, build_cpsat_model
 from feint.models.routing import (
@@ -705,10 +712,9 @@ def solve_milp(
 ) -> ExactResult:
     """Problems 1/2 by Model 2.2 with Pyomo + HiGHS, then the spacing step (Fig 2-18).
 
-    ``write_model`` (``--write-model``, ``.mps`` or ``.lp``) writes the routing model as
-    HiGHS solved it last, every cutset found included (:func:`write_routing_model`), once the
-    routing has stopped, whatever it found (not when ``--sum-bound``'s aggregate problem has
-    already proved infeasibility).
+    ``write_model`` (``--write-model``, ``.mps`` or ``.lp``, checked before solving) writes
+    the routing model as HiGHS solved it last, every cutset found included
+    (:func:`write_routing_model`), once the routing has stopped, whatever it found.
 
     ``sum_bound`` first solves the aggregate problem min Σ_k v_k (at most half of
     ``time_limit``) and adds its bound S as Σ_k v_k ≥ S and w ≥ S / N, with its cutsets
@@ -722,6 +728,8 @@ def solve_milp(
         ``not_found`` or ``infeasible`` (proved), and the finalized plan.
     """
     t0 = time.perf_counter()
+    if write_model is not None:
+        check_model_file(write_model, MILP_FORMATS, "milp")
     deadline, end = _deadlines(t0, time_limit)
     g = graph if graph is not None else build_graph(scenario)
     opts = PlanOptions(seed=seed, time_limit=time_limit, workers=workers)
@@ -745,6 +753,8 @@ def solve_milp(
         if found == "infeasible":
             info.update(termination="infeasible", status="infeasible")
             info["wall_s"] = time.perf_counter() - t0
+            if write_model is not None:
+                write_routing_model(m, write_model)  # its constraints are the aggregate's
             return ExactResult("infeasible", None, info)
         if found is not None:
             lb, cuts = found
@@ -808,13 +818,20 @@ def solve_milp(
     return res
 
 
+#: the model files ``--write-model`` writes: MPS or CPLEX LP for the MILP, CP-SAT's protocol
+#: buffer (binary, or text for ``.pbtxt``)
+MILP_FORMATS = (".mps", ".lp")
+CPSAT_FORMATS = (".pb", ".pbtxt")
+
+
 def write_routing_model(m: pyo.ConcreteModel, path: str | Path) -> None:
     """Write a routing model (Model 2.2 with its cutsets) as MPS (``.mps``) or CPLEX LP
     (``.lp``), with the model's names (``x(i_j_k)`` for x_ijk, node indices in
     ``EnvironmentGraph.ids`` order), atomically. The file is the MILP HiGHS solved last, for
     another solver or a re-solve: a cut found on the last incumbent after the deadline is not
     in it, and ``--sum-bound``'s aggregate model is not written (its bound rows are)."""
-    fmt = {".mps": "mps", ".lp": "lp"}[Path(path).suffix.lower()]
+    check_model_file(path, MILP_FORMATS, "milp")
+    fmt = Path(path).suffix.lower()[1:]  # Pyomo's writer names: mps, lp
     write_atomic(
         path,
         lambda tmp: m.write(str(tmp), format=fmt, io_options={"symbolic_solver_labels": True}),
@@ -947,10 +964,12 @@ def solve_cpsat(
 
     CP-SAT runs with one worker and ``linearization_level = 2``: with two workers its default
     portfolio has no LP-based subsolver and the routing bound stays weak. ``write_model``
-    (``--write-model``) writes the CP-SAT model, hints included, as a protocol buffer
-    before solving: text for ``.pbtxt``, binary for ``.pb``.
+    (``--write-model``, checked first) writes the CP-SAT model, hints included, as a protocol
+    buffer before solving: text for ``.pbtxt``, binary for ``.pb``.
     """
     t0 = time.perf_counter()
+    if write_model is not None:
+        check_model_file(write_model, CPSAT_FORMATS, "cpsat")
     deadline, end = _deadlines(t0, time_limit)
     g = graph if graph is not None else build_graph(scenario)
     opts = PlanOptions(seed=seed, time_limit=time_limit, workers=workers)
@@ -1085,7 +1104,7 @@ register(
         "Models 2.2 + 2.3 (thesis §2.4): Pyomo + HiGHS, lazy subtour cuts",
         _run_milp,
         lambda: _available(["highspy", "pyomo"]),
-        model_formats=(".mps", ".lp"),
+        model_formats=MILP_FORMATS,
     )
 )
 register(
@@ -1094,6 +1113,6 @@ register(
         "Problems 1/2 with OR-Tools CP-SAT (add_circuit per agent) + Model 2.3",
         _run_cpsat,
         lambda: _available(["ortools"]),
-        model_formats=(".pb", ".pbtxt"),
+        model_formats=CPSAT_FORMATS,
     )
 )
