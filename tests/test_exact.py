@@ -612,17 +612,17 @@ def test_written_model_is_the_one_solved_last(tmp_path: Path) -> None:
         return h.getInfo().objective_function_value, h.getNumRow()
 
     sc = cross()
-    rows = {}
+    rows, values = {}, {}
     for subtours, suffix in (("cuts", "mps"), ("cuts", "lp"), ("none", "mps")):
         path = tmp_path / f"{subtours}.{suffix}"
         res = solve_milp(sc, objective="cost", subtours=subtours, write_model=path)  # type: ignore[arg-type]
-        value, rows[subtours, suffix] = resolve(path)
-        assert value == pytest.approx(res.solver["model_objective"], abs=1e-6)
+        values[subtours], rows[subtours, suffix] = resolve(path)
+        assert values[subtours] == pytest.approx(res.solver["model_objective"], abs=1e-6)
         if subtours == "cuts":
             assert res.status == "optimal" and res.solver["cuts_added"] > 0
             cuts_added = res.solver["cuts_added"]
         else:
-            assert res.solver["subtours_found"] and value < 40.0 - 1
+            assert res.solver["subtours_found"] and values["none"] < values["cuts"] - 1
     assert rows["cuts", "mps"] == rows["cuts", "lp"] == rows["none", "mps"] + cuts_added
 
     res = solve_cpsat(sc, objective="cost", write_model=tmp_path / "m.pb")
