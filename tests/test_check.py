@@ -13,10 +13,12 @@ from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
 from feint._kernels.kernels import spacing_conflicts, spacing_ok
-from feint.check import check_plan, finalize_plan, plan_arrays
+from feint.arrays import plan_arrays
+from feint.check import check_plan
 from feint.graph import build_graph
 from feint.plan import Waypoint
 from feint.scenario import Scenario, parse_scenario
+from feint.solvers.finish import finalize_plan
 from tests.conftest import make_plan
 
 D = math.hypot(200, 100) / 10  # E -> H or N -> H: 22.36 s
@@ -202,7 +204,7 @@ def test_feasible_flag_must_match(cross: Scenario) -> None:
 
 
 def test_finalize_sets_flag_and_metrics(cross: Scenario) -> None:
-    final, report = finalize_plan(cross, replace(valid_plan(cross), feasible=False))
+    final, report = finalize_plan(cross, replace(valid_plan(cross), feasible=False), build_graph(cross))
     assert final.feasible and report.valid
     assert final.metrics["max_flight_time"] == pytest.approx(50 + D)
     assert set(final.metrics["route_correlation"]) == {"reference", "deception-1"}

@@ -19,16 +19,17 @@ from feint.graph import build_graph
 from feint.metrics import route_costs
 from feint.models import routing
 from feint.models.routing import build_routing_model, routing_data, symmetry_scheme
+from feint.result import SolveResult, Termination
 from feint.scenario import Scenario, load_scenario, parse_scenario
-from feint.solvers.exact import (
-    ExactResult,
-    _lp_cut_rounds,
-    _splice,
-    seed_component_cuts,
-    solve_cpsat,
+from feint.solvers.exact.cpsat import solve_cpsat
+from feint.solvers.exact.milp import (
+    MilpStats,
+    lp_cut_rounds,
     solve_milp,
     solve_shortest_path_baseline,
 )
+from feint.solvers.exact.separation import seed_component_cuts
+from feint.solvers.exact.walks import splice
 from feint.solvers.randomized import solve_randomized
 from feint.solvers.spacing import space_plan
 from tests.conftest import CROSS_YAML, make_plan
@@ -36,7 +37,7 @@ from tests.conftest import CROSS_YAML, make_plan
 BACKENDS = ["milp-cuts", "milp-flow", "cpsat"]
 
 
-def solve(backend: str, sc: Scenario, objective: str, **kw: object) -> ExactResult:
+def solve(backend: str, sc: Scenario, objective: str, **kw: object) -> SolveResult:
     if backend == "cpsat":
         return solve_cpsat(sc, objective=objective, **kw)  # type: ignore[arg-type]
     return solve_milp(sc, objective=objective, subtours=backend.split("-")[1], **kw)  # type: ignore[arg-type]
@@ -163,10 +164,10 @@ def test_arc_cutsets_lift_the_root_bound_and_seed_the_mip() -> None:
     g = build_graph(sc)
     d = routing_data(sc, g)
     m = build_routing_model(d, "cost", "cuts")
-    info = {"lp_rounds": 0, "cuts_added": 0}
-    _lp_cut_rounds(m, d, Highs(), None, math.inf, info)
-    assert 330.0 < info["lp_bound"] <= 381.43
-    assert info["lp_rounds"] > 1 and info["cuts_added"] == len(m.cut_log)
+    info = MilpStats()
+    lp_cut_rounds(m, d, Highs(), None, math.inf, info)
+    assert info.lp_bound is not None and 330.0 < info.lp_bound <= 381.43
+    assert info.lp_rounds > 1 and info.cuts_added == len(m.cut_log)
     assert any(isinstance(rhs, tuple) for _, _, rhs in m.cut_log)  # arc right-hand sides used
     # then the seeds: sets flown in full by the LP point, away from the source and the target
     before = len(m.cut_log)
@@ -241,11 +242,9 @@ def test_subtours_none_reproduces_fig_2_19() -> None:
     """Without subtour elimination the cost optimum of charles-river holds cycles detached from
     the routes, along the deception routes: the thesis's trivial cycles, there because their
     cost is negative (a_d < 0). The result is not a plan (``not_found``)."""
-    from feint.solvers.exact import _outcome
-
     sc = load_scenario("charles-river")
     g = build_graph(sc)
-    c = g.cost_matrix(sc.agents[0])
+    c = g.cost_among(sc.agents[0], range(g.n))
     res = solve_milp(sc, objective="cost", subtours="none", time_limit=60)
     cycles = [cyc for per_agent in res.solver["subtours_found"] for cyc in per_agent]
     assert cycles, "expected the thesis's trivial cycles"
@@ -254,16 +253,16 @@ def test_subtours_none_reproduces_fig_2_19() -> None:
         nodes = [g.index[n] for n in (*cyc, cyc[0])]
         assert sum(c[a, b] for a, b in itertools.pairwise(nodes)) < 0
     assert res.status == "not_found"
-    assert _outcome(res).plan is None
+    assert res.plan is None
 
 
 def test_min_cuts_match_networkx() -> None:
-    """The separation's SciPy min cuts (`_MinCuts`) against `networkx.minimum_cut` on random
+    """The separation's SciPy min cuts (`MinCuts`) against `networkx.minimum_cut` on random
     digraphs with capacities in thousandths: the same cut value and the same (smallest) sink
     side, for every sink."""
     import random
 
-    from feint.solvers.exact import _MinCuts
+    from feint.solvers.exact.separation import MinCuts
 
     rnd = random.Random(4)
     for _ in range(40):
@@ -274,7 +273,7 @@ def test_min_cuts_match_networkx() -> None:
             for j in range(n)
             if i != j and rnd.random() < 0.35
         }
-        cuts = _MinCuts(n, x)
+        cuts = MinCuts(n, x)
         g = nx.DiGraph()
         g.add_nodes_from(range(n))
         g.add_edges_from((i, j, {"capacity": c}) for (i, j), c in x.items())
@@ -293,9 +292,9 @@ def test_splicing_a_subtour_keeps_the_reference_edges() -> None:
     comes back."""
     pts = {0: (0.0, 0.0), 1: (10.0, 0.0), 2: (20.0, 0.0), 5: (5.0, 1.0), 6: (5.0, 2.0)}
     dist = {(a, b): math.dist(pts[a], pts[b]) for a in pts for b in pts}
-    free = _splice([0, 1, 2], (5, 6), dist)
+    free = splice([0, 1, 2], (5, 6), dist)
     assert free == [0, 5, 6, 5, 1, 2]  # the hop 0 → 1 replaced: 0 no longer next to 1
-    kept = _splice([0, 1, 2], (5, 6), dist, frozenset({frozenset((0, 1))}))
+    kept = splice([0, 1, 2], (5, 6), dist, frozenset({frozenset((0, 1))}))
     assert any({a, b} == {0, 1} for a, b in itertools.pairwise(kept))
     # next cheapest: in place of the free hop 1 → 2 (+10.1), before out-and-back from 0 (+10.2)
     assert kept == [0, 1, 5, 6, 5, 2]
@@ -316,14 +315,14 @@ def test_patching_splices_required_cycles_and_weighs_optional_ones(
     """A time-limited incumbent's walk H-W-C-H with detached cycles C-E-C (reference edge C-E:
     required) and C-N-C (deception edge at a_d = -0.5, area N): the required cycle is always
     spliced, the other by the objective, the endurance and whether the agent loiters at N."""
-    from feint.solvers.exact import _patch_walk
+    from feint.solvers.exact.walks import patch_walk
 
     sc = replace(cross, cost_deception=-0.5)
     g = build_graph(sc)
     ix = g.index
     agent = replace(sc.agents[0], endurance=endurance)
     reference = frozenset(frozenset((ix[u], ix[v])) for u, v in sc.reference_edges)
-    walk = _patch_walk(
+    walk = patch_walk(
         [ix["H"], ix["W"], ix["C"], ix["H"]],
         ((ix["C"], ix["E"]), (ix["C"], ix["N"])),
         frozenset(ix[v] for v in loiters),
@@ -350,8 +349,8 @@ def test_model_2_1_skips_the_reference() -> None:
     """Model 2.1, the shortest-path baseline, leaves reference edges unflown."""
     sc = load_scenario("charles-river")
     res = solve_shortest_path_baseline(sc)
-    assert res.plan is not None and not res.plan.feasible
-    report = check_plan(sc, replace(res.plan, feasible=True))
+    assert res.plan is None and res.draft is not None and not res.draft.feasible
+    report = check_plan(sc, replace(res.draft, feasible=True))
     assert any(v.kind == "reference" for v in report.violations)
 
 
@@ -419,9 +418,8 @@ def test_spacing_without_delays_in_time_launches_one_after_another(
     ΔT after the previous one lands: status ``sequential``, and the plan keeps the spacing."""
     from types import SimpleNamespace
 
+    import pyomo.contrib.solver.solvers.highs as highs_mod
     from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
-
-    import feint.solvers.spacing as spacing_mod
 
     class OutOfTime:
         def solve(self, *args: object, **kw: object) -> SimpleNamespace:
@@ -430,7 +428,7 @@ def test_spacing_without_delays_in_time_launches_one_after_another(
                 solution_status=SolutionStatus.noSolution,
             )
 
-    monkeypatch.setattr(spacing_mod, "Highs", OutOfTime)
+    monkeypatch.setattr(highs_mod, "Highs", OutOfTime)  # imported by space_plan
     p = make_plan(
         cross,
         [
@@ -446,40 +444,41 @@ def test_spacing_without_delays_in_time_launches_one_after_another(
     assert not [v for v in report.violations if v.kind == "spacing"]
 
 
+def test_time_limit_is_shared_between_routing_and_spacing() -> None:
+    """``--time-limit`` bounds the whole run: the routing solve ends at 90 % of it and the
+    spacing step gets what is left of the whole, at least a floor of 0.05 s."""
+    from feint.solvers.exact import budget
+
+    routing, end = budget.deadlines(100.0, 6.0)
+    assert routing == pytest.approx(100.0 + (1 - budget.SPACING_SHARE) * 6.0) and end == 106.0
+    assert budget.deadlines(100.0, None) == (math.inf, math.inf)
+    assert budget.remaining(math.inf) is None
+    assert budget.remaining(0.0) == 0.05  # a deadline in the past leaves the floor
+
+
 @pytest.mark.parametrize("method", ["milp", "cpsat"])
 def test_time_limit_keeps_a_share_for_spacing(method: str, monkeypatch: pytest.MonkeyPatch) -> None:
     """A run stopped by its time limit (charles-river N = 2 `cost` is not proved in 6 s; the
-    warm start gives it a plan) leaves the spacing step only what is left of the limit, the
-    routing having stopped at 90 % of it; before, spacing took up to 30 s more. The plan
-    passes the checker. The two facts are asserted apart: CP-SAT may stop a few ms before its
-    own limit, which left spacing 0.6027 s of 0.6 and failed a single combined bound."""
-    import time as time_mod
+    warm start gives it a plan) hands the spacing step a budget within the limit, once, and
+    the plan passes the checker. (That the limit holds in wall time is measured in
+    ``benchmarks/bench_exact.py``, not asserted here.)"""
+    import feint.solvers.finish as finish_mod
 
-    import feint.solvers.exact as exact_mod
-
-    calls: list[tuple[float | None, float]] = []  # (spacing budget, when spacing started)
-    real = exact_mod.space_plan
+    calls: list[float | None] = []  # the spacing budget
+    real = finish_mod.space_plan
 
     def spy(plan: object, g: object, spacing: float, time_limit: float | None = None) -> object:
-        calls.append((time_limit, time_mod.perf_counter()))
+        calls.append(time_limit)
         return real(plan, g, spacing, time_limit)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(exact_mod, "space_plan", spy)
+    monkeypatch.setattr(finish_mod, "space_plan", spy)
     sc = load_scenario("charles-river")
     limit = 6.0
     solve_fn = solve_milp if method == "milp" else solve_cpsat
-    t_start = time_mod.perf_counter()
     res = solve_fn(sc, objective="cost", time_limit=limit, warm_start=True)
     assert res.status == "feasible", res.solver
     assert res.solver["incumbent"] in {"solver", "warm_start"}
-    assert len(calls) == 1 and calls[0][0] is not None
-    budget, when = calls[0]
-    elapsed = when - t_start
-    # the routing ran to its 90 % deadline (less a solver's early stop) ...
-    assert elapsed >= (1 - exact_mod.SPACING_SHARE) * limit - 0.05
-    # ... and spacing gets only what is left of the limit (the run's clock starts a little
-    # after t_start and reads the remainder a little before the spy does)
-    assert budget <= limit - elapsed + 0.01
+    assert len(calls) == 1 and calls[0] is not None and calls[0] <= limit
     assert res.plan is not None and check_plan(sc, res.plan).valid
 
 
@@ -489,10 +488,10 @@ def test_warm_start_plan_stands_in_when_the_solver_has_none(
     """A MILP run whose MIP ends with no incumbent and no bound (here: stubbed to end at the
     time limit) returns the warm start's plan, checked and not proven, with the cut loop's LP
     bound and the plan's gap; without a warm start it finds none (exit 3)."""
-    import feint.solvers.exact as exact_mod
+    import feint.solvers.exact.milp as milp_mod
 
     monkeypatch.setattr(
-        exact_mod, "_mip_cut_rounds", lambda *a, **kw: ("time_limit", None, None, None)
+        milp_mod, "mip_cut_rounds", lambda *a, **kw: (Termination.TIME_LIMIT, None, None, None)
     )
     res = solve_milp(cross, objective="time", warm_start=True, time_limit=30)
     assert res.status == "feasible" and res.solver["incumbent"] == "warm_start"

@@ -11,12 +11,44 @@ from feint.scenario import Scenario, load_scenario
 
 def test_distance_matrix_is_the_complete_graph(cross: Scenario) -> None:
     g = build_graph(cross)
-    assert g.distance.shape == (6, 6)
-    assert np.allclose(g.distance, g.distance.T)
+    dense = g.distance.among(range(g.n))
+    assert dense.shape == (6, 6)
+    assert np.allclose(dense, dense.T)
     assert g.dist("W", "E") == pytest.approx(200)
-    assert g.travel_time(cross.agents[0])[g.index["H"], g.index["C"]] == pytest.approx(
-        np.hypot(100, 100) / 10
-    )
+    h, c = g.index["H"], g.index["C"]
+    assert g.distance[h, c] / cross.agents[0].speed == pytest.approx(np.hypot(100, 100) / 10)
+
+
+def test_distances_are_the_dense_matrix_bit_for_bit() -> None:
+    """Distances computed on demand, pair by pair or by arrays, are exactly the floats of the
+    dense n × n matrix a graph used to hold (so plans and draws do not change)."""
+    rnd = np.random.default_rng(3)
+    xy = rnd.uniform(-5000, 5000, size=(40, 2))
+    dense = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2))
+    from feint.graph import Distances
+
+    d = Distances(xy)
+    i, j = rnd.integers(0, 40, size=(2, 200))
+    assert np.array_equal(d[i, j], dense[i, j])
+    assert all(float(d[int(a), int(b)]) == dense[a, b] for a, b in zip(i[:20], j[:20]))
+    assert np.array_equal(d.among(range(40)), dense)
+
+
+def test_arcs_within_radius_match_all_pairs(cross: Scenario) -> None:
+    """The k-d tree's pairs within adjacency_radius are exactly those of a scan of all pairs,
+    including pairs at the radius itself."""
+    from dataclasses import replace
+
+    g0 = build_graph(cross)
+    for r in (50.0, 100.0, float(np.hypot(100, 100)), 150.0, 250.0):
+        g = build_graph(replace(cross, adjacency_radius=r))
+        scan = {
+            (i, j)
+            for i in range(g.n)
+            for j in range(g.n)
+            if i != j and (g0.distance[i, j] <= r or frozenset((i, j)) in g.street_edge_set)
+        }
+        assert set(g.arcs()) == scan and g.arcs() == sorted(scan), r
 
 
 def test_arcs_respect_radius_but_keep_streets(cross: Scenario) -> None:
@@ -36,8 +68,9 @@ def test_problem_2_costs(cross: Scenario) -> None:
 
     sc = replace(cross, cost_reference=2.0, cost_deception=-0.5)
     g = build_graph(sc)
-    c = g.cost_matrix(sc.agents[0])
+    c = g.cost_among(sc.agents[0], range(g.n))
     i = g.index
+    assert g.cost(i["W"], i["C"], sc.agents[0]) == c[i["W"], i["C"]]
     assert c[i["W"], i["C"]] == pytest.approx(20)
     assert c[i["S"], i["C"]] == pytest.approx(-5)
     assert c[i["H"], i["W"]] == pytest.approx(10)

@@ -17,7 +17,7 @@ from feint.compare import compare_plans, to_csv, to_markdown
 from feint.methods import plan
 from feint.plots import legend_labels, plot_observations, plot_plan, plot_subtours
 from feint.scenario import load_scenario
-from feint.solvers.exact import solve_milp
+from feint.solvers.exact.milp import solve_milp
 
 SECOND_METHOD = {
     "toy-game": "milp",
@@ -73,8 +73,8 @@ def test_subtours_are_circled() -> None:
     sc = load_scenario("charles-river")
     res = solve_milp(sc, objective="cost", subtours="none", time_limit=60)
     cycles = [c for per in res.solver["subtours_found"] for c in per]
-    assert res.plan is not None and cycles
-    fig = plot_plan(sc, res.plan, cycles=cycles)
+    assert res.plan is None and res.draft is not None and cycles
+    fig = plot_plan(sc, res.draft, cycles=cycles)
     patches = fig.axes[0].patches
     assert len(patches) == len(cycles)
     ax = plot_subtours(sc, cycles)

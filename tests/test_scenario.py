@@ -91,7 +91,7 @@ def test_fig_2_13_costs() -> None:
     """The explicit stage-to-stage costs of Fig 2-13."""
     sc = load_scenario("fig-2-13")
     g = build_graph(sc)
-    c = g.cost_matrix(sc.agents[0])
+    c = g.cost_among(sc.agents[0], range(g.n))
     i = g.index
     assert c[i["1"], i["3"]] == c[i["3"], i["5"]] == 50
     assert c[i["2"], i["3"]] == c[i["4"], i["5"]] == 60

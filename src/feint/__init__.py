@@ -1,7 +1,7 @@
 """feint: collaborative UAV path planning with deceptive strategies (after Root, MIT 2005).
 
-The data flows one way: scenario → graph → model or generator → solver → plan → metrics and
-checks. The public functions:
+The data flows one way: scenario → graph → model or generator → solver → result → plan →
+check and metrics. The public functions:
 
 >>> from feint import load_scenario, plan, check_plan
 >>> sc = load_scenario("toy-game")
@@ -14,25 +14,42 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-from feint.check import CheckReport, Violation, check_plan, finalize_plan
+from feint.check import CheckReport, Violation, check_plan
 from feint.environment import StreetSpec, build_environment
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
-from feint.methods import PlanOptions, PlanOutcome, methods, plan
+from feint.methods import METHODS, Method, methods, plan, solve
 from feint.metrics import correlations, plan_metrics
+from feint.params import (
+    CpsatParams,
+    ExhaustiveParams,
+    MilpParams,
+    RandomizedSearchParams,
+    RecursiveParams,
+)
 from feint.plan import AgentPath, Plan, Waypoint, read_plan, write_plan
+from feint.result import SolveResult, Status, Termination
 from feint.scenario import Scenario, load_scenario, parse_scenario, write_scenario
+from feint.solvers.finish import finalize_plan
 
 __all__ = [
+    "METHODS",
     "AgentPath",
     "CheckReport",
+    "CpsatParams",
     "EnvironmentGraph",
+    "ExhaustiveParams",
     "FeintError",
+    "Method",
+    "MilpParams",
     "Plan",
-    "PlanOptions",
-    "PlanOutcome",
+    "RandomizedSearchParams",
+    "RecursiveParams",
     "Scenario",
+    "SolveResult",
+    "Status",
     "StreetSpec",
+    "Termination",
     "Violation",
     "Waypoint",
     "__version__",
@@ -47,6 +64,7 @@ __all__ = [
     "plan",
     "plan_metrics",
     "read_plan",
+    "solve",
     "write_plan",
     "write_scenario",
 ]

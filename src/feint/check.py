@@ -1,19 +1,18 @@
-"""The plan checker (CONTRACT §2) and the one path by which every method finishes a plan.
+"""The plan checker: every rule of ``docs/formats.md`` §2, the one checker of feint.
 
-:func:`check_plan` applies every rule of CONTRACT §2 and lists each violation with the agent,
-the place and the numbers; :func:`finalize_plan` runs it and the metrics of
-:mod:`feint.metrics` on a method's plan and sets ``feasible`` and ``metrics`` from them, so no
+:func:`check_plan` applies every rule and lists each violation with the agent, the place and
+the numbers. Every method's plan goes through it in
+:func:`feint.solvers.finish.finalize_plan`, which sets ``feasible`` from its verdict, so no
 method can mark an invalid plan feasible.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
-
-import numpy as np
+from dataclasses import dataclass
 
 from feint._kernels.kernels import EPS_S, spacing_conflicts
+from feint.arrays import plan_arrays
 from feint.graph import EnvironmentGraph, build_graph
 from feint.plan import Plan
 from feint.scenario import Scenario
@@ -55,34 +54,6 @@ class CheckReport:
     def valid(self) -> bool:
         """No violation at all, the ``feasible`` flag included: ``feint check`` exits 0."""
         return not self.violations
-
-
-@dataclass(frozen=True)
-class PlanArrays:
-    """A plan on plain arrays for the kernels of :mod:`feint._kernels.kernels`."""
-
-    node: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    arrive: np.ndarray
-    depart: np.ndarray
-    start: np.ndarray
-
-
-def plan_arrays(graph: EnvironmentGraph, plan: Plan) -> PlanArrays:
-    """Flatten a plan; unknown nodes get index -1."""
-    wps = [w for a in plan.agents for w in a.waypoints]
-    start = np.zeros(len(plan.agents) + 1, dtype=np.int64)
-    for k, a in enumerate(plan.agents):
-        start[k + 1] = start[k] + len(a.waypoints)
-    return PlanArrays(
-        node=np.array([graph.index.get(w.node, -1) for w in wps], dtype=np.int64),
-        x=np.array([w.x for w in wps], dtype=np.float64),
-        y=np.array([w.y for w in wps], dtype=np.float64),
-        arrive=np.array([w.arrive for w in wps], dtype=np.float64),
-        depart=np.array([w.depart for w in wps], dtype=np.float64),
-        start=start,
-    )
 
 
 def _piece_name(plan: Plan, agent: int, piece: int) -> str:
@@ -259,32 +230,4 @@ def check_plan(
     return CheckReport(tuple(out), float(margin), tuple(airborne))
 
 
-def finalize_plan(
-    scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
-) -> tuple[Plan, CheckReport]:
-    """Check a method's plan, score it, and set ``feasible`` and ``metrics`` from the results.
-
-    Every method returns its plan through here (one checker, one metric).
-    """
-    from feint.metrics import plan_metrics
-
-    g = graph if graph is not None else build_graph(scenario)
-    report = check_plan(scenario, replace(plan, feasible=True), g)
-    feasible = report.rules_hold
-    metrics = {**plan.metrics, **plan_metrics(scenario, plan, g)}
-    if math.isfinite(report.spacing_margin):
-        metrics["spacing_margin"] = report.spacing_margin
-    final = replace(plan, feasible=feasible, metrics=metrics)
-    # with the flag now matching the rules, the report is the same minus the flag violation
-    kept = tuple(v for v in report.violations if v.kind != "flag")
-    return final, replace(report, violations=kept)
-
-
-__all__ = [
-    "CheckReport",
-    "PlanArrays",
-    "Violation",
-    "check_plan",
-    "finalize_plan",
-    "plan_arrays",
-]
+__all__ = ["CheckReport", "Violation", "check_plan"]

@@ -3,6 +3,7 @@ functions a notebook would; bad input becomes one line on stderr and exit code 2
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import sys
 from collections.abc import Callable, Iterator
@@ -10,6 +11,7 @@ from contextlib import contextmanager
 from typing import Any
 
 import click
+from click.core import ParameterSource
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
@@ -23,10 +25,13 @@ from feint.errors import (
     EXIT_VIOLATIONS,
     FeintError,
 )
-from feint.methods import PlanOutcome, methods
+from feint.methods import METHODS, get_method, methods
 from feint.methods import plan as run_plan
+from feint.params import cli_fields, flag_of
 from feint.plan import read_plan, write_plan
+from feint.result import SolveResult, Status
 from feint.scenario import Scenario, bundled_scenarios, load_scenario
+from feint.solvers.randomized import RandomizedStats
 
 DEFAULT_SCENARIO = "urban-sample"
 _err = Console(stderr=True, highlight=False, soft_wrap=True)
@@ -58,41 +63,57 @@ def _progress(enabled: bool) -> Iterator[Callable[[float], None] | None]:
         yield lambda frac: bar.update(task, completed=frac)
 
 
-def _summary(scenario: Scenario, outcome: PlanOutcome, method: str) -> None:
-    s = outcome.summary
-    _err.print(f"[bold]{scenario.name}[/]: method {method}, {len(scenario.agents)} agents")
-    if outcome.plan is not None:
-        times = ", ".join(f"{a.name} {a.airborne:.1f} s" for a in outcome.plan.agents)
+def _summary(scenario: Scenario, result: SolveResult) -> None:
+    _err.print(
+        f"[bold]{scenario.name}[/]: method {result.method}, {len(scenario.agents)} agents"
+    )
+    if result.plan is not None:
+        times = ", ".join(f"{a.name} {a.airborne:.1f} s" for a in result.plan.agents)
         _err.print(f"  airborne: {times} (endurance {scenario.agents[0].endurance:g} s)")
-        _err.print(f"  correlation: {outcome.plan.metrics.get('correlation', float('nan')):.4f}")
-        solver = outcome.plan.solver
-        if solver.get("objective") is not None:
+        _err.print(f"  correlation: {result.plan.metrics.get('correlation', float('nan')):.4f}")
+        if result.method != "randomized" and result.objective is not None:
+            bound = f", bound {result.bound:.6g}" if result.bound is not None else ""
             _err.print(
-                f"  status: {solver.get('status')} ({solver.get('termination')}), "
-                f"objective {solver['objective']:.6g}"
-                + (f", bound {solver['bound']:.6g}" if solver.get("bound") is not None else "")
+                f"  status: {result.status} ({result.termination}), "
+                f"objective {result.objective:.6g}{bound}"
             )
-    keys = [
-        k
-        for k in (
-            "candidates",
-            "met_endurance",
-            "met_spacing",
-            "first_feasible",
-            "improvements",
-            "wall_s",
-        )
-        if k in s
-    ]
-    if keys:
-        _err.print(
-            "  "
-            + ", ".join(
-                f"{k} {s[k]:.2f}" if isinstance(s[k], float) else f"{k} {s[k]}" for k in keys
-            )
-        )
-    if outcome.message:
-        _err.print(f"  {outcome.message}")
+    counts: list[str] = []
+    if isinstance(result.stats, RandomizedStats):
+        st = result.stats
+        counts = [
+            f"candidates {st.candidates}",
+            f"met_endurance {st.met_endurance}",
+            f"met_spacing {st.met_spacing}",
+            f"first_feasible {st.first_feasible}",
+            f"improvements {st.improvements}",
+        ]
+    _err.print("  " + ", ".join([*counts, f"wall_s {result.wall_s:.2f}"]))
+    if result.message:
+        _err.print(f"  {result.message}")
+
+
+def _click_type(f: dataclasses.Field[Any]) -> dict[str, Any]:
+    """click's settings for a params field, from its annotation and metadata."""
+    kind = str(f.type)
+    if "choices" in f.metadata:
+        return {"type": click.Choice(list(f.metadata["choices"]))}
+    if kind.startswith("bool"):
+        return {"is_flag": True, "default": False}
+    if kind.startswith("int"):
+        return {"type": int}
+    if kind.startswith("float"):
+        return {"type": float}
+    return {"type": click.Path(dir_okay=False)}
+
+
+def _method_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    """The options of every method's params class (:mod:`feint.params`), each once, with the
+    methods that take it in its help."""
+    for name, (f, users) in reversed(cli_fields().items()):
+        default = "" if f.default in (None, False) else f" [default: {f.default}]"
+        help_text = f"{f.metadata['help']}{default} ({', '.join(users)})"
+        command = click.option(flag_of(name), name, help=help_text, **_click_type(f))(command)
+    return command
 
 
 @cli.command("plan")
@@ -102,47 +123,10 @@ def _summary(scenario: Scenario, outcome: PlanOutcome, method: str) -> None:
     "method",
     default="randomized",
     show_default=True,
-    help="randomized, milp, cpsat, recursive or exhaustive.",
-)
-@click.option(
-    "--objective",
-    type=click.Choice(["time", "cost"]),
-    default="cost",
-    show_default=True,
-    help="Exact methods: Problem 1 (time) or Problem 2 (cost).",
+    help=", ".join(METHODS) + ".",
 )
 @click.option("--agents", "agents", type=int, default=None, help="Override agents.count.")
-@click.option("--seed", type=int, default=0, show_default=True)
-@click.option("--time-limit", type=float, default=None, help="Seconds (T_c for randomized).")
-@click.option("--iterations", type=int, default=None, help="Candidates (randomized).")
-@click.option("--workers", type=int, default=None, help="Parallel workers (default: all cores).")
-@click.option("--gap", type=float, default=1e-4, show_default=True, help="MIP relative gap.")
-@click.option(
-    "--subtours",
-    type=click.Choice(["cuts", "flow", "none"]),
-    default="cuts",
-    show_default=True,
-    help="Subtour elimination of the MILP.",
-)
-@click.option("--warm-start", is_flag=True, help="Seed exact methods with a randomized plan.")
-@click.option(
-    "--sum-bound",
-    is_flag=True,
-    help="MILP: bound the min-max by the aggregate problem min sum (up to half the time).",
-)
-@click.option(
-    "--write-model",
-    type=click.Path(dir_okay=False),
-    default=None,
-    help="Exact methods: write the solver model (milp: .mps/.lp with its cuts; cpsat: .pb/.pbtxt).",
-)
-@click.option(
-    "--variant",
-    type=click.Choice(["band", "wave"]),
-    default="band",
-    show_default=True,
-    help="Recursive method: Algorithm 2.2 (band) or 2.1 (wave).",
-)
+@_method_options
 @click.option(
     "-o",
     "--output",
@@ -155,62 +139,50 @@ def _summary(scenario: Scenario, outcome: PlanOutcome, method: str) -> None:
     default=None,
     help="Progress bar on stderr (default: when stderr is a terminal).",
 )
+@click.pass_context
 def plan_cmd(
+    ctx: click.Context,
+    /,
     scenario: str,
     method: str,
-    objective: str,
     agents: int | None,
-    seed: int,
-    time_limit: float | None,
-    iterations: int | None,
-    workers: int | None,
-    gap: float,
-    subtours: str,
-    warm_start: bool,
-    sum_bound: bool,
-    write_model: str | None,
-    variant: str,
     output: str | None,
     progress: bool | None,
+    **given: Any,
 ) -> None:
     """Plan SCENARIO (a YAML file or a bundled name; default urban-sample) and write the plan.
 
-    Exit 0 with a feasible plan, 3 when none was found within the budget, 4 when the method
-    proved there is none, 2 on bad input.
+    Each method takes the options that name it. Exit 0 with a feasible plan, 3 when none was
+    found within the budget, 4 when the method proved there is none, 2 on bad input.
     """
     sc = load_scenario(scenario)
     if agents is not None:
         sc = sc.with_agent_count(agents)
+    options = {
+        name: value
+        for name, value in given.items()
+        if ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE
+    }
+    m = get_method(method)
     show = sys.stderr.isatty() if progress is None else progress
-    opts: dict[str, Any] = dict(
-        objective=objective,
-        seed=seed,
-        time_limit=time_limit,
-        iterations=iterations,
-        workers=workers,
-        gap=gap,
-        subtours=subtours,
-        warm_start=warm_start,
-        sum_bound=sum_bound,
-        write_model=write_model,
-        variant=variant,
-    )
-    with _progress(show) as cb:
-        outcome = run_plan(sc, method, progress=cb, **opts)
-    _summary(sc, outcome, method)
-    if write_model:
-        _err.print(f"  model written to {write_model}")
-    if outcome.status == "infeasible":
+    with _progress(show and "progress" in m.params.names()) as cb:
+        if cb is not None:
+            options["progress"] = cb
+        result = run_plan(sc, method, **options)
+    _summary(sc, result)
+    if options.get("write_model"):
+        _err.print(f"  model written to {options['write_model']}")
+    if result.status is Status.INFEASIBLE:
         _err.print("[red]proven infeasible[/]: no plan written")
         sys.exit(EXIT_INFEASIBLE)
-    if outcome.plan is None or not outcome.plan.feasible:
+    if result.plan is None or not result.plan.feasible:
         _err.print("[yellow]no feasible plan found within the budget[/]: no plan written")
         sys.exit(EXIT_NOT_FOUND)
     if output:
-        write_plan(outcome.plan, output)
+        write_plan(result.plan, output)
         _err.print(f"  plan written to {output}")
     else:
-        sys.stdout.write(outcome.plan.to_json())
+        sys.stdout.write(result.plan.to_json())
     sys.exit(EXIT_OK)
 
 
@@ -395,13 +367,11 @@ def analyze_cmd(
     if exact_time_limit is not None:
         if sc is None:
             raise FeintError("--scenario", "needed with --exact-time-limit")
-        from feint.solvers.exact import solve_milp
-
-        res = solve_milp(sc, objective="time", time_limit=exact_time_limit)
+        res = run_plan(sc, "milp", objective="time", time_limit=exact_time_limit)
         exact = {
-            "status": res.status,
-            "objective": res.solver.get("objective"),
-            "bound": res.solver.get("bound"),
+            "status": str(res.status),
+            "objective": res.objective,
+            "bound": res.bound,
             "agents": len(sc.agents),
         }
     found = analyze(df, out, exact, sc)

@@ -1,23 +1,52 @@
 """The environment graph G = (V, E), E = E1 ∪ E2, of thesis §2.2 — the one graph builder.
 
-Every method works on an :class:`EnvironmentGraph` built by :func:`build_graph`: node indices,
-coordinates, the dense distance matrix of the complete graph E (every edge straight, CONTRACT
-§1), E1 and Em as a networkx graph, p_r and E_d, V_A, the arc set allowed by
-``adjacency_radius`` for the exact models, Problem 2 costs and the stages of the recursive
-method.
+Every method works on an :class:`EnvironmentGraph` built once per solve by :func:`build_graph`
+and passed down: node indices and coordinates, E1 and Em as a networkx graph, p_r and E_d,
+V_A, the arc set allowed by ``adjacency_radius`` for the exact models, Problem 2 costs and the
+stages of the recursive method.
+
+E is the complete graph (every pair of nodes joined by a straight line), but nothing here holds
+an n × n matrix: distances are Euclidean and computed from the coordinates when asked
+(:class:`Distances`), so the graph grows with the streets, not with the square of the nodes.
 """
 
 from __future__ import annotations
 
 import itertools
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import networkx as nx
 import numpy as np
+from scipy.spatial import cKDTree
 
 from feint.errors import FeintError
 from feint.scenario import Agent, Scenario
+
+
+class Distances:
+    """Straight-line distances of the complete graph E, computed from the coordinates.
+
+    ``distances[i, j]`` takes node indices or integer arrays (broadcast against each other) and
+    gives metres, the same floats a dense matrix ``sqrt(((xy[:, None] - xy[None]) ** 2).sum(2))``
+    would hold.
+    """
+
+    def __init__(self, xy: np.ndarray) -> None:
+        self._xy = xy
+
+    def __getitem__(self, key: tuple[Any, Any]) -> Any:
+        i, j = key
+        d = self._xy[i] - self._xy[j]
+        return np.sqrt((d**2).sum(axis=-1))
+
+    def among(self, nodes: Iterable[int]) -> np.ndarray:
+        """The dense matrix of distances among ``nodes`` (in that order)."""
+        xy = self._xy[np.asarray(list(nodes), dtype=np.int64)]
+        out: np.ndarray = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2))
+        return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -28,7 +57,11 @@ class EnvironmentGraph:
     ids: tuple[str, ...]
     index: dict[str, int]
     xy: np.ndarray  # (n, 2) east, north in metres
-    distance: np.ndarray  # (n, n) straight-line metres: the complete graph E
+
+    @cached_property
+    def distance(self) -> Distances:
+        """Straight-line metres of the complete graph E: ``distance[i, j]``."""
+        return Distances(self.xy)
 
     @property
     def n(self) -> int:
@@ -74,10 +107,6 @@ class EnvironmentGraph:
     def dist(self, u: str, v: str) -> float:
         return float(self.distance[self.index[u], self.index[v]])
 
-    def travel_time(self, agent: Agent) -> np.ndarray:
-        """Edge times t_ij = length / speed of the complete graph, seconds."""
-        return self.distance / agent.speed
-
     @cached_property
     def reference_edge_set(self) -> frozenset[frozenset[int]]:
         return frozenset(
@@ -115,36 +144,60 @@ class EnvironmentGraph:
         return {v: (0.0 if v in ends else t) for v, t in self.areas}
 
     def arcs(self) -> list[tuple[int, int]]:
-        """Directed arcs (i, j), i ≠ j, of the exact models: pairs within ``adjacency_radius``
-        (all pairs when it is null) and every street edge, both directions."""
+        """Directed arcs (i, j), i ≠ j, of the exact models, in (i, j) order: pairs within
+        ``adjacency_radius`` (all pairs when it is null) and every street edge, both
+        directions. Pairs within the radius come from a k-d tree, then the exact distance."""
         r = self.scenario.adjacency_radius
         n = self.n
-        streets = self.street_edge_set
-        out: list[tuple[int, int]] = []
-        for i in range(n):
-            for j in range(n):
-                if i == j:
-                    continue
-                if r is None or self.distance[i, j] <= r or frozenset((i, j)) in streets:
-                    out.append((i, j))
-        return out
+        if r is None:
+            return [(i, j) for i in range(n) for j in range(n) if i != j]
+        pairs = {tuple(e) for e in self._street_pairs}
+        near = cKDTree(self.xy).query_pairs(r * (1.0 + 1e-9) + 1e-9, output_type="ndarray")
+        if len(near):
+            keep = self.distance[near[:, 0], near[:, 1]] <= r
+            pairs.update((int(a), int(b)) for a, b in near[keep])
+        return sorted({(a, b) for a, b in pairs} | {(b, a) for a, b in pairs})
 
-    def cost_matrix(self, agent: Agent) -> np.ndarray:
-        """Problem 2 edge costs c_ij of the complete graph for one agent (thesis §2.2): a_r·t on
-        p_r, a_d·t on E_d, t elsewhere; an explicit ``edge_costs`` entry of the scenario
-        overrides the rule."""
-        c = self.travel_time(agent).copy()
+    @cached_property
+    def _street_pairs(self) -> list[tuple[int, int]]:
+        return [tuple(sorted(e)) for e in self.street_edge_set]  # type: ignore[misc]
+
+    @cached_property
+    def _cost_rule(self) -> dict[frozenset[int], tuple[str, float]]:
+        """Edges whose Problem 2 cost is not their time: ("value", c) for an explicit
+        ``edge_costs`` entry, ("factor", a) for a_r on p_r and a_d on E_d."""
         sc = self.scenario
+        rule: dict[frozenset[int], tuple[str, float]] = {}
         for e in self.reference_edge_set:
-            i, j = tuple(e)
-            c[i, j] = c[j, i] = sc.cost_reference * c[i, j]
+            rule[e] = ("factor", sc.cost_reference)
         for e in self.deception_edge_set:
-            i, j = tuple(e)
-            c[i, j] = c[j, i] = sc.cost_deception * c[i, j]
+            rule[e] = ("factor", sc.cost_deception)
         for key, value in sc.edge_costs.items():
             u, v = tuple(key)
-            i, j = self.index[u], self.index[v]
-            c[i, j] = c[j, i] = value
+            rule[frozenset((self.index[u], self.index[v]))] = ("value", value)
+        return rule
+
+    def cost(self, i: int, j: int, agent: Agent) -> float:
+        """Problem 2 cost c_ij of one edge for one agent (thesis §2.2): a_r·t on p_r, a_d·t on
+        E_d, t elsewhere; an explicit ``edge_costs`` entry of the scenario overrides the rule."""
+        t = float(self.distance[i, j]) / agent.speed
+        rule = self._cost_rule.get(frozenset((i, j)))
+        if rule is None:
+            return t
+        kind, value = rule
+        return value if kind == "value" else value * t
+
+    def cost_among(self, agent: Agent, nodes: Iterable[int]) -> np.ndarray:
+        """The dense matrix of Problem 2 costs among ``nodes`` (in that order), for methods
+        that work on small node sets (the staged recursion)."""
+        order = list(nodes)
+        c = self.distance.among(order) / agent.speed
+        at = {v: p for p, v in enumerate(order)}
+        for e, (kind, value) in self._cost_rule.items():
+            i, j = tuple(e)
+            if i in at and j in at:
+                a, b = at[i], at[j]
+                c[a, b] = c[b, a] = value if kind == "value" else value * c[a, b]
         return c
 
     def stages(self) -> tuple[tuple[str, ...], ...]:
@@ -158,7 +211,7 @@ class EnvironmentGraph:
         if not sc.reference_route:
             raise FeintError("stages", "required when there is no reference to derive them from")
         ref = [self.index[r] for r in sc.reference_route]
-        d = self.distance[:, ref]  # (n, len(ref))
+        d = self.distance[np.arange(self.n)[:, None], np.array(ref)[None, :]]  # (n, len(ref))
         nearest = np.argmin(d, axis=1)
         groups: list[list[str]] = [[] for _ in ref]
         for i, k in enumerate(nearest):
@@ -204,6 +257,4 @@ def build_graph(scenario: Scenario) -> EnvironmentGraph:
     ids = scenario.node_ids
     index = {nid: i for i, nid in enumerate(ids)}
     xy = np.array([scenario.nodes[i] for i in ids], dtype=np.float64).reshape(len(ids), 2)
-    diff = xy[:, None, :] - xy[None, :, :]
-    distance = np.sqrt((diff**2).sum(axis=2))
-    return EnvironmentGraph(scenario, ids, index, xy, distance)
+    return EnvironmentGraph(scenario, ids, index, xy)

@@ -1,116 +1,176 @@
-"""The method registry behind ``feint plan`` and :func:`plan`.
+"""The method table behind ``feint plan`` and :func:`plan`.
 
-Each method module registers a :class:`Method`: a name, a one-line description, whether its
-solver is available here, and a ``run`` function from a scenario and :class:`PlanOptions` to a
-:class:`PlanOutcome`. Every outcome's plan has been through :func:`feint.check.finalize_plan`.
+Every method is one row of :data:`METHODS`: its name, a one-line description, its params class
+(:mod:`feint.params`), the function that solves (imported only when the method runs, so that
+listing methods or planning with one does not import the others' solvers) and the packages it
+needs, which :meth:`Method.is_available` really imports.
+
+Every method's solve function has the signature ``solve(scenario, params, graph) ->
+SolveResult``: :func:`plan` builds the scenario's graph once and passes it down.
 """
 
 from __future__ import annotations
 
 import importlib
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, Literal
+from dataclasses import dataclass
+from typing import Any
 
 from feint.errors import FeintError
-from feint.plan import Plan
+from feint.graph import EnvironmentGraph, build_graph
+from feint.params import PARAMS, Params
+from feint.result import SolveResult
 from feint.scenario import Scenario
 
-#: What a method found, as CONTRACT §4's exit codes need it.
-Status = Literal["optimal", "feasible", "not_found", "infeasible"]
-
-
-@dataclass(frozen=True)
-class PlanOptions:
-    """Options of ``feint plan`` shared by all methods; each method reads those it knows."""
-
-    objective: Literal["time", "cost"] = "cost"
-    seed: int = 0
-    time_limit: float | None = None
-    iterations: int | None = None
-    workers: int | None = None
-    gap: float = 1e-4
-    subtours: Literal["cuts", "flow", "none"] = "cuts"
-    warm_start: bool = False
-    sum_bound: bool = False
-    variant: Literal["band", "wave"] = "band"
-    band: int = 0
-    write_model: str | None = None
-    progress: Callable[[float], None] | None = field(default=None, compare=False)
-
-
-@dataclass(frozen=True)
-class PlanOutcome:
-    """A method's answer: the plan (None when there is none to present) and why it stopped.
-
-    ``status`` is ``optimal``/``feasible`` with a feasible plan, ``not_found`` when the budget
-    ran out without one (exit 3), ``infeasible`` when the method proved there is none (exit 4).
-    """
-
-    status: Status
-    plan: Plan | None
-    message: str = ""
-    summary: dict[str, Any] = field(default_factory=dict)
+SolveFn = Callable[[Scenario, Any, EnvironmentGraph], SolveResult]
 
 
 @dataclass(frozen=True)
 class Method:
+    """One planning method."""
+
     name: str
     description: str
-    run: Callable[[Scenario, PlanOptions], PlanOutcome]
-    is_available: Callable[[], bool] = lambda: True
-    #: suffixes ``--write-model`` may take: the model files this method can write (none for
-    #: methods without a solver model)
+    #: ``module:function`` of its solve function
+    entry: str
+    #: packages it imports beyond the core ones
+    requires: tuple[str, ...] = ()
+    #: suffixes ``--write-model`` may take (none for methods without a solver model)
     model_formats: tuple[str, ...] = ()
 
+    @property
+    def params(self) -> type[Params]:
+        return PARAMS[self.name]
 
-_REGISTRY: dict[str, Method] = {}
-#: modules that register methods when imported
-_METHOD_MODULES = ("feint.solvers.randomized", "feint.solvers.exact", "feint.solvers.recursive")
+    def is_available(self) -> bool:
+        """Whether the packages the method needs import here."""
+        for name in self.requires:
+            try:
+                importlib.import_module(name)
+            except ImportError:
+                return False
+        return True
+
+    def solver(self) -> SolveFn:
+        module, func = self.entry.split(":")
+        fn: SolveFn = getattr(importlib.import_module(module), func)
+        return fn
 
 
-def register(method: Method) -> Method:
-    _REGISTRY[method.name] = method
-    return method
+#: the model files ``--write-model`` writes: MPS or CPLEX LP for the MILP, CP-SAT's protocol
+#: buffer (binary, or text for ``.pbtxt``)
+MILP_FORMATS = (".mps", ".lp")
+CPSAT_FORMATS = (".pb", ".pbtxt")
+
+METHODS: dict[str, Method] = {
+    m.name: m
+    for m in (
+        Method(
+            "randomized",
+            "Algorithm 3.1 (thesis §3.3): random fragments, eq. 3.1 score; the mixed strategy",
+            "feint.solvers.randomized:solve",
+        ),
+        Method(
+            "milp",
+            "Models 2.2 + 2.3 (thesis §2.4): Pyomo + HiGHS, lazy subtour cuts",
+            "feint.solvers.exact.milp:solve",
+            requires=("pyomo.environ", "highspy"),
+            model_formats=MILP_FORMATS,
+        ),
+        Method(
+            "cpsat",
+            "Problems 1/2 with OR-Tools CP-SAT (add_circuit per agent) + Model 2.3",
+            "feint.solvers.exact.cpsat:solve",
+            requires=("ortools.sat.python.cp_model", "pyomo.environ", "highspy"),
+            model_formats=CPSAT_FORMATS,
+        ),
+        Method(
+            "recursive",
+            "Algorithm 2.2 band (or --variant wave: 2.1), thesis §2.3; N = 2, 3",
+            "feint.solvers.recursive:solve_recursive",
+            requires=("pyomo.environ", "highspy"),
+        ),
+        Method(
+            "exhaustive",
+            "all staged walk sets of a tiny instance: true min–max of totals",
+            "feint.solvers.recursive:solve_enumeration",
+            requires=("pyomo.environ", "highspy"),
+        ),
+    )
+}
 
 
 def methods() -> dict[str, Method]:
-    """All registered methods by name."""
-    for mod in _METHOD_MODULES:
-        importlib.import_module(mod)
-    return dict(_REGISTRY)
+    """All methods by name."""
+    return dict(METHODS)
 
 
-def plan(scenario: Scenario, method: str = "randomized", **options: Any) -> PlanOutcome:
-    """Plan a mission with a registered method.
+def get_method(name: str) -> Method:
+    """The method called ``name``; an unknown or unavailable one is bad input (``--method``)."""
+    if name not in METHODS:
+        raise FeintError("--method", f"unknown method {name!r} (known: {', '.join(METHODS)})")
+    m = METHODS[name]
+    if not m.is_available():
+        raise FeintError(
+            "--method",
+            f"method {name!r} needs {', '.join(r.split('.')[0] for r in m.requires)}, "
+            "which is not installed",
+        )
+    return m
+
+
+def make_params(method: str, **options: Any) -> Params:
+    """The params of ``method`` from keyword options, checked (bad values: exit 2)."""
+    m = get_method(method)
+    if options.get("write_model") is not None and not m.model_formats:
+        with_model = ", ".join(n for n, k in METHODS.items() if k.model_formats)
+        raise FeintError(
+            "--write-model", f"method {m.name!r} has no solver model ({with_model})"
+        )
+    params: Params = m.params.from_options(method, options)
+    return params
+
+
+def plan(
+    scenario: Scenario,
+    method: str = "randomized",
+    graph: EnvironmentGraph | None = None,
+    **options: Any,
+) -> SolveResult:
+    """Plan a mission with a method; its options are the fields of its params class.
+
+    The scenario's graph is built once here (or given) and passed down to every step.
 
     Examples
     --------
     >>> from feint.scenario import load_scenario
     >>> out = plan(load_scenario("toy-game"), "randomized", iterations=2000, seed=1)
-    >>> out.status, out.plan.feasible
+    >>> str(out.status), out.plan.feasible
     ('feasible', True)
     """
-    table = methods()
-    if method not in table:
-        raise FeintError("--method", f"unknown method {method!r} (known: {', '.join(table)})")
-    m = table[method]
-    if not m.is_available():
-        raise FeintError("--method", f"method {method!r} needs a solver that is not installed")
-    try:
-        opts = PlanOptions(**options)
-    except TypeError as exc:
-        raise FeintError("options", str(exc)) from None
-    if opts.write_model is not None and not m.model_formats:
-        with_model = ", ".join(n for n, k in _REGISTRY.items() if k.model_formats)
-        raise FeintError("--write-model", f"method {m.name!r} has no solver model ({with_model})")
-    return m.run(scenario, opts)
+    params = make_params(method, **options)
+    return solve(scenario, method, params, graph)
 
 
-def check_model_file(path: str | Path, formats: tuple[str, ...], method: str) -> None:
+def solve(
+    scenario: Scenario,
+    method: str,
+    params: Params,
+    graph: EnvironmentGraph | None = None,
+) -> SolveResult:
+    """Run ``method`` with ready-made params."""
+    m = get_method(method)
+    if not isinstance(params, m.params):
+        raise FeintError("params", f"method {method!r} takes {m.params.__name__}")
+    g = graph if graph is not None else build_graph(scenario)
+    return m.solver()(scenario, params, g)
+
+
+def check_model_file(path: Any, formats: tuple[str, ...], method: str) -> None:
     """``--write-model``, checked before any solving: a suffix the method writes, an existing
     folder."""
+    from pathlib import Path
+
     p = Path(path)
     if p.suffix.lower() not in formats:
         raise FeintError(

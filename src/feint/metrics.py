@@ -9,10 +9,12 @@ scores candidates with.
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import Any
 
 from feint._kernels.kernels import route_correlations, route_observations
+from feint.arrays import plan_arrays
 from feint.graph import EnvironmentGraph, build_graph
 from feint.plan import Plan
 from feint.scenario import Scenario
@@ -30,8 +32,6 @@ def correlations(
     >>> correlations(sc, Plan(sc.name, "manual", agents=()))
     (1.0, {})
     """
-    from feint.check import plan_arrays
-
     g = graph if graph is not None else build_graph(scenario)
     pos, s, length, names = g.route_arrays()
     arr = plan_arrays(g, plan)
@@ -46,8 +46,6 @@ def observations(
     scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
 ) -> dict[str, list[tuple[int, float, float]]]:
     """What the observers record (CONTRACT §3), per route name: ``(agent, s, t)``."""
-    from feint.check import plan_arrays
-
     g = graph if graph is not None else build_graph(scenario)
     pos, s, _, names = g.route_arrays()
     out: dict[str, list[tuple[int, float, float]]] = {name: [] for name in names}
@@ -65,14 +63,12 @@ def route_costs(
     scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
 ) -> list[float]:
     """Each agent's Problem 2 cost Σ c_ij over the legs it flies (thesis §2.2); a wait costs 0."""
-    import itertools
-
     g = graph if graph is not None else build_graph(scenario)
     out = []
     for k, ap in enumerate(plan.agents):
-        c = g.cost_matrix(scenario.agents[k] if k < len(scenario.agents) else scenario.agents[0])
+        agent = scenario.agents[k] if k < len(scenario.agents) else scenario.agents[0]
         nodes = [g.index[w.node] for w in ap.waypoints]
-        out.append(float(sum(c[a, b] for a, b in itertools.pairwise(nodes) if a != b)))
+        out.append(float(sum(g.cost(a, b, agent) for a, b in itertools.pairwise(nodes) if a != b)))
     return out
 
 

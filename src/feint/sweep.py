@@ -235,7 +235,7 @@ def run_batch(spec: SweepSpec, batch: Sequence[Execution]) -> list[dict[str, Any
     pools and Dask workers can run it. Consecutive executions of one grid point (its
     repetitions) share the scenario and its graph."""
     from feint.graph import build_graph
-    from feint.solvers.randomized import solve_randomized
+    from feint.solvers.randomized import RandomizedStats, solve_randomized
 
     base = base_scenario(spec.scenario)
     rows = []
@@ -257,7 +257,8 @@ def run_batch(spec: SweepSpec, batch: Sequence[Execution]) -> list[dict[str, Any
         t0 = time.perf_counter()
         res = solve_randomized(sc, seed=seed, workers=1, graph=graph, **kw)
         wall = time.perf_counter() - t0
-        c = res.counters
+        assert isinstance(res.stats, RandomizedStats)
+        c = res.stats.counters
         rows.append(
             {
                 "index": ex.index,

@@ -20,6 +20,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any, Literal
 
+import numpy as np
 import pyomo.environ as pyo
 
 from feint.graph import EnvironmentGraph
@@ -66,12 +67,13 @@ def routing_data(
     agents = tuple(range(len(scenario.agents)))
     time: dict[tuple[int, int, int], float] = {}
     cost: dict[tuple[int, int, int], float] = {}
+    if arcs:
+        tail, head = np.array(arcs, dtype=np.int64).T
+        length = graph.distance[tail, head]
     for k, ag in enumerate(scenario.agents):
-        t = graph.travel_time(ag)
-        c = graph.cost_matrix(ag)
-        for i, j in arcs:
-            time[i, j, k] = float(t[i, j])
-            cost[i, j, k] = float(c[i, j])
+        for q, (i, j) in enumerate(arcs):
+            time[i, j, k] = float(length[q] / ag.speed)
+            cost[i, j, k] = graph.cost(i, j, ag)
     first = scenario.agents[0]
     return RoutingData(
         n=graph.n,

@@ -22,18 +22,19 @@ import threading
 import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from feint._kernels.kernels import run_chunk
-from feint.check import finalize_plan
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
-from feint.methods import Method, PlanOptions, PlanOutcome, register
+from feint.params import RandomizedSearchParams
 from feint.plan import AgentPath, Plan, Waypoint
+from feint.result import SolveResult, Stats, Status, Termination
 from feint.scenario import FragmentLengths, Scenario
+from feint.solvers.finish import finalize_plan
 
 log = logging.getLogger(__name__)
 
@@ -41,11 +42,9 @@ log = logging.getLogger(__name__)
 CHUNK_SIZE = 1 << 16
 #: Version of the random stream: what a seed draws. Raised whenever a change to the kernel makes
 #: a seed give other candidates (equally distributed, but not the same rows), so that stored
-#: results say which stream drew them. 1: kernel of 2026-12-12; 2: RNG state in registers
-#: (2026-12-14, drew the first factor study, 106.2 min); 3: one output per fragment (length
-#: and agent) and integer CDF thresholds; 4: agents' element counts drawn first (for two
-#: agents the set bits of one output), their elements and order as one shuffle of all
-#: elements (2026-12-14, night; drew experiments/results/factor-study, 59.5 min).
+#: results say which stream drew them (``feint sweep --resume`` refuses to mix streams).
+#: Stream 4 draws the agents' element counts first, then their elements and order as one
+#: shuffle of all elements; it drew ``experiments/results/factor-study``.
 STREAM = 4
 _RECORDS = 1024
 
@@ -115,7 +114,7 @@ def randomized_problem(
     pos, s, length, _ = g.route_arrays()
     return RandomizedProblem(
         graph=g,
-        dist=np.ascontiguousarray(g.distance),
+        dist=np.ascontiguousarray(g.distance.among(range(g.n))),
         xy=np.ascontiguousarray(g.xy),
         route_nodes=np.array(nodes, dtype=np.int64),
         route_off=np.array(off, dtype=np.int64),
@@ -222,16 +221,36 @@ def _run_one(
     )
 
 
-@dataclass(frozen=True)
-class RandomizedResult:
-    """A randomized search: the best plan (None if no candidate was feasible) and counters."""
+@dataclass
+class RandomizedStats(Stats):
+    """The counters of thesis §4.1: ``candidates`` C_N, ``met_endurance`` C_Tmax,
+    ``met_spacing`` C_ΔT, ``first_feasible`` C_c, ``improvements`` C_s and the final
+    ``correlation`` ρ_ST; and how the search ran."""
 
-    plan: Plan | None
-    counters: dict[str, Any]
-    wall_s: float
-    termination: str
-    workers: int
-    chunks: list[ChunkStats] = field(repr=False, default_factory=list)
+    candidates: int = 0
+    met_endurance: int = 0
+    met_spacing: int = 0
+    first_feasible: int = 0
+    improvements: int = 0
+    correlation: float = 1.0
+    workers: int | None = None
+    chunk_size: int | None = None
+
+    @property
+    def counters(self) -> dict[str, Any]:
+        """The six counters of thesis §4.1 by name (the sweep's columns)."""
+        return {k: getattr(self, k) for k in COUNTERS}
+
+
+#: The counters of thesis §4.1, in the order of Table 4.1's data columns.
+COUNTERS = (
+    "candidates",
+    "met_endurance",
+    "met_spacing",
+    "first_feasible",
+    "improvements",
+    "correlation",
+)
 
 
 def _warm_up(prob: RandomizedProblem) -> None:
@@ -249,7 +268,7 @@ def solve_randomized(
     chunk_size: int = CHUNK_SIZE,
     progress: Callable[[float], None] | None = None,
     graph: EnvironmentGraph | None = None,
-) -> RandomizedResult:
+) -> SolveResult:
     """Algorithm 3.1 with the eq. 3.1 score (thesis §3.3.2–3.3.3).
 
     Parameters
@@ -268,14 +287,15 @@ def solve_randomized(
 
     Returns
     -------
-    RandomizedResult
-        With the checked plan of the lowest-scoring feasible candidate, or ``plan=None``.
+    SolveResult
+        With the checked plan of the lowest-scoring feasible candidate (status ``feasible``), or
+        none (``not_found``); ``stats`` a :class:`RandomizedStats`.
 
     Examples
     --------
     >>> from feint.scenario import load_scenario
     >>> res = solve_randomized(load_scenario("toy-game"), seed=3, iterations=1000, workers=1)
-    >>> res.plan.feasible, res.counters["candidates"]
+    >>> res.plan.feasible, res.stats.candidates
     (True, 1000)
     """
     if iterations is not None and time_limit is not None:
@@ -339,8 +359,18 @@ def solve_randomized(
     winner = min(
         (b for b in bests if b.node is not None), key=lambda b: (b.score, b.chunk), default=None
     )
-    termination = "iterations" if iterations is not None else "time_limit"
-    plan: Plan | None = None
+    termination = Termination.ITERATIONS if iterations is not None else Termination.TIME_LIMIT
+    stats_out = RandomizedStats(**counters, workers=n_workers, chunk_size=chunk_size)
+    result = SolveResult(
+        "randomized",
+        Status.NOT_FOUND,
+        termination,
+        bound=None,
+        wall_s=wall,
+        stats=stats_out,
+        message=f"no feasible plan in {counters['candidates']} candidates "
+        f"({counters['met_endurance']} met endurance)",
+    )
     if winner is not None:
         plan = _plan_from_arrays(scenario, g, winner, seed)
         plan, report = finalize_plan(scenario, plan, g)
@@ -349,10 +379,13 @@ def solve_randomized(
                 "randomized kernel accepted a plan the checker refuses: "
                 + "; ".join(map(str, report.violations[:3]))
             )
-        counters["correlation"] = plan.metrics["correlation"]
-        plan = _with_solver(plan, counters, termination, wall, n_workers, chunk_size)
+        stats_out.correlation = plan.metrics["correlation"]
+        result = replace(
+            result, status=Status.FEASIBLE, objective=stats_out.correlation, message=""
+        )
+        result = replace(result, plan=replace(plan, solver=result.solver))
     log.info("randomized: %s", counters)
-    return RandomizedResult(plan, counters, wall, termination, n_workers, stats)
+    return result
 
 
 def merge_counters(stats: list[ChunkStats], chunk_size: int) -> dict[str, Any]:
@@ -396,47 +429,16 @@ def _plan_from_arrays(scenario: Scenario, g: EnvironmentGraph, b: _Best, seed: i
     return Plan(scenario=scenario.name, method="randomized", agents=tuple(agents), seed=seed)
 
 
-def _with_solver(
-    plan: Plan, counters: dict[str, Any], termination: str, wall: float, workers: int, chunk: int
-) -> Plan:
-    solver = {
-        "termination": termination,
-        "status": "feasible",
-        "objective": plan.metrics["correlation"],
-        "bound": None,
-        "wall_s": wall,
-        **counters,
-        "workers": workers,
-        "chunk_size": chunk,
-    }
-    return replace(plan, solver=solver)
-
-
-def _run(scenario: Scenario, opts: PlanOptions) -> PlanOutcome:
-    res = solve_randomized(
+def solve(
+    scenario: Scenario, params: RandomizedSearchParams, graph: EnvironmentGraph
+) -> SolveResult:
+    """The ``randomized`` method of :data:`feint.methods.METHODS`."""
+    return solve_randomized(
         scenario,
-        seed=opts.seed,
-        iterations=opts.iterations,
-        time_limit=opts.time_limit,
-        workers=opts.workers,
-        progress=opts.progress,
+        seed=params.seed,
+        iterations=params.iterations,
+        time_limit=params.time_limit,
+        workers=params.workers,
+        progress=params.progress,
+        graph=graph,
     )
-    summary = {**res.counters, "wall_s": res.wall_s, "workers": res.workers}
-    if res.plan is None:
-        return PlanOutcome(
-            "not_found",
-            None,
-            f"no feasible plan in {res.counters['candidates']} candidates "
-            f"({res.counters['met_endurance']} met endurance)",
-            summary,
-        )
-    return PlanOutcome("feasible", res.plan, "", summary)
-
-
-register(
-    Method(
-        "randomized",
-        "Algorithm 3.1 (thesis §3.3): random fragments, eq. 3.1 score; the mixed strategy",
-        _run,
-    )
-)

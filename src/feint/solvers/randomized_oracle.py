@@ -13,21 +13,17 @@ from __future__ import annotations
 import math
 import random
 import time
-from dataclasses import dataclass
+from dataclasses import replace
 from typing import Any
 
 from feint.check import check_plan
 from feint.graph import EnvironmentGraph, build_graph
 from feint.metrics import correlations
 from feint.plan import AgentPath, Plan, Waypoint
+from feint.result import SolveResult, Status, Termination
 from feint.scenario import FragmentLengths, Scenario
-
-
-@dataclass(frozen=True)
-class OracleResult:
-    plan: Plan | None
-    counters: dict[str, Any]
-    wall_s: float
+from feint.solvers.finish import finalize_plan
+from feint.solvers.randomized import RandomizedStats
 
 
 def _fragments(
@@ -111,11 +107,13 @@ def solve_randomized_oracle(
     seed: int = 0,
     iterations: int = 1000,
     graph: EnvironmentGraph | None = None,
-) -> OracleResult:
-    """Algorithm 3.1 in plain Python for ``iterations`` candidates; the counters of CONTRACT §4."""
+) -> SolveResult:
+    """Algorithm 3.1 in plain Python for ``iterations`` candidates, with the counters of thesis
+    §4.1 (``stats``, a :class:`~feint.solvers.randomized.RandomizedStats`). The best plan is
+    finalized like every method's."""
     g = graph if graph is not None else build_graph(scenario)
     rnd = random.Random(seed)
-    counters = {
+    counters: dict[str, Any] = {
         "candidates": 0,
         "met_endurance": 0,
         "met_spacing": 0,
@@ -147,4 +145,16 @@ def solve_randomized_oracle(
             counters["improvements"] += 1
     if best is not None:
         counters["correlation"] = best_score
-    return OracleResult(best, counters, time.perf_counter() - t0)
+    stats = RandomizedStats(**counters, workers=1)
+    out = SolveResult(
+        "randomized-oracle",
+        Status.NOT_FOUND,
+        Termination.ITERATIONS,
+        wall_s=time.perf_counter() - t0,
+        stats=stats,
+    )
+    if best is None:
+        return out
+    final, _ = finalize_plan(scenario, best, g)
+    out = replace(out, status=Status.FEASIBLE, objective=best_score)
+    return replace(out, plan=replace(final, solver=out.solver))

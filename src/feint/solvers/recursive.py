@@ -41,9 +41,11 @@ import numpy as np
 
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
-from feint.methods import Method, PlanOptions, PlanOutcome, Status, register
+from feint.params import ExhaustiveParams, Objective, RecursiveParams
+from feint.result import SolveResult, Status, Termination
 from feint.scenario import Scenario
-from feint.solvers.exact import Routes, _finish, routes_to_plan
+from feint.solvers.exact.walks import Routes, routes_to_plan
+from feint.solvers.finish import SpacedStats, finish
 
 #: States (positions × masks × times, summed over steps) beyond which the recursion refuses.
 MAX_STATES = 40_000_000
@@ -109,7 +111,7 @@ def staged_problem(scenario: Scenario, g: EnvironmentGraph, band: int) -> Staged
         required=tuple(tuple(r) for r in required),
         area_bit={v: q for q, (v, _) in enumerate(g.areas)},
         loiter=g.airborne_loiter,
-        cost=g.cost_matrix(scenario.agents[0]),
+        cost=g.cost_among(scenario.agents[0], range(g.n)),
     )
 
 
@@ -412,22 +414,43 @@ def solve_exhaustive(
     }
 
 
-def _plan(
+@dataclass
+class StagedStats(SpacedStats):
+    """The staged methods' record: the variant and band, the method's own value beside the
+    checked plan's (``plan_objective``), and the size of what was searched."""
+
+    variant: str | None = None
+    band: int | None = None
+    value: float | None = None
+    plan_objective: float | None = None
+    stage_sum: float | None = None
+    per_agent: list[float] | None = None
+    spread: float | None = None
+    states: int | None = None
+    walk_sets: int | None = None
+
+
+def _result(
     scenario: Scenario,
     g: EnvironmentGraph,
     out: dict[str, Any],
     method: str,
-    opts: PlanOptions,
+    objective: Objective,
+    time_limit: float | None,
     t0: float,
-    extra: dict[str, Any],
-) -> PlanOutcome:
-    info = {"termination": "completed", **extra, "wall_s": time.perf_counter() - t0}
+    stats: StagedStats,
+) -> SolveResult:
+    for key in ("value", "stage_sum", "per_agent", "spread", "states", "walk_sets"):
+        if key in out:
+            setattr(stats, key, out[key])
     if out["status"] != "ok":
-        return PlanOutcome(
-            "infeasible",
-            None,
-            "no staged walk set meets the constraints",
-            info | {k: v for k, v in out.items() if k != "status"},
+        return SolveResult(
+            method,
+            Status.INFEASIBLE,
+            Termination.COMPLETED,
+            wall_s=time.perf_counter() - t0,
+            stats=stats,
+            message="no staged walk set meets the constraints",
         )
     walks = out["walks"]
     loiters: list[set[int]] = [set() for _ in walks]
@@ -438,66 +461,54 @@ def _plan(
                 loiters[k].add(v)
                 break
     plan = routes_to_plan(scenario, g, Routes.connected(walks, loiters), method)
-    res = _finish(
+    res = finish(
         scenario,
         g,
         plan,
-        info | {k: v for k, v in out.items() if k not in ("walks", "status")},
-        opts.objective,
-        out["value"],
-        None,
-        0.0,
+        method=method,
+        termination=Termination.COMPLETED,
+        stats=stats,
+        objective=objective,
+        model_objective=out["value"],
+        bound=None,
+        gap_limit=0.0,
         proven=False,
-        time_limit=opts.time_limit,
+        time_limit=time_limit,
+        started=t0,
     )
-    assert res.plan is not None
-    solver = dict(res.plan.solver)
     # the method's own objective value; beside it the min–max of the flown plan's totals
-    solver["plan_objective"] = solver["objective"]
-    solver["objective"] = out["value"]
-    solver["status"] = "feasible" if res.status in ("optimal", "feasible") else res.status
-    status: Status = "feasible" if res.plan.feasible else "not_found"
-    plan_out = replace(res.plan, solver=solver)
-    msg = (
-        ""
-        if plan_out.feasible
-        else "the recursive walks break a rule of CONTRACT §2 (see feint check)"
-    )
-    return PlanOutcome(status, plan_out if plan_out.feasible else None, msg, solver)
+    stats.plan_objective = res.objective
+    res = replace(res, objective=out["value"])
+    if not res.status.has_plan:
+        return replace(
+            res, message="the recursive walks break a rule of docs/formats.md §2 (see feint check)"
+        )
+    assert res.plan is not None
+    return replace(res, plan=replace(res.plan, solver=res.solver))
 
 
-def _run_recursive(scenario: Scenario, opts: PlanOptions) -> PlanOutcome:
+def solve_recursive(
+    scenario: Scenario, params: RecursiveParams, graph: EnvironmentGraph
+) -> SolveResult:
+    """The ``recursive`` method of :data:`feint.methods.METHODS`: Algorithm 2.2 (``band``) or
+    2.1 (``wave``), then the spacing step."""
     t0 = time.perf_counter()
-    g = build_graph(scenario)
-    if opts.variant == "wave":
-        out = solve_wave(scenario, graph=g)
+    if params.variant == "wave":
+        out = solve_wave(scenario, graph=graph)
     else:
-        if opts.band < 0:
-            raise FeintError("--band", f"must be >= 0, got {opts.band!r}")
-        out = solve_band(scenario, band=opts.band, graph=g)
-    return _plan(
-        scenario, g, out, "recursive", opts, t0, {"variant": opts.variant, "band": opts.band}
+        out = solve_band(scenario, band=params.band, graph=graph)
+    stats = StagedStats(variant=params.variant, band=params.band)
+    return _result(
+        scenario, graph, out, "recursive", params.objective, params.time_limit, t0, stats
     )
 
 
-def _run_exhaustive(scenario: Scenario, opts: PlanOptions) -> PlanOutcome:
+def solve_enumeration(
+    scenario: Scenario, params: ExhaustiveParams, graph: EnvironmentGraph
+) -> SolveResult:
+    """The ``exhaustive`` method of :data:`feint.methods.METHODS`."""
     t0 = time.perf_counter()
-    g = build_graph(scenario)
-    out = solve_exhaustive(scenario, objective=opts.objective, graph=g)
-    return _plan(scenario, g, out, "exhaustive", opts, t0, {"objective_kind": opts.objective})
-
-
-register(
-    Method(
-        "recursive",
-        "Algorithm 2.2 band (or --variant wave: 2.1), thesis §2.3; N = 2, 3",
-        _run_recursive,
+    out = solve_exhaustive(scenario, objective=params.objective, graph=graph)
+    return _result(
+        scenario, graph, out, "exhaustive", params.objective, params.time_limit, t0, StagedStats()
     )
-)
-register(
-    Method(
-        "exhaustive",
-        "all staged walk sets of a tiny instance: true min–max of totals",
-        _run_exhaustive,
-    )
-)

@@ -11,16 +11,15 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, replace
-from typing import Any
-
-from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
-from pyomo.contrib.solver.solvers.highs import Highs
+from typing import TYPE_CHECKING, Any
 
 from feint._kernels.kernels import EPS_S, shared_offsets
-from feint.check import plan_arrays
+from feint.arrays import plan_arrays
 from feint.graph import EnvironmentGraph
-from feint.models.spacing import Conflict, add_conflict, build_spacing_model, spacing_horizon
 from feint.plan import Plan, shift_agent
+
+if TYPE_CHECKING:
+    from feint.models.spacing import Conflict
 
 #: Seconds for Model 2.3 when the caller gives no time limit.
 SPACING_TIME_LIMIT = 30.0
@@ -73,6 +72,13 @@ def space_plan(
     info["shared_pairs"] = len(conflicts)
     if not pending:
         return SpacingResult(plan, tuple(delays), info | {"wall_s": time.perf_counter() - t0})
+    # Pyomo and HiGHS are needed only when there is a conflict to model: the randomized
+    # planner's plans never get here, so it runs without them
+    from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
+    from pyomo.contrib.solver.solvers.highs import Highs
+
+    from feint.models.spacing import add_conflict, build_spacing_model, spacing_horizon
+
     horizon = spacing_horizon([a.airborne for a in plan.agents], spacing)
     big_m = horizon + spacing + max(max(abs(c[2]), abs(c[3])) for c in conflicts)
     # a margin above the solver's feasibility tolerance, so its delays pass the checker

@@ -1,0 +1,184 @@
+"""The CP-SAT driver: Problems 1 and 2 as OR-Tools CP-SAT models (:mod:`feint.models.cpsat`,
+one ``add_circuit`` per agent), then the spacing step (thesis Fig 2-18)."""
+
+from __future__ import annotations
+
+import itertools
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ortools.sat.python import cp_model
+
+from feint._io import write_atomic
+from feint.graph import EnvironmentGraph, build_graph
+from feint.methods import CPSAT_FORMATS, check_model_file
+from feint.models.cpsat import SCALE, build_cpsat_model
+from feint.models.routing import RoutingData, routing_data
+from feint.params import CpsatParams, Objective
+from feint.result import SolveResult, Status, Termination
+from feint.scenario import Scenario
+from feint.solvers.exact.budget import deadlines, remaining
+from feint.solvers.exact.walks import Routes, routes_to_plan
+from feint.solvers.exact.warm_start import prefer_warm_start, start_arcs
+from feint.solvers.exact.warm_start import warm_start as randomized_start
+from feint.solvers.finish import SpacedStats, finish
+
+
+@dataclass
+class CpsatStats(SpacedStats):
+    """CP-SAT's record: the arc set's size, the search's branches and conflicts, the warm
+    start's hints and which plan was kept."""
+
+    arcs: int = 0
+    warm_start: str | None = None
+    branches: int | None = None
+    conflicts: int | None = None
+    incumbent: str | None = None
+
+
+_TERMINATION = {
+    cp_model.OPTIMAL: Termination.OPTIMAL,
+    cp_model.FEASIBLE: Termination.TIME_LIMIT,
+    cp_model.INFEASIBLE: Termination.INFEASIBLE,
+    cp_model.MODEL_INVALID: Termination.MODEL_INVALID,
+}
+
+
+def hint(cm: Any, d: RoutingData, walks: list[list[int]], loiters: list[set[int]]) -> str:
+    """Hint a warm-start route set to CP-SAT: the k-th visit of a node takes its k-th copy.
+    Returns what ``stats.warm_start`` records."""
+    u = cm.copies
+    hinted = 0
+    for k in d.agents:
+        walk = walks[k]
+        seen: dict[int, int] = {}
+        copies = []
+        for p, node in enumerate(walk):
+            last = p == len(walk) - 1 and p > 0
+            if last and d.source == d.target and node == d.source:
+                copies.append(cm.closing)
+                continue
+            copy = seen.get(node, 0)
+            seen[node] = copy + 1
+            copies.append(node * u + copy)
+        if any(c > u for c in seen.values()):
+            continue  # visits a node more often than the model allows
+        steps = set(itertools.pairwise(copies))
+        if d.source != d.target:
+            steps.add((copies[-1], cm.closing))
+        for tail, heads in cm.succ[k].items():
+            for head, lit in heads:
+                if tail != head and tail != cm.closing:
+                    cm.model.add_hint(lit, (tail, head) in steps)
+        for (v, kk), z in cm.loiter.items():
+            if kk == k:
+                cm.model.add_hint(z, v in loiters[k])
+        hinted += 1
+    return "hinted" if hinted == len(d.agents) else f"hinted {hinted} of {len(d.agents)} agents"
+
+
+def _export_cpsat(model: cp_model.CpModel, path: Path) -> None:
+    if not model.export_to_file(str(path)):
+        raise OSError(f"CP-SAT could not write its model to {path}")
+
+
+def solve_cpsat(
+    scenario: Scenario,
+    *,
+    objective: Objective = "cost",
+    time_limit: float | None = None,
+    gap: float = 1e-4,
+    warm_start: bool = False,
+    seed: int = 0,
+    workers: int | None = None,
+    graph: EnvironmentGraph | None = None,
+    write_model: str | Path | None = None,
+) -> SolveResult:
+    """Problems 1/2 with OR-Tools CP-SAT (one circuit per agent), then the spacing step.
+
+    CP-SAT runs with one worker and ``linearization_level = 2``: with two workers its default
+    portfolio has no LP-based subsolver and the routing bound stays weak. ``write_model``
+    (``--write-model``, checked first) writes the CP-SAT model, hints included, as a protocol
+    buffer before solving: text for ``.pbtxt``, binary for ``.pb``.
+    """
+    t0 = time.perf_counter()
+    if write_model is not None:
+        check_model_file(write_model, CPSAT_FORMATS, "cpsat")
+    deadline, end = deadlines(t0, time_limit)
+    g = graph if graph is not None else build_graph(scenario)
+    start = (
+        randomized_start(scenario, g, seed=seed, time_limit=time_limit, workers=workers)
+        if warm_start
+        else None
+    )
+    d = routing_data(scenario, g, start_arcs(start))
+    cm = build_cpsat_model(d, objective)
+    stats = CpsatStats(objective_kind=objective, arcs=len(d.arcs))
+    if start is not None:
+        stats.warm_start = hint(cm, d, *start)
+    if write_model is not None:
+        write_atomic(write_model, lambda tmp: _export_cpsat(cm.model, tmp))
+    solver = cp_model.CpSolver()
+    solver.parameters.num_workers = 1
+    solver.parameters.linearization_level = 2
+    solver.parameters.random_seed = seed
+    solver.parameters.relative_gap_limit = gap
+    if time_limit is not None:
+        solver.parameters.max_time_in_seconds = max(0.1, deadline - time.perf_counter())
+    code = solver.solve(cm.model)
+    termination = _TERMINATION.get(code, Termination.UNKNOWN)
+    stats.branches = solver.num_branches
+    stats.conflicts = solver.num_conflicts
+    plan = None
+    found = code in (cp_model.OPTIMAL, cp_model.FEASIBLE)
+    if found:
+        loiters = [
+            {v for (v, kk), z in cm.loiter.items() if kk == k and solver.value(z)} for k in d.agents
+        ]
+        routes = Routes.connected((cm.walk(solver, d, k) for k in d.agents), loiters)
+        plan = routes_to_plan(scenario, g, routes, "cpsat")
+    plan, incumbent = prefer_warm_start(scenario, g, objective, plan, start, "cpsat")
+    stats.incumbent = incumbent
+    if plan is None:
+        infeasible = code == cp_model.INFEASIBLE
+        return SolveResult(
+            "cpsat",
+            Status.INFEASIBLE if infeasible else Status.NOT_FOUND,
+            termination,
+            wall_s=time.perf_counter() - t0,
+            stats=stats,
+            message="proven infeasible" if infeasible else "no feasible plan within the budget",
+        )
+    has_bound = code not in (cp_model.INFEASIBLE, cp_model.MODEL_INVALID)
+    return finish(
+        scenario,
+        g,
+        plan,
+        method="cpsat",
+        termination=termination,
+        stats=stats,
+        objective=objective,
+        model_objective=solver.objective_value / SCALE if found else None,
+        bound=solver.best_objective_bound / SCALE if has_bound else None,
+        gap_limit=gap,
+        proven=code == cp_model.OPTIMAL and incumbent != "warm_start",
+        time_limit=remaining(end),
+        started=t0,
+    )
+
+
+def solve(scenario: Scenario, params: CpsatParams, graph: EnvironmentGraph) -> SolveResult:
+    """The ``cpsat`` method of :data:`feint.methods.METHODS`."""
+    return solve_cpsat(
+        scenario,
+        objective=params.objective,
+        time_limit=params.time_limit,
+        gap=params.gap,
+        warm_start=params.warm_start,
+        seed=params.seed,
+        workers=params.workers,
+        graph=graph,
+        write_model=params.write_model,
+    )

@@ -1,0 +1,519 @@
+"""The MILP driver: Model 2.2 (:mod:`feint.models.routing`) run by HiGHS through Pyomo, then the
+spacing step (thesis §2.4, Fig 2-18).
+
+Subtour elimination (``subtours``):
+
+* ``cuts`` (default) — cutset inequalities added lazily (:mod:`.separation`): a root loop on
+  the LP relaxation (:func:`lp_cut_rounds`), the cutsets of the LP point's likely subtours,
+  then a MIP loop on each incumbent (:func:`mip_cut_rounds`). highspy has no working
+  lazy-constraint callback, so "lazy" is a re-solve loop on the persistent Pyomo/HiGHS model.
+* ``flow`` — the compact single-commodity flow of :mod:`feint.models.routing`.
+* ``none`` — the thesis's Model 2.2 as it was: solutions may hold cycles detached from the
+  route (Fig 2-19). Such a solution cannot be flown: it is reported ``not_found``, with the
+  cycles in ``stats.subtours_found`` and the plan of the routes alone as the result's
+  ``draft``.
+
+When the time limit stops the cut loop with subtours left, they are patched into the agents'
+walks (:func:`feint.solvers.exact.walks.patch_walk`) and the plan is kept if the checker
+accepts it. ``sum_bound`` first solves the aggregate problem min Σ_k v_k
+(:func:`aggregate_bound`).
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+import math
+import time
+from collections import Counter
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Literal
+
+import pyomo.environ as pyo
+from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
+from pyomo.contrib.solver.solvers.highs import Highs
+
+from feint._io import write_atomic
+from feint.graph import EnvironmentGraph, build_graph
+from feint.methods import MILP_FORMATS, check_model_file
+from feint.models.routing import (
+    RoutingData,
+    add_connectivity_cut,
+    add_sum_bound,
+    build_routing_model,
+    build_shortest_path_model,
+    define_sum_objective,
+    routing_data,
+)
+from feint.params import MilpParams, Objective, Subtours
+from feint.result import SolveResult, Stats, Status, Termination
+from feint.scenario import Scenario
+from feint.solvers.exact.budget import LP_SHARE, deadlines, remaining
+from feint.solvers.exact.separation import (
+    Cut,
+    seed_component_cuts,
+    separate_fractional,
+    separate_integer,
+)
+from feint.solvers.exact.walks import Routes, routes_to_plan, walks_from_arcs
+from feint.solvers.exact.warm_start import prefer_warm_start, start_arcs
+from feint.solvers.exact.warm_start import warm_start as randomized_start
+from feint.solvers.finish import SpacedStats, finalize_plan, finish
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class CutLoopStats(Stats):
+    """Counters of one cut loop (the min–max model's, or ``--sum-bound``'s aggregate one)."""
+
+    cut_rounds: int = 0
+    cuts_added: int = 0
+    lp_rounds: int = 0
+    lp_bound: float | None = None
+
+
+@dataclass
+class SumPhaseStats(Stats):
+    """``--sum-bound``'s aggregate solve."""
+
+    termination: str | None = None
+    objective: float | None = None
+    bound: float | None = None
+    lp_bound: float | None = None
+    cut_rounds: int = 0
+    cuts_added: int = 0
+    wall_s: float = 0.0
+
+
+@dataclass
+class MilpStats(SpacedStats):
+    """The MILP's record: the subtour handling, the cut loops' counters, the warm start, the
+    subtours found in the last solution and ``--sum-bound``'s phase."""
+
+    subtours: str | None = None
+    cut_rounds: int = 0
+    cuts_added: int = 0
+    lp_rounds: int = 0
+    arcs: int = 0
+    lp_bound: float | None = None
+    seed_cuts: int | None = None
+    warm_start: str | None = None
+    incumbent: str | None = None
+    subtours_found: list[list[list[str]]] | None = None
+    sum_bound: float | None = None
+    sum_phase: SumPhaseStats | None = field(default=None)
+
+
+def selected(
+    m: pyo.ConcreteModel, d: RoutingData
+) -> tuple[list[list[tuple[int, int]]], list[set[int]]]:
+    """The arcs each agent flies and the areas it loiters at in the loaded solution."""
+    chosen = [[(i, j) for i, j in d.arcs if (m.x[i, j, k].value or 0) > 0.5] for k in d.agents]
+    loiters = [{v for v, _ in d.areas if (m.z[v, k].value or 0) > 0.5} for k in d.agents]
+    return chosen, loiters
+
+
+def _relax(m: pyo.ConcreteModel, relaxed: bool) -> None:
+    for var in (m.x, m.y, m.z):
+        for v in var.values():
+            v.domain = pyo.UnitInterval if relaxed else pyo.Binary
+
+
+def _mip_start(solver: Highs, values: list[tuple[Any, float]]) -> bool:
+    """Hand a start solution to HiGHS (setSolution on the persistent highspy model)."""
+    try:
+        import highspy
+
+        h = solver._solver_model
+        var_map = solver._pyomo_var_to_solver_var_map
+        sol = highspy.HighsSolution()
+        col = [0.0] * h.getNumCol()
+        for var, val in values:
+            col[var_map[id(var)]] = val
+        sol.col_value = col
+        sol.value_valid = True
+        return bool(h.setSolution(sol) == highspy.HighsStatus.kOk)
+    except Exception as exc:  # internals of the persistent interface may move
+        log.warning("MIP start not passed: %s", exc)
+        return False
+
+
+def start_values(
+    m: pyo.ConcreteModel, d: RoutingData, walks: list[list[int]], loiters: list[set[int]]
+) -> list[tuple[Any, float]] | None:
+    """Variable values of a warm-start route set, or None when the model cannot hold it (an
+    arc flown twice in one direction, or a node visited more than ``max_visits`` times)."""
+    arcs = set(d.arcs)
+    values: list[tuple[Any, float]] = []
+    for k in d.agents:
+        walk = walks[k]
+        steps = list(itertools.pairwise(walk))
+        used = set(steps)
+        visits = Counter(walk[:-1] if d.source == d.target else walk)
+        if (
+            len(used) != len(steps)
+            or not used <= arcs
+            or max(visits.values(), default=0) > d.max_visits
+        ):
+            return None
+        values += [(m.x[i, j, k], float((i, j) in used)) for i, j in d.arcs]
+        values += [(m.y[i, k], float(i in walk)) for i in range(d.n)]
+        values += [(m.z[v, k], float(v in loiters[k])) for v, _ in d.areas]
+    return values
+
+
+def highs_threads(workers: int | None) -> int | None:
+    """The ``threads`` option for every HiGHS solve of one run. HiGHS keeps one thread
+    scheduler per process, sized by the first solve; a later solve asking for another size
+    fails ("the scheduler has already been initialized"), so an explicit thread count resets
+    it first (no other solve runs in this process meanwhile: the sweep uses processes)."""
+    if workers is None:
+        return None
+    import highspy
+
+    highspy.Highs.resetThreadScheduler(False)
+    return workers
+
+
+_TERMINATION: dict[TerminationCondition, Termination] = {
+    TerminationCondition.convergenceCriteriaSatisfied: Termination.OPTIMAL,
+    TerminationCondition.maxTimeLimit: Termination.TIME_LIMIT,
+    TerminationCondition.provenInfeasible: Termination.INFEASIBLE,
+    TerminationCondition.infeasibleOrUnbounded: Termination.INFEASIBLE,
+    TerminationCondition.iterationLimit: Termination.ITERATION_LIMIT,
+    TerminationCondition.interrupted: Termination.INTERRUPTED,
+    TerminationCondition.unbounded: Termination.UNBOUNDED,
+    TerminationCondition.error: Termination.ERROR,
+}
+
+
+def termination_of(tc: TerminationCondition) -> Termination:
+    """Pyomo's termination condition as feint's."""
+    return _TERMINATION.get(tc, Termination.UNKNOWN)
+
+
+def lp_cut_rounds(
+    m: pyo.ConcreteModel,
+    d: RoutingData,
+    solver: Highs,
+    threads: int | None,
+    deadline: float,
+    stats: CutLoopStats | MilpStats,
+) -> None:
+    """The root loop of ``cuts``: solve the LP relaxation, add the violated fractional cutset
+    inequalities, repeat until none is violated (or 100 rounds, or the deadline)."""
+    _relax(m, True)
+    for _ in range(100):
+        if time.perf_counter() > deadline:
+            break
+        res = solver.solve(
+            m,
+            time_limit=remaining(deadline),
+            load_solutions=False,
+            raise_exception_on_nonoptimal_result=False,
+            threads=threads,
+        )
+        if res.termination_condition != TerminationCondition.convergenceCriteriaSatisfied:
+            break
+        res.solution_loader.load_vars()
+        stats.lp_rounds += 1
+        stats.lp_bound = float(res.incumbent_objective)
+        n_cuts = separate_fractional(m, d)
+        stats.cuts_added += n_cuts
+        if not n_cuts:
+            break
+    _relax(m, False)
+
+
+def mip_cut_rounds(
+    m: pyo.ConcreteModel,
+    d: RoutingData,
+    solver: Highs,
+    threads: int | None,
+    deadline: float,
+    gap: float,
+    subtours: Subtours,
+    stats: CutLoopStats | MilpStats,
+    start: list[tuple[Any, float]] | None = None,
+) -> tuple[Termination, float | None, float | None, Routes | None]:
+    """Solve the MIP; with ``cuts``, add the cutsets of the incumbent's detached components
+    and solve again until it has none (or the deadline). ``start`` is a MIP start for the
+    first solve.
+
+    Returns (termination, objective, bound, routes), routes None when proved ``infeasible``
+    or when no round found a solution; the bound is the best over the rounds, each round's
+    model being a relaxation of the full one."""
+    termination = Termination.UNKNOWN
+    objective_value = bound = None
+    routes: Routes | None = None
+    while True:
+        if start is not None and stats.cut_rounds == 0 and isinstance(stats, MilpStats):
+            solver.set_instance(m)
+            stats.warm_start = "accepted" if _mip_start(solver, start) else "rejected"
+        res = solver.solve(
+            m,
+            time_limit=remaining(deadline),
+            rel_gap=gap,
+            load_solutions=False,
+            raise_exception_on_nonoptimal_result=False,
+            threads=threads,
+        )
+        stats.cut_rounds += 1
+        termination = termination_of(res.termination_condition)
+        if termination == Termination.INFEASIBLE:
+            return termination, None, None, None
+        if res.objective_bound is not None and math.isfinite(res.objective_bound):
+            bound = max(float(res.objective_bound), -math.inf if bound is None else bound)
+        if res.solution_status not in (SolutionStatus.feasible, SolutionStatus.optimal):
+            break
+        res.solution_loader.load_vars()
+        objective_value = float(res.incumbent_objective)
+        chosen, loiters = selected(m, d)
+        routes = walks_from_arcs(d.source, d.target, chosen, loiters)
+        if subtours != "cuts" or time.perf_counter() >= deadline:
+            break
+        n_cuts = separate_integer(m, d, routes)
+        stats.cuts_added += n_cuts
+        if not n_cuts:
+            break
+    return termination, objective_value, bound, routes
+
+
+def aggregate_bound(
+    d: RoutingData,
+    objective: Objective,
+    subtours: Subtours,
+    gap: float,
+    threads: int | None,
+    deadline: float,
+    stats: MilpStats,
+) -> tuple[float, list[Cut]] | Literal["infeasible"] | None:
+    """``--sum-bound``: solve the aggregate problem min Σ_k v_k (``define_sum_objective``)
+    with the same subtour handling (lazy cuts, without the seeded ones) until ``deadline``; its
+    best proven bound S gives the min–max model Σ_k v_k ≥ S and w ≥ S / N (``add_sum_bound``):
+    max_k v_k ≥ (1/N) Σ_k v_k for every plan.
+
+    Returns (S, cuts) — S less a relative 1e-6 for the solver's tolerances, and the cutsets
+    found, each valid for every agent — or ``"infeasible"`` (the constraints are the min–max
+    model's, so it is infeasible too), or None when no bound above -inf was proved."""
+    t0 = time.perf_counter()
+    ms = build_routing_model(d, objective, subtours)
+    define_sum_objective(ms, d, objective)
+    solver = Highs()
+    sub = CutLoopStats()
+    if subtours == "cuts":
+        lp_cut_rounds(ms, d, solver, threads, deadline, sub)
+    termination, value, bound, _ = mip_cut_rounds(
+        ms, d, solver, threads, deadline, gap, subtours, sub
+    )
+    stats.sum_phase = SumPhaseStats(
+        termination=str(termination),
+        objective=value,
+        bound=bound,
+        lp_bound=sub.lp_bound,
+        cut_rounds=sub.cut_rounds,
+        cuts_added=sub.cuts_added,
+        wall_s=time.perf_counter() - t0,
+    )
+    if termination == Termination.INFEASIBLE:
+        return "infeasible"
+    if bound is None:
+        return None
+    lb = bound - 1e-6 * max(1.0, abs(bound))
+    stats.sum_bound = lb
+    found = {(inside, rhs) for _, inside, rhs in ms.cut_log}
+    cuts = [(k, inside, rhs) for inside, rhs in found for k in d.agents]
+    return lb, cuts
+
+
+def write_routing_model(m: pyo.ConcreteModel, path: str | Path) -> None:
+    """Write a routing model (Model 2.2 with its cutsets) as MPS (``.mps``) or CPLEX LP
+    (``.lp``), with the model's names (``x(i_j_k)`` for x_ijk, node indices in
+    ``EnvironmentGraph.ids`` order), atomically. The file is the MILP HiGHS solved last, for
+    another solver or a re-solve: a cut found on the last incumbent after the deadline is not
+    in it, and ``--sum-bound``'s aggregate model is not written (its bound rows are)."""
+    check_model_file(path, MILP_FORMATS, "milp")
+    fmt = Path(path).suffix.lower()[1:]  # Pyomo's writer names: mps, lp
+    write_atomic(
+        path,
+        lambda tmp: m.write(str(tmp), format=fmt, io_options={"symbolic_solver_labels": True}),
+    )
+
+
+def solve_milp(
+    scenario: Scenario,
+    *,
+    objective: Objective = "cost",
+    subtours: Subtours = "cuts",
+    time_limit: float | None = None,
+    gap: float = 1e-4,
+    warm_start: bool = False,
+    seed: int = 0,
+    workers: int | None = None,
+    graph: EnvironmentGraph | None = None,
+    sum_bound: bool = False,
+    write_model: str | Path | None = None,
+) -> SolveResult:
+    """Problems 1/2 by Model 2.2 with Pyomo + HiGHS, then the spacing step (Fig 2-18).
+
+    ``write_model`` (``--write-model``, ``.mps`` or ``.lp``, checked before solving) writes
+    the routing model as HiGHS solved it last, every cutset found included
+    (:func:`write_routing_model`), once the routing has stopped, whatever it found.
+
+    ``sum_bound`` first solves the aggregate problem min Σ_k v_k (at most half of
+    ``time_limit``) and adds its bound S as Σ_k v_k ≥ S and w ≥ S / N, with its cutsets
+    (:func:`aggregate_bound`): on Problem 2 the min–max LP bound averages identical agents'
+    routes, while the aggregate problem's integer optimum is close to the min–max one.
+
+    Returns
+    -------
+    SolveResult
+        ``status`` ``optimal`` (proved within ``gap``), ``feasible`` (time limit, with a plan),
+        ``not_found`` or ``infeasible`` (proved); ``stats`` a :class:`MilpStats`.
+    """
+    t0 = time.perf_counter()
+    if write_model is not None:
+        check_model_file(write_model, MILP_FORMATS, "milp")
+    deadline, end = deadlines(t0, time_limit)
+    g = graph if graph is not None else build_graph(scenario)
+    start = (
+        randomized_start(scenario, g, seed=seed, time_limit=time_limit, workers=workers)
+        if warm_start
+        else None
+    )
+    d = routing_data(scenario, g, start_arcs(start))
+    m = build_routing_model(d, objective, subtours)
+    solver = Highs()
+    threads = highs_threads(workers)
+    stats = MilpStats(objective_kind=objective, subtours=subtours, arcs=len(d.arcs))
+
+    def result(status: Status, termination: Termination, **kw: Any) -> SolveResult:
+        return SolveResult(
+            "milp", status, termination, wall_s=time.perf_counter() - t0, stats=stats, **kw
+        )
+
+    if sum_bound and len(d.agents) > 1:
+        sum_deadline = deadline if time_limit is None else t0 + 0.5 * time_limit
+        found = aggregate_bound(d, objective, subtours, gap, threads, sum_deadline, stats)
+        if found == "infeasible":
+            if write_model is not None:
+                write_routing_model(m, write_model)  # its constraints are the aggregate's
+            return result(Status.INFEASIBLE, Termination.INFEASIBLE, message="proven infeasible")
+        if found is not None:
+            lb, cuts = found
+            for k, inside, rhs in cuts:
+                add_connectivity_cut(m, d, k, inside, rhs)
+            add_sum_bound(m, d, objective, lb)
+
+    if subtours == "cuts":
+        lp_deadline = time.perf_counter() + LP_SHARE * (deadline - time.perf_counter())
+        lp_cut_rounds(m, d, solver, threads, lp_deadline, stats)
+        stats.seed_cuts = seed_component_cuts(m, d)
+        stats.cuts_added += stats.seed_cuts
+
+    values = None
+    if start is not None:
+        values = start_values(m, d, *start)
+        stats.warm_start = "incompatible" if values is None else "given"
+    termination, objective_value, bound, routes = mip_cut_rounds(
+        m, d, solver, threads, deadline, gap, subtours, stats, values
+    )
+    if write_model is not None:
+        write_routing_model(m, write_model)
+
+    if stats.lp_bound is not None and (bound is None or bound < stats.lp_bound):
+        bound = stats.lp_bound  # the cut loop's LP relaxation, when the MIP stopped without one
+    plan, has_cycles = None, False
+    if routes is not None:
+        has_cycles = any(routes.cycles)
+        stats.subtours_found = [[[d.ids[i] for i in c] for c in cs] for cs in routes.cycles]
+        patch = has_cycles and subtours != "none"
+        plan = routes_to_plan(scenario, g, routes, "milp", patch=patch, objective=objective)
+    incumbent = None
+    if subtours != "none":  # `none` shows the model's own solution, cycles and all (Fig 2-19)
+        plan, incumbent = prefer_warm_start(scenario, g, objective, plan, start, "milp")
+        stats.incumbent = incumbent
+    if plan is None:
+        if termination == Termination.INFEASIBLE:
+            return result(Status.INFEASIBLE, termination, message="proven infeasible")
+        return result(
+            Status.NOT_FOUND, termination, bound=bound, message="no feasible plan within the budget"
+        )
+    res = finish(
+        scenario,
+        g,
+        plan,
+        method="milp",
+        termination=termination,
+        stats=stats,
+        objective=objective,
+        model_objective=objective_value,
+        bound=bound,
+        gap_limit=gap,
+        proven=termination == Termination.OPTIMAL and not has_cycles and incumbent != "warm_start",
+        time_limit=remaining(end),
+        started=t0,
+    )
+    if subtours == "none" and has_cycles:
+        # the model's solution is the route plus detached cycles: it cannot be flown. The plan
+        # of the routes alone is kept as the draft for inspection (Fig 2-19), not as the answer.
+        n_cycles = sum(len(cs) for cs in routes.cycles) if routes is not None else 0
+        draft = res.plan if res.plan is not None else res.draft
+        not_found = replace(
+            res,
+            status=Status.NOT_FOUND,
+            plan=None,
+            message=f"the solution holds {n_cycles} subtours (cycles detached from the route, "
+            "thesis Fig 2-19): it cannot be flown",
+        )
+        assert draft is not None
+        return replace(not_found, draft=replace(draft, solver=not_found.solver))
+    return res
+
+
+def solve(scenario: Scenario, params: MilpParams, graph: EnvironmentGraph) -> SolveResult:
+    """The ``milp`` method of :data:`feint.methods.METHODS`."""
+    return solve_milp(
+        scenario,
+        objective=params.objective,
+        subtours=params.subtours,
+        time_limit=params.time_limit,
+        gap=params.gap,
+        warm_start=params.warm_start,
+        seed=params.seed,
+        workers=params.workers,
+        graph=graph,
+        sum_bound=params.sum_bound,
+        write_model=params.write_model,
+    )
+
+
+def solve_shortest_path_baseline(
+    scenario: Scenario, graph: EnvironmentGraph | None = None
+) -> SolveResult:
+    """Model 2.1 (thesis §2.4), the baseline: min–max shortest paths with no coverage, so the
+    plan it yields skips the costly reference edges and is infeasible for the mission (the
+    result's ``draft``)."""
+    t0 = time.perf_counter()
+    g = graph if graph is not None else build_graph(scenario)
+    d = routing_data(scenario, g)
+    m = build_shortest_path_model(d)
+    res = Highs().solve(m, load_solutions=False, raise_exception_on_nonoptimal_result=False)
+    termination = termination_of(res.termination_condition)
+    if res.solution_status not in (SolutionStatus.feasible, SolutionStatus.optimal):
+        return SolveResult("model-2.1", Status.INFEASIBLE, termination)
+    res.solution_loader.load_vars()
+    chosen, loiters = selected(m, d)
+    routes = walks_from_arcs(d.source, d.target, chosen, loiters)
+    plan = routes_to_plan(scenario, g, routes, "model-2.1")
+    final, _ = finalize_plan(scenario, plan, g)
+    out = SolveResult(
+        "model-2.1",
+        Status.FEASIBLE if final.feasible else Status.NOT_FOUND,
+        termination,
+        objective=float(res.incumbent_objective),
+        wall_s=time.perf_counter() - t0,
+    )
+    return replace(out, plan=final) if final.feasible else replace(out, draft=final)
