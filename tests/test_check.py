@@ -204,7 +204,8 @@ def test_feasible_flag_must_match(cross: Scenario) -> None:
 
 
 def test_finalize_sets_flag_and_metrics(cross: Scenario) -> None:
-    final, report = finalize_plan(cross, replace(valid_plan(cross), feasible=False), build_graph(cross))
+    plan = replace(valid_plan(cross), feasible=False)
+    final, report = finalize_plan(cross, plan, build_graph(cross))
     assert final.feasible and report.valid
     assert final.metrics["max_flight_time"] == pytest.approx(50 + D)
     assert set(final.metrics["route_correlation"]) == {"reference", "deception-1"}
