@@ -3,6 +3,7 @@ the data each execution recorded, convergence against T_max, and the findings T1
 
 from __future__ import annotations
 
+import functools
 import json
 from pathlib import Path
 from typing import Any
@@ -10,6 +11,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from feint._io import write_atomic, write_text_atomic
 from feint.scenario import Scenario
 from feint.sweep import FACTORS
 
@@ -144,9 +146,10 @@ def analyze(
         if len(sub) < 2:
             continue
         table = correlation_table(sub)
-        table.rename(columns=LABELS).rename(index=LABELS).to_csv(d / f"{stem}.csv")
+        labelled = table.rename(columns=LABELS).rename(index=LABELS)
+        write_atomic(d / f"{stem}.csv", labelled.to_csv)
         text = _markdown(table, title, len(sub))
-        (d / f"{stem}.md").write_text(text, encoding="utf-8")
+        write_text_atomic(d / f"{stem}.md", text)
         md.append(text)
     for factor, stem in (
         ("deception_probability", "convergence-pn"),
@@ -167,14 +170,14 @@ def analyze(
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
         fig.tight_layout()
-        fig.savefig(d / f"{stem}.png", dpi=90)
+        write_atomic(d / f"{stem}.png", functools.partial(fig.savefig, format="png", dpi=90))
         plt.close(fig)
     found = findings(df, scenario)
     if exact:
         found["exact"] = exact
         if found.get("T1") is not None and exact.get("agents"):
             found["N_times_T1"] = exact["agents"] * found["T1"]
-    (d / "findings.json").write_text(json.dumps(found, indent=2) + "\n", encoding="utf-8")
+    write_text_atomic(d / "findings.json", json.dumps(found, indent=2) + "\n")
     summary = ["## Findings", ""]
     summary.append(f"- T1 (largest T_max that never converges): {found.get('T1')}")
     summary.append(f"- T2 (smallest T_max that always converges): {found.get('T2')}")
@@ -188,5 +191,5 @@ def analyze(
             f"{exact.get('objective')} s (bound {exact.get('bound')}); N × T1 = "
             f"{found.get('N_times_T1')}"
         )
-    (d / "README.md").write_text("\n".join(summary) + "\n\n" + "\n".join(md), encoding="utf-8")
+    write_text_atomic(d / "README.md", "\n".join(summary) + "\n\n" + "\n".join(md))
     return found

@@ -261,6 +261,7 @@ def plot_cmd(scenario: str, plan_file: str, output: str, windows: int, fmt: str 
     """Draw PLAN on SCENARIO as thesis Figs 3-11 to 3-13 (and 2-19 for subtours)."""
     from pathlib import Path
 
+    from feint._io import write_atomic
     from feint.plots import plot_plan
 
     if windows < 1:
@@ -276,9 +277,7 @@ def plot_cmd(scenario: str, plan_file: str, output: str, windows: int, fmt: str 
     kind = fmt or (out.suffix.lstrip(".").lower() if out.suffix else "png")
     if kind not in ("png", "svg", "pdf"):
         raise FeintError("--format", f"unknown image format {kind!r}")
-    tmp = out.with_name(f".{out.name}.tmp")
-    fig.savefig(tmp, format=kind, dpi=90)
-    tmp.replace(out)
+    write_atomic(out, lambda tmp: fig.savefig(tmp, format=kind, dpi=90))
     _err.print(f"figure written to {out}")
 
 

@@ -41,6 +41,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from feint._io import write_atomic
 from feint.errors import FeintError
 from feint.scenario import Scenario, load_scenario, scenario_from_dict, scenario_to_dict
 
@@ -328,14 +329,12 @@ class ResultStore:
         self.path.mkdir(parents=True, exist_ok=True)
         first = min(r["index"] for r in rows)
         final = self.path / f"part-{first:09d}.parquet"
-        tmp = self.path / f".{final.name}.{os.getpid()}.tmp"
         table = pa.Table.from_pylist(rows)
         if origin is not None:
             table = table.replace_schema_metadata({b"feint": json.dumps(origin).encode()})
-        pq.write_table(table, tmp)
-        with open(tmp, "rb") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, final)
+        # temporary name .part-*.tmp: a run killed while writing leaves that, which the next
+        # run deletes
+        write_atomic(final, lambda tmp: pq.write_table(table, tmp), suffix=".tmp")
         return final
 
     def read(self) -> Any:
