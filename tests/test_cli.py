@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -112,6 +113,39 @@ def test_malformed_plan_file(tmp_path: Path, capsys: pytest.CaptureFixture[str])
     )
     code, _, err = run(["check", "toy-game", str(bad)], capsys)
     assert code == 2 and "plan.agents[0].waypoints[0].x: required field is missing" in err
+
+
+def test_plan_of_another_format(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A plan file of another format is refused naming the plan's format (not the
+    scenario's), by the library and by feint check."""
+    from feint.errors import FeintError
+    from feint.plan import plan_from_dict, read_plan
+
+    plan = tmp_path / "plan.json"
+    run(["plan", "toy-game", "--iterations", "100", "-o", str(plan)], capsys)
+    data = json.loads(plan.read_text())
+    plan_from_dict(data)
+    data["format"] = "x"
+    plan.write_text(json.dumps(data))
+    expect = "plan.format: expected 'feint-plan/1', got 'x'"
+    with pytest.raises(FeintError, match=re.escape(expect)):
+        read_plan(plan)
+    code, out, err = run(["check", "toy-game", str(plan)], capsys)
+    assert code == 2 and out == "" and err == f"feint: error: {expect}\n"
+
+
+def test_alias_bomb_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """feint plan on a "billion laughs" scenario exits 2 with one line naming the first
+    anchor (that nothing is built from it is test_scenario's test)."""
+    from tests.test_scenario import alias_bomb
+
+    bomb = tmp_path / "bomb.yaml"
+    bomb.write_text(alias_bomb())
+    code, out, err = run(["plan", str(bomb), "--iterations", "10"], capsys)
+    assert code == 2 and out == ""
+    assert err == (
+        "feint: error: scenario: YAML aliases and anchors are not allowed (line 4, column 5)\n"
+    )
 
 
 def test_console_script_runs() -> None:

@@ -156,3 +156,59 @@ def test_dump_is_yaml_that_parses() -> None:
 def test_unreadable_path() -> None:
     with pytest.raises(FeintError, match="file not found"):
         load_scenario("/no/such/file.yaml")
+
+
+def alias_bomb(levels: int = 9) -> str:
+    """A scenario whose description is a "billion laughs": each level lists the one before
+    nine times, so nine levels of YAML aliases stand for 9**9 = 387,420,489 strings."""
+    lines = ["format: feint-scenario/1", "name: bomb", "description:"]
+    lines.append("  - &l0 [" + ", ".join(["lol"] * 9) + "]")
+    for k in range(1, levels):
+        lines.append(f"  - &l{k} [" + ", ".join([f"*l{k - 1}"] * 9) + "]")
+    return "\n".join(lines) + "\n"
+
+
+def test_alias_bomb_is_refused_before_it_is_built(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The first anchor stops the loader while it composes the document: nothing is built
+    from it (building would fail the test), and the error names the anchor's place."""
+    from feint import _io
+
+    def never(*args: object) -> None:
+        raise AssertionError("the loader built a document with aliases")
+
+    monkeypatch.setattr(_io._StrictLoader, "construct_document", never)
+    with pytest.raises(FeintError) as info:
+        parse_scenario(alias_bomb())
+    assert str(info.value) == (
+        "scenario: YAML aliases and anchors are not allowed (line 4, column 5)"
+    )
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("name: *x\n", "scenario: YAML aliases and anchors are not allowed (line 1, column 7)"),
+        ("name: !!str &x tiny\n", "scenario: YAML aliases and anchors are not allowed"),
+        ("a: " + "[" * 150 + "]" * 150 + "\n", "scenario: YAML nested deeper than 100 levels"),
+        ("[a, b]: 1\n", "scenario: YAML syntax error at line 1, column 1: found an unhashable key"),
+        ("a: b\0\n", "scenario: YAML error: unacceptable character #x0000"),
+        ("agents: {count: 1, count: 2}\n", "count: duplicate key at line 1, column 20"),
+    ],
+)
+def test_strict_yaml(text: str, message: str) -> None:
+    """Anchors and aliases, deep nesting, unhashable and duplicate keys and bad characters
+    are each refused in one line naming the place."""
+    with pytest.raises(FeintError) as info:
+        parse_scenario(text)
+    assert str(info.value).startswith(message) and "\n" not in str(info.value)
+
+
+def test_bundled_listing_reads_strictly(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The bundled-scenario list is read with the scenarios' own loader: an alias is refused
+    there too, naming the file."""
+    import feint.scenario
+
+    (tmp_path / "aliased.yaml").write_text("description: &d x\nname: *d\n")
+    monkeypatch.setattr(feint.scenario, "bundled_dir", lambda: tmp_path)
+    with pytest.raises(FeintError, match=r"^aliased\.yaml: YAML aliases and anchors"):
+        bundled_scenarios()

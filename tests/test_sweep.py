@@ -97,6 +97,23 @@ def test_executions_are_reproducible_on_their_own(tmp_path: Path) -> None:
             "factors: {budget_seconds: [0.5, 0]}\n",
             "factors.budget_seconds[1]: 0 is not allowed",
         ),
+        # the scenarios' strict YAML: a duplicate key (which used to keep the last value) and
+        # anchors or aliases are refused
+        (
+            "format: feint-sweep/1\nname: x\nscenario: urban-sample\nfactors: {spacing: [1]}\n"
+            "seed: 1\nseed: 2\n",
+            "seed: duplicate key at line 6, column 1",
+        ),
+        (
+            "format: feint-sweep/1\nname: &n x\nscenario: *n\nfactors: {spacing: [1]}\n",
+            "sweep: YAML aliases and anchors are not allowed (line 2, column 7)",
+        ),
+        ("format: feint-sweep/2\n", "format: expected 'feint-sweep/1', got 'feint-sweep/2'"),
+        (
+            "format: feint-sweep/1\nname: x\nscenario: urban-sample\nfactors: {spacing: [1]}\n"
+            "budget: gpu\n",
+            "budget: input should be 'iterations' or 'wall', got 'gpu'",
+        ),
     ],
 )
 def test_bad_specs(text: str, field: str, tmp_path: Path) -> None:

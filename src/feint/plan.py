@@ -15,9 +15,9 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import ConfigDict, Field, ValidationError
 
-from feint._io import write_text_atomic
+from feint._io import StrictModel, read_text, schema_error, write_text_atomic
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph
 from feint.scenario import Agent
@@ -115,11 +115,7 @@ def _json_safe(obj: Any) -> Any:
     return obj
 
 
-class _Raw(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
-
-
-class _RawWaypoint(_Raw):
+class _RawWaypoint(StrictModel):
     node: str
     x: float
     y: float
@@ -127,34 +123,32 @@ class _RawWaypoint(_Raw):
     depart: float
 
 
-class _RawAgent(_Raw):
+class _RawAgent(StrictModel):
     name: str
     waypoints: list[_RawWaypoint]
 
 
-class _RawPlan(BaseModel):
-    model_config = ConfigDict(extra="allow", strict=True, allow_inf_nan=False)
+class _RawPlan(StrictModel):
+    # fields beside the contract's are kept out of the way: outside tools may add their own
+    model_config = ConfigDict(extra="allow")
     format: Literal["feint-plan/1"]
     scenario: str
     method: str
     seed: int | None = None
     feasible: bool
     agents: list[_RawAgent]
-    metrics: dict[str, Any] = {}
-    solver: dict[str, Any] = {}
+    metrics: dict[str, Any] = Field(default_factory=dict)
+    solver: dict[str, Any] = Field(default_factory=dict)
 
 
 def plan_from_dict(data: Any) -> Plan:
     """Validate a plan given as the mapping its JSON holds."""
-    from feint.scenario import _pydantic_error
-
     if not isinstance(data, dict):
         raise FeintError("plan", f"expected a JSON object, got {type(data).__name__}")
     try:
         raw = _RawPlan.model_validate(data)
     except ValidationError as exc:
-        err = _pydantic_error(exc)
-        raise FeintError(f"plan.{err.field}", err.detail) from None
+        raise schema_error(exc, expected=FORMAT, within="plan") from None
     agents = tuple(
         AgentPath(
             a.name,
@@ -175,13 +169,7 @@ def plan_from_dict(data: Any) -> Plan:
 
 def read_plan(path: str | Path) -> Plan:
     """Read a plan file; bad JSON or fields raise :class:`FeintError` naming the field."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise FeintError("plan", f"file not found: {str(path)!r}") from None
-    except (IsADirectoryError, UnicodeDecodeError, PermissionError) as exc:
-        raise FeintError("plan", f"cannot read {str(path)!r}: {exc}") from None
+    text = read_text(path, where="plan")
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:

@@ -13,7 +13,7 @@ Rules checked beyond the contract's (thesis §2.2, §3.2):
 * areas of interest are distinct nodes with loiter ≥ 0;
 * speed and endurance > 0, spacing ≥ 0, a_r ≥ 1, a_d ≤ 0, adjacency_radius > 0 or null;
 * ``stages`` name each node at most once;
-* unknown keys are rejected at every level, duplicate YAML keys too.
+* unknown keys are rejected at every level, duplicate YAML keys, anchors and aliases too.
 
 Two optional fields extend the contract without changing it: ``edge_costs`` (explicit Problem 2
 costs c_ij of some edges, used for the three-stage example of thesis Fig 2-13) and, inside
@@ -26,7 +26,7 @@ from __future__ import annotations
 import io
 import itertools
 import re
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
@@ -34,9 +34,9 @@ from types import MappingProxyType
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import Field, ValidationError
 
-from feint._io import write_text_atomic
+from feint._io import StrictModel, load_yaml, read_text, schema_error, write_text_atomic
 from feint.errors import FeintError
 
 FORMAT = "feint-scenario/1"
@@ -191,67 +191,63 @@ class Scenario:
 
 
 # ---------------------------------------------------------------------------------------------
-# Raw schema (structure and types); semantic rules follow in _build
+# Raw schema (structure and types); the rules of each section follow in _build
 
 
-class _Raw(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
-
-
-class _RawStreet(_Raw):
+class _RawStreet(StrictModel):
     nodes: list[str] = Field(min_length=2)
     military: bool = False
     name: str | None = None
 
 
-class _RawArea(_Raw):
+class _RawArea(StrictModel):
     node: str
     loiter: float
 
 
-class _RawAgents(_Raw):
+class _RawAgents(StrictModel):
     count: int
     speed: float
     endurance: float
 
 
-class _RawCosts(_Raw):
+class _RawCosts(StrictModel):
     reference: float = 1.0
     deception: float = 0.0
 
 
-class _RawOrigin(_Raw):
+class _RawOrigin(StrictModel):
     lat: float
     lon: float
 
 
-class _RawBudget(_Raw):
+class _RawBudget(StrictModel):
     seconds: float | None = None
     iterations: int | None = None
 
 
-class _RawRandomized(_Raw):
+class _RawRandomized(StrictModel):
     reference_fragment_edges: Any = None
     deception_fragment_edges: Any = None
     deception_probability: float = 0.6
     budget: _RawBudget | None = None
 
 
-class _RawEdgeCost(_Raw):
+class _RawEdgeCost(StrictModel):
     edge: list[str] = Field(min_length=2, max_length=2)
     cost: float
 
 
-class _RawScenario(_Raw):
+class _RawScenario(StrictModel):
     format: Literal["feint-scenario/1"]
     name: str
     description: str | None = None
     origin: _RawOrigin | None = None
     nodes: dict[str, list[float]] = Field(min_length=1)
-    streets: list[_RawStreet] = []
+    streets: list[_RawStreet] = Field(default_factory=list)
     reference: list[str] | None = None
-    deception_routes: list[list[str]] = []
-    areas_of_interest: list[_RawArea] = []
+    deception_routes: list[list[str]] = Field(default_factory=list)
+    areas_of_interest: list[_RawArea] = Field(default_factory=list)
     source: str | None = None
     target: str | None = None
     agents: _RawAgents
@@ -260,38 +256,196 @@ class _RawScenario(_Raw):
     adjacency_radius: float | None = None
     stages: list[list[str]] | None = None
     randomized: _RawRandomized = _RawRandomized()
-    edge_costs: list[_RawEdgeCost] = []
-
-
-def _path(loc: Sequence[int | str]) -> str:
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        else:
-            out += f".{part}" if out else str(part)
-    return out or "scenario"
-
-
-def _pydantic_error(err: ValidationError) -> FeintError:
-    e = err.errors(include_url=False)[0]
-    loc = [p for p in e["loc"] if p not in ("[key]",)]
-    kind = e["type"]
-    if kind == "missing":
-        return FeintError(_path(loc), "required field is missing")
-    if kind == "extra_forbidden":
-        return FeintError(_path(loc), "unknown field")
-    if kind == "literal_error" and loc == ["format"]:
-        return FeintError("format", f"expected '{FORMAT}', got {e['input']!r}")
-    msg = str(e["msg"]).rstrip(".")
-    msg = msg[0].lower() + msg[1:]
-    if "[key]" in e["loc"]:
-        msg = "node ids must be strings (quote them in YAML): " + msg
-    return FeintError(_path(loc), f"{msg}, got {e['input']!r}")
+    edge_costs: list[_RawEdgeCost] = Field(default_factory=list)
 
 
 # ---------------------------------------------------------------------------------------------
-# Semantic validation
+# Semantic validation: one check per section of the file, in file order; the first rule broken
+# is the error reported.
+
+#: Why a route may not take an edge (None: it may), for :func:`_check_simple_path`.
+EdgeRule = Callable[[frozenset[str]], str | None]
+
+
+def _check_known(nodes: Mapping[str, Any], ids: Iterable[str], where: str) -> None:
+    for j, n in enumerate(ids):
+        if n not in nodes:
+            raise FeintError(f"{where}[{j}]", f"unknown node {n!r}")
+
+
+def _check_simple_path(
+    nodes: Mapping[str, Any], route: Sequence[str], where: str, repeat: str, edge_rule: EdgeRule
+) -> None:
+    """A route of at least two known nodes, none of them twice (so that the distance ``s``
+    along it is well defined, CONTRACT §3), whose every step is an edge ``edge_rule`` allows.
+
+    ``repeat`` words the error of a node met again: ``node 'r0' <repeat> reference[0]``.
+    """
+    if len(route) < 2:
+        raise FeintError(where, f"needs at least two nodes, got {list(route)!r}")
+    _check_known(nodes, route, where)
+    seen: dict[str, int] = {}
+    for j, n in enumerate(route):
+        if n in seen:
+            raise FeintError(f"{where}[{j}]", f"node {n!r} {repeat} {where}[{seen[n]}]")
+        seen[n] = j
+        if j:
+            broken = edge_rule(edge_key(route[j - 1], n))
+            if broken is not None:
+                raise FeintError(f"{where}[{j}]", f"{route[j - 1]!r}-{n!r} {broken}")
+
+
+def _check_name(raw: _RawScenario) -> None:
+    if not _NAME_RE.match(raw.name):
+        raise FeintError("name", f"must match [a-z0-9-]+, got {raw.name!r}")
+
+
+def _nodes(raw: _RawScenario) -> dict[str, tuple[float, float]]:
+    nodes: dict[str, tuple[float, float]] = {}
+    for nid, xy in raw.nodes.items():
+        if nid == "":
+            raise FeintError("nodes", "node ids must be non-empty strings")
+        if len(xy) != 2:
+            raise FeintError(f"nodes.{nid}", f"expected [east, north], got {xy!r}")
+        nodes[nid] = (float(xy[0]), float(xy[1]))
+    return nodes
+
+
+def _streets(raw: _RawScenario, nodes: Mapping[str, Any]) -> tuple[Street, ...]:
+    """E1 as polylines; a street may pass a node twice, but never stay on it."""
+    streets: list[Street] = []
+    for i, st in enumerate(raw.streets):
+        where = f"streets[{i}].nodes"
+        _check_known(nodes, st.nodes, where)
+        for j in range(1, len(st.nodes)):
+            if st.nodes[j] == st.nodes[j - 1]:
+                raise FeintError(f"{where}[{j}]", f"repeats the previous node {st.nodes[j]!r}")
+        streets.append(Street(tuple(st.nodes), st.military, st.name))
+    return tuple(streets)
+
+
+def _edges(route: Sequence[str]) -> set[frozenset[str]]:
+    return {edge_key(a, b) for a, b in itertools.pairwise(route)}
+
+
+def _reference(
+    raw: _RawScenario, nodes: Mapping[str, Any], streets: Sequence[Street]
+) -> tuple[str, ...]:
+    """p_r: a simple path over street edges (E1)."""
+    if raw.reference is None:
+        return ()
+    street_edges = {e for s in streets for e in _edges(s.nodes)}
+    _check_simple_path(
+        nodes,
+        raw.reference,
+        "reference",
+        "already at",
+        lambda e: None if e in street_edges else "is not a street edge",
+    )
+    return tuple(raw.reference)
+
+
+def _deception_routes(
+    raw: _RawScenario,
+    nodes: Mapping[str, Any],
+    streets: Sequence[Street],
+    reference: Sequence[str],
+) -> tuple[tuple[str, ...], ...]:
+    """E_d ⊂ Em \\ p_r: simple paths over military street edges that are not the reference's."""
+    military = {e for s in streets if s.military for e in _edges(s.nodes)}
+    ref_edges = _edges(reference)
+
+    def rule(e: frozenset[str]) -> str | None:
+        if e not in military:
+            return "is not a military street edge"
+        return "is an edge of the reference" if e in ref_edges else None
+
+    for i, route in enumerate(raw.deception_routes):
+        _check_simple_path(nodes, route, f"deception_routes[{i}]", "repeats", rule)
+    return tuple(tuple(r) for r in raw.deception_routes)
+
+
+def _areas_of_interest(raw: _RawScenario, nodes: Mapping[str, Any]) -> tuple[AreaOfInterest, ...]:
+    """V_A: distinct nodes with loiter t_v >= 0."""
+    areas: list[AreaOfInterest] = []
+    seen: dict[str, int] = {}
+    for i, a in enumerate(raw.areas_of_interest):
+        if a.node not in nodes:
+            raise FeintError(f"areas_of_interest[{i}].node", f"unknown node {a.node!r}")
+        if a.node in seen:
+            raise FeintError(
+                f"areas_of_interest[{i}].node",
+                f"{a.node!r} is already areas_of_interest[{seen[a.node]}]",
+            )
+        seen[a.node] = i
+        if a.loiter < 0:
+            raise FeintError(f"areas_of_interest[{i}].loiter", f"must be >= 0, got {a.loiter!r}")
+        areas.append(AreaOfInterest(a.node, float(a.loiter)))
+    return tuple(areas)
+
+
+def _source_and_target(
+    raw: _RawScenario,
+    nodes: Mapping[str, Any],
+    reference: Sequence[str],
+    areas: Sequence[AreaOfInterest],
+) -> tuple[str, str]:
+    """The mission (a reference or an area of interest) and where it starts and ends: the
+    reference's ends unless given."""
+    if not reference and not areas:
+        raise FeintError(
+            "reference", "a mission needs a reference route or at least one area of interest"
+        )
+    source = raw.source if raw.source is not None else (reference[0] if reference else None)
+    target = raw.target if raw.target is not None else (reference[-1] if reference else None)
+    for key, val in (("source", source), ("target", target)):
+        if val is None:
+            raise FeintError(key, "required when there is no reference")
+        if val not in nodes:
+            raise FeintError(key, f"unknown node {val!r}")
+    assert source is not None and target is not None
+    return source, target
+
+
+def _agents(raw: _RawScenario) -> tuple[Agent, ...]:
+    ag = raw.agents
+    if ag.count < 1:
+        raise FeintError("agents.count", f"must be >= 1, got {ag.count!r}")
+    if ag.speed <= 0:
+        raise FeintError("agents.speed", f"must be > 0, got {ag.speed!r}")
+    if ag.endurance <= 0:
+        raise FeintError("agents.endurance", f"must be > 0, got {ag.endurance!r}")
+    return tuple(
+        Agent(f"uav{i + 1}", float(ag.speed), float(ag.endurance)) for i in range(ag.count)
+    )
+
+
+def _check_scalars(raw: _RawScenario) -> None:
+    """ΔT >= 0, a_r >= 1 and a_d <= 0 (Problem 2), r_min > 0 or null."""
+    if raw.spacing < 0:
+        raise FeintError("spacing", f"must be >= 0, got {raw.spacing!r}")
+    if raw.costs.reference < 1:
+        raise FeintError("costs.reference", f"a_r must be >= 1, got {raw.costs.reference!r}")
+    if raw.costs.deception > 0:
+        raise FeintError("costs.deception", f"a_d must be <= 0, got {raw.costs.deception!r}")
+    if raw.adjacency_radius is not None and raw.adjacency_radius <= 0:
+        raise FeintError("adjacency_radius", f"must be > 0 or null, got {raw.adjacency_radius!r}")
+
+
+def _stages(raw: _RawScenario, nodes: Mapping[str, Any]) -> tuple[tuple[str, ...], ...] | None:
+    """The recursive method's stages: non-empty, each node in at most one."""
+    if raw.stages is None:
+        return None
+    placed: dict[str, str] = {}
+    for d, stage in enumerate(raw.stages):
+        if not stage:
+            raise FeintError(f"stages[{d}]", "a stage needs at least one node")
+        _check_known(nodes, stage, f"stages[{d}]")
+        for j, n in enumerate(stage):
+            if n in placed:
+                raise FeintError(f"stages[{d}][{j}]", f"node {n!r} already in {placed[n]}")
+            placed[n] = f"stages[{d}]"
+    return tuple(tuple(s) for s in raw.stages)
 
 
 def _fragment_lengths(value: Any, where: str) -> FragmentLengths | None:
@@ -321,133 +475,8 @@ def _fragment_lengths(value: Any, where: str) -> FragmentLengths | None:
     raise FeintError(where, f"expected [low, high] integers or a map, got {value!r}")
 
 
-def _check_known(nodes: Mapping[str, Any], ids: Iterable[str], where: str) -> None:
-    for j, n in enumerate(ids):
-        if n not in nodes:
-            raise FeintError(f"{where}[{j}]", f"unknown node {n!r}")
-
-
-def _build(raw: _RawScenario) -> Scenario:
-    if not _NAME_RE.match(raw.name):
-        raise FeintError("name", f"must match [a-z0-9-]+, got {raw.name!r}")
-    nodes: dict[str, tuple[float, float]] = {}
-    for nid, xy in raw.nodes.items():
-        if nid == "":
-            raise FeintError("nodes", "node ids must be non-empty strings")
-        if len(xy) != 2:
-            raise FeintError(f"nodes.{nid}", f"expected [east, north], got {xy!r}")
-        nodes[nid] = (float(xy[0]), float(xy[1]))
-
-    streets: list[Street] = []
-    for i, st in enumerate(raw.streets):
-        where = f"streets[{i}].nodes"
-        _check_known(nodes, st.nodes, where)
-        for j in range(1, len(st.nodes)):
-            if st.nodes[j] == st.nodes[j - 1]:
-                raise FeintError(f"{where}[{j}]", f"repeats the previous node {st.nodes[j]!r}")
-        streets.append(Street(tuple(st.nodes), st.military, st.name))
-    street_edges = {edge_key(a, b) for s in streets for a, b in zip(s.nodes, s.nodes[1:])}
-    military = {edge_key(a, b) for s in streets if s.military for a, b in zip(s.nodes, s.nodes[1:])}
-
-    reference: tuple[str, ...] = ()
-    if raw.reference is not None:
-        ref = raw.reference
-        if len(ref) < 2:
-            raise FeintError("reference", f"needs at least two nodes, got {ref!r}")
-        _check_known(nodes, ref, "reference")
-        seen: dict[str, int] = {}
-        for j, n in enumerate(ref):
-            if n in seen:
-                raise FeintError(f"reference[{j}]", f"node {n!r} already at reference[{seen[n]}]")
-            seen[n] = j
-            if j and edge_key(ref[j - 1], n) not in street_edges:
-                raise FeintError(f"reference[{j}]", f"{ref[j - 1]!r}-{n!r} is not a street edge")
-        reference = tuple(ref)
-    ref_edges = {edge_key(a, b) for a, b in itertools.pairwise(reference)}
-
-    deception: list[tuple[str, ...]] = []
-    for i, route in enumerate(raw.deception_routes):
-        where = f"deception_routes[{i}]"
-        if len(route) < 2:
-            raise FeintError(where, f"needs at least two nodes, got {route!r}")
-        _check_known(nodes, route, where)
-        seen_d: dict[str, int] = {}
-        for j, n in enumerate(route):
-            if n in seen_d:
-                raise FeintError(f"{where}[{j}]", f"node {n!r} repeats {where}[{seen_d[n]}]")
-            seen_d[n] = j
-            if j:
-                e = edge_key(route[j - 1], n)
-                if e not in military:
-                    raise FeintError(
-                        f"{where}[{j}]", f"{route[j - 1]!r}-{n!r} is not a military street edge"
-                    )
-                if e in ref_edges:
-                    raise FeintError(
-                        f"{where}[{j}]", f"{route[j - 1]!r}-{n!r} is an edge of the reference"
-                    )
-        deception.append(tuple(route))
-
-    areas: list[AreaOfInterest] = []
-    seen_a: dict[str, int] = {}
-    for i, a in enumerate(raw.areas_of_interest):
-        if a.node not in nodes:
-            raise FeintError(f"areas_of_interest[{i}].node", f"unknown node {a.node!r}")
-        if a.node in seen_a:
-            raise FeintError(
-                f"areas_of_interest[{i}].node",
-                f"{a.node!r} is already areas_of_interest[{seen_a[a.node]}]",
-            )
-        seen_a[a.node] = i
-        if a.loiter < 0:
-            raise FeintError(f"areas_of_interest[{i}].loiter", f"must be >= 0, got {a.loiter!r}")
-        areas.append(AreaOfInterest(a.node, float(a.loiter)))
-
-    if not reference and not areas:
-        raise FeintError(
-            "reference", "a mission needs a reference route or at least one area of interest"
-        )
-    source = raw.source if raw.source is not None else (reference[0] if reference else None)
-    target = raw.target if raw.target is not None else (reference[-1] if reference else None)
-    for key, val in (("source", source), ("target", target)):
-        if val is None:
-            raise FeintError(key, "required when there is no reference")
-        if val not in nodes:
-            raise FeintError(key, f"unknown node {val!r}")
-    assert source is not None and target is not None
-
-    ag = raw.agents
-    if ag.count < 1:
-        raise FeintError("agents.count", f"must be >= 1, got {ag.count!r}")
-    if ag.speed <= 0:
-        raise FeintError("agents.speed", f"must be > 0, got {ag.speed!r}")
-    if ag.endurance <= 0:
-        raise FeintError("agents.endurance", f"must be > 0, got {ag.endurance!r}")
-    agents = tuple(
-        Agent(f"uav{i + 1}", float(ag.speed), float(ag.endurance)) for i in range(ag.count)
-    )
-    if raw.spacing < 0:
-        raise FeintError("spacing", f"must be >= 0, got {raw.spacing!r}")
-    if raw.costs.reference < 1:
-        raise FeintError("costs.reference", f"a_r must be >= 1, got {raw.costs.reference!r}")
-    if raw.costs.deception > 0:
-        raise FeintError("costs.deception", f"a_d must be <= 0, got {raw.costs.deception!r}")
-    if raw.adjacency_radius is not None and raw.adjacency_radius <= 0:
-        raise FeintError("adjacency_radius", f"must be > 0 or null, got {raw.adjacency_radius!r}")
-
-    stages: tuple[tuple[str, ...], ...] | None = None
-    if raw.stages is not None:
-        placed: dict[str, str] = {}
-        for d, stage in enumerate(raw.stages):
-            if not stage:
-                raise FeintError(f"stages[{d}]", "a stage needs at least one node")
-            _check_known(nodes, stage, f"stages[{d}]")
-            for j, n in enumerate(stage):
-                if n in placed:
-                    raise FeintError(f"stages[{d}][{j}]", f"node {n!r} already in {placed[n]}")
-                placed[n] = f"stages[{d}]"
-        stages = tuple(tuple(s) for s in raw.stages)
-
+def _randomized(raw: _RawScenario) -> RandomizedParams:
+    """Algorithm 3.1's parameters (thesis §3.3.2), the defaults of §3.4 where not given."""
     rz = raw.randomized
     if not 0 <= rz.deception_probability <= 1:
         raise FeintError(
@@ -468,7 +497,7 @@ def _build(raw: _RawScenario) -> Scenario:
             raise FeintError("randomized.budget.iterations", f"must be >= 1, got {b.iterations!r}")
         seconds, iterations = b.seconds, b.iterations
     defaults = RandomizedParams()
-    randomized = RandomizedParams(
+    return RandomizedParams(
         reference_fragment_edges=ref_frag or defaults.reference_fragment_edges,
         deception_fragment_edges=dec_frag or defaults.deception_fragment_edges,
         deception_probability=float(rz.deception_probability),
@@ -476,6 +505,9 @@ def _build(raw: _RawScenario) -> Scenario:
         budget_iterations=iterations,
     )
 
+
+def _edge_costs(raw: _RawScenario, nodes: Mapping[str, Any]) -> dict[frozenset[str], float]:
+    """Explicit Problem 2 costs c_ij of some edges, each edge at most once."""
     edge_costs: dict[frozenset[str], float] = {}
     for i, ec in enumerate(raw.edge_costs):
         _check_known(nodes, ec.edge, f"edge_costs[{i}].edge")
@@ -485,17 +517,32 @@ def _build(raw: _RawScenario) -> Scenario:
         if pair in edge_costs:
             raise FeintError(f"edge_costs[{i}].edge", f"edge {ec.edge!r} given twice")
         edge_costs[pair] = float(ec.cost)
+    return edge_costs
 
-    origin = (raw.origin.lat, raw.origin.lon) if raw.origin is not None else None
+
+def _build(raw: _RawScenario) -> Scenario:
+    """The scenario of a file whose structure and types are valid, once every rule holds."""
+    _check_name(raw)
+    nodes = _nodes(raw)
+    streets = _streets(raw, nodes)
+    reference = _reference(raw, nodes, streets)
+    deception = _deception_routes(raw, nodes, streets, reference)
+    areas = _areas_of_interest(raw, nodes)
+    source, target = _source_and_target(raw, nodes, reference, areas)
+    agents = _agents(raw)
+    _check_scalars(raw)
+    stages = _stages(raw, nodes)
+    randomized = _randomized(raw)
+    edge_costs = _edge_costs(raw, nodes)
     return Scenario(
         name=raw.name,
         description=raw.description,
-        origin=origin,
+        origin=(raw.origin.lat, raw.origin.lon) if raw.origin is not None else None,
         nodes=MappingProxyType(nodes),
-        streets=tuple(streets),
+        streets=streets,
         reference_route=reference,
-        deception_routes=tuple(deception),
-        areas_of_interest=tuple(areas),
+        deception_routes=deception,
+        areas_of_interest=areas,
         source=source,
         target=target,
         agents=agents,
@@ -513,30 +560,6 @@ def _build(raw: _RawScenario) -> Scenario:
 # YAML in and out
 
 
-class _StrictLoader(yaml.SafeLoader):
-    """A safe loader that refuses duplicate keys instead of keeping the last silently."""
-
-
-def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode) -> dict[Any, Any]:
-    loader.flatten_mapping(node)
-    out: dict[Any, Any] = {}
-    for key_node, value_node in node.value:
-        key = loader.construct_object(key_node, deep=True)
-        if key in out:
-            mark = key_node.start_mark
-            raise FeintError(
-                str(key), f"duplicate key at line {mark.line + 1}, column {mark.column + 1}"
-            )
-        out[key] = loader.construct_object(value_node, deep=True)
-    return out
-
-
-_StrictLoader.add_constructor(
-    yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
-    _construct_mapping,
-)
-
-
 def parse_scenario(text: str, *, where: str = "scenario") -> Scenario:
     """Validate a scenario given as YAML text.
 
@@ -545,14 +568,7 @@ def parse_scenario(text: str, *, where: str = "scenario") -> Scenario:
     FeintError
         Naming the field and the value at fault.
     """
-    try:
-        data = yaml.load(text, Loader=_StrictLoader)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark
-        pos = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown position"
-        raise FeintError(where, f"YAML syntax error at {pos}: {exc.problem}") from None
-    except yaml.YAMLError as exc:
-        raise FeintError(where, f"YAML error: {exc}") from None
+    data = load_yaml(text, where=where)
     if data is None:
         raise FeintError(where, "the scenario file is empty")
     return scenario_from_dict(data, where=where)
@@ -565,7 +581,7 @@ def scenario_from_dict(data: Any, *, where: str = "scenario") -> Scenario:
     try:
         raw = _RawScenario.model_validate(data)
     except ValidationError as exc:
-        raise _pydantic_error(exc) from None
+        raise schema_error(exc, expected=FORMAT, keys="node ids") from None
     return _build(raw)
 
 
@@ -581,7 +597,7 @@ def bundled_scenarios() -> dict[str, str]:
     """Bundled scenario names with their one-line descriptions."""
     out: dict[str, str] = {}
     for path in sorted(bundled_dir().glob("*.yaml")):
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        data = load_yaml(read_text(path, where=path.name), where=path.name)
         desc = str(data.get("description") or "").strip().splitlines()
         out[path.stem] = desc[0] if desc else ""
     return out
@@ -606,13 +622,7 @@ def load_scenario(source: str | Path) -> Scenario:
             raise FeintError(
                 "scenario", f"no file or bundled scenario {source!r} (bundled: {names})"
             )
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise FeintError("scenario", f"file not found: {str(path)!r}") from None
-    except (IsADirectoryError, UnicodeDecodeError, PermissionError) as exc:
-        raise FeintError("scenario", f"cannot read {str(path)!r}: {exc}") from None
-    return parse_scenario(text)
+    return parse_scenario(read_text(path, where="scenario"))
 
 
 def _number(x: float) -> float | int:

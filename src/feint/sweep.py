@@ -36,12 +36,12 @@ from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
-import yaml
+from pydantic import ValidationError
 
-from feint._io import write_atomic
+from feint._io import StrictModel, load_yaml, read_text, schema_error, write_atomic
 from feint.errors import FeintError
 from feint.scenario import Scenario, load_scenario, scenario_from_dict, scenario_to_dict
 
@@ -84,38 +84,21 @@ class SweepSpec:
         return self.points * self.repetitions
 
 
-def load_sweep(path: str | Path) -> SweepSpec:
-    """Read and validate a sweep spec; errors name the field (exit 2)."""
-    p = Path(path)
-    try:
-        data = yaml.safe_load(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise FeintError("sweep", f"file not found: {str(p)!r}") from None
-    except yaml.YAMLError as exc:
-        raise FeintError("sweep", f"YAML error: {exc}") from None
-    if not isinstance(data, dict):
-        raise FeintError("sweep", "expected a mapping at the top level")
-    known = {
-        "format",
-        "name",
-        "description",
-        "scenario",
-        "factors",
-        "repetitions",
-        "seed",
-        "rate",
-        "budget",
-        "batch",
-    }
-    for key in data:
-        if key not in known:
-            raise FeintError(str(key), "unknown field")
-    if data.get("format") != FORMAT:
-        raise FeintError("format", f"expected {FORMAT!r}, got {data.get('format')!r}")
-    for key in ("name", "scenario", "factors"):
-        if key not in data:
-            raise FeintError(key, "required field is missing")
-    factors = data["factors"]
+class _RawSweep(StrictModel):
+    format: Literal["feint-sweep/1"]
+    name: str
+    description: str | None = None
+    scenario: str
+    factors: Any
+    repetitions: int = 1
+    seed: int = 0
+    rate: float = THESIS_RATE
+    budget: Literal["iterations", "wall"] = "iterations"
+    batch: int = 25
+
+
+def _factor_grid(factors: Any) -> tuple[tuple[str, tuple[float, ...]], ...]:
+    """The grid's factors in file order, each with its values."""
     if not isinstance(factors, dict) or not factors:
         raise FeintError("factors", "expected a non-empty mapping of factor -> values")
     grid = []
@@ -128,41 +111,46 @@ def load_sweep(path: str | Path) -> SweepSpec:
             if isinstance(v, bool) or not isinstance(v, (int, float)):
                 raise FeintError(f"factors.{name}[{k}]", f"expected a number, got {v!r}")
         grid.append((str(name), tuple(float(v) for v in values)))
-    reps, seed, rate = (
-        data.get("repetitions", 1),
-        data.get("seed", 0),
-        data.get("rate", THESIS_RATE),
-    )
-    budget, batch = data.get("budget", "iterations"), data.get("batch", 25)
-    if not isinstance(reps, int) or reps < 1:
-        raise FeintError("repetitions", f"must be an integer >= 1, got {reps!r}")
-    if not isinstance(seed, int):
-        raise FeintError("seed", f"must be an integer, got {seed!r}")
-    if not isinstance(rate, (int, float)) or rate <= 0:
-        raise FeintError("rate", f"must be > 0, got {rate!r}")
-    if budget not in ("iterations", "wall"):
-        raise FeintError("budget", f"must be 'iterations' or 'wall', got {budget!r}")
-    if not isinstance(batch, int) or batch < 1:
-        raise FeintError("batch", f"must be an integer >= 1, got {batch!r}")
-    spec = SweepSpec(
-        str(data["name"]),
-        str(data["scenario"]),
-        tuple(grid),
-        reps,
-        seed,
-        float(rate),
-        budget,
-        batch,
-    )
-    base = base_scenario(spec.scenario)  # fail early on a bad scenario (and parse it once)
+    return tuple(grid)
+
+
+def _check_factor_values(spec: SweepSpec) -> None:
+    """Each value through the scenario's own rules (endurance > 0, p_n in [0, 1], a budget of
+    at least one iteration, ...), before any execution runs with it."""
+    base = base_scenario(spec.scenario)  # fails early on a bad scenario (and parses it once)
     for name, values in spec.factors:
         for k, v in enumerate(values):
-            # each value through the scenario's own rules (endurance > 0, p_n in [0, 1], a
-            # budget >= 1 iteration, ...), before any execution runs with it
             try:
                 scenario_from_dict(scenario_to_dict(apply_factors(base, {name: v})))
             except FeintError as exc:
                 raise FeintError(f"factors.{name}[{k}]", f"{v:g} is not allowed: {exc}") from None
+
+
+def load_sweep(path: str | Path) -> SweepSpec:
+    """Read and validate a sweep spec; errors name the field (exit 2)."""
+    data = load_yaml(read_text(path, where="sweep"), where="sweep")
+    if not isinstance(data, dict):
+        raise FeintError("sweep", "expected a mapping at the top level")
+    try:
+        raw = _RawSweep.model_validate(data)
+    except ValidationError as exc:
+        raise schema_error(exc, expected=FORMAT) from None
+    for key, count in (("repetitions", raw.repetitions), ("batch", raw.batch)):
+        if count < 1:
+            raise FeintError(key, f"must be an integer >= 1, got {count!r}")
+    if raw.rate <= 0:
+        raise FeintError("rate", f"must be > 0, got {raw.rate!r}")
+    spec = SweepSpec(
+        raw.name,
+        raw.scenario,
+        _factor_grid(raw.factors),
+        raw.repetitions,
+        raw.seed,
+        float(raw.rate),
+        raw.budget,
+        raw.batch,
+    )
+    _check_factor_values(spec)
     return spec
 
 
