@@ -3,6 +3,7 @@ verdict against brute-force sampling on random plans."""
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import replace
 
@@ -15,7 +16,7 @@ from scipy.spatial import cKDTree
 from feint._kernels.kernels import spacing_conflicts, spacing_ok
 from feint.check import check_plan, finalize_plan, plan_arrays
 from feint.graph import build_graph
-from feint.plan import Waypoint
+from feint.plan import Fleet, Waypoint, plan_from_dict, shift_agent
 from feint.scenario import Scenario, parse_scenario
 from tests.conftest import make_plan
 
@@ -206,6 +207,33 @@ def test_finalize_sets_flag_and_metrics(cross: Scenario) -> None:
     assert final.feasible and report.valid
     assert final.metrics["max_flight_time"] == pytest.approx(50 + D)
     assert set(final.metrics["route_correlation"]) == {"reference", "deception-1"}
+
+
+def test_plan_records_its_fleet(cross: Scenario) -> None:
+    """finalize_plan records the scenario's fleet; the plan file carries it and reads it back,
+    and a plan file without one (an outside tool's) stays valid."""
+    final, _ = finalize_plan(cross, valid_plan(cross))
+    assert final.fleet == Fleet(count=2, speed=10.0, endurance=200.0)
+    data = json.loads(final.to_json())
+    assert data["fleet"] == {"count": 2, "speed": 10.0, "endurance": 200.0}
+    assert plan_from_dict(data) == final
+    del data["fleet"]
+    assert plan_from_dict(data) == replace(final, fleet=None)
+
+
+def test_fleet(cross: Scenario) -> None:
+    """A plan may fly fewer agents than the scenario's fleet, not more: five agents (the two
+    of the valid plan, and uav1's flight three more times, 300 s apart) against a fleet of one
+    is one fleet violation that names --agents 5, and valid against the fleet of five."""
+    two = valid_plan(cross)
+    again = (replace(shift_agent(two.agents[0], 300.0 * k), name=f"uav{k + 2}") for k in (1, 2, 3))
+    five = replace(two, agents=(*two.agents, *again), feasible=False)
+    report = check_plan(cross.with_agent_count(1), five)
+    assert [str(v) for v in report.violations] == [
+        "fleet: plan flies 5 agents, the scenario's fleet has 1 (check with --agents 5)"
+    ]
+    assert check_plan(cross.with_agent_count(5), replace(five, feasible=True)).valid
+    assert check_plan(cross.with_agent_count(3), two).valid  # one agent stays on the ground
 
 
 # ---------------------------------------------------------------------------------------------

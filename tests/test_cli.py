@@ -58,6 +58,27 @@ def test_check_lists_violations(tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert code == 1 and "speed: uav1: leg s->" in out and "flag:" in out
 
 
+def test_check_knows_the_fleet(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A plan made with --agents 5 for toy-game's fleet of one records that fleet, and feint
+    check refuses it (exit 1, a fleet violation naming --agents 5) unless given --agents 5."""
+    plan = tmp_path / "plan.json"
+    code, _, err = run(
+        ["plan", "toy-game", "--agents", "5", "--iterations", "100", "-o", str(plan)], capsys
+    )
+    assert code == 0, err
+    assert json.loads(plan.read_text())["fleet"] == {"count": 5, "speed": 1.0, "endurance": 4.0}
+    code, out, err = run(["check", "toy-game", str(plan)], capsys)
+    assert code == 1 and "INVALID" in err
+    assert out.splitlines() == [
+        "fleet: plan flies 5 agents, the scenario's fleet has 1 (check with --agents 5)",
+        "flag: feasible is true but rules are broken",
+    ]
+    code, out, err = run(["check", "toy-game", str(plan), "--agents", "5"], capsys)
+    assert code == 0 and out == "" and "valid: 0 violations" in err
+    code, _, err = run(["check", "toy-game", str(plan), "--agents", "0"], capsys)
+    assert code == 2 and err.count("\n") == 1 and "agents.count" in err
+
+
 def test_no_plan_found_exits_3(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     sc = tmp_path / "tight.yaml"
     text = (Path(__file__).parent / "malformed" / "negative-speed.yaml").read_text()

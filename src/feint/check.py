@@ -15,7 +15,7 @@ import numpy as np
 
 from feint._kernels.kernels import EPS_S, spacing_conflicts
 from feint.graph import EnvironmentGraph, build_graph
-from feint.plan import Plan
+from feint.plan import Fleet, Plan
 from feint.scenario import Scenario
 
 #: Waypoint coordinates may differ from their node's by this much (metres, JSON round-off).
@@ -24,9 +24,9 @@ POSITION_TOL_M = 1e-3
 
 @dataclass(frozen=True)
 class Violation:
-    """One broken rule: ``kind`` is one of ``scenario``, ``node``, ``position``, ``source``,
-    ``target``, ``order``, ``speed``, ``endurance``, ``reference``, ``area``, ``spacing``,
-    ``flag``."""
+    """One broken rule: ``kind`` is one of ``scenario``, ``fleet`` (more agents than the
+    scenario's), ``node``, ``position``, ``source``, ``target``, ``order``, ``speed``,
+    ``endurance``, ``reference``, ``area``, ``spacing``, ``flag``."""
 
     kind: str
     agent: str | None
@@ -128,6 +128,18 @@ def check_plan(
             Violation("scenario", None, f"plan is for {plan.scenario!r}, not {scenario.name!r}")
         )
     fleet = scenario.agents
+    if len(plan.agents) > len(fleet):
+        # fewer agents may fly (the others stay on the ground), but more have no limits to
+        # check them against; the extra ones are still checked with the first one's
+        n = len(plan.agents)
+        out.append(
+            Violation(
+                "fleet",
+                None,
+                f"plan flies {n} agents, the scenario's fleet has {len(fleet)} "
+                f"(check with --agents {n})",
+            )
+        )
     airborne: list[float] = []
     geometry_ok = True
     for k, ap in enumerate(plan.agents):
@@ -274,7 +286,7 @@ def finalize_plan(
     metrics = {**plan.metrics, **plan_metrics(scenario, plan, g)}
     if math.isfinite(report.spacing_margin):
         metrics["spacing_margin"] = report.spacing_margin
-    final = replace(plan, feasible=feasible, metrics=metrics)
+    final = replace(plan, feasible=feasible, metrics=metrics, fleet=Fleet.of(scenario))
     # with the flag now matching the rules, the report is the same minus the flag violation
     kept = tuple(v for v in report.violations if v.kind != "flag")
     return final, replace(report, violations=kept)

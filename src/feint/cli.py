@@ -217,9 +217,22 @@ def plan_cmd(
 @cli.command("check")
 @click.argument("scenario")
 @click.argument("plan_file", metavar="PLAN")
-def check_cmd(scenario: str, plan_file: str) -> None:
-    """Validate PLAN against SCENARIO (CONTRACT §2); list each violation. Exit 0 valid, 1 not."""
+@click.option(
+    "--agents",
+    "agents",
+    type=int,
+    default=None,
+    help="Override agents.count (for a plan made with plan --agents N).",
+)
+def check_cmd(scenario: str, plan_file: str, agents: int | None) -> None:
+    """Validate PLAN against SCENARIO (CONTRACT §2); list each violation. Exit 0 valid, 1 not.
+
+    A plan may fly fewer agents than the scenario's fleet, not more: check a plan made with
+    ``feint plan --agents N`` with ``--agents N`` too.
+    """
     sc = load_scenario(scenario)
+    if agents is not None:
+        sc = sc.with_agent_count(agents)
     p = read_plan(plan_file)
     report = check_plan(sc, p)
     for v in report.violations:

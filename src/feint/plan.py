@@ -2,7 +2,7 @@
 
 A method builds walks (node sequences), turns them into timed waypoints with
 :func:`schedule_walk`, and hands the :class:`Plan` to :func:`feint.check.finalize_plan`, which
-runs the one checker and the one metric and sets ``feasible`` and ``metrics``.
+runs the one checker and the one metric and sets ``feasible``, ``metrics`` and ``fleet``.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from pydantic import ConfigDict, Field, ValidationError
 from feint._io import StrictModel, read_text, schema_error, write_text_atomic
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph
-from feint.scenario import Agent
+from feint.scenario import Agent, Scenario
 
 FORMAT = "feint-plan/1"
 
@@ -60,8 +60,26 @@ class AgentPath:
 
 
 @dataclass(frozen=True)
+class Fleet:
+    """The fleet a plan was planned for: ``count`` agents of ``speed`` (m/s) and ``endurance``
+    (airborne seconds), the scenario's ``agents`` (CONTRACT §1)."""
+
+    count: int
+    speed: float
+    endurance: float
+
+    @classmethod
+    def of(cls, scenario: Scenario) -> Fleet:
+        """The fleet of a scenario (its agents are alike, the first one's limits)."""
+        first = scenario.agents[0]
+        return cls(len(scenario.agents), first.speed, first.endurance)
+
+
+@dataclass(frozen=True)
 class Plan:
-    """A plan file (CONTRACT §2). ``feasible`` and ``metrics`` are set by the checker."""
+    """A plan file (CONTRACT §2). ``feasible`` and ``metrics`` are set by the checker, and
+    ``fleet`` by :func:`feint.check.finalize_plan`; a plan written by another tool may have
+    no ``fleet``."""
 
     scenario: str
     method: str
@@ -70,14 +88,27 @@ class Plan:
     seed: int | None = None
     metrics: dict[str, Any] = field(default_factory=dict)
     solver: dict[str, Any] = field(default_factory=dict)
+    fleet: Fleet | None = None
 
     def to_dict(self) -> dict[str, Any]:
+        fleet = (
+            {}
+            if self.fleet is None
+            else {
+                "fleet": {
+                    "count": self.fleet.count,
+                    "speed": self.fleet.speed,
+                    "endurance": self.fleet.endurance,
+                }
+            }
+        )
         return {
             "format": FORMAT,
             "scenario": self.scenario,
             "method": self.method,
             "seed": self.seed,
             "feasible": self.feasible,
+            **fleet,
             "agents": [
                 {
                     "name": a.name,
@@ -128,6 +159,12 @@ class _RawAgent(StrictModel):
     waypoints: list[_RawWaypoint]
 
 
+class _RawFleet(StrictModel):
+    count: int
+    speed: float
+    endurance: float
+
+
 class _RawPlan(StrictModel):
     # fields beside the contract's are kept out of the way: outside tools may add their own
     model_config = ConfigDict(extra="allow")
@@ -136,6 +173,7 @@ class _RawPlan(StrictModel):
     method: str
     seed: int | None = None
     feasible: bool
+    fleet: _RawFleet | None = None
     agents: list[_RawAgent]
     metrics: dict[str, Any] = Field(default_factory=dict)
     solver: dict[str, Any] = Field(default_factory=dict)
@@ -164,6 +202,7 @@ def plan_from_dict(data: Any) -> Plan:
         seed=raw.seed,
         metrics=dict(raw.metrics),
         solver=dict(raw.solver),
+        fleet=None if raw.fleet is None else Fleet(**raw.fleet.model_dump()),
     )
 
 
