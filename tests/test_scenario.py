@@ -40,6 +40,29 @@ def test_bundled_round_trip(name: str, tmp_path: Path) -> None:
     assert [p.name for p in tmp_path.iterdir()] == [f"{name}.yaml"]  # no temporary left
 
 
+def test_atomic_writes(tmp_path: Path) -> None:
+    """A written file gets the permissions of any new file (the umask's, not a private
+    temporary's), and a writer that fails leaves the old file as it was and no temporary."""
+    import os
+
+    from feint._io import write_atomic
+
+    out = tmp_path / "toy.yaml"
+    write_scenario(load_scenario("toy-game"), out)
+    umask = os.umask(0)
+    os.umask(umask)
+    assert out.stat().st_mode & 0o777 == 0o666 & ~umask
+    before = out.read_bytes()
+
+    def half(tmp: Path) -> None:
+        tmp.write_text("format: feint-scen")
+        raise OSError("disk full")
+
+    with pytest.raises(OSError, match="disk full"):
+        write_atomic(out, half)
+    assert out.read_bytes() == before and [p.name for p in tmp_path.iterdir()] == ["toy.yaml"]
+
+
 def test_authoring_script_reproduces_committed_files() -> None:
     """scenarios/author.py regenerates every bundled YAML byte for byte."""
     path = Path(__file__).resolve().parents[1] / "scenarios" / "author.py"

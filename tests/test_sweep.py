@@ -130,6 +130,30 @@ def test_bad_specs(text: str, field: str, tmp_path: Path) -> None:
     assert not out.exists()
 
 
+def test_parts_are_written_through_a_temporary(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A part is written whole under a temporary .part-*.tmp name (the name a later run
+    deletes when a killed run left one) and renamed; nothing else stays in the folder."""
+    import pyarrow.parquet as pq
+
+    written: list[Path] = []
+    real = pq.write_table
+
+    def spy(table: object, where: str | Path, **kw: object) -> None:
+        written.append(Path(where))
+        real(table, where, **kw)
+
+    monkeypatch.setattr(pq, "write_table", spy)
+    store = ResultStore(tmp_path / "res")
+    final = store.write([{"index": 7, "correlation": 0.5}], {"stream": 1})
+    assert final.name == "part-000000007.parquet"
+    (tmp,) = written
+    assert tmp.parent == final.parent and tmp.match(".part-000000007.parquet.*.tmp")
+    assert [p.name for p in (tmp_path / "res").iterdir()] == [final.name]
+    assert store.finished() == {7} and store.provenances() == {final: {"stream": 1}}
+
+
 def test_local_sweep_and_analysis(tmp_path: Path) -> None:
     spec = load_sweep(QUICK)
     out = tmp_path / "res"
