@@ -62,7 +62,7 @@ class AgentPath:
 @dataclass(frozen=True)
 class Fleet:
     """The fleet a plan was planned for: ``count`` agents of ``speed`` (m/s) and ``endurance``
-    (airborne seconds), the scenario's ``agents`` (CONTRACT §1)."""
+    (airborne seconds): the ``agents`` of its scenario."""
 
     count: int
     speed: float
@@ -70,7 +70,8 @@ class Fleet:
 
     @classmethod
     def of(cls, scenario: Scenario) -> Fleet:
-        """The fleet of a scenario (its agents are alike, the first one's limits)."""
+        """A scenario's fleet: how many agents, and the first one's speed and endurance (the
+        agents of a scenario file are alike)."""
         first = scenario.agents[0]
         return cls(len(scenario.agents), first.speed, first.endurance)
 

@@ -260,8 +260,8 @@ class _RawScenario(StrictModel):
 
 
 # ---------------------------------------------------------------------------------------------
-# Semantic validation: one check per section of the file, in file order; the first rule broken
-# is the error reported.
+# Semantic validation: one check per section of the file, run in the order of the sections
+# above; the first rule broken is the error reported.
 
 #: Why a route may not take an edge (None: it may), for :func:`_check_simple_path`.
 EdgeRule = Callable[[frozenset[str]], str | None]
@@ -277,7 +277,7 @@ def _check_simple_path(
     nodes: Mapping[str, Any], route: Sequence[str], where: str, repeat: str, edge_rule: EdgeRule
 ) -> None:
     """A route of at least two known nodes, none of them twice (so that the distance ``s``
-    along it is well defined, CONTRACT §3), whose every step is an edge ``edge_rule`` allows.
+    along it is well defined), whose every step is an edge ``edge_rule`` allows.
 
     ``repeat`` words the error of a node met again: ``node 'r0' <repeat> reference[0]``.
     """
