@@ -97,6 +97,23 @@ def test_executions_are_reproducible_on_their_own(tmp_path: Path) -> None:
             "factors: {budget_seconds: [0.5, 0]}\n",
             "factors.budget_seconds[1]: 0 is not allowed",
         ),
+        # the scenarios' strict YAML: a duplicate key (which used to keep the last value) and
+        # anchors or aliases are refused
+        (
+            "format: feint-sweep/1\nname: x\nscenario: urban-sample\nfactors: {spacing: [1]}\n"
+            "seed: 1\nseed: 2\n",
+            "seed: duplicate key at line 6, column 1",
+        ),
+        (
+            "format: feint-sweep/1\nname: &n x\nscenario: *n\nfactors: {spacing: [1]}\n",
+            "sweep: YAML aliases and anchors are not allowed (line 2, column 7)",
+        ),
+        ("format: feint-sweep/2\n", "format: expected 'feint-sweep/1', got 'feint-sweep/2'"),
+        (
+            "format: feint-sweep/1\nname: x\nscenario: urban-sample\nfactors: {spacing: [1]}\n"
+            "budget: gpu\n",
+            "budget: input should be 'iterations' or 'wall', got 'gpu'",
+        ),
     ],
 )
 def test_bad_specs(text: str, field: str, tmp_path: Path) -> None:
@@ -111,6 +128,30 @@ def test_bad_specs(text: str, field: str, tmp_path: Path) -> None:
     assert run.returncode == 2
     assert run.stderr.count("\n") == 1 and field.split(":")[0] in run.stderr
     assert not out.exists()
+
+
+def test_parts_are_written_through_a_temporary(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A part is written whole under a temporary .part-*.tmp name (the name a later run
+    deletes when a killed run left one) and renamed; nothing else stays in the folder."""
+    import pyarrow.parquet as pq
+
+    written: list[Path] = []
+    real = pq.write_table
+
+    def spy(table: object, where: str | Path, **kw: object) -> None:
+        written.append(Path(where))
+        real(table, where, **kw)
+
+    monkeypatch.setattr(pq, "write_table", spy)
+    store = ResultStore(tmp_path / "res")
+    final = store.write([{"index": 7, "correlation": 0.5}], {"stream": 1})
+    assert final.name == "part-000000007.parquet"
+    (tmp,) = written
+    assert tmp.parent == final.parent and tmp.match(".part-000000007.parquet.*.tmp")
+    assert [p.name for p in (tmp_path / "res").iterdir()] == [final.name]
+    assert store.finished() == {7} and store.provenances() == {final: {"stream": 1}}
 
 
 def test_local_sweep_and_analysis(tmp_path: Path) -> None:

@@ -23,9 +23,9 @@ POSITION_TOL_M = 1e-3
 
 @dataclass(frozen=True)
 class Violation:
-    """One broken rule: ``kind`` is one of ``scenario``, ``node``, ``position``, ``source``,
-    ``target``, ``order``, ``speed``, ``endurance``, ``reference``, ``area``, ``spacing``,
-    ``flag``."""
+    """One broken rule: ``kind`` is one of ``scenario``, ``fleet`` (more agents than the
+    scenario's), ``node``, ``position``, ``source``, ``target``, ``order``, ``speed``,
+    ``endurance``, ``reference``, ``area``, ``spacing``, ``flag``."""
 
     kind: str
     agent: str | None
@@ -99,6 +99,18 @@ def check_plan(
             Violation("scenario", None, f"plan is for {plan.scenario!r}, not {scenario.name!r}")
         )
     fleet = scenario.agents
+    if len(plan.agents) > len(fleet):
+        # fewer agents may fly (the others stay on the ground), but more have no limits to
+        # check them against; the extra ones are still checked with the first one's
+        n = len(plan.agents)
+        out.append(
+            Violation(
+                "fleet",
+                None,
+                f"plan flies {n} agents, the scenario's fleet has {len(fleet)} "
+                f"(check with --agents {n})",
+            )
+        )
     airborne: list[float] = []
     geometry_ok = True
     for k, ap in enumerate(plan.agents):

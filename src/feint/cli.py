@@ -189,9 +189,22 @@ def plan_cmd(
 @cli.command("check")
 @click.argument("scenario")
 @click.argument("plan_file", metavar="PLAN")
-def check_cmd(scenario: str, plan_file: str) -> None:
-    """Validate PLAN against SCENARIO (CONTRACT §2); list each violation. Exit 0 valid, 1 not."""
+@click.option(
+    "--agents",
+    "agents",
+    type=int,
+    default=None,
+    help="Override agents.count (for a plan made with plan --agents N).",
+)
+def check_cmd(scenario: str, plan_file: str, agents: int | None) -> None:
+    """Validate PLAN against SCENARIO (CONTRACT §2); list each violation. Exit 0 valid, 1 not.
+
+    A plan may fly fewer agents than the scenario's fleet, not more: check a plan made with
+    ``feint plan --agents N`` with ``--agents N`` too.
+    """
     sc = load_scenario(scenario)
+    if agents is not None:
+        sc = sc.with_agent_count(agents)
     p = read_plan(plan_file)
     report = check_plan(sc, p)
     for v in report.violations:
@@ -233,6 +246,7 @@ def plot_cmd(scenario: str, plan_file: str, output: str, windows: int, fmt: str 
     """Draw PLAN on SCENARIO as thesis Figs 3-11 to 3-13 (and 2-19 for subtours)."""
     from pathlib import Path
 
+    from feint._io import write_atomic
     from feint.plots import plot_plan
 
     if windows < 1:
@@ -248,9 +262,7 @@ def plot_cmd(scenario: str, plan_file: str, output: str, windows: int, fmt: str 
     kind = fmt or (out.suffix.lstrip(".").lower() if out.suffix else "png")
     if kind not in ("png", "svg", "pdf"):
         raise FeintError("--format", f"unknown image format {kind!r}")
-    tmp = out.with_name(f".{out.name}.tmp")
-    fig.savefig(tmp, format=kind, dpi=90)
-    tmp.replace(out)
+    write_atomic(out, lambda tmp: fig.savefig(tmp, format=kind, dpi=90))
     _err.print(f"figure written to {out}")
 
 

@@ -2,7 +2,7 @@
 
 A method builds walks (node sequences), turns them into timed waypoints with
 :func:`schedule_walk`, and hands the :class:`Plan` to :func:`feint.check.finalize_plan`, which
-runs the one checker and the one metric and sets ``feasible`` and ``metrics``.
+runs the one checker and the one metric and sets ``feasible``, ``metrics`` and ``fleet``.
 """
 
 from __future__ import annotations
@@ -15,12 +15,12 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import ConfigDict, Field, ValidationError
 
-from feint._io import write_text_atomic
+from feint._io import StrictModel, read_text, schema_error, write_text_atomic
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph
-from feint.scenario import Agent
+from feint.scenario import Agent, Scenario
 
 FORMAT = "feint-plan/1"
 
@@ -60,8 +60,27 @@ class AgentPath:
 
 
 @dataclass(frozen=True)
+class Fleet:
+    """The fleet a plan was planned for: ``count`` agents of ``speed`` (m/s) and ``endurance``
+    (airborne seconds): the ``agents`` of its scenario."""
+
+    count: int
+    speed: float
+    endurance: float
+
+    @classmethod
+    def of(cls, scenario: Scenario) -> Fleet:
+        """A scenario's fleet: how many agents, and the first one's speed and endurance (the
+        agents of a scenario file are alike)."""
+        first = scenario.agents[0]
+        return cls(len(scenario.agents), first.speed, first.endurance)
+
+
+@dataclass(frozen=True)
 class Plan:
-    """A plan file (CONTRACT §2). ``feasible`` and ``metrics`` are set by the checker."""
+    """A plan file (CONTRACT §2). ``feasible`` and ``metrics`` are set by the checker, and
+    ``fleet`` by :func:`feint.check.finalize_plan`; a plan written by another tool may have
+    no ``fleet``."""
 
     scenario: str
     method: str
@@ -70,14 +89,27 @@ class Plan:
     seed: int | None = None
     metrics: dict[str, Any] = field(default_factory=dict)
     solver: dict[str, Any] = field(default_factory=dict)
+    fleet: Fleet | None = None
 
     def to_dict(self) -> dict[str, Any]:
+        fleet = (
+            {}
+            if self.fleet is None
+            else {
+                "fleet": {
+                    "count": self.fleet.count,
+                    "speed": self.fleet.speed,
+                    "endurance": self.fleet.endurance,
+                }
+            }
+        )
         return {
             "format": FORMAT,
             "scenario": self.scenario,
             "method": self.method,
             "seed": self.seed,
             "feasible": self.feasible,
+            **fleet,
             "agents": [
                 {
                     "name": a.name,
@@ -115,11 +147,7 @@ def _json_safe(obj: Any) -> Any:
     return obj
 
 
-class _Raw(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
-
-
-class _RawWaypoint(_Raw):
+class _RawWaypoint(StrictModel):
     node: str
     x: float
     y: float
@@ -127,34 +155,39 @@ class _RawWaypoint(_Raw):
     depart: float
 
 
-class _RawAgent(_Raw):
+class _RawAgent(StrictModel):
     name: str
     waypoints: list[_RawWaypoint]
 
 
-class _RawPlan(BaseModel):
-    model_config = ConfigDict(extra="allow", strict=True, allow_inf_nan=False)
+class _RawFleet(StrictModel):
+    count: int
+    speed: float
+    endurance: float
+
+
+class _RawPlan(StrictModel):
+    # fields beside the contract's are kept out of the way: outside tools may add their own
+    model_config = ConfigDict(extra="allow")
     format: Literal["feint-plan/1"]
     scenario: str
     method: str
     seed: int | None = None
     feasible: bool
+    fleet: _RawFleet | None = None
     agents: list[_RawAgent]
-    metrics: dict[str, Any] = {}
-    solver: dict[str, Any] = {}
+    metrics: dict[str, Any] = Field(default_factory=dict)
+    solver: dict[str, Any] = Field(default_factory=dict)
 
 
 def plan_from_dict(data: Any) -> Plan:
     """Validate a plan given as the mapping its JSON holds."""
-    from feint.scenario import _pydantic_error
-
     if not isinstance(data, dict):
         raise FeintError("plan", f"expected a JSON object, got {type(data).__name__}")
     try:
         raw = _RawPlan.model_validate(data)
     except ValidationError as exc:
-        err = _pydantic_error(exc)
-        raise FeintError(f"plan.{err.field}", err.detail) from None
+        raise schema_error(exc, expected=FORMAT, within="plan") from None
     agents = tuple(
         AgentPath(
             a.name,
@@ -170,18 +203,13 @@ def plan_from_dict(data: Any) -> Plan:
         seed=raw.seed,
         metrics=dict(raw.metrics),
         solver=dict(raw.solver),
+        fleet=None if raw.fleet is None else Fleet(**raw.fleet.model_dump()),
     )
 
 
 def read_plan(path: str | Path) -> Plan:
     """Read a plan file; bad JSON or fields raise :class:`FeintError` naming the field."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise FeintError("plan", f"file not found: {str(path)!r}") from None
-    except (IsADirectoryError, UnicodeDecodeError, PermissionError) as exc:
-        raise FeintError("plan", f"cannot read {str(path)!r}: {exc}") from None
+    text = read_text(path, where="plan")
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:

@@ -20,10 +20,10 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from feint.check import CheckReport, check_plan
-from feint.graph import EnvironmentGraph
+from feint.graph import EnvironmentGraph, build_graph
 from feint.metrics import plan_metrics, route_costs
 from feint.params import Objective
-from feint.plan import Plan
+from feint.plan import Fleet, Plan
 from feint.result import SolveResult, Stats, Status, Termination
 from feint.scenario import Scenario
 from feint.solvers.spacing import space_plan
@@ -32,19 +32,21 @@ log = logging.getLogger(__name__)
 
 
 def finalize_plan(
-    scenario: Scenario, plan: Plan, graph: EnvironmentGraph
+    scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
 ) -> tuple[Plan, CheckReport]:
-    """Check a method's plan, score it, and set ``feasible`` and ``metrics`` from the results.
+    """Check a method's plan, score it, and set ``feasible``, ``metrics`` and ``fleet`` from the
+    results. Methods pass the graph they built; it is built here only when none is given.
 
     Returns the plan and the checker's report (without the ``flag`` violation: the flag now
     matches the rules).
     """
+    graph = graph if graph is not None else build_graph(scenario)
     report = check_plan(scenario, replace(plan, feasible=True), graph)
     feasible = report.rules_hold
     metrics = {**plan.metrics, **plan_metrics(scenario, plan, graph)}
     if math.isfinite(report.spacing_margin):
         metrics["spacing_margin"] = report.spacing_margin
-    final = replace(plan, feasible=feasible, metrics=metrics)
+    final = replace(plan, feasible=feasible, metrics=metrics, fleet=Fleet.of(scenario))
     kept = tuple(v for v in report.violations if v.kind != "flag")
     return final, replace(report, violations=kept)
 
