@@ -1,6 +1,6 @@
 # fig-2-13: thesis §2.3, Fig 2-13 — min Σ_stages max(c_A, c_B) is not min max(Σ c_A, Σ c_B).
 # Stages 1, 2 | 3, 4 | 5, 6 between a common launch node s and recovery node t (an addition:
-# CONTRACT §2 starts every agent at the source). The costs are explicit `edge_costs` (not
+# docs/formats.md §2 starts every agent at the source). The costs are explicit `edge_costs` (not
 # coordinates and factors): c13 = c35 = 50, c23 = c45 = 60, every other stage-to-stage edge 1,
 # s-1, s-2, 5-t, 6-t cost 0. The thesis's constraint that the two agents never share a node in
 # a stage is expressed by making all six nodes areas of interest with zero loiter: two agents

@@ -1,5 +1,5 @@
-"""The checker (CONTRACT §2) on hand-built plans, one test per violation kind, and its spacing
-verdict against brute-force sampling on random plans."""
+"""The checker (docs/formats.md §2) on hand-built plans, one test per violation kind, and its
+spacing verdict against brute-force sampling on random plans."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The command line (CONTRACT §4): exit codes, one-line errors, nothing written half-way."""
+"""The command line (docs/formats.md §4): exit codes, one-line errors, nothing written half-way."""
 
 from __future__ import annotations
 

@@ -206,7 +206,7 @@ def test_time_objective_is_airborne_time_before_spacing() -> None:
 def test_loiter_at_the_source_or_target_is_not_airborne(
     backend: str, target: str, area: str
 ) -> None:
-    """CONTRACT §2 counts airborne time from the first depart to the last arrive, so the plan
+    """docs/formats.md §2 counts airborne time from the first depart to the last arrive, so the plan
     loiters at an area of interest at the source before the take-off and at one at the target
     after the landing. The models count no airborne time for it: the `time` optimum is the one
     without the area, the model's value is the plan's, and the area is covered (the checker

@@ -1,4 +1,4 @@
-"""Eq. 3.1 and CONTRACT §3 on plans whose correlations are computed by hand."""
+"""Eq. 3.1 and docs/formats.md §3 on plans whose correlations are computed by hand."""
 
 from __future__ import annotations
 

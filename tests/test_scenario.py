@@ -1,4 +1,4 @@
-"""Scenario loading, validation, round trips and the bundled scenarios (CONTRACT §1)."""
+"""Scenario loading, validation, round trips and the bundled scenarios (docs/formats.md §1)."""
 
 from __future__ import annotations
 

@@ -47,7 +47,7 @@ class CheckReport:
 
     @property
     def rules_hold(self) -> bool:
-        """All rules of CONTRACT §2 hold (the ``feasible`` flag aside)."""
+        """All rules of docs/formats.md §2 hold (the ``feasible`` flag aside)."""
         return not any(v.kind != "flag" for v in self.violations)
 
     @property
@@ -67,7 +67,7 @@ def _piece_name(plan: Plan, agent: int, piece: int) -> str:
 def check_plan(
     scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
 ) -> CheckReport:
-    """Validate a plan against every rule of CONTRACT §2.
+    """Validate a plan against every rule of docs/formats.md §2.
 
     Parameters
     ----------

@@ -1,5 +1,5 @@
-"""The ``feint`` command line (CONTRACT §4). Thin: it parses arguments and calls the same public
-functions a notebook would; bad input becomes one line on stderr and exit code 2."""
+"""The ``feint`` command line (docs/formats.md §4). Thin: it parses arguments and calls the
+same public functions a notebook would; bad input becomes one line on stderr and exit 2."""
 
 from __future__ import annotations
 
@@ -197,7 +197,8 @@ def plan_cmd(
     help="Override agents.count (for a plan made with plan --agents N).",
 )
 def check_cmd(scenario: str, plan_file: str, agents: int | None) -> None:
-    """Validate PLAN against SCENARIO (CONTRACT §2); list each violation. Exit 0 valid, 1 not.
+    """Validate PLAN against SCENARIO (docs/formats.md §2); list each violation. Exit 0 valid,
+    1 not.
 
     A plan may fly fewer agents than the scenario's fleet, not more: check a plan made with
     ``feint plan --agents N`` with ``--agents N`` too.

@@ -83,7 +83,7 @@ class Environment:
         return nid
 
     def to_scenario(self, **mission: Any) -> Scenario:
-        """Validate the environment with a mission (the fields of CONTRACT §1 besides
+        """Validate the environment with a mission (the fields of docs/formats.md §1 besides
         ``nodes`` and ``streets``) into a scenario."""
         data: dict[str, Any] = {"format": FORMAT}
         data.update({k: v for k, v in mission.items() if k not in ("nodes", "streets")})

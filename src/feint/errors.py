@@ -1,4 +1,4 @@
-"""The one exception type users can cause, and the exit codes of CONTRACT §4."""
+"""The one exception type users can cause, and the exit codes of docs/formats.md §4."""
 
 from __future__ import annotations
 

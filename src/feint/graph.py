@@ -18,9 +18,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
 
-import networkx as nx
 import numpy as np
-from scipy.spatial import cKDTree
 
 from feint.errors import FeintError
 from feint.scenario import Agent, Scenario
@@ -76,9 +74,11 @@ class EnvironmentGraph:
         return self.index[self.scenario.target]
 
     @cached_property
-    def streets(self) -> nx.Graph:
+    def streets(self) -> Any:
         """E1 with attributes ``length`` (m), ``military`` (Em), ``reference`` (p_r) and
-        ``deception`` (index of the deception route, or -1)."""
+        ``deception`` (index of the deception route, or -1): a ``networkx.Graph``."""
+        import networkx as nx  # only the plots and the environment tools need it
+
         sc = self.scenario
         g = nx.Graph()
         g.add_nodes_from(self.ids)
@@ -138,7 +138,7 @@ class EnvironmentGraph:
     def airborne_loiter(self) -> dict[int, float]:
         """The loiter of each area of interest that counts as airborne time. An area at the
         source is loitered on the first waypoint (before the take-off) and one at the target on
-        the last (after the landing): CONTRACT §2 counts airborne time from the first
+        the last (after the landing): docs/formats.md §2 counts airborne time from the first
         ``depart`` to the last ``arrive``, so their loiter is 0 here."""
         ends = (self.source, self.target)
         return {v: (0.0 if v in ends else t) for v, t in self.areas}
@@ -151,6 +151,8 @@ class EnvironmentGraph:
         n = self.n
         if r is None:
             return [(i, j) for i in range(n) for j in range(n) if i != j]
+        from scipy.spatial import cKDTree  # the exact models' arcs only
+
         pairs = {tuple(e) for e in self._street_pairs}
         near = cKDTree(self.xy).query_pairs(r * (1.0 + 1e-9) + 1e-9, output_type="ndarray")
         if len(near):
@@ -219,7 +221,8 @@ class EnvironmentGraph:
         return tuple(tuple(g) for g in groups)
 
     def route_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
-        """Routes of CONTRACT §3 as arrays for :func:`feint._kernels.kernels.route_correlations`.
+        """Routes of docs/formats.md §3 as arrays for the eq. 3.1 kernel
+        (:func:`feint._kernels.kernels.route_correlations`).
 
         Returns ``(route_pos, route_s, route_len, names)``.
         """
@@ -240,7 +243,7 @@ class EnvironmentGraph:
         return pos, s, length, [name for name, _ in routes]
 
     def exempt_points(self) -> np.ndarray:
-        """Source and target coordinates: the launch and recovery site of CONTRACT §2."""
+        """Source and target coordinates: the launch and recovery site of docs/formats.md §2."""
         return np.array([self.xy[self.source], self.xy[self.target]], dtype=np.float64)
 
 

@@ -1,4 +1,4 @@
-"""Metrics of a plan (CONTRACT §3): the eq. 3.1 correlation score and the airborne times.
+"""Metrics of a plan (docs/formats.md §3): the eq. 3.1 correlation score and the airborne times.
 
 Observers record ``(s(u), depart_u)`` and ``(s(v), arrive_v)`` whenever an agent flies a route
 edge; ρ_r is the Pearson correlation of a route's observations (thesis eq. 3.1, §3.3.3) and the
@@ -45,7 +45,7 @@ def correlations(
 def observations(
     scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
 ) -> dict[str, list[tuple[int, float, float]]]:
-    """What the observers record (CONTRACT §3), per route name: ``(agent, s, t)``."""
+    """What the observers record (docs/formats.md §3), per route name: ``(agent, s, t)``."""
     g = graph if graph is not None else build_graph(scenario)
     pos, s, _, names = g.route_arrays()
     out: dict[str, list[tuple[int, float, float]]] = {name: [] for name in names}
@@ -75,7 +75,7 @@ def route_costs(
 def plan_metrics(
     scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
 ) -> dict[str, Any]:
-    """``max_flight_time``, ``correlation`` and ``route_correlation`` of CONTRACT §2–3."""
+    """``max_flight_time``, ``correlation`` and ``route_correlation`` of docs/formats.md §2–3."""
     total, per_route = correlations(scenario, plan, graph)
     airborne = [a.airborne for a in plan.agents]
     known = all(w.node in scenario.nodes for a in plan.agents for w in a.waypoints)

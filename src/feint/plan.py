@@ -1,4 +1,4 @@
-"""Plans (CONTRACT §2): timed waypoints per agent, the one output type of every method.
+"""Plans (docs/formats.md §2): timed waypoints per agent, the one output type of every method.
 
 A method builds walks (node sequences), turns them into timed waypoints with
 :func:`schedule_walk`, and hands the :class:`Plan` to :func:`feint.check.finalize_plan`, which
@@ -53,7 +53,7 @@ class AgentPath:
 
     @property
     def airborne(self) -> float:
-        """Last arrival minus first departure (CONTRACT §2)."""
+        """Last arrival minus first departure (docs/formats.md §2)."""
         if not self.waypoints:
             return 0.0
         return self.waypoints[-1].arrive - self.waypoints[0].depart
@@ -78,7 +78,7 @@ class Fleet:
 
 @dataclass(frozen=True)
 class Plan:
-    """A plan file (CONTRACT §2). ``feasible`` and ``metrics`` are set by the checker, and
+    """A plan file (docs/formats.md §2). ``feasible`` and ``metrics`` are set by the checker, and
     ``fleet`` by :func:`feint.check.finalize_plan`; a plan written by another tool may have
     no ``fleet``."""
 

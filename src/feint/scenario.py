@@ -1,4 +1,4 @@
-"""Scenario files (CONTRACT §1): the environment graph of thesis §2.2 and the mission on it.
+"""Scenario files (docs/formats.md §1): the environment graph of thesis §2.2 and the mission on it.
 
 A scenario is read from YAML, checked against every rule of the contract and the extra rules
 below, and held as an immutable :class:`Scenario`. Errors name the field path and the value at
@@ -7,7 +7,7 @@ fault (``deception_routes[2][4]: unknown node 'd9'``) and raise :class:`~feint.e
 Rules checked beyond the contract's (thesis §2.2, §3.2):
 
 * consecutive reference nodes are street edges (E1) and the reference is a simple path, so that
-  the distance ``s`` along it (CONTRACT §3) is well defined;
+  the distance ``s`` along it (docs/formats.md §3) is well defined;
 * deception routes (E_d ⊂ Em \\ p_r) are simple paths over military streets that share no edge
   with the reference;
 * areas of interest are distinct nodes with loiter ≥ 0;
@@ -116,7 +116,7 @@ class RandomizedParams:
 
 @dataclass(frozen=True)
 class Scenario:
-    """An immutable mission on an environment graph (CONTRACT §1, thesis §2.2).
+    """An immutable mission on an environment graph (docs/formats.md §1, thesis §2.2).
 
     Build one with :func:`load_scenario`, :func:`parse_scenario` or
     :func:`feint.environment.build_environment`; all three validate.
@@ -182,7 +182,8 @@ class Scenario:
         return replace(self, agents=agents)
 
     def routes(self) -> list[tuple[str, tuple[str, ...]]]:
-        """Observed routes of CONTRACT §3: ``reference`` then ``deception-1``, … in file order."""
+        """Observed routes of docs/formats.md §3: ``reference`` then ``deception-1``, … in file
+        order."""
         out: list[tuple[str, tuple[str, ...]]] = []
         if self.reference_route:
             out.append(("reference", self.reference_route))

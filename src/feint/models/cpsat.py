@@ -148,9 +148,8 @@ def build_cpsat_model(d: RoutingData, objective: Objective = "cost") -> CpsatMod
         m.add(value_k == per_agent[k])
         values.append(value_k)
     if d.identical_agents:
-        # the value order, not the MILP's area fixings (symmetry_scheme): with the fixings
-        # CP-SAT no longer proved charles-river's N = 2 `time` optimum within 120 s (51.9 s
-        # with the order)
+        # the value order, not the MILP's area fixings (symmetry_scheme): CP-SAT proves the
+        # routing optima faster with it
         for before, after in itertools.pairwise(values):
             m.add(before >= after)
     obj = m.new_int_var(-bound, bound, "objective")

@@ -190,7 +190,7 @@ def define_area_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
 def airborne_time(m: pyo.ConcreteModel, d: RoutingData, k: int) -> Any:
     """T_k = Σ_(i,j) t_ij x_ijk + Σ_v t_v z_vk (thesis §2.2), where t_v = 0 for an area at the
     source or the target: the plan loiters there before the take-off or after the landing,
-    outside airborne time (CONTRACT §2, :attr:`EnvironmentGraph.airborne_loiter`)."""
+    outside airborne time (docs/formats.md §2, :attr:`EnvironmentGraph.airborne_loiter`)."""
     loiter = d.airborne_loiter
     return sum(d.time[i, j, k] * m.x[i, j, k] for i, j in d.arcs) + sum(
         loiter[v] * m.z[v, k] for v in loiter if loiter[v]
@@ -235,8 +235,7 @@ def define_sum_objective(m: pyo.ConcreteModel, d: RoutingData, objective: Object
     m.minmax.deactivate()
     if hasattr(m, "symmetry"):
         # the order T_1 ≥ T_2 ≥ … keeps the same optimum here (any permutation of a solution
-        # has its sum) but slowed HiGHS: round 1 of charles-river's Problem 2 took 43 s with it,
-        # 27 s without
+        # has its sum) but slows HiGHS down on the aggregate problem
         m.symmetry.deactivate()
     m.sum_objective = pyo.Objective(expr=sum(value(m, d, k) for k in d.agents), sense=pyo.minimize)
 

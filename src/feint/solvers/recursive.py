@@ -26,7 +26,7 @@ Algorithm 2.1 (``wave``): positions within stage d only (a wave that cannot move
 laterally), and the agents' arrival times t_k, discretised in steps of ``time_step`` seconds
 (rounded up, loiter included), in the state; endurance bounds them, and two agents at the same
 node at a step must be at least ΔT apart (|t_A − t_B| ≥ ΔT, thesis §2.3). Both variants then go
-through the temporal-spacing step (Model 2.3) for the full CONTRACT §2 spacing.
+through the temporal-spacing step (Model 2.3) for the full docs/formats.md §2 spacing.
 """
 
 from __future__ import annotations

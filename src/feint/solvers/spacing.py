@@ -1,10 +1,10 @@
 """The temporal-spacing step of Fig 2-18: Model 2.3 (generalised) run with HiGHS, lazily.
 
 :func:`space_plan` takes a plan whose agents all launch at t = 0 and delays launches so that
-every shared point of CONTRACT §2 keeps ``spacing``. Conflicts come from the one geometry kernel
-(:func:`feint._kernels.kernels.shared_offsets`); only the pairs that violate ΔT are put in the
-model at first, and after each solve every shared pair is re-checked with the delays and the
-violated ones are added, until none is left.
+every shared point of docs/formats.md §2 keeps ``spacing``. Conflicts come from the one
+geometry kernel (:func:`feint._kernels.kernels.shared_offsets`); only the pairs that violate ΔT
+are put in the model at first, and after each solve every shared pair is re-checked with the
+delays and the violated ones are added, until none is left.
 """
 
 from __future__ import annotations
