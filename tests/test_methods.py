@@ -1,0 +1,140 @@
+"""The method table, the params classes and the one result type: every method is planned the
+same way, refuses options it does not take, reports a typed result whose serialisation is the
+plan's ``solver`` block, and is run on one graph built once."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from feint.check import check_plan
+from feint.cli import main
+from feint.errors import FeintError
+from feint.graph import EnvironmentGraph
+from feint.methods import METHODS, Method, get_method, plan
+from feint.params import PARAMS, MilpParams, cli_fields, flag_of
+from feint.result import SolveResult, Status, Termination
+from feint.scenario import load_scenario
+
+
+def test_every_method_has_a_params_class_and_every_field_a_flag(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """``feint plan --help`` lists every params field of every method (so a documented option
+    cannot go missing: ``--band`` among them), with the methods that take it."""
+    assert set(METHODS) == set(PARAMS)
+    with pytest.raises(SystemExit):
+        main(["plan", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for name, (_, users) in cli_fields().items():
+        assert flag_of(name) in text and f"({', '.join(users)})" in text, name
+    assert "--band" in text and "(recursive)" in text
+
+
+def test_an_option_the_method_does_not_take_is_refused() -> None:
+    sc = load_scenario("toy-game")
+    with pytest.raises(FeintError, match=r"^--iterations: method 'milp' does not take it"):
+        plan(sc, "milp", iterations=5)
+    with pytest.raises(FeintError, match=r"^--band: method 'randomized' .*recursive"):
+        plan(sc, "randomized", band=1)
+    with pytest.raises(FeintError, match=r"^--band: must be >= 0"):
+        plan(sc, "recursive", band=-1)
+    with pytest.raises(FeintError, match=r"^--gap: must be in \[0, 1\)"):
+        MilpParams(gap=1.5)
+
+
+def test_unavailable_method_says_what_is_missing() -> None:
+    """``is_available`` imports the packages a method needs; a missing one makes the method
+    refuse with the package's name (exit 2), not fail inside the solver."""
+    missing = Method("ghost", "needs a package that is not there", "x:y", ("no_such_pkg_xyz",))
+    assert not missing.is_available()
+    assert all(m.is_available() for m in METHODS.values())
+    table = dict(METHODS)
+    METHODS["ghost"] = missing
+    try:
+        with pytest.raises(FeintError, match="no_such_pkg_xyz, which is not installed"):
+            get_method("ghost")
+    finally:
+        METHODS.clear()
+        METHODS.update(table)
+
+
+def test_the_randomized_method_imports_no_exact_solver() -> None:
+    """Planning with the randomized method imports neither Pyomo nor OR-Tools (the method
+    table loads a solver only when its method runs)."""
+    code = (
+        "import sys; from feint import plan, load_scenario; "
+        "out = plan(load_scenario('toy-game'), 'randomized', iterations=200, seed=1, workers=1); "
+        "print(out.status, 'pyomo' in sys.modules, 'ortools' in sys.modules)"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert proc.stdout.split() == ["feasible", "False", "False"]
+
+
+@pytest.mark.parametrize(
+    "method, options",
+    [
+        ("randomized", {"iterations": 2000, "seed": 1, "workers": 1}),
+        ("milp", {"objective": "time", "warm_start": True, "seed": 1}),
+        ("cpsat", {"objective": "cost"}),
+        ("recursive", {"band": 0}),
+        ("exhaustive", {"objective": "time"}),
+    ],
+)
+def test_one_result_shape_and_one_graph(
+    method: str, options: dict[str, object], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Every method returns a SolveResult whose ``solver`` block is the plan's, with the
+    status and termination as strings; the plan passes the checker; and the scenario's graph
+    is built once for the whole solve (warm start, spacing, check and metrics included)."""
+    built: list[int] = []
+    init = EnvironmentGraph.__init__
+
+    def counting(self: EnvironmentGraph, *args: object, **kw: object) -> None:
+        built.append(1)
+        init(self, *args, **kw)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(EnvironmentGraph, "__init__", counting)
+    sc = load_scenario("fig-2-13")
+    res = plan(sc, method, **options)
+    assert len(built) == 1
+    assert isinstance(res, SolveResult) and res.method == method
+    assert res.status in (Status.OPTIMAL, Status.FEASIBLE) and res.exit_code == 0
+    assert isinstance(res.termination, Termination)
+    assert res.plan is not None and res.plan.solver == res.solver
+    assert res.solver["status"] == str(res.status) and res.solver["termination"] == str(
+        res.termination
+    )
+    assert res.plan.fleet is not None and res.plan.fleet.count == len(sc.agents)
+    monkeypatch.undo()
+    assert check_plan(sc, res.plan).valid
+    json.loads(res.plan.to_json())  # the record serialises
+
+
+def test_params_are_plain_frozen_dataclasses() -> None:
+    for cls in PARAMS.values():
+        p = cls()
+        assert dataclasses.is_dataclass(p)
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            p.seed = 3  # type: ignore[misc]
+
+
+def test_band_from_the_command_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """``feint plan --method recursive --band W`` (Algorithm 2.2, Fig 2-10) plans and its plan
+    records the band; a negative band is bad input."""
+    out = tmp_path / "p.json"
+    with pytest.raises(SystemExit) as info:
+        main(["plan", "fig-2-13", "--method", "recursive", "--band", "1", "-o", str(out)])
+    assert info.value.code == 0, capsys.readouterr().err
+    assert json.loads(out.read_text())["solver"]["band"] == 1
+    with pytest.raises(SystemExit) as info:
+        main(["plan", "fig-2-13", "--method", "recursive", "--band", "-1"])
+    assert info.value.code == 2 and "--band: must be >= 0" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as info:
+        main(["plan", "fig-2-13", "--band", "1"])
+    assert info.value.code == 2 and "--band: method 'randomized'" in capsys.readouterr().err
