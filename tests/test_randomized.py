@@ -3,9 +3,11 @@ kernel against the pure-Python oracle."""
 
 from __future__ import annotations
 
+import hashlib
 import math
 import random
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
 import pytest
@@ -15,7 +17,7 @@ from feint.check import check_plan, plan_arrays
 from feint.graph import build_graph
 from feint.metrics import correlations
 from feint.scenario import FragmentLengths, load_scenario
-from feint.solvers.randomized import merge_counters, solve_randomized
+from feint.solvers.randomized import STREAM, merge_counters, solve_randomized
 from feint.solvers.randomized_oracle import draw_candidate, lay_out, solve_randomized_oracle
 
 
@@ -183,3 +185,77 @@ def test_time_ordered_and_whole_layouts_agree(agents: int, spacing: float) -> No
     assert runs["time order"] == runs["whole"] == runs["switching"]
     met_end, met_spc = runs["whole"][0][0][:2]
     assert 0 < met_spc < met_end  # the spacing test decided something
+
+
+def _digest(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+# (scenario, agents, overrides, seed, iterations, chunk size) -> (candidates, met_endurance,
+# met_spacing, first_feasible, improvements), best score, digests of the best plan's waypoints
+# and of every chunk's counters and records: what stream 4 draws
+_DRAWS = [
+    (
+        ("urban-sample", 2, {}, 11, 150_000, 20_000),
+        (150_000, 3617, 1642, 122, 7),
+        (0.00911410758195141, "4e2b5b82fe76656a", "b0727ab37987473b"),
+    ),
+    (
+        ("urban-sample", 3, {"spacing": 120.0, "endurance": 6000.0}, 5, 60_000, 20_000),
+        (60_000, 48102, 2559, 8, 5),
+        (0.0071889500364880135, "956e1086e259080e", "f3e3ebceb19e363f"),
+    ),
+    (
+        ("flight-field", 2, {"endurance": 150.0, "lengths": (1, 7)}, 3, 100_000, 25_000),
+        (100_000, 36543, 17772, 3, 10),
+        (0.0006061899640021893, "940752dddb3e5d53", "096d9622a803af36"),
+    ),
+    (
+        ("charles-river", 2, {}, 4, 100_000, 30_000),
+        (100_000, 99678, 44993, 3, 8),
+        (0.0013498034893902418, "1d0da51fdfc078ec", "81e1e7319e9b44fa"),
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    "case, counts, best", _DRAWS, ids=[f"{c[0]}-N{c[1]}" for c, _, _ in _DRAWS]
+)
+def test_a_seed_draws_the_same_candidates(
+    case: tuple[str, int, dict[str, Any], int, int, int],
+    counts: tuple[int, ...],
+    best: tuple[float, str, str],
+) -> None:
+    """What a seed draws is fixed by STREAM: for these seeds and budgets the search returns,
+    bit for bit, stream 4's counters, chunk records and best plan. The cases cover both
+    assignment draws (two and three agents), both step-5 layouts (urban-sample N = 3 stays in
+    time order, the others switch to whole layouts), and seven fragment lengths (the kernel's
+    loop after its four fixed comparisons). A change that makes a seed draw other candidates
+    must raise STREAM and update these values."""
+    name, agents, over, seed, iterations, chunk = case
+    sc = load_scenario(name).with_agent_count(agents)
+    if "spacing" in over:
+        sc = replace(sc, spacing=over["spacing"])
+    if "endurance" in over:
+        sc = replace(sc, agents=tuple(replace(a, endurance=over["endurance"]) for a in sc.agents))
+    if "lengths" in over:
+        wide = FragmentLengths.uniform(*over["lengths"])
+        rz = replace(sc.randomized, reference_fragment_edges=wide, deception_fragment_edges=wide)
+        sc = replace(sc, randomized=rz)
+    res = solve_randomized(sc, seed=seed, iterations=iterations, workers=1, chunk_size=chunk)
+    assert STREAM == 4
+    assert res.plan is not None
+    c = res.counters
+    keys = ("candidates", "met_endurance", "met_spacing", "first_feasible", "improvements")
+    assert tuple(c[k] for k in keys) == counts
+    waypoints = "".join(
+        ap.name + "".join(f"{w.node}|{w.arrive!r}|{w.depart!r};" for w in ap.waypoints)
+        for ap in res.plan.agents
+    )
+    chunks = repr(
+        [
+            (s.chunk, s.candidates, s.met_endurance, s.met_spacing, s.first_feasible, s.records)
+            for s in res.chunks
+        ]
+    )
+    assert (c["correlation"], _digest(waypoints), _digest(chunks)) == best
