@@ -13,13 +13,11 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from feint._kernels.kernels import EPS_S, spacing_conflicts
+from feint._kernels.kernels import spacing_conflicts
 from feint.graph import EnvironmentGraph, build_graph
 from feint.plan import Plan
 from feint.scenario import Scenario
-
-#: Waypoint coordinates may differ from their node's by this much (metres, JSON round-off).
-POSITION_TOL_M = 1e-3
+from feint.tolerances import EPS_S, POSITION_TOL_M
 
 
 @dataclass(frozen=True)

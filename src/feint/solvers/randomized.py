@@ -15,6 +15,7 @@ order), and ``correlation`` ρ_ST (1.0 with no feasible plan, as in §4.1).
 
 from __future__ import annotations
 
+import itertools
 import logging
 import math
 import os
@@ -27,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from feint._kernels.kernels import run_chunk
+from feint._kernels.kernels import Problem, build_problem, run_chunk
 from feint.check import finalize_plan
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
@@ -52,37 +53,24 @@ _RECORDS = 1024
 
 @dataclass(frozen=True, eq=False)
 class RandomizedProblem:
-    """Scenario and Algorithm 3.1 parameters on plain arrays, built once per search."""
+    """A scenario and its Algorithm 3.1 parameters on plain arrays, built once per search.
+
+    The kernel works on the *local* nodes only — the routes', the areas of interest, the source
+    and the target, the only nodes a candidate visits — so its arrays grow with the routes, not
+    with the graph; ``nodes[k]`` is the graph index of local node ``k``.
+    """
 
     graph: EnvironmentGraph
-    dist: np.ndarray
-    xy: np.ndarray
-    route_nodes: np.ndarray
-    route_off: np.ndarray
-    route_cum: np.ndarray
-    has_reference: bool
-    ref_vals: np.ndarray
-    ref_cdf: np.ndarray
-    dec_vals: np.ndarray
-    dec_cdf: np.ndarray
-    p_n: float
-    aoi_nodes: np.ndarray
-    aoi_loiter: np.ndarray
-    speed: np.ndarray
-    endurance: np.ndarray
-    source: int
-    target: int
-    spacing: float
-    exempt: np.ndarray
-    route_pos: np.ndarray
-    route_s: np.ndarray
-    route_len: np.ndarray
+    nodes: np.ndarray
+    arrays: Problem
+
+    @property
+    def n_agents(self) -> int:
+        return int(self.arrays.speed.shape[0])
 
     @property
     def max_waypoints(self) -> int:
-        n_routes = self.route_off.shape[0] - 1
-        max_elems = self.route_nodes.shape[0] - n_routes + self.aoi_nodes.shape[0] + 1
-        return int(self.route_nodes.shape[0] + 2 * max_elems + 2 * self.speed.shape[0] + 2)
+        return self.arrays.max_wp * self.n_agents
 
 
 def _cdf(dist: FragmentLengths) -> tuple[np.ndarray, np.ndarray]:
@@ -95,49 +83,47 @@ def _cdf(dist: FragmentLengths) -> tuple[np.ndarray, np.ndarray]:
 def randomized_problem(
     scenario: Scenario, graph: EnvironmentGraph | None = None
 ) -> RandomizedProblem:
-    """Lay a scenario out on arrays for the kernel."""
+    """Lay a scenario out on arrays for the kernel, over its local nodes."""
     g = graph if graph is not None else build_graph(scenario)
-    routes = [r for _, r in scenario.routes()]
-    nodes: list[int] = []
+    routes = [[g.index[nid] for nid in r] for _, r in scenario.routes()]
+    areas = [i for i, _ in g.areas]
+    nodes = np.unique(np.array([*itertools.chain(*routes), *areas, g.source, g.target], np.int64))
+    local = {int(v): k for k, v in enumerate(nodes)}
+    # the same formula as build_graph's, so that the distances (and the draws) are bit-identical
+    xy = np.ascontiguousarray(g.xy[nodes])
+    dist = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2))
+    route_nodes: list[int] = []
     cum: list[float] = []
     off = [0]
     for route in routes:
         acc = 0.0
-        for p, nid in enumerate(route):
+        for p, v in enumerate(route):
             if p:
-                acc += g.dist(route[p - 1], nid)
-            nodes.append(g.index[nid])
+                acc += float(dist[local[route[p - 1]], local[v]])
+            route_nodes.append(local[v])
             cum.append(acc)
-        off.append(len(nodes))
+        off.append(len(route_nodes))
     rz = scenario.randomized
-    ref_vals, ref_cdf = _cdf(rz.reference_fragment_edges)
-    dec_vals, dec_cdf = _cdf(rz.deception_fragment_edges)
-    pos, s, length, _ = g.route_arrays()
-    return RandomizedProblem(
-        graph=g,
-        dist=np.ascontiguousarray(g.distance),
-        xy=np.ascontiguousarray(g.xy),
-        route_nodes=np.array(nodes, dtype=np.int64),
+    arrays = build_problem(
+        dist=dist,
+        xy=xy,
+        route_nodes=np.array(route_nodes, dtype=np.int64),
         route_off=np.array(off, dtype=np.int64),
         route_cum=np.array(cum, dtype=np.float64),
         has_reference=bool(scenario.reference_route),
-        ref_vals=ref_vals,
-        ref_cdf=ref_cdf,
-        dec_vals=dec_vals,
-        dec_cdf=dec_cdf,
+        reference_lengths=_cdf(rz.reference_fragment_edges),
+        deception_lengths=_cdf(rz.deception_fragment_edges),
         p_n=rz.deception_probability,
-        aoi_nodes=np.array([i for i, _ in g.areas], dtype=np.int64),
+        aoi_nodes=np.array([local[i] for i in areas], dtype=np.int64),
         aoi_loiter=np.array([t for _, t in g.areas], dtype=np.float64),
         speed=np.array([a.speed for a in scenario.agents], dtype=np.float64),
         endurance=np.array([a.endurance for a in scenario.agents], dtype=np.float64),
-        source=g.source,
-        target=g.target,
+        source=local[g.source],
+        target=local[g.target],
         spacing=scenario.spacing,
         exempt=g.exempt_points(),
-        route_pos=pos,
-        route_s=s,
-        route_len=length,
     )
+    return RandomizedProblem(graph=g, nodes=nodes, arrays=arrays)
 
 
 def chunk_seed(seed: int, chunk: int) -> int:
@@ -148,6 +134,9 @@ def chunk_seed(seed: int, chunk: int) -> int:
 
 @dataclass
 class _Best:
+    """A worker's best candidate so far: score, chunk, and its waypoints (graph node
+    indices, times) and agents' starts."""
+
     score: float = math.inf
     chunk: int = -1
     node: np.ndarray | None = None
@@ -176,33 +165,12 @@ def _run_one(
     node = np.zeros(cap, np.int64)
     arrive = np.zeros(cap)
     depart = np.zeros(cap)
-    start = np.zeros(prob.speed.shape[0] + 1, np.int64)
+    start = np.zeros(prob.n_agents + 1, np.int64)
     records = np.zeros(_RECORDS)
     n, met_end, met_spc, first, n_rec, score, m = run_chunk(
         chunk_seed(seed, chunk),
         iterations,
-        prob.dist,
-        prob.xy,
-        prob.route_nodes,
-        prob.route_off,
-        prob.route_cum,
-        prob.ref_vals,
-        prob.ref_cdf,
-        prob.dec_vals,
-        prob.dec_cdf,
-        prob.p_n,
-        prob.aoi_nodes,
-        prob.aoi_loiter,
-        prob.speed,
-        prob.endurance,
-        prob.source,
-        prob.target,
-        prob.spacing,
-        prob.exempt,
-        prob.route_pos,
-        prob.route_s,
-        prob.route_len,
-        prob.has_reference,
+        prob.arrays,
         best.score,
         best.met_endurance,
         best.met_spacing,
@@ -216,7 +184,9 @@ def _run_one(
     best.met_spacing += met_spc
     if m > 0 and score < best.score:
         best.score, best.chunk = score, chunk
-        best.node, best.arrive, best.depart, best.start = node[:m], arrive[:m], depart[:m], start
+        # the kernel numbers nodes locally; the plan is built on the graph's indices
+        best.node = prob.nodes[node[:m]]
+        best.arrive, best.depart, best.start = arrive[:m], depart[:m], start
     return ChunkStats(
         chunk, n, met_end, met_spc, first, tuple(records[: min(n_rec, _RECORDS)].tolist())
     )
@@ -378,6 +348,7 @@ def merge_counters(stats: list[ChunkStats], chunk_size: int) -> dict[str, Any]:
 
 
 def _plan_from_arrays(scenario: Scenario, g: EnvironmentGraph, b: _Best, seed: int) -> Plan:
+    """The plan of a worker's best candidate (``b.node``: graph node indices)."""
     assert b.node is not None and b.arrive is not None and b.depart is not None
     assert b.start is not None
     agents = []

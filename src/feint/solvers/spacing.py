@@ -16,11 +16,12 @@ from typing import Any
 from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
 from pyomo.contrib.solver.solvers.highs import Highs
 
-from feint._kernels.kernels import EPS_S, shared_offsets
+from feint._kernels.kernels import shared_offsets
 from feint.check import plan_arrays
 from feint.graph import EnvironmentGraph
 from feint.models.spacing import Conflict, add_conflict, build_spacing_model, spacing_horizon
 from feint.plan import Plan, shift_agent
+from feint.tolerances import EPS_S
 
 #: Seconds for Model 2.3 when the caller gives no time limit.
 SPACING_TIME_LIMIT = 30.0
