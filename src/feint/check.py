@@ -11,14 +11,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from feint._kernels.kernels import EPS_S, spacing_conflicts
+from feint._kernels.kernels import spacing_conflicts
 from feint.arrays import plan_arrays
 from feint.graph import EnvironmentGraph, build_graph
 from feint.plan import Plan
 from feint.scenario import Scenario
-
-#: Waypoint coordinates may differ from their node's by this much (metres, JSON round-off).
-POSITION_TOL_M = 1e-3
+from feint.tolerances import EPS_S, POSITION_TOL_M
 
 
 @dataclass(frozen=True)

@@ -61,13 +61,14 @@ class Termination(enum.StrEnum):
 
 
 class Stats:
-    """Base of the per-method records: serialised field by field, ``None`` fields left out."""
+    """Base of the per-method records: serialised field by field, ``None`` fields and fields
+    marked ``metadata={"serialize": False}`` left out."""
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {}
         for f in dataclasses.fields(self):  # type: ignore[arg-type]
             value = getattr(self, f.name)
-            if value is None:
+            if value is None or f.metadata.get("serialize", True) is False:
                 continue
             out[f.metadata.get("key", f.name)] = (
                 value.to_dict() if isinstance(value, Stats) else value

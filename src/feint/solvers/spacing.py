@@ -13,10 +13,11 @@ import time
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
-from feint._kernels.kernels import EPS_S, shared_offsets
+from feint._kernels.kernels import shared_offsets
 from feint.arrays import plan_arrays
 from feint.graph import EnvironmentGraph
 from feint.plan import Plan, shift_agent
+from feint.tolerances import EPS_S
 
 if TYPE_CHECKING:
     from feint.models.spacing import Conflict
