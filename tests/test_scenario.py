@@ -192,14 +192,32 @@ def alias_bomb(levels: int = 9) -> str:
 
 
 def test_alias_bomb_is_refused_before_it_is_built(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The first anchor stops the loader while it composes the document: nothing is built
-    from it (building would fail the test), and the error names the anchor's place."""
+    """The first anchor stops the reader at its event: no later event is read (reading one
+    would fail the test), and the error names the anchor's place."""
     from feint import _io
 
-    def never(*args: object) -> None:
-        raise AssertionError("the loader built a document with aliases")
+    make_parser = _io._new_parser
 
-    monkeypatch.setattr(_io._StrictLoader, "construct_document", never)
+    def parser_stopping_after_first_anchor(text: str) -> object:
+        parser = make_parser(text)
+        get_event = parser.get_event
+        anchors = []
+
+        class Watched:
+            def get_event(self) -> object:
+                if anchors:
+                    raise AssertionError("the reader read past the first anchor")
+                event = get_event()
+                if getattr(event, "anchor", None) is not None:
+                    anchors.append(event)
+                return event
+
+            def dispose(self) -> None:
+                parser.dispose()
+
+        return Watched()
+
+    monkeypatch.setattr(_io, "_new_parser", parser_stopping_after_first_anchor)
     with pytest.raises(FeintError) as info:
         parse_scenario(alias_bomb())
     assert str(info.value) == (
@@ -216,6 +234,9 @@ def test_alias_bomb_is_refused_before_it_is_built(monkeypatch: pytest.MonkeyPatc
         ("[a, b]: 1\n", "scenario: YAML syntax error at line 1, column 1: found an unhashable key"),
         ("a: b\0\n", "scenario: YAML error: unacceptable character #x0000"),
         ("agents: {count: 1, count: 2}\n", "count: duplicate key at line 1, column 20"),
+        ("a: 1\n<<: {b: 2}\n", "scenario: YAML merge keys (<<) are not allowed (line 2, column 1)"),
+        ("a: [1]\n---\nb: 2\n", "scenario: YAML syntax error at line 2, column 1: but found"),
+        ("a: !!bogus 1\n", "scenario: YAML syntax error at line 1, column 4: could not determine"),
     ],
 )
 def test_strict_yaml(text: str, message: str) -> None:
@@ -235,3 +256,83 @@ def test_bundled_listing_reads_strictly(tmp_path: Path, monkeypatch: pytest.Monk
     monkeypatch.setattr(feint.scenario, "bundled_dir", lambda: tmp_path)
     with pytest.raises(FeintError, match=r"^aliased\.yaml: YAML aliases and anchors"):
         bundled_scenarios()
+
+
+SCALAR_DOCUMENTS = [
+    # ints in every YAML 1.1 form, floats, .inf and .nan
+    "ints: [0, 7, -12, +3, 012, 0o17, 0x1f, 0b101, 1_000, '190:20:30', 190:20:30, -0, 00]\n"
+    "floats: [1.5, -0.0, 1., .5, 6.8523015e+5, 685.230_15e+03, 190:20:30.15, 1e3]\n"
+    "special: [.inf, -.inf, +.Inf, .NaN, .nan]\n",
+    # bools, nulls, timestamps, explicit tags
+    "bools: [yes, no, on, off, true, false, True, NO, y, n]\n"
+    "nulls: [~, null, Null, '', \"null\"]\n"
+    "empty:\n"
+    "also: {a: , b}\n"
+    "dates: [2001-12-14, 2001-12-14t21:59:43.10-05:00, 2001-12-14 21:59:43.10 +5, 2002-12-14]\n"
+    "tagged: [!!str 5, !!int '7', !!float '1', !!bool yes, ! 5, !!null '', !!binary aGk=]\n"
+    "sets: !!set {x, y}\n"
+    "pairs: !!omap [a: 1, b: 2]\n",
+    # strings: quoted, escaped, multi-line, folded, literal
+    "single: 'it''s'\ndouble: \"tab\\there \\u00e9\"\n"
+    "plain: a plain\n  string over lines\n"
+    "literal: |\n  line one\n  line two\n"
+    "folded: >-\n  folded\n  text\n"
+    "keep: |+\n  kept\n\n"
+    "colon: 'a: b'\nhash: a#b\n1: int key\n2.5: float key\n? yes\n: bool key\n=: eq\n",
+    # nested flow and block collections
+    "a:\n  - [1, [2, {b: [3, {c: d}]}]]\n  - {e: [f, g], h: {i: j}}\n  -\n    - k\n"
+    "    - l: m\n      n: [o]\n  - []\n  - {}\n",
+    "- top\n- level\n- [list]\n",
+    "just a scalar\n",
+    "",
+]
+
+
+def same_data(a: object, b: object) -> bool:
+    """Equal as YAML data, nan equal to nan and a float never equal to an int or a bool."""
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a):
+        return math.isnan(b)
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, dict):
+        assert isinstance(b, dict)
+        return list(a) == list(b) and all(same_data(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        assert isinstance(b, list)
+        return len(a) == len(b) and all(same_data(x, y) for x, y in zip(a, b, strict=True))
+    return a == b
+
+
+def safe_loadable(path: Path) -> bool:
+    import yaml
+
+    try:
+        yaml.safe_load(path.read_text(encoding="utf-8"))
+    except yaml.YAMLError:
+        return False
+    return True
+
+
+@pytest.mark.parametrize("parser", ["libyaml", "python"])
+def test_reader_gives_what_safe_load_gives(parser: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """On every bundled scenario, every malformed file that SafeLoader parses, and documents
+    with every kind of scalar and collection, the strict reader (on libyaml's events and on
+    the pure-Python parser's) gives exactly the data of ``yaml.safe_load``."""
+    import yaml
+
+    from feint import _io
+
+    if parser == "python":
+        monkeypatch.setattr(_io, "_new_parser", _io._PythonParser)
+    elif not yaml.__with_libyaml__:
+        pytest.skip("PyYAML without libyaml")
+    files = sorted(bundled_dir().glob("*.yaml")) + [p for p in MALFORMED if safe_loadable(p)]
+    texts = [p.read_text(encoding="utf-8") for p in files] + SCALAR_DOCUMENTS
+    assert len(files) > 40
+    for text in texts:
+        try:
+            got = _io.load_yaml(text, where="t")
+        except FeintError as exc:
+            assert "duplicate key" in str(exc) or "aliases" in str(exc), exc
+            continue
+        assert same_data(got, yaml.safe_load(text)), text
