@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import pytest
 
 from feint.plan import AgentPath, Plan, Waypoint
-from feint.scenario import Scenario, parse_scenario
+from feint.scenario import Scenario, load_scenario, parse_scenario
 
 # A plus-shaped street cross: W(-100,0) - C(0,0) - E(100,0) and S(0,-100) - C - N(0,100),
 # launch/recovery site H at (-100, -100). Unit speed 10 m/s: every arm takes 10 s.
@@ -38,9 +38,20 @@ spacing: 30
 """
 
 
+def cross_scenario() -> Scenario:
+    """The cross as a plain call, for tests that change it or pick scenarios by name; test
+    modules import it as ``cross``, next to the ``cross`` fixture."""
+    return parse_scenario(CROSS_YAML)
+
+
 @pytest.fixture
 def cross() -> Scenario:
-    return parse_scenario(CROSS_YAML)
+    return cross_scenario()
+
+
+def load(name: str) -> Scenario:
+    """A shipped scenario by name, or the cross above for ``"cross"``."""
+    return cross_scenario() if name == "cross" else load_scenario(name)
 
 
 def make_plan(

@@ -1,0 +1,19 @@
+"""The CP-SAT driver (`solve_cpsat`) on an instance too large for the quick tier."""
+
+from __future__ import annotations
+
+import pytest
+
+from feint.scenario import load_scenario
+from feint.solvers.exact.cpsat import solve_cpsat
+from feint.solvers.exact.milp import solve_milp
+
+
+@pytest.mark.slow
+def test_cpsat_proves_charles_river_time() -> None:
+    """CP-SAT proves the same Problem 1 optimum as the MILP on charles-river (about a minute)."""
+    sc = load_scenario("charles-river")
+    cp = solve_cpsat(sc, objective="time", time_limit=300)
+    milp = solve_milp(sc, objective="time", time_limit=300)
+    assert cp.status == milp.status == "optimal"
+    assert cp.solver["objective"] == pytest.approx(milp.solver["objective"], abs=0.05)

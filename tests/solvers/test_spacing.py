@@ -1,0 +1,70 @@
+"""Model 2.3, the launch delays that keep the spacing (thesis §2.4.3, `space_plan`)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import pytest
+
+from feint.check import check_plan
+from feint.graph import build_graph
+from feint.scenario import Scenario
+from feint.solvers.spacing import space_plan
+from tests.conftest import make_plan
+
+
+def test_spacing_model_delays_only_as_needed(cross: Scenario) -> None:
+    """Model 2.3 on three shared points: C (uav1 at 20 s, uav2 at 25 s), (0, -50) where uav1's
+    E->H leg crosses S-C (41.18 s vs 20 s) and (-50, 0) where uav2's N->H leg crosses W-C
+    (15 s vs 66.18 s). With delta = d1 - d2, ΔT = 30 needs |delta + D| >= 30 for D in
+    {-5, 21.18, -51.18}: no delta >= 0 works below 81.18, and delta = -51.18 (uav2 launched
+    51.18 s later) is the smallest, binding at (0, -50)."""
+    p = make_plan(
+        cross,
+        [
+            [("H", 0, 0), ("W", 10, 10), ("C", 20, 20), ("E", 30, 30), ("H", 52.36, 52.36)],
+            [("H", 0, 0), ("S", 15, 15), ("C", 25, 25), ("N", 35, 55), ("H", 77.36, 77.36)],
+        ],
+        feasible=False,
+    )
+    g = build_graph(cross)
+    spaced = space_plan(p, g, cross.spacing)
+    assert spaced.delays[0] == 0.0
+    assert spaced.delays[1] == pytest.approx(30 + 30 + math.hypot(100, 50) / 10 - 20, abs=1e-3)
+    report = check_plan(cross, replace(spaced.plan, feasible=True))
+    assert not [v for v in report.violations if v.kind == "spacing"]
+    assert report.spacing_margin >= cross.spacing - 1e-6
+
+
+def test_spacing_without_delays_in_time_launches_one_after_another(
+    cross: Scenario, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """When HiGHS returns no delays within the budget, the agents launch in turn, each
+    ΔT after the previous one lands: status ``sequential``, and the plan keeps the spacing."""
+    from types import SimpleNamespace
+
+    import pyomo.contrib.solver.solvers.highs as highs_mod
+    from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
+
+    class OutOfTime:
+        def solve(self, *args: object, **kw: object) -> SimpleNamespace:
+            return SimpleNamespace(
+                termination_condition=TerminationCondition.maxTimeLimit,
+                solution_status=SolutionStatus.noSolution,
+            )
+
+    monkeypatch.setattr(highs_mod, "Highs", OutOfTime)  # imported by space_plan
+    p = make_plan(
+        cross,
+        [
+            [("H", 0, 0), ("W", 10, 10), ("C", 20, 20), ("E", 30, 30), ("H", 52.36, 52.36)],
+            [("H", 0, 0), ("S", 15, 15), ("C", 25, 25), ("N", 35, 55), ("H", 77.36, 77.36)],
+        ],
+        feasible=False,
+    )
+    spaced = space_plan(p, build_graph(cross), cross.spacing, time_limit=0.5)
+    assert spaced.info["status"] == "sequential"
+    assert spaced.delays == pytest.approx((0.0, 52.36 + cross.spacing), abs=1e-3)
+    report = check_plan(cross, replace(spaced.plan, feasible=True))
+    assert not [v for v in report.violations if v.kind == "spacing"]
