@@ -25,7 +25,9 @@ def test_warm_start_plan_stands_in_when_the_solver_has_none(
     monkeypatch.setattr(
         milp_mod, "mip_cut_rounds", lambda *a, **kw: (Termination.TIME_LIMIT, None, None, None)
     )
-    res = solve_milp(cross, objective="time", warm_start=True, time_limit=30)
+    # no time limit: the root LP loop runs to its end whatever the machine's speed (a cold
+    # numba cache compiling the warm start's kernel could otherwise use up its share)
+    res = solve_milp(cross, objective="time", warm_start=True)
     assert res.status == "feasible" and res.solver["incumbent"] == "warm_start"
     assert res.plan is not None and check_plan(cross, res.plan).valid
     value = max(ap.airborne for ap in res.plan.agents)
