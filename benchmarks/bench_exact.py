@@ -23,7 +23,9 @@ from pathlib import Path
 from typing import Any
 
 from feint.scenario import load_scenario
-from feint.solvers.exact import ExactResult, solve_cpsat, solve_milp
+from feint.result import SolveResult
+from feint.solvers.exact.cpsat import solve_cpsat
+from feint.solvers.exact.milp import solve_milp
 
 OUT = Path(__file__).parent / "results" / "exact.json"
 
@@ -31,7 +33,7 @@ OUT = Path(__file__).parent / "results" / "exact.json"
 def run(backend: str, scenario: str, n: int, objective: str, limit: float) -> dict[str, Any]:
     sc = load_scenario(scenario).with_agent_count(n)
     t0 = time.perf_counter()
-    res: ExactResult
+    res: SolveResult
     base, *extras = backend.split("+")
     warm = "warm" in extras
     if base == "cpsat":
@@ -52,7 +54,7 @@ def run(backend: str, scenario: str, n: int, objective: str, limit: float) -> di
         "agents": n,
         "objective": objective,
         "backend": backend,
-        "status": res.status,
+        "status": str(res.status),
         "value": s.get("objective"),
         "bound": s.get("bound"),
         "gap": s.get("gap"),

@@ -28,7 +28,7 @@ import highspy
 import numpy as np
 
 from feint.scenario import load_scenario
-from feint.solvers.exact import solve_milp
+from feint.solvers.exact.milp import solve_milp
 
 OUT = Path(__file__).parent / "results" / "exact-floor.json"
 SETTINGS = (
@@ -120,7 +120,7 @@ def main() -> None:
         keep(
             {
                 "setting": "feint plan (lazy rounds)",
-                "status": res.status,
+                "status": str(res.status),
                 "objective": s.get("objective"),
                 "bound": s.get("bound"),
                 "nodes": None,
