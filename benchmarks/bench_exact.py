@@ -22,8 +22,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from feint.scenario import load_scenario
 from feint.result import SolveResult
+from feint.scenario import load_scenario
 from feint.solvers.exact.cpsat import solve_cpsat
 from feint.solvers.exact.milp import solve_milp
 

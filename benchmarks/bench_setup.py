@@ -42,7 +42,9 @@ def write_city(path: Path, rows: int, cols: int) -> None:
         "nodes:",
     ]
     lines += [
-        f"  n{r}_{c}: [{c * SPACING_M:g}, {r * SPACING_M:g}]" for r in range(rows) for c in range(cols)
+        f"  n{r}_{c}: [{c * SPACING_M:g}, {r * SPACING_M:g}]"
+        for r in range(rows)
+        for c in range(cols)
     ]
     lines.append("streets:")
     for r in range(rows):
@@ -149,7 +151,10 @@ def main() -> None:
         f"{rows['setup']['peak_mb']:.0f} |"
     )
     p = rows["plan"]
-    print(f"| feint plan --time-limit 3 (exit {p['exit']}) | {p['plan_s']:.2f} | {p['peak_mb']:.0f} |")
+    print(
+        f"| feint plan --time-limit 3 (exit {p['exit']}) | {p['plan_s']:.2f} | "
+        f"{p['peak_mb']:.0f} |"
+    )
 
 
 if __name__ == "__main__":
