@@ -110,7 +110,7 @@ def _method_options(command: Callable[..., Any]) -> Callable[..., Any]:
     """The options of every method's params class (:mod:`feint.params`), each once, with the
     methods that take it in its help."""
     for name, (f, users) in reversed(cli_fields().items()):
-        default = "" if f.default in (None, False) else f" [default: {f.default}]"
+        default = "" if f.default is None or f.default is False else f" [default: {f.default}]"
         help_text = f"{f.metadata['help']}{default} ({', '.join(users)})"
         command = click.option(flag_of(name), name, help=help_text, **_click_type(f))(command)
     return command

@@ -41,8 +41,12 @@ def _seed() -> Any:
     return option(0, "Master seed; the same seed gives the same plan.")
 
 
-def _time_limit(what: str) -> Any:
-    return option(None, f"Seconds for the whole run ({what}).")
+def _time_limit() -> Any:
+    return option(
+        None,
+        "Seconds for the whole run (randomized: T_c, the search; milp, cpsat: the routing 90 %, "
+        "the spacing step the rest; recursive, exhaustive: the spacing step).",
+    )
 
 
 def _workers(what: str) -> Any:
@@ -106,7 +110,7 @@ class RandomizedSearchParams(Params):
     parameters (P_r, P_d, p_n) are the scenario's ``randomized`` block."""
 
     seed: int = _seed()
-    time_limit: float | None = _time_limit("randomized: T_c, seconds of search")
+    time_limit: float | None = _time_limit()
     iterations: int | None = option(
         None, "Candidates to draw (randomized); the plan is then the same on any --workers."
     )
@@ -127,7 +131,7 @@ class MilpParams(Params):
     """Models 2.2 + 2.3 with Pyomo and HiGHS (thesis §2.4)."""
 
     objective: Objective = _objective()
-    time_limit: float | None = _time_limit("routing 90 %, spacing the rest")
+    time_limit: float | None = _time_limit()
     gap: float = _gap()
     subtours: Subtours = option(
         "cuts",
@@ -151,7 +155,7 @@ class CpsatParams(Params):
     """Problems 1 and 2 with OR-Tools CP-SAT, then Model 2.3."""
 
     objective: Objective = _objective()
-    time_limit: float | None = _time_limit("routing 90 %, spacing the rest")
+    time_limit: float | None = _time_limit()
     gap: float = _gap()
     warm_start: bool = _warm_start()
     write_model: str | None = _write_model("milp: .mps or .lp with its cuts; cpsat: .pb or .pbtxt")
@@ -175,7 +179,7 @@ class RecursiveParams(Params):
         0, "Recursive method, band: stages either side an agent may reach (Fig 2-10)."
     )
     objective: Objective = _objective()
-    time_limit: float | None = _time_limit("the spacing step")
+    time_limit: float | None = _time_limit()
 
     def __post_init__(self) -> None:
         if isinstance(self.band, bool) or self.band < 0:
@@ -188,7 +192,7 @@ class ExhaustiveParams(Params):
     """Enumeration of every staged walk set of a tiny instance."""
 
     objective: Objective = _objective()
-    time_limit: float | None = _time_limit("the spacing step")
+    time_limit: float | None = _time_limit()
 
     def __post_init__(self) -> None:
         self._check_common()
