@@ -29,7 +29,7 @@ from feint.methods import METHODS, get_method, methods
 from feint.methods import plan as run_plan
 from feint.params import cli_fields, flag_of
 from feint.plan import read_plan, write_plan
-from feint.result import SolveResult, Status
+from feint.result import SolveResult
 from feint.scenario import Scenario, bundled_scenarios, load_scenario
 from feint.solvers.randomized import RandomizedStats
 
@@ -172,10 +172,10 @@ def plan_cmd(
     _summary(sc, result)
     if options.get("write_model"):
         _err.print(f"  model written to {options['write_model']}")
-    if result.status is Status.INFEASIBLE:
+    if result.exit_code == EXIT_INFEASIBLE:
         _err.print("[red]proven infeasible[/]: no plan written")
         sys.exit(EXIT_INFEASIBLE)
-    if result.plan is None or not result.plan.feasible:
+    if result.plan is None or result.exit_code != EXIT_OK:
         _err.print("[yellow]no feasible plan found within the budget[/]: no plan written")
         sys.exit(EXIT_NOT_FOUND)
     if output:

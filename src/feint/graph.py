@@ -220,7 +220,8 @@ class EnvironmentGraph:
             groups[int(k)].append(self.ids[i])
         return tuple(tuple(g) for g in groups)
 
-    def route_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
+    @cached_property
+    def _route_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
         """Routes of docs/formats.md §3 as arrays for the eq. 3.1 kernel
         (:func:`feint._kernels.kernels.route_correlations`).
 
@@ -241,6 +242,11 @@ class EnvironmentGraph:
                 s[k, p] = acc
             length[k] = acc
         return pos, s, length, [name for name, _ in routes]
+
+    def route_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
+        """Routes of docs/formats.md §3 as arrays for the eq. 3.1 kernel, built once per
+        graph: ``(route_pos, route_s, route_len, names)`` (read-only: shared by every call)."""
+        return self._route_arrays
 
     def exempt_points(self) -> np.ndarray:
         """Source and target coordinates: the launch and recovery site of docs/formats.md §2."""

@@ -21,6 +21,7 @@ from feint.graph import EnvironmentGraph, build_graph
 from feint.params import PARAMS, Params
 from feint.result import SolveResult
 from feint.scenario import Scenario
+from feint.solvers.exact.model_files import CPSAT_FORMATS, MILP_FORMATS
 
 SolveFn = Callable[[Scenario, Any, EnvironmentGraph], SolveResult]
 
@@ -56,11 +57,6 @@ class Method:
         fn: SolveFn = getattr(importlib.import_module(module), func)
         return fn
 
-
-#: the model files ``--write-model`` writes: MPS or CPLEX LP for the MILP, CP-SAT's protocol
-#: buffer (binary, or text for ``.pbtxt``)
-MILP_FORMATS = (".mps", ".lp")
-CPSAT_FORMATS = (".pb", ".pbtxt")
 
 METHODS: dict[str, Method] = {
     m.name: m
@@ -164,17 +160,3 @@ def solve(
         raise FeintError("params", f"method {method!r} takes {m.params.__name__}")
     g = graph if graph is not None else build_graph(scenario)
     return m.solver()(scenario, params, g)
-
-
-def check_model_file(path: Any, formats: tuple[str, ...], method: str) -> None:
-    """``--write-model``, checked before any solving: a suffix the method writes, an existing
-    folder."""
-    from pathlib import Path
-
-    p = Path(path)
-    if p.suffix.lower() not in formats:
-        raise FeintError(
-            "--write-model", f"{path}: method {method!r} writes {' or '.join(formats)} files"
-        )
-    if not p.parent.is_dir():
-        raise FeintError("--write-model", f"{path}: folder {str(p.parent)!r} does not exist")

@@ -76,7 +76,6 @@ def _write_model(formats: str) -> Any:
 class Params:
     """Shared behaviour of the method parameter classes."""
 
-    #: flags whose values are checked by the shared rules below
     def _check_common(self) -> None:
         time_limit = getattr(self, "time_limit", None)
         if time_limit is not None and not time_limit > 0:

@@ -61,19 +61,27 @@ class Termination(enum.StrEnum):
 
 
 class Stats:
-    """Base of the per-method records: serialised field by field, ``None`` fields and fields
-    marked ``metadata={"serialize": False}`` left out."""
+    """Base of the per-method records: serialised field by field. A ``None`` field is left out
+    unless it is declared with :func:`kept` (a key the plan file always has, null or not);
+    fields marked ``metadata={"serialize": False}`` never go into the plan file."""
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {}
         for f in dataclasses.fields(self):  # type: ignore[arg-type]
             value = getattr(self, f.name)
-            if value is None or f.metadata.get("serialize", True) is False:
+            if f.metadata.get("serialize", True) is False:
+                continue
+            if value is None and not f.metadata.get("keep_none", False):
                 continue
             out[f.metadata.get("key", f.name)] = (
                 value.to_dict() if isinstance(value, Stats) else value
             )
         return out
+
+
+def kept(default: Any = None) -> Any:
+    """A stats field whose key the plan file always has, null when the value is None."""
+    return field(default=default, metadata={"keep_none": True})
 
 
 @dataclass(frozen=True)
@@ -131,11 +139,20 @@ class SolveResult:
             "status": str(self.status),
             "objective": self.objective,
             "bound": self.bound,
+            "gap": self.gap,
+            "wall_s": self.wall_s,
         }
-        head["gap"] = self.gap
-        head["wall_s"] = self.wall_s
         body = self.stats.to_dict() if self.stats is not None else {}
         return head | {k: v for k, v in body.items() if k not in head}
 
+    def with_plan(self, plan: Plan) -> SolveResult:
+        """This result with ``plan`` as its answer (when the status has a plan) or as its
+        draft (otherwise), the plan's ``solver`` block set from the result as it stands: call
+        it last, once the result is final."""
+        planned = dataclasses.replace(plan, solver=self.solver)
+        if self.status.has_plan:
+            return dataclasses.replace(self, plan=planned, draft=None)
+        return dataclasses.replace(self, plan=None, draft=planned)
 
-__all__ = ["SolveResult", "Stats", "Status", "Termination"]
+
+__all__ = ["SolveResult", "Stats", "Status", "Termination", "kept"]

@@ -213,8 +213,8 @@ def _parsed_scenario(ref: str, stamp: int) -> Scenario:
 
 def base_scenario(ref: str) -> Scenario:
     """The sweep's scenario, parsed once per process (and again if its file changes), not
-    once per batch: with batches of 10 short executions, the YAML parse and graph build were
-    most of the ~54 ms per batch the study spent outside its timed solves."""
+    once per batch: with batches of short executions, parsing the YAML for every batch would
+    cost more than the work outside the timed solves."""
     path = Path(ref)
     return _parsed_scenario(ref, path.stat().st_mtime_ns if path.is_file() else 0)
 

@@ -24,7 +24,7 @@ from feint.graph import EnvironmentGraph, build_graph
 from feint.metrics import plan_metrics, route_costs
 from feint.params import Objective
 from feint.plan import Fleet, Plan
-from feint.result import SolveResult, Stats, Status, Termination
+from feint.result import SolveResult, Stats, Status, Termination, kept
 from feint.scenario import Scenario
 from feint.solvers.spacing import space_plan
 
@@ -69,8 +69,8 @@ class SpacedStats(Stats):
     the plan's, the gap asked for, the spacing step's report and the launch delays."""
 
     objective_kind: str | None = None
-    model_objective: float | None = None
-    gap_limit: float | None = None
+    model_objective: float | None = kept()
+    gap_limit: float | None = kept()
     spacing: dict[str, Any] | None = None
     launch_delays: list[float] | None = None
     violations: list[str] | None = None
@@ -150,10 +150,7 @@ def finish(
         stats=stats,
         message="" if status.has_plan else "the plan breaks a rule of docs/formats.md §2",
     )
-    planned = replace(final, solver=result.solver)
-    if status.has_plan:
-        return replace(result, plan=planned)
-    return replace(result, draft=planned)
+    return result.with_plan(final)
 
 
 __all__ = ["SpacedStats", "finalize_plan", "finish", "plan_value"]

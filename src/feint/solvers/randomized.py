@@ -30,7 +30,6 @@ from typing import Any
 import numpy as np
 
 from feint._kernels.kernels import Problem, build_problem, run_chunk
-from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
 from feint.params import RandomizedSearchParams
 from feint.plan import AgentPath, Plan, Waypoint
@@ -40,13 +39,13 @@ from feint.solvers.finish import finalize_plan
 
 log = logging.getLogger(__name__)
 
-#: Candidates per chunk: ~30 ms of work, short enough to honour a time budget.
+#: Candidates per chunk: a short piece of work, so that a time budget is honoured closely.
 CHUNK_SIZE = 1 << 16
 #: Version of the random stream: what a seed draws. Raised whenever a change to the kernel makes
 #: a seed give other candidates (equally distributed, but not the same rows), so that stored
 #: results say which stream drew them (``feint sweep --resume`` refuses to mix streams).
 #: Stream 4 draws the agents' element counts first, then their elements and order as one
-#: shuffle of all elements; it drew ``experiments/results/factor-study``.
+#: shuffle of all elements.
 STREAM = 4
 _RECORDS = 1024
 
@@ -273,18 +272,12 @@ def solve_randomized(
     >>> res.plan.feasible, res.stats.candidates
     (True, 1000)
     """
-    if iterations is not None and time_limit is not None:
-        raise FeintError("--iterations", "give a time limit or an iteration budget, not both")
+    # the same checks as the method's params (one set of rules and messages)
+    RandomizedSearchParams(seed=seed, time_limit=time_limit, iterations=iterations, workers=workers)
     if iterations is None and time_limit is None:
         rz = scenario.randomized
         iterations, time_limit = rz.budget_iterations, rz.budget_seconds
-    if iterations is not None and (isinstance(iterations, bool) or iterations < 1):
-        raise FeintError("--iterations", f"must be >= 1, got {iterations!r}")
-    if time_limit is not None and not time_limit > 0:
-        raise FeintError("--time-limit", f"must be > 0, got {time_limit!r}")
     n_workers = workers if workers is not None else (os.cpu_count() or 1)
-    if n_workers < 1:
-        raise FeintError("--workers", f"must be >= 1, got {n_workers!r}")
     g = graph if graph is not None else build_graph(scenario)
     prob = randomized_problem(scenario, g)
     _warm_up(prob)
@@ -359,8 +352,7 @@ def solve_randomized(
         stats_out.correlation = plan.metrics["correlation"]
         result = replace(
             result, status=Status.FEASIBLE, objective=stats_out.correlation, message=""
-        )
-        result = replace(result, plan=replace(plan, solver=result.solver))
+        ).with_plan(plan)
     log.info("randomized: %s", counters)
     return result
 

@@ -156,5 +156,5 @@ def solve_randomized_oracle(
     if best is None:
         return out
     final, _ = finalize_plan(scenario, best, g)
-    out = replace(out, status=Status.FEASIBLE, objective=best_score)
-    return replace(out, plan=replace(final, solver=out.solver))
+    status = Status.FEASIBLE if final.feasible else Status.NOT_FOUND
+    return replace(out, status=status, objective=best_score).with_plan(final)

@@ -35,6 +35,7 @@ import itertools
 import math
 import time
 from dataclasses import dataclass, replace
+from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
@@ -43,7 +44,7 @@ from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
 from feint.params import ExhaustiveParams, Objective, RecursiveParams
 from feint.result import SolveResult, Status, Termination
-from feint.scenario import Scenario
+from feint.scenario import Agent, Scenario
 from feint.solvers.exact.walks import Routes, routes_to_plan
 from feint.solvers.finish import SpacedStats, finish
 
@@ -63,7 +64,13 @@ class StagedProblem:
     required: tuple[tuple[tuple[int, int], ...], ...]  # per transition d -> d + 1
     area_bit: dict[int, int]
     loiter: dict[int, float]  # airborne loiter: 0 at the source and the target
-    cost: np.ndarray
+    agent: Agent
+
+    @cached_property
+    def cost(self) -> np.ndarray:
+        """Problem 2 costs among the graph's nodes, built on first use: after the state count
+        has been checked, so a scenario too large for the recursion is refused first."""
+        return self.g.cost_among(self.agent, range(self.g.n))
 
     @property
     def full_mask(self) -> int:
@@ -111,7 +118,7 @@ def staged_problem(scenario: Scenario, g: EnvironmentGraph, band: int) -> Staged
         required=tuple(tuple(r) for r in required),
         area_bit={v: q for q, (v, _) in enumerate(g.areas)},
         loiter=g.airborne_loiter,
-        cost=g.cost_among(scenario.agents[0], range(g.n)),
+        agent=scenario.agents[0],
     )
 
 
@@ -480,11 +487,12 @@ def _result(
     stats.plan_objective = res.objective
     res = replace(res, objective=out["value"])
     if not res.status.has_plan:
-        return replace(
+        res = replace(
             res, message="the recursive walks break a rule of docs/formats.md §2 (see feint check)"
         )
-    assert res.plan is not None
-    return replace(res, plan=replace(res.plan, solver=res.solver))
+    planned = res.plan if res.plan is not None else res.draft
+    assert planned is not None
+    return res.with_plan(planned)
 
 
 def solve_recursive(

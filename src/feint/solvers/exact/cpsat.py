@@ -13,13 +13,13 @@ from ortools.sat.python import cp_model
 
 from feint._io import write_atomic
 from feint.graph import EnvironmentGraph, build_graph
-from feint.methods import CPSAT_FORMATS, check_model_file
 from feint.models.cpsat import SCALE, build_cpsat_model
 from feint.models.routing import RoutingData, routing_data
 from feint.params import CpsatParams, Objective
 from feint.result import SolveResult, Status, Termination
 from feint.scenario import Scenario
 from feint.solvers.exact.budget import deadlines, remaining
+from feint.solvers.exact.model_files import CPSAT_FORMATS, check_model_file
 from feint.solvers.exact.walks import Routes, routes_to_plan
 from feint.solvers.exact.warm_start import prefer_warm_start, start_arcs
 from feint.solvers.exact.warm_start import warm_start as randomized_start

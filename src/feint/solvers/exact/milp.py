@@ -36,7 +36,6 @@ from pyomo.contrib.solver.solvers.highs import Highs
 
 from feint._io import write_atomic
 from feint.graph import EnvironmentGraph, build_graph
-from feint.methods import MILP_FORMATS, check_model_file
 from feint.models.routing import (
     RoutingData,
     add_connectivity_cut,
@@ -47,9 +46,10 @@ from feint.models.routing import (
     routing_data,
 )
 from feint.params import MilpParams, Objective, Subtours
-from feint.result import SolveResult, Stats, Status, Termination
+from feint.result import SolveResult, Stats, Status, Termination, kept
 from feint.scenario import Scenario
 from feint.solvers.exact.budget import LP_SHARE, deadlines, remaining
+from feint.solvers.exact.model_files import MILP_FORMATS, check_model_file
 from feint.solvers.exact.separation import (
     Cut,
     seed_component_cuts,
@@ -76,12 +76,12 @@ class CutLoopStats(Stats):
 
 @dataclass
 class SumPhaseStats(Stats):
-    """``--sum-bound``'s aggregate solve."""
+    """``--sum-bound``'s aggregate solve (every key written, null or not)."""
 
-    termination: str | None = None
-    objective: float | None = None
-    bound: float | None = None
-    lp_bound: float | None = None
+    termination: str | None = kept()
+    objective: float | None = kept()
+    bound: float | None = kept()
+    lp_bound: float | None = kept()
     cut_rounds: int = 0
     cuts_added: int = 0
     wall_s: float = 0.0
@@ -461,15 +461,14 @@ def solve_milp(
         # of the routes alone is kept as the draft for inspection (Fig 2-19), not as the answer.
         n_cycles = sum(len(cs) for cs in routes.cycles) if routes is not None else 0
         draft = res.plan if res.plan is not None else res.draft
+        assert draft is not None
         not_found = replace(
             res,
             status=Status.NOT_FOUND,
-            plan=None,
             message=f"the solution holds {n_cycles} subtours (cycles detached from the route, "
             "thesis Fig 2-19): it cannot be flown",
         )
-        assert draft is not None
-        return replace(not_found, draft=replace(draft, solver=not_found.solver))
+        return not_found.with_plan(draft)
     return res
 
 
@@ -516,4 +515,4 @@ def solve_shortest_path_baseline(
         objective=float(res.incumbent_objective),
         wall_s=time.perf_counter() - t0,
     )
-    return replace(out, plan=final) if final.feasible else replace(out, draft=final)
+    return out.with_plan(final)
