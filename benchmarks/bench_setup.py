@@ -11,8 +11,9 @@ routes on military rows either side, two agents — and measures, each in a fres
    its search starts);
 4. ``feint plan FILE --time-limit 3`` end to end (the method gets its 3 s).
 
-It reports wall time and peak resident memory (``ru_maxrss``) per stage; targets: set-up
-(stage 3) under 2 s and 500 MB.
+Stages 1-3 are timed after feint's imports (reported apart: a fixed cost of any command,
+whatever the scenario). It reports wall time and peak resident memory (``ru_maxrss``) per
+stage; targets: set-up (stage 3) under 2 s and 500 MB.
 
 Usage: ``python benchmarks/bench_setup.py [--rows 100 --cols 200]``; writes
 ``benchmarks/results/setup.json`` and prints a Markdown table.
@@ -74,18 +75,19 @@ STAGE = textwrap.dedent(
     """
     import json, resource, sys, time
     t0 = time.perf_counter()
+    from feint.graph import build_graph
     from feint.scenario import load_scenario
+    from feint.solvers.randomized import randomized_problem
+    t1 = time.perf_counter()
     sc = load_scenario(sys.argv[1])
-    out = {"nodes": len(sc.nodes), "load_s": time.perf_counter() - t0}
+    out = {"nodes": len(sc.nodes), "import_s": t1 - t0, "load_s": time.perf_counter() - t1}
     stage = int(sys.argv[2])
     if stage >= 2:
-        from feint.graph import build_graph
         g = build_graph(sc)
-        out["graph_s"] = time.perf_counter() - t0
+        out["graph_s"] = time.perf_counter() - t1
     if stage >= 3:
-        from feint.solvers.randomized import randomized_problem
         randomized_problem(sc, g)
-        out["setup_s"] = time.perf_counter() - t0
+        out["setup_s"] = time.perf_counter() - t1
     out["peak_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(json.dumps(out))
     """
@@ -144,6 +146,7 @@ def main() -> None:
     n = rows["load"]["nodes"]
     print(f"| stage ({n:,} nodes, {rows['file_mb']:.1f} MB of YAML) | wall s | peak MB |")
     print("|---|---|---|")
+    print(f"| imports of feint (any scenario) | {rows['load']['import_s']:.2f} | – |")
     print(f"| load_scenario | {rows['load']['load_s']:.2f} | {rows['load']['peak_mb']:.0f} |")
     print(f"| + build_graph | {rows['graph']['graph_s']:.2f} | {rows['graph']['peak_mb']:.0f} |")
     print(
