@@ -75,21 +75,25 @@ candidate is that of drawing everything up front (which the pure-Python oracle d
 agent, in the thesis's order).
 
 Numba reference-counts every array it passes to a function or takes out of a named tuple,
-inlined or not (an atomic operation each), so the hot loop calls array-taking functions once
-per candidate, not once per draw: the step functions are inlined into :func:`run_chunk`, each
-takes its arrays out of the :class:`Problem` and the chunk's :class:`Workspace` once, on entry,
-and the generator's state travels between them as four scalars. The one array-taking helper
-called once per piece, :func:`_store_piece`, was measured and costs nothing visible.
+inlined or not (an atomic operation each), and cannot always prove those counts redundant. The
+step functions are inlined into :func:`run_chunk` and take their arrays out of the
+:class:`Problem` and the chunk's :class:`Workspace` once per candidate, so :func:`run_chunk`
+hands them *borrowed* copies of both (:func:`_borrowed`: the same arrays with no reference
+held), on which numba's counting is a no-op the compiler removes; the hot loop then counts no
+references at all, as it did when it was one function. Helpers called more often than once per
+candidate take scalars, as :func:`_exempt` does.
 """
 
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple, TypeVar, cast
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 from numba.core.dispatcher import Dispatcher
+from numba.extending import intrinsic
 
 from feint.tolerances import EPS_M, EPS_S
 
@@ -829,10 +833,10 @@ class Problem(NamedTuple):
     Every element a candidate can hold — an area of interest or a fragment — has an id in a
     catalogue fixed per problem: the areas 0..n_aoi-1, then, for each route r, start edge k
     and length index i, the fragment ``cat_base[r] + k * n_len + i`` (cut at the route's end).
-    Element e passes the nodes ``seq[cat_g0[e] .. cat_g1[e]]`` (forward); ``cat_io[2 e + f]``
-    are its entry and exit nodes flown forward (f = 0) or reversed (f = 1), ``cat_len[e]`` its
-    internal length and ``cat_wait[e]`` its loiter. Drawing an element then costs one store,
-    and laying it out needs no branch on its kind.
+    Element e passes the nodes ``seq[cat_g0[e] .. cat_g1[e]]`` (forward); ``cat_io[2 o]`` and
+    ``cat_io[2 o + 1]``, o = 2 e + f, are its entry and exit nodes flown forward (f = 0) or
+    reversed (f = 1), ``cat_len[e]`` its internal length and ``cat_wait[e]`` its loiter.
+    Drawing an element then costs one store, and laying it out needs no branch on its kind.
     """
 
     # the local graph
@@ -859,7 +863,7 @@ class Problem(NamedTuple):
     cat_base: np.ndarray  # (R + 1,)
     cat_g0: np.ndarray
     cat_g1: np.ndarray
-    cat_io: np.ndarray  # (2 n_cat, 2)
+    cat_io: np.ndarray  # (4 n_cat,) flat: a row length the compiler cannot know costs time
     cat_len: np.ndarray
     cat_wait: np.ndarray
     max_wp: int  # waypoints of one agent, at most
@@ -873,7 +877,12 @@ class Problem(NamedTuple):
 
 
 class Workspace(NamedTuple):
-    """The buffers of one :func:`run_chunk` call: one candidate at a time, reused."""
+    """The buffers of one :func:`run_chunk` call: one candidate at a time, reused.
+
+    Allocated inside :func:`run_chunk` (:func:`_workspace` is inlined), where the compiler sees
+    their shapes: a row length it cannot know (``PIECE_COLS`` of the pieces) costs a multiply
+    on every access, measurably in the spacing test.
+    """
 
     perm: np.ndarray  # the elements; agent ag flies perm[a_start[ag]:a_start[ag + 1]]
     e_flip: np.ndarray  # per catalogue element: flown reversed
@@ -940,16 +949,16 @@ def _catalogue(
                 e = cat_base[r] + k * n_len + i
                 cat_g0[e] = route_off[r] + k
                 cat_g1[e] = route_off[r] + min(k + lengths[kind, i], n_edges)
-    cat_io = np.zeros((2 * n_cat, 2), np.int64)
+    cat_io = np.zeros(4 * n_cat, np.int64)
     cat_len = np.zeros(n_cat)
     cat_wait = np.zeros(n_cat)
     for e in range(n_cat):
         g0 = cat_g0[e]
         g1 = cat_g1[e]
-        cat_io[2 * e, 0] = seq[g0]
-        cat_io[2 * e, 1] = seq[g1]
-        cat_io[2 * e + 1, 0] = seq[g1]
-        cat_io[2 * e + 1, 1] = seq[g0]
+        cat_io[4 * e] = seq[g0]
+        cat_io[4 * e + 1] = seq[g1]
+        cat_io[4 * e + 2] = seq[g1]
+        cat_io[4 * e + 3] = seq[g0]
         cat_len[e] = seq_cum[g1] - seq_cum[g0]
         cat_wait[e] = seq_wait[g0]
     return cat_base, cat_g0, cat_g1, cat_io, cat_len, cat_wait
@@ -1077,9 +1086,9 @@ def build_problem(
     )
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _workspace(pb: Problem) -> Workspace:
-    """Buffers for one chunk, sized for the largest candidate of ``pb``."""
+    """Buffers for one chunk, sized for the largest candidate of ``pb`` (:class:`Workspace`)."""
     n_agents = pb.speed.shape[0]
     n_routes = pb.route_len.shape[0]
     max_wp = pb.max_wp
@@ -1109,6 +1118,43 @@ def _workspace(pb: Problem) -> Workspace:
         cnt=np.zeros(n_routes, np.int64),
         rho=np.zeros(n_routes),
     )
+
+
+def _borrowed_typing(typingctx: Any, tup: Any) -> Any:
+    if not isinstance(tup, types.BaseTuple):
+        return None
+    members: Any = tup  # its member types
+    arrays = [i for i, ty in enumerate(members) if isinstance(ty, types.Array)]
+
+    def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
+        out = args[0]
+        for i in arrays:
+            ary = context.make_array(members[i])(context, builder, builder.extract_value(out, i))
+            ary.meminfo = ary.meminfo.type(None)  # the null pointer
+            out = builder.insert_value(out, ary._getvalue(), i)
+        return out
+
+    return tup(tup), codegen
+
+
+def _keep_alive_typing(typingctx: Any, obj: Any) -> Any:
+    def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
+        return context.get_dummy_value()
+
+    return types.none(obj), codegen
+
+
+_T = TypeVar("_T")
+
+#: ``_borrowed(tup)``: ``tup`` (a tuple) with each of its arrays replaced by the same array
+#: holding no reference (a null meminfo), for code that would otherwise count references on
+#: every use. Valid only while the arrays it borrows from live: :func:`run_chunk` borrows from
+#: its argument (which its caller holds) and from its workspace (kept to the end by
+#: :func:`_keep_alive`).
+_borrowed = cast(Callable[[_T], _T], intrinsic(_borrowed_typing))
+#: ``_keep_alive(obj)``: a use of ``obj`` that does nothing: numba releases a value after its
+#: last use, and the arrays of a :func:`_borrowed` copy must outlive the copy.
+_keep_alive = cast(Callable[[object], None], intrinsic(_keep_alive_typing))
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -1239,8 +1285,8 @@ def order_within_endurance(pb: Problem, ws: Workspace, n_el: int, rng: Rng) -> t
             f = np.int64((x_ >> _U64(31)) & _U64(1))
             e_flip[e] = f == 1
             o = 2 * e + f
-            d_acc += dist[pos, cat_io[o, 0]] + cat_len[e] + cat_wait[e] * sp
-            pos = cat_io[o, 1]
+            d_acc += dist[pos, cat_io[2 * o]] + cat_len[e] + cat_wait[e] * sp
+            pos = cat_io[2 * o + 1]
             if d_acc > limit:
                 break
         # stricter than the checker by its 1e-6 s slack
@@ -1543,7 +1589,10 @@ def run_chunk(
     """
     st = seed_state(seed)
     rng = (st[0], st[1], st[2], st[3])
-    ws = _workspace(pb)
+    buffers = _workspace(pb)
+    # borrowed copies: the step functions count no references on them (module docstring)
+    prob = _borrowed(pb)
+    ws = _borrowed(buffers)
     met_end = 0
     met_spc = 0
     first = -1
@@ -1551,22 +1600,22 @@ def run_chunk(
     chunk_best = np.inf
     best_len = 0
     for it in range(iterations):
-        n_el, rng = draw_elements(pb, ws, rng)
-        rng = assign_elements(pb, ws, n_el, rng)
-        ok, rng = order_within_endurance(pb, ws, n_el, rng)
+        n_el, rng = draw_elements(prob, ws, rng)
+        rng = assign_elements(prob, ws, n_el, rng)
+        ok, rng = order_within_endurance(prob, ws, n_el, rng)
         if not ok:
             continue
         met_end += 1
         if met_spc + prior_spacing <= INTERLEAVE_BELOW * (met_end + prior_endurance):
-            ok, m = spaced_in_time_order(pb, ws)
+            ok, m = spaced_in_time_order(prob, ws)
         else:
-            ok, m = spaced_whole(pb, ws)
+            ok, m = spaced_whole(prob, ws)
         if not ok:
             continue
         met_spc += 1
         if first < 0:
             first = it
-        score = score_candidate(pb, ws)
+        score = score_candidate(prob, ws)
         if score < chunk_best:
             chunk_best = score
             records[min(n_rec, records.shape[0] - 1)] = score
@@ -1577,6 +1626,7 @@ def run_chunk(
                 best_depart[:m] = ws.w_dep[:m]
                 best_start[:] = ws.w_start
                 best_len = m
+    _keep_alive(buffers)  # ws borrows its arrays
     return iterations, met_end, met_spc, first, n_rec, chunk_best, best_len
 
 
