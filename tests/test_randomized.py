@@ -259,3 +259,24 @@ def test_a_seed_draws_the_same_candidates(
         ]
     )
     assert (c["correlation"], _digest(waypoints), _digest(chunks)) == best
+
+
+def test_the_kernel_works_on_the_local_nodes() -> None:
+    """The kernel's problem covers only the nodes a candidate can visit — the routes', the
+    areas of interest, the source and the target — with the graph's distances between them,
+    and its best plan comes back in the graph's node ids."""
+    from feint.solvers.randomized import randomized_problem
+
+    sc = load_scenario("urban-sample")
+    g = build_graph(sc)
+    prob = randomized_problem(sc, g)
+    visited = {nid for _, r in sc.routes() for nid in r}
+    visited |= {a.node for a in sc.areas_of_interest} | {sc.source, sc.target}
+    local = [g.ids[int(v)] for v in prob.nodes]
+    assert sorted(local) == sorted(visited) and len(local) < g.n
+    dist = prob.arrays.dist
+    assert dist.shape == (len(local), len(local))
+    assert all(dist[i, j] == g.dist(u, v) for i, u in enumerate(local) for j, v in enumerate(local))
+    res = solve_randomized(sc, seed=1, iterations=20_000, workers=1, graph=g)
+    assert res.plan is not None
+    assert {w.node for ap in res.plan.agents for w in ap.waypoints} <= visited

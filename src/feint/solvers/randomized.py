@@ -1,7 +1,7 @@
 """The randomized planner: Algorithm 3.1 scored by eq. 3.1 (thesis §3.3), seeded and parallel.
 
 The search is split into *chunks* of ``chunk_size`` candidates; chunk ``c`` is one stream of the
-numba kernel :func:`feint._kernels.kernels.run_chunk` seeded from ``(seed, c)`` only.
+numba kernel :func:`feint._kernels.randomized.run_chunk` seeded from ``(seed, c)`` only.
 ``workers`` threads (the kernel releases the GIL) take chunks in order and keep only their own
 best candidate, so memory stays flat whatever the budget. The merge reads chunks in index
 order, which makes an iteration budget's result identical for the same seed whatever the
@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from feint._kernels.kernels import Problem, build_problem, run_chunk
+from feint._kernels.randomized import Problem, build_problem, run_chunk
 from feint.check import finalize_plan
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph

@@ -1,0 +1,66 @@
+"""The kernel modules' numba cache follows the sources they depend on (feint._kernels._cache)."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from numba import njit
+from numba.core.dispatcher import Dispatcher
+
+from feint._kernels import _cache, kernels
+
+
+@njit
+def _here() -> int:
+    return 1
+
+
+def test_a_stale_cache_is_dropped_for_the_module_only(monkeypatch: pytest.MonkeyPatch) -> None:
+    """With the fingerprint it was compiled with, nothing is recompiled; with another, every
+    njit function defined in the module is, and none it merely imported."""
+    recompiled: list[str] = []
+    monkeypatch.setattr(Dispatcher, "recompile", lambda self: recompiled.append(self.__name__))
+    ns = {"__name__": __name__, "_here": _here, "seed_state": kernels.seed_state}
+    _cache.drop_stale_cache(ns, lambda: 7, 7)
+    assert recompiled == []
+    _cache.drop_stale_cache(ns, lambda: 7, 8)
+    assert recompiled == ["_here"]
+
+
+_PROBE = """
+import numpy as np
+from feint._kernels.kernels import spacing_conflicts
+# two agents meeting only at (0, 0), 1e-7 s less than the spacing apart: no conflict within
+# EPS_S = 1e-6 of it, a conflict with EPS_S = 1e-9
+x = np.array([-10.0, 0.0, 0.0, 0.0]); y = np.array([0.0, 0.0, -10.0, 0.0])
+arrive = np.array([0.0, 1.0, 0.0, 61.0 - 1e-7]); depart = arrive.copy()
+start = np.array([0, 2, 4]); ex = np.array([[50.0, 50.0], [60.0, 60.0]])
+print(len(spacing_conflicts(x, y, arrive, depart, start, 60.0, ex)[1]))
+"""
+
+
+@pytest.mark.slow
+def test_a_change_of_the_tolerances_reaches_the_cached_kernels(tmp_path: Path) -> None:
+    """In a copy of the package: compile and cache a kernel, change EPS_S in feint.tolerances
+    alone, and the kernel (loaded in a new process) uses the new value."""
+    src = Path(kernels.__file__).parents[2]
+    shutil.copytree(src / "feint", tmp_path / "feint", ignore=shutil.ignore_patterns("__pycache__"))
+    env = {**os.environ, "PYTHONPATH": str(tmp_path)}
+    env.pop("NUMBA_CACHE_DIR", None)
+
+    def probe() -> str:
+        run = subprocess.run(
+            [sys.executable, "-c", _PROBE], env=env, capture_output=True, text=True, check=True
+        )
+        return run.stdout.strip()
+
+    assert probe() == "0"
+    assert probe() == "0"  # now from the cache
+    tol = tmp_path / "feint" / "tolerances.py"
+    tol.write_text(tol.read_text().replace("EPS_S = 1e-6", "EPS_S = 1e-9"))
+    assert probe() == "1"
