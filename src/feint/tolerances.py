@@ -1,6 +1,6 @@
 """The numerical tolerances of feint, in one plain-Python module.
 
-The numba kernels (:mod:`feint._kernels.kernels`) read them as global constants, which numba
+The numba kernels (:mod:`feint._kernels`) read them as global constants, which numba
 freezes into the compiled code, and the checker and the spacing step use the same values, so a
 plan the planner accepts is a plan the checker accepts.
 """

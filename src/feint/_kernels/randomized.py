@@ -146,7 +146,7 @@ class Problem(NamedTuple):
     cat_io: np.ndarray  # (4 n_cat,) flat: a row length the compiler cannot know costs time
     cat_len: np.ndarray
     cat_wait: np.ndarray
-    max_wp: int  # waypoints of one agent, at most
+    max_wp: int  # waypoints of a candidate, at most (so of one agent too)
     # step 6: the routes' adjacency (route_adjacency) and lengths L_r
     ptr: np.ndarray
     nb: np.ndarray
@@ -327,7 +327,8 @@ def build_problem(
     route_len = np.zeros(n_routes)
     for r in range(n_routes):
         lo, hi = int(route_off[r]), int(route_off[r + 1])
-        route_pos[r, route_nodes[lo:hi]] = np.arange(hi - lo)
+        for p in range(hi - lo):  # in order, as route_arrays: a node met twice keeps its last
+            route_pos[r, route_nodes[lo + p]] = p
         route_s[r, : hi - lo] = route_cum[lo:hi]
         route_len[r] = route_cum[hi - 1]
     ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
@@ -578,7 +579,7 @@ def order_within_endurance(pb: Problem, ws: Workspace, n_el: int, rng: Rng) -> t
 
 @njit(cache=True, nogil=True, inline="always")
 def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
-    """Steps 5a of Algorithm 3.1 (thesis §3.3.2, the ΔT test), for when most candidates fail
+    """Step 5a of Algorithm 3.1 (thesis §3.3.2, the ΔT test), for when most candidates fail
     it: the timed waypoints (every agent launching at t = 0 from the source) laid out in time
     order, each piece tested as soon as it is final.
 
@@ -755,7 +756,8 @@ def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
     """Step 5b of Algorithm 3.1 (thesis §3.3.2, the ΔT test), for when most candidates pass
     it: the timed waypoints (every agent launching at t = 0 from the source) laid out one
     agent after the other, then the spacing test of CONTRACT §2 on the whole candidate
-    (:func:`fill_pieces` and :func:`pieces_ok`, the body of :func:`spacing_ok`).
+    (:func:`fill_pieces` and :func:`pieces_ok`, the body of
+    :func:`~feint._kernels.kernels.spacing_ok`).
 
     A loop of its own: laying whole candidates out through :func:`spaced_in_time_order`'s,
     without its tests, measured slower. The same verdicts as it. Returns (no conflict, number of
@@ -826,7 +828,7 @@ def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
 @njit(cache=True, nogil=True, inline="always")
 def score_candidate(pb: Problem, ws: Workspace) -> float:
     """Step 6, eq. 3.1 (thesis §3.3.3): the score of a laid-out candidate (:func:`correlate`,
-    the body of :func:`route_correlations`)."""
+    the body of :func:`~feint._kernels.kernels.route_correlations`)."""
     return correlate(
         ws.w_node, ws.w_arr, ws.w_dep, ws.w_start, pb.ptr, pb.nb, pb.rr, pb.su, pb.sv,
         pb.route_len, ws.obs_s, ws.obs_t, ws.cnt, ws.rho,
@@ -851,7 +853,7 @@ def run_chunk(
     candidates, each drawn, tested against T_max and ΔT and scored by eq. 3.1.
 
     The best feasible candidate of this call is written to ``best_*`` (node, arrive, depart:
-    at least ``pb.max_wp`` per agent; start: N + 1) when its score is below ``copy_below``
+    at least ``pb.max_wp``; start: N + 1) when its score is below ``copy_below``
     (the caller's best so far). ``records`` receives the successive improvements of this
     call's own best, starting from +inf (at most ``records.size``; later ones overwrite the
     last slot).

@@ -70,7 +70,8 @@ class RandomizedProblem:
 
     @property
     def max_waypoints(self) -> int:
-        return self.arrays.max_wp * self.n_agents
+        """The most waypoints a candidate can have: the size of the kernel's best-plan buffers."""
+        return self.arrays.max_wp
 
 
 def _cdf(dist: FragmentLengths) -> tuple[np.ndarray, np.ndarray]:
