@@ -16,7 +16,8 @@ on its seed, never on numba's global generator or on threads.
 
 Plan evaluation
 ---------------
-Numba kernels for plan evaluation: temporal spacing (CONTRACT §2) and eq. 3.1 (CONTRACT §3).
+Numba kernels for plan evaluation: temporal spacing (docs/formats.md §2) and eq. 3.1
+(docs/formats.md §3).
 
 These are the *only* implementations of the spacing geometry and of the correlation score in
 feint. :mod:`feint.check` and :mod:`feint.metrics` call them on a plan converted to arrays, and
@@ -32,7 +33,7 @@ An agent's trajectory is a sequence of *pieces*: a *move* from waypoint ``i`` (l
 ``depart[i]``) to ``i + 1`` (arriving at ``arrive[i + 1]``), straight and at constant speed, and
 a *wait* at every waypoint strictly between the first and the last one, over
 ``[arrive[i], depart[i]]``. The time before the first departure and after the last arrival is
-spent on the ground at the source and target, which CONTRACT §2 exempts anyway.
+spent on the ground at the source and target, which docs/formats.md §2 exempts anyway.
 """
 
 from __future__ import annotations
@@ -158,7 +159,8 @@ def piece_offsets(
     bt1: float,
     ex: tuple[float, float, float, float],
 ) -> tuple[float, float, float, float, float, float]:
-    """The range of ``t_a - t_b`` over the points two pieces share: the geometry of CONTRACT §2.
+    """The range of ``t_a - t_b`` over the points two pieces share: the geometry of
+    docs/formats.md §2.
 
     A piece whose two ends coincide (within EPS_M) is a wait over [t0, t1]; otherwise a move
     from (x0, y0) at t0 to (x1, y1) at t1. Points at ``ex`` = (source x, y, target x, y) are
@@ -579,8 +581,8 @@ def route_adjacency(
     on route ``r``, at distances ``s_u`` and ``s_nb`` along it — in increasing ``r``.
 
     A move u → v is observed on route r exactly when some entry of u has ``nb == v`` and that
-    ``r`` (CONTRACT §3: consecutive waypoints that are consecutive nodes of the route); a node
-    lies on few routes, so the scan is short where a test of every route was not.
+    ``r`` (docs/formats.md §3: consecutive waypoints that are consecutive nodes of the route);
+    a node lies on few routes, so the scan is short where a test of every route would not be.
     """
     n_routes, n_nodes = route_pos.shape
     inv = np.full((n_routes, route_s.shape[1] + 1), -1, np.int64)
@@ -708,7 +710,7 @@ def route_correlations(
     route_s: np.ndarray,
     route_len: np.ndarray,
 ) -> tuple[float, np.ndarray]:
-    """Eq. 3.1 per route and the length-weighted total of CONTRACT §3.
+    """Eq. 3.1 per route and the length-weighted total of docs/formats.md §3.
 
     Parameters
     ----------
@@ -746,10 +748,10 @@ def route_observations(
     route_pos: np.ndarray,
     route_s: np.ndarray,
 ) -> list[tuple[int, int, float, float]]:
-    """The observations of CONTRACT §3 as a list ``(route, agent, s, t)``, for plots: the same
-    rule and the same order as :func:`correlate` (through :func:`route_adjacency`), which only
-    sorts them into buffers, to stay allocation-free in the planner's hot loop; a test checks
-    that the two agree."""
+    """The observations of docs/formats.md §3 as a list ``(route, agent, s, t)``, for plots:
+    the same rule and the same order as :func:`correlate` (through :func:`route_adjacency`),
+    which only sorts them into buffers, to stay allocation-free in the planner's hot loop; a
+    test checks that the two agree."""
     ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
     out = [(0, 0, 0.0, 0.0)]
     out.pop()

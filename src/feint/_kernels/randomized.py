@@ -21,7 +21,7 @@ best feasible one (memory stays flat). Per candidate, one function per step:
      fragments' street edges, the loiters — stopping as soon as the running time exceeds the
      endurance (early exit);
 5.   only for candidates within endurance: lay out the timed waypoints (all agents launch at
-     t = 0 from the source) and run the spacing test of CONTRACT §2, either in time order,
+     t = 0 from the source) and run the spacing test of docs/formats.md §2, either in time order,
      piece by piece (:func:`spaced_in_time_order`, 5a), or on the whole layout
      (:func:`spaced_whole`, 5b: :func:`~feint._kernels.kernels.fill_pieces` and
      :func:`~feint._kernels.kernels.pieces_ok`, the body of
@@ -124,7 +124,7 @@ class Problem(NamedTuple):
     xy: np.ndarray  # (n, 2) metres
     source: int
     target: int
-    exempt: tuple[float, float, float, float]  # source x, y, target x, y (CONTRACT §2)
+    exempt: tuple[float, float, float, float]  # source x, y, target x, y (docs/formats.md §2)
     # the agents and ΔT
     speed: np.ndarray  # (N,) m/s
     endurance: np.ndarray  # (N,) T_max, s
@@ -287,7 +287,7 @@ def build_problem(
     spacing : float
         ΔT, seconds.
     exempt : (2, 2) float64
-        Source and target coordinates (CONTRACT §2).
+        Source and target coordinates (docs/formats.md §2).
     """
     i64, f64 = np.int64, np.float64
     route_nodes = np.ascontiguousarray(route_nodes, i64)
@@ -583,7 +583,7 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
     it: the timed waypoints (every agent launching at t = 0 from the source) laid out in time
     order, each piece tested as soon as it is final.
 
-    The agent furthest behind lays out its next element, and every piece (CONTRACT §2) is
+    The agent furthest behind lays out its next element, and every piece (docs/formats.md §2) is
     tested against the other agents' pieces laid out so far, so a candidate is dropped at its
     first conflict in time instead of after its full layout. Every pair of pieces is tested
     once, when the later of the two is laid out; each agent lays out into its own region of
@@ -755,12 +755,12 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
 def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
     """Step 5b of Algorithm 3.1 (thesis §3.3.2, the ΔT test), for when most candidates pass
     it: the timed waypoints (every agent launching at t = 0 from the source) laid out one
-    agent after the other, then the spacing test of CONTRACT §2 on the whole candidate
+    agent after the other, then the spacing test of docs/formats.md §2 on the whole candidate
     (:func:`fill_pieces` and :func:`pieces_ok`, the body of
     :func:`~feint._kernels.kernels.spacing_ok`).
 
-    A loop of its own: laying whole candidates out through :func:`spaced_in_time_order`'s,
-    without its tests, measured slower. The same verdicts as it. Returns (no conflict, number of
+    A loop of its own, lighter than :func:`spaced_in_time_order`'s without its tests. The same
+    verdicts as it. Returns (no conflict, number of
     waypoints).
     """
     perm = ws.perm

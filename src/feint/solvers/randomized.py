@@ -7,7 +7,7 @@ best candidate, so memory stays flat whatever the budget. The merge reads chunks
 order, which makes an iteration budget's result identical for the same seed whatever the
 number of workers; a time budget runs as many chunks as fit.
 
-Counters (CONTRACT §4, thesis §4.1): ``candidates`` C_N, ``met_endurance`` C_Tmax,
+Counters (docs/formats.md §4, thesis §4.1): ``candidates`` C_N, ``met_endurance`` C_Tmax,
 ``met_spacing`` C_ΔT, ``first_feasible`` C_c (1-based index of the first feasible candidate in
 chunk order, 0 when there is none), ``improvements`` C_s (times the best score dropped, in chunk
 order), and ``correlation`` ρ_ST (1.0 with no feasible plan, as in §4.1).
