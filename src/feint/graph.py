@@ -13,6 +13,7 @@ an n × n matrix: distances are Euclidean and computed from the coordinates when
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
@@ -34,9 +35,17 @@ class Distances:
 
     def __init__(self, xy: np.ndarray) -> None:
         self._xy = xy
+        # plain floats for the pair-by-pair path (walks, schedules): the same IEEE operations
+        # as the array path, without numpy's per-call overhead
+        self._x = xy[:, 0].tolist()
+        self._y = xy[:, 1].tolist()
 
     def __getitem__(self, key: tuple[Any, Any]) -> Any:
         i, j = key
+        if isinstance(i, (int, np.integer)) and isinstance(j, (int, np.integer)):
+            dx = self._x[i] - self._x[j]
+            dy = self._y[i] - self._y[j]
+            return math.sqrt(dx * dx + dy * dy)
         d = self._xy[i] - self._xy[j]
         return np.sqrt((d**2).sum(axis=-1))
 
