@@ -87,6 +87,10 @@ class Params:
         if gap is not None and not 0 <= gap < 1:
             raise FeintError("--gap", f"must be in [0, 1), got {gap!r}")
 
+    def as_kwargs(self) -> dict[str, Any]:
+        """The fields by name: the keyword arguments of the method's solve function."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}  # type: ignore[arg-type]
+
     @classmethod
     def names(cls) -> tuple[str, ...]:
         return tuple(f.name for f in dataclasses.fields(cls))  # type: ignore[arg-type]

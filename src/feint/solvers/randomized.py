@@ -404,12 +404,4 @@ def solve(
     scenario: Scenario, params: RandomizedSearchParams, graph: EnvironmentGraph
 ) -> SolveResult:
     """The ``randomized`` method of :data:`feint.methods.METHODS`."""
-    return solve_randomized(
-        scenario,
-        seed=params.seed,
-        iterations=params.iterations,
-        time_limit=params.time_limit,
-        workers=params.workers,
-        progress=params.progress,
-        graph=graph,
-    )
+    return solve_randomized(scenario, graph=graph, **params.as_kwargs())

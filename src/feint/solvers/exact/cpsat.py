@@ -171,14 +171,4 @@ def solve_cpsat(
 
 def solve(scenario: Scenario, params: CpsatParams, graph: EnvironmentGraph) -> SolveResult:
     """The ``cpsat`` method of :data:`feint.methods.METHODS`."""
-    return solve_cpsat(
-        scenario,
-        objective=params.objective,
-        time_limit=params.time_limit,
-        gap=params.gap,
-        warm_start=params.warm_start,
-        seed=params.seed,
-        workers=params.workers,
-        graph=graph,
-        write_model=params.write_model,
-    )
+    return solve_cpsat(scenario, graph=graph, **params.as_kwargs())

@@ -474,19 +474,7 @@ def solve_milp(
 
 def solve(scenario: Scenario, params: MilpParams, graph: EnvironmentGraph) -> SolveResult:
     """The ``milp`` method of :data:`feint.methods.METHODS`."""
-    return solve_milp(
-        scenario,
-        objective=params.objective,
-        subtours=params.subtours,
-        time_limit=params.time_limit,
-        gap=params.gap,
-        warm_start=params.warm_start,
-        seed=params.seed,
-        workers=params.workers,
-        graph=graph,
-        sum_bound=params.sum_bound,
-        write_model=params.write_model,
-    )
+    return solve_milp(scenario, graph=graph, **params.as_kwargs())
 
 
 def solve_shortest_path_baseline(
