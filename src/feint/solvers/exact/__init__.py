@@ -10,7 +10,8 @@ counterpart (:mod:`feint.models.cpsat`: :mod:`.cpsat`), rebuild each agent's wal
 * :mod:`.milp` — the HiGHS cut loops, ``--sum-bound``'s aggregate phase, ``--write-model``;
 * :mod:`.cpsat` — the CP-SAT driver and its hints;
 * :mod:`.warm_start` — ``--warm-start``: a randomized plan as MIP start or hints;
-* :mod:`.budget` — how ``--time-limit`` is shared between routing and spacing.
+* :mod:`.budget` — how ``--time-limit`` is shared between routing and spacing;
+* :mod:`.prepare` — the set-up both drivers share (deadlines, warm start, routing data).
 
 Importing this package imports neither Pyomo nor OR-Tools; its modules do.
 """

@@ -12,17 +12,17 @@ from typing import Any
 from ortools.sat.python import cp_model
 
 from feint._io import write_atomic
-from feint.graph import EnvironmentGraph, build_graph
+from feint.graph import EnvironmentGraph
 from feint.models.cpsat import SCALE, build_cpsat_model
-from feint.models.routing import RoutingData, routing_data
+from feint.models.routing import RoutingData
 from feint.params import CpsatParams, Objective
 from feint.result import SolveResult, Status, Termination
 from feint.scenario import Scenario
-from feint.solvers.exact.budget import deadlines, remaining
-from feint.solvers.exact.model_files import CPSAT_FORMATS, check_model_file
+from feint.solvers.exact.budget import remaining
+from feint.solvers.exact.model_files import CPSAT_FORMATS
+from feint.solvers.exact.prepare import prepare
 from feint.solvers.exact.walks import Routes, routes_to_plan
-from feint.solvers.exact.warm_start import prefer_warm_start, start_arcs
-from feint.solvers.exact.warm_start import warm_start as randomized_start
+from feint.solvers.exact.warm_start import prefer_warm_start
 from feint.solvers.finish import SpacedStats, finish
 
 
@@ -103,17 +103,18 @@ def solve_cpsat(
     (``--write-model``, checked first) writes the CP-SAT model, hints included, as a protocol
     buffer before solving: text for ``.pbtxt``, binary for ``.pb``.
     """
-    t0 = time.perf_counter()
-    if write_model is not None:
-        check_model_file(write_model, CPSAT_FORMATS, "cpsat")
-    deadline, end = deadlines(t0, time_limit)
-    g = graph if graph is not None else build_graph(scenario)
-    start = (
-        randomized_start(scenario, g, seed=seed, time_limit=time_limit, workers=workers)
-        if warm_start
-        else None
+    su = prepare(
+        scenario,
+        method="cpsat",
+        formats=CPSAT_FORMATS,
+        time_limit=time_limit,
+        use_warm_start=warm_start,
+        seed=seed,
+        workers=workers,
+        graph=graph,
+        write_model=write_model,
     )
-    d = routing_data(scenario, g, start_arcs(start))
+    t0, deadline, end, g, start, d = su.started, su.deadline, su.end, su.graph, su.start, su.data
     cm = build_cpsat_model(d, objective)
     stats = CpsatStats(objective_kind=objective, arcs=len(d.arcs))
     if start is not None:

@@ -48,8 +48,9 @@ from feint.models.routing import (
 from feint.params import MilpParams, Objective, Subtours
 from feint.result import SolveResult, Stats, Status, Termination, kept
 from feint.scenario import Scenario
-from feint.solvers.exact.budget import LP_SHARE, deadlines, remaining
+from feint.solvers.exact.budget import LP_SHARE, remaining
 from feint.solvers.exact.model_files import MILP_FORMATS, check_model_file
+from feint.solvers.exact.prepare import prepare
 from feint.solvers.exact.separation import (
     Cut,
     seed_component_cuts,
@@ -57,8 +58,7 @@ from feint.solvers.exact.separation import (
     separate_integer,
 )
 from feint.solvers.exact.walks import Routes, routes_to_plan, walks_from_arcs
-from feint.solvers.exact.warm_start import prefer_warm_start, start_arcs
-from feint.solvers.exact.warm_start import warm_start as randomized_start
+from feint.solvers.exact.warm_start import prefer_warm_start
 from feint.solvers.finish import SpacedStats, finalize_plan, finish
 
 log = logging.getLogger(__name__)
@@ -373,17 +373,18 @@ def solve_milp(
         ``status`` ``optimal`` (proved within ``gap``), ``feasible`` (time limit, with a plan),
         ``not_found`` or ``infeasible`` (proved); ``stats`` a :class:`MilpStats`.
     """
-    t0 = time.perf_counter()
-    if write_model is not None:
-        check_model_file(write_model, MILP_FORMATS, "milp")
-    deadline, end = deadlines(t0, time_limit)
-    g = graph if graph is not None else build_graph(scenario)
-    start = (
-        randomized_start(scenario, g, seed=seed, time_limit=time_limit, workers=workers)
-        if warm_start
-        else None
+    su = prepare(
+        scenario,
+        method="milp",
+        formats=MILP_FORMATS,
+        time_limit=time_limit,
+        use_warm_start=warm_start,
+        seed=seed,
+        workers=workers,
+        graph=graph,
+        write_model=write_model,
     )
-    d = routing_data(scenario, g, start_arcs(start))
+    t0, deadline, end, g, start, d = su.started, su.deadline, su.end, su.graph, su.start, su.data
     m = build_routing_model(d, objective, subtours)
     solver = Highs()
     threads = highs_threads(workers)
