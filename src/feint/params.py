@@ -21,6 +21,7 @@ from feint.errors import FeintError
 Objective = Literal["time", "cost"]
 Subtours = Literal["cuts", "flow", "none"]
 Variant = Literal["band", "wave"]
+Score = Literal["disclosure", "thesis"]
 ProgressFn = Callable[[float], None]
 
 
@@ -109,8 +110,8 @@ class Params:
 
 @dataclass(frozen=True)
 class RandomizedSearchParams(Params):
-    """Algorithm 3.1's search (thesis §3.3): budget, seed and parallelism. The algorithm's own
-    parameters (P_r, P_d, p_n) are the scenario's ``randomized`` block."""
+    """The randomized search (thesis §3.3): score, budget, seed and parallelism. Algorithm
+    3.1's own parameters (P_r, P_d, p_n) are the scenario's ``randomized`` block."""
 
     seed: int = _seed()
     time_limit: float | None = _time_limit()
@@ -118,9 +119,18 @@ class RandomizedSearchParams(Params):
         None, "Candidates to draw (randomized); the plan is then the same on any --workers."
     )
     workers: int | None = _workers("randomized: threads")
+    score: Score = option(
+        "disclosure",
+        "What the randomized search minimises: disclosure (default: fly every route, "
+        "eq. 3.1 over all of them, by annealing) or thesis (Algorithm 3.1 scored by eq. 3.1 "
+        "as the thesis wrote it, p_n as the scenario gives it).",
+        choices=("disclosure", "thesis"),
+    )
     progress: ProgressFn | None = field(default=None, compare=False, metadata={"cli": False})
 
     def __post_init__(self) -> None:
+        if self.score not in ("disclosure", "thesis"):
+            raise FeintError("--score", f"must be disclosure or thesis, got {self.score!r}")
         if self.iterations is not None and self.time_limit is not None:
             raise FeintError("--iterations", "give a time limit or an iteration budget, not both")
         n = self.iterations

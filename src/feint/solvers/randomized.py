@@ -343,7 +343,11 @@ def solve_randomized(
         f"({counters['met_endurance']} met endurance)",
     )
     if winner is not None:
-        plan = _plan_from_arrays(scenario, g, winner, seed)
+        assert winner.arrive is not None and winner.depart is not None
+        assert winner.start is not None
+        plan = plan_from_arrays(
+            scenario, g, winner.node, winner.arrive, winner.depart, winner.start, seed=seed
+        )
         plan, report = finalize_plan(scenario, plan, g)
         if not report.rules_hold:  # the kernel and the checker share their tests: a bug
             raise RuntimeError(
@@ -380,21 +384,29 @@ def merge_counters(stats: list[ChunkStats], chunk_size: int) -> dict[str, Any]:
     }
 
 
-def _plan_from_arrays(scenario: Scenario, g: EnvironmentGraph, b: _Best, seed: int) -> Plan:
-    """The plan of a worker's best candidate (``b.node``: graph node indices)."""
-    assert b.node is not None and b.arrive is not None and b.depart is not None
-    assert b.start is not None
+def plan_from_arrays(
+    scenario: Scenario,
+    g: EnvironmentGraph,
+    node: np.ndarray,
+    arrive: np.ndarray,
+    depart: np.ndarray,
+    start: np.ndarray,
+    *,
+    seed: int,
+) -> Plan:
+    """The plan of a kernel's timed waypoints (``node``: graph node indices; agent ``k`` flies
+    ``start[k]:start[k + 1]``)."""
     agents = []
     for k, ag in enumerate(scenario.agents):
         wps = tuple(
             Waypoint(
-                g.ids[int(b.node[i])],
-                float(g.xy[b.node[i], 0]),
-                float(g.xy[b.node[i], 1]),
-                float(b.arrive[i]),
-                float(b.depart[i]),
+                g.ids[int(node[i])],
+                float(g.xy[node[i], 0]),
+                float(g.xy[node[i], 1]),
+                float(arrive[i]),
+                float(depart[i]),
             )
-            for i in range(int(b.start[k]), int(b.start[k + 1]))
+            for i in range(int(start[k]), int(start[k + 1]))
         )
         agents.append(AgentPath(ag.name, wps))
     return Plan(scenario=scenario.name, method="randomized", agents=tuple(agents), seed=seed)
@@ -403,5 +415,13 @@ def _plan_from_arrays(scenario: Scenario, g: EnvironmentGraph, b: _Best, seed: i
 def solve(
     scenario: Scenario, params: RandomizedSearchParams, graph: EnvironmentGraph
 ) -> SolveResult:
-    """The ``randomized`` method of :data:`feint.methods.METHODS`."""
-    return solve_randomized(scenario, graph=graph, **params.as_kwargs())
+    """The ``randomized`` method of :data:`feint.methods.METHODS`: with ``--score thesis``
+    Algorithm 3.1 as the thesis wrote it (:func:`solve_randomized`), with ``--score
+    disclosure`` (the default) the deceptive planner that flies every route
+    (:func:`feint.solvers.deceptive.solve_deceptive`)."""
+    kw = params.as_kwargs()
+    if kw.pop("score") == "thesis":
+        return solve_randomized(scenario, graph=graph, **kw)
+    from feint.solvers.deceptive import solve_deceptive
+
+    return solve_deceptive(scenario, graph=graph, **kw)

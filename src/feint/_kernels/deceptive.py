@@ -1,0 +1,342 @@
+"""Numba kernel of the deceptive generator: plans that fly every route, found by annealing.
+
+Thesis §3.3.1: "ideally, the agent paths need to be chosen such that … each edge e ∈ Em is
+traversed in a random direction with uniform distribution to reduce certainty c. This is
+feasible, if Tmax … or N … is sufficiently large." Algorithm 3.1 draws its candidates blindly,
+and with every route selected almost none of them meet T_max (their joining flights are far
+too long). This kernel searches instead: one call of :func:`anneal` is one seeded run of
+simulated annealing over
+
+* the *fragmenting*, drawn once per run: every active route is cut into at least
+  ``min_fragments`` (at most its edge count) consecutive fragments, their number set by the
+  route's length alone (``ceil(edges / mean_edges)``), the cut points uniform;
+* the *assignment and sequence*: one array of tokens, the elements (fragments and areas of
+  interest) and N − 1 separators; agent a flies the elements between separators a − 1 and a;
+* the *orientation* of every fragment.
+
+Moves: flip one fragment, swap two tokens, reverse a stretch of tokens (2-opt, flipping the
+fragments in it) or move one token elsewhere; Metropolis acceptance under a geometric cooling.
+The energy is the eq. 3.1 score over every route (:func:`~feint._kernels.kernels.correlate`,
+the one implementation of the metric), plus ``w_max`` times the largest |ρ_r|, plus
+``w_over`` times the agents' excess over T_max as a share of it. States within endurance whose
+energy improves on the run's best are laid out and tested for ΔT spacing
+(:func:`~feint._kernels.kernels.spacing_ok`, the checker's rule); the best one that passes is
+the run's plan.
+
+Nothing in the kernel knows which route is the reference: the fragmenting, the moves and the
+energy treat every active route alike, so the plans it draws have the same law whichever
+route is the reference (thesis §3.2: "it is imperative to make no distinction between the
+deception routes and the reference trajectory").
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from feint import tolerances
+from feint._kernels import kernels
+from feint._kernels import randomized as _randomized
+from feint._kernels._cache import drop_stale_cache, source_fingerprint
+from feint._kernels.kernels import below32, correlate, seed_state, spacing_ok, step, unit
+from feint._kernels.randomized import Problem
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _next(rng: tuple[np.uint64, np.uint64, np.uint64, np.uint64]):  # type: ignore[no-untyped-def]
+    """64 random bits and the next state of the generator of :mod:`feint._kernels.kernels`."""
+    r, s0, s1, s2, s3 = step(rng[0], rng[1], rng[2], rng[3])
+    return r, (s0, s1, s2, s3)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _below(rng: tuple[np.uint64, np.uint64, np.uint64, np.uint64], n: int):  # type: ignore[no-untyped-def]
+    """An integer uniform on 0 .. n - 1, and the next state."""
+    r, rng = _next(rng)
+    return np.int64(below32(r >> np.uint64(32), n)), rng
+
+
+@njit(cache=True, nogil=True)
+def _fragment(
+    pb: Problem,
+    active: np.ndarray,
+    min_fragments: int,
+    mean_edges: float,
+    el_g0: np.ndarray,
+    el_g1: np.ndarray,
+    cuts: np.ndarray,
+    rng: tuple[np.uint64, np.uint64, np.uint64, np.uint64],
+):  # type: ignore[no-untyped-def]
+    """Cut every active route into fragments (elements ``n_aoi..``); the areas of interest are
+    elements ``0..n_aoi - 1``. Returns (number of elements, rng)."""
+    route_off = pb.route_off
+    n_rn = route_off[route_off.shape[0] - 1]
+    n_aoi = pb.n_aoi
+    for v in range(n_aoi):
+        el_g0[v] = n_rn + v
+        el_g1[v] = n_rn + v
+    m = n_aoi
+    for r in range(route_off.shape[0] - 1):
+        if not active[r]:
+            continue
+        n_edges = route_off[r + 1] - route_off[r] - 1
+        k = max(min(min_fragments, n_edges), math.ceil(n_edges / mean_edges))
+        k = min(k, n_edges)
+        # k - 1 distinct cut points among 1 .. n_edges - 1: a partial Fisher-Yates shuffle
+        for c in range(n_edges - 1):
+            cuts[c] = c + 1
+        for c in range(k - 1):
+            j, rng = _below(rng, n_edges - 1 - c)
+            j += c
+            tmp = cuts[c]
+            cuts[c] = cuts[j]
+            cuts[j] = tmp
+        sel = np.sort(cuts[: k - 1])
+        lo = 0
+        for c in range(k):
+            hi = sel[c] if c < k - 1 else n_edges
+            el_g0[m] = route_off[r] + lo
+            el_g1[m] = route_off[r] + hi
+            m += 1
+            lo = hi
+    return m, rng
+
+
+@njit(cache=True, nogil=True)
+def lay_out(
+    pb: Problem,
+    tok: np.ndarray,
+    n_tok: int,
+    n_el: int,
+    flip: np.ndarray,
+    el_g0: np.ndarray,
+    el_g1: np.ndarray,
+    w_node: np.ndarray,
+    w_arr: np.ndarray,
+    w_dep: np.ndarray,
+    w_start: np.ndarray,
+) -> tuple[int, float]:
+    """The timed waypoints of a state (every agent launching from the source at t = 0 and
+    flying straight between consecutive waypoints), and the agents' excess over T_max summed
+    as shares of it. Returns (waypoints, excess)."""
+    dist = pb.dist
+    seq = pb.seq
+    seq_wait = pb.seq_wait
+    speed = pb.speed
+    endurance = pb.endurance
+    source = pb.source
+    to_target = seq.shape[0] - 1
+    n_agents = speed.shape[0]
+    m = 0
+    excess = 0.0
+    q = 0
+    for ag in range(n_agents):
+        w_start[ag] = m
+        sp = speed[ag]
+        w_node[m] = source
+        w_arr[m] = 0.0
+        w_dep[m] = 0.0
+        m += 1
+        t = 0.0
+        while True:
+            if q >= n_tok or tok[q] >= n_el:  # a separator or the end: fly to the target
+                p0, dp, count, wait = to_target, 1, 1, 0.0
+            else:
+                e = tok[q]
+                g0 = el_g0[e]
+                g1 = el_g1[e]
+                count, wait = g1 - g0 + 1, seq_wait[g0]
+                p0, dp = (g1, -1) if flip[e] else (g0, 1)
+            for c in range(count):
+                node = seq[p0 + c * dp]
+                prev = w_node[m - 1]
+                if node == prev:
+                    continue
+                t += dist[prev, node] / sp
+                w_node[m] = node
+                w_arr[m] = t
+                w_dep[m] = t
+                m += 1
+            t += wait
+            w_dep[m - 1] = t
+            if q >= n_tok or tok[q] >= n_el:
+                q += 1
+                break
+            q += 1
+        if t > endurance[ag]:
+            excess += (t - endurance[ag]) / endurance[ag]
+    w_start[n_agents] = m
+    return m, excess
+
+
+@njit(cache=True, nogil=True)
+def anneal(
+    seed: int,
+    pb: Problem,
+    active: np.ndarray,
+    min_fragments: int,
+    mean_edges: float,
+    moves: int,
+    t_start: float,
+    t_end: float,
+    w_over: float,
+    w_max: float,
+    copy_below: float,
+    best_node: np.ndarray,
+    best_arrive: np.ndarray,
+    best_depart: np.ndarray,
+    best_start: np.ndarray,
+) -> tuple[float, int, int, int, int]:
+    """One seeded annealing run (module docstring) on ``pb`` over the routes marked ``active``.
+
+    The run's best plan within T_max and ΔT is written to ``best_*`` (graph-local nodes, times)
+    when its energy is below ``copy_below``.
+
+    Returns
+    -------
+    (energy, waypoints, within_endurance, spacing_tests, spacing_passes)
+        ``energy`` of the best feasible state (+inf if none), the number of waypoints written
+        (0 if nothing was copied), how many visited states met T_max, how many improving ones
+        were tested for ΔT and how many passed.
+    """
+    st = seed_state(seed)
+    rng = (st[0], st[1], st[2], st[3])
+    n_agents = pb.speed.shape[0]
+    n_routes = pb.route_len.shape[0]
+    n_rn = pb.route_off[n_routes]
+    cap_el = n_rn + pb.n_aoi
+    el_g0 = np.empty(cap_el, np.int64)
+    el_g1 = np.empty(cap_el, np.int64)
+    cuts = np.empty(n_rn + 1, np.int64)
+    n_el, rng = _fragment(pb, active, min_fragments, mean_edges, el_g0, el_g1, cuts, rng)
+    n_tok = n_el + n_agents - 1
+    tok = np.arange(n_tok)
+    for i in range(n_tok - 1, 0, -1):  # a uniform initial order
+        j, rng = _below(rng, i + 1)
+        tmp = tok[i]
+        tok[i] = tok[j]
+        tok[j] = tmp
+    flip = np.zeros(n_el, np.bool_)
+    for e in range(pb.n_aoi, n_el):
+        r, rng = _next(rng)
+        flip[e] = (r >> np.uint64(63)) == np.uint64(1)
+    old_tok = tok.copy()
+    old_flip = flip.copy()
+
+    cap = pb.max_wp + 2 * n_rn
+    w_node = np.empty(cap, np.int64)
+    w_arr = np.empty(cap)
+    w_dep = np.empty(cap)
+    w_start = np.empty(n_agents + 1, np.int64)
+    w_x = np.empty(cap)
+    w_y = np.empty(cap)
+    obs_s = np.empty((n_routes, 2 * cap + 2))
+    obs_t = np.empty((n_routes, 2 * cap + 2))
+    cnt = np.empty(n_routes, np.int64)
+    rho = np.empty(n_routes)
+    ex = np.empty((2, 2))
+    ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1] = pb.exempt
+
+    def energy_of() -> tuple[float, float, int]:  # closure over the buffers
+        m, over = lay_out(pb, tok, n_tok, n_el, flip, el_g0, el_g1, w_node, w_arr, w_dep, w_start)
+        total = correlate(
+            w_node, w_arr, w_dep, w_start, pb.ptr, pb.nb, pb.rr, pb.su, pb.sv,
+            pb.route_len, obs_s, obs_t, cnt, rho,
+        )  # fmt: skip
+        worst = 0.0
+        for r in range(n_routes):
+            if active[r]:
+                v = 1.0 if math.isnan(rho[r]) else abs(rho[r])
+                worst = max(worst, v)
+        return total + w_max * worst + w_over * over, over, m
+
+    energy, over, m = energy_of()
+    best = np.inf
+    best_len = 0
+    within = 0
+    tests = 0
+    passes = 0
+    ratio = (t_end / t_start) ** (1.0 / max(moves - 1, 1))
+    temp = t_start
+    for _ in range(moves):
+        old_tok[:] = tok
+        old_flip[:] = flip
+        r, rng = _next(rng)
+        kind = int(r >> np.uint64(62))
+        i, rng = _below(rng, n_tok)
+        j, rng = _below(rng, n_tok)
+        if kind == 0:  # flip one fragment (an area has no orientation: swap instead)
+            e = tok[i]
+            if pb.n_aoi <= e < n_el:
+                flip[e] = not flip[e]
+            else:
+                kind = 1
+        if kind == 1:  # swap two tokens
+            tmp = tok[i]
+            tok[i] = tok[j]
+            tok[j] = tmp
+        elif kind == 2:  # reverse a stretch (2-opt), flipping its fragments
+            lo, hi = min(i, j), max(i, j)
+            while lo < hi:
+                tmp = tok[lo]
+                tok[lo] = tok[hi]
+                tok[hi] = tmp
+                lo += 1
+                hi -= 1
+            for c in range(min(i, j), max(i, j) + 1):
+                e = tok[c]
+                if pb.n_aoi <= e < n_el:
+                    flip[e] = not flip[e]
+        elif kind == 3:  # move one token from i to j
+            moved = tok[i]
+            if i < j:
+                for c in range(i, j):
+                    tok[c] = tok[c + 1]
+            else:
+                for c in range(i, j, -1):
+                    tok[c] = tok[c - 1]
+            tok[j] = moved
+        new_e, new_over, m = energy_of()
+        delta = new_e - energy
+        r, rng = _next(rng)
+        if delta <= 0.0 or unit(r) < math.exp(-delta / temp):
+            energy, over = new_e, new_over
+            if over == 0.0:
+                within += 1
+                if energy < best:
+                    tests += 1
+                    for c in range(m):
+                        w_x[c] = pb.xy[w_node[c], 0]
+                        w_y[c] = pb.xy[w_node[c], 1]
+                    if spacing_ok(w_x[:m], w_y[:m], w_arr[:m], w_dep[:m], w_start, pb.spacing, ex):
+                        passes += 1
+                        best = energy
+                        if energy < copy_below:
+                            best_node[:m] = w_node[:m]
+                            best_arrive[:m] = w_arr[:m]
+                            best_depart[:m] = w_dep[:m]
+                            best_start[:] = w_start
+                            best_len = m
+        else:
+            tok[:] = old_tok
+            flip[:] = old_flip
+        temp *= ratio
+    return best, best_len, within, tests, passes
+
+
+# ---------------------------------------------------------------------------------------------
+# The cache
+
+#: The sources this module's compiled code depends on besides its own.
+_DEPENDENCIES = source_fingerprint(kernels.__file__, _randomized.__file__, tolerances.__file__)
+
+
+@njit(cache=True, nogil=True)
+def _built_with() -> int:
+    """:data:`_DEPENDENCIES` as it was when the cached code was compiled."""
+    return _DEPENDENCIES
+
+
+drop_stale_cache(globals(), _built_with, _DEPENDENCIES)
