@@ -61,26 +61,25 @@ def _below(rng: tuple[np.uint64, np.uint64, np.uint64, np.uint64], n: int):  # t
 @njit(cache=True, nogil=True)
 def _fragment(
     pb: Problem,
-    active: np.ndarray,
     min_fragments: int,
     mean_edges: float,
     el_g0: np.ndarray,
     el_g1: np.ndarray,
+    el_route: np.ndarray,
     cuts: np.ndarray,
     rng: tuple[np.uint64, np.uint64, np.uint64, np.uint64],
 ):  # type: ignore[no-untyped-def]
-    """Cut every active route into fragments (elements ``n_aoi..``); the areas of interest are
-    elements ``0..n_aoi - 1``. Returns (number of elements, rng)."""
+    """Cut every route into fragments (elements ``n_aoi..``); the areas of interest are
+    elements ``0..n_aoi - 1`` (route -1). Returns (number of elements, rng)."""
     route_off = pb.route_off
     n_rn = route_off[route_off.shape[0] - 1]
     n_aoi = pb.n_aoi
     for v in range(n_aoi):
         el_g0[v] = n_rn + v
         el_g1[v] = n_rn + v
+        el_route[v] = -1
     m = n_aoi
     for r in range(route_off.shape[0] - 1):
-        if not active[r]:
-            continue
         n_edges = route_off[r + 1] - route_off[r] - 1
         k = max(min(min_fragments, n_edges), math.ceil(n_edges / mean_edges))
         k = min(k, n_edges)
@@ -99,6 +98,7 @@ def _fragment(
             hi = sel[c] if c < k - 1 else n_edges
             el_g0[m] = route_off[r] + lo
             el_g1[m] = route_off[r] + hi
+            el_route[m] = r
             m += 1
             lo = hi
     return m, rng
@@ -108,11 +108,11 @@ def _fragment(
 def lay_out(
     pb: Problem,
     tok: np.ndarray,
-    n_tok: int,
     n_el: int,
     flip: np.ndarray,
     el_g0: np.ndarray,
     el_g1: np.ndarray,
+    parked: np.ndarray,
     w_node: np.ndarray,
     w_arr: np.ndarray,
     w_dep: np.ndarray,
@@ -120,7 +120,8 @@ def lay_out(
 ) -> tuple[int, float]:
     """The timed waypoints of a state (every agent launching from the source at t = 0 and
     flying straight between consecutive waypoints), and the agents' excess over T_max summed
-    as shares of it. Returns (waypoints, excess)."""
+    as shares of it. Tokens ``>= n_el`` are separators; the last one, ``n_el + N - 1``, parks
+    the elements after it (``parked[e]`` is set for them). Returns (waypoints, excess)."""
     dist = pb.dist
     seq = pb.seq
     seq_wait = pb.seq_wait
@@ -129,9 +130,14 @@ def lay_out(
     source = pb.source
     to_target = seq.shape[0] - 1
     n_agents = speed.shape[0]
+    n_tok = tok.shape[0]
+    park = n_el + n_agents - 1
     m = 0
     excess = 0.0
     q = 0
+    is_parked = False
+    for e in range(n_el):
+        parked[e] = False
     for ag in range(n_agents):
         w_start[ag] = m
         sp = speed[ag]
@@ -141,7 +147,16 @@ def lay_out(
         m += 1
         t = 0.0
         while True:
-            if q >= n_tok or tok[q] >= n_el:  # a separator or the end: fly to the target
+            closing = q >= n_tok or (tok[q] >= n_el and tok[q] != park)
+            if not closing and tok[q] == park:
+                is_parked = True
+                q += 1
+                continue
+            if not closing and is_parked:
+                parked[tok[q]] = True
+                q += 1
+                continue
+            if closing:  # an agent's separator or the end: fly to the target
                 p0, dp, count, wait = to_target, 1, 1, 0.0
             else:
                 e = tok[q]
@@ -161,12 +176,16 @@ def lay_out(
                 m += 1
             t += wait
             w_dep[m - 1] = t
-            if q >= n_tok or tok[q] >= n_el:
-                q += 1
-                break
             q += 1
+            if closing:
+                break
         if t > endurance[ag]:
             excess += (t - endurance[ag]) / endurance[ag]
+    # elements after the last agent's separator are parked too
+    while q < n_tok:
+        if tok[q] < n_el:
+            parked[tok[q]] = True
+        q += 1
     w_start[n_agents] = m
     return m, excess
 
@@ -175,7 +194,6 @@ def lay_out(
 def anneal(
     seed: int,
     pb: Problem,
-    active: np.ndarray,
     min_fragments: int,
     mean_edges: float,
     moves: int,
@@ -183,13 +201,14 @@ def anneal(
     t_end: float,
     w_over: float,
     w_max: float,
+    w_drop: float,
     copy_below: float,
     best_node: np.ndarray,
     best_arrive: np.ndarray,
     best_depart: np.ndarray,
     best_start: np.ndarray,
 ) -> tuple[float, int, int, int, int]:
-    """One seeded annealing run (module docstring) on ``pb`` over the routes marked ``active``.
+    """One seeded annealing run (module docstring) on ``pb``.
 
     The run's best plan within T_max and ΔT is written to ``best_*`` (graph-local nodes, times)
     when its energy is below ``copy_below``.
@@ -206,24 +225,33 @@ def anneal(
     n_agents = pb.speed.shape[0]
     n_routes = pb.route_len.shape[0]
     n_rn = pb.route_off[n_routes]
-    cap_el = n_rn + pb.n_aoi
+    n_aoi = pb.n_aoi
+    cap_el = n_rn + n_aoi
     el_g0 = np.empty(cap_el, np.int64)
     el_g1 = np.empty(cap_el, np.int64)
+    el_route = np.empty(cap_el, np.int64)
     cuts = np.empty(n_rn + 1, np.int64)
-    n_el, rng = _fragment(pb, active, min_fragments, mean_edges, el_g0, el_g1, cuts, rng)
-    n_tok = n_el + n_agents - 1
+    n_el, rng = _fragment(pb, min_fragments, mean_edges, el_g0, el_g1, el_route, cuts, rng)
+    # the elements and N - 1 agent separators in a uniform order, then the park separator
+    n_tok = n_el + n_agents
     tok = np.arange(n_tok)
-    for i in range(n_tok - 1, 0, -1):  # a uniform initial order
+    for i in range(n_tok - 2, 0, -1):
         j, rng = _below(rng, i + 1)
         tmp = tok[i]
         tok[i] = tok[j]
         tok[j] = tmp
     flip = np.zeros(n_el, np.bool_)
-    for e in range(pb.n_aoi, n_el):
+    for e in range(n_aoi, n_el):
         r, rng = _next(rng)
         flip[e] = (r >> np.uint64(63)) == np.uint64(1)
     old_tok = tok.copy()
     old_flip = flip.copy()
+    parked = np.zeros(n_el, np.bool_)
+    dropped = np.zeros(n_routes, np.bool_)
+    total_len = 0.0
+    for r in range(n_routes):
+        total_len += pb.route_len[r]
+    total_len = max(total_len, 1e-300)
 
     cap = pb.max_wp + 2 * n_rn
     w_node = np.empty(cap, np.int64)
@@ -239,20 +267,34 @@ def anneal(
     ex = np.empty((2, 2))
     ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1] = pb.exempt
 
-    def energy_of() -> tuple[float, float, int]:  # closure over the buffers
-        m, over = lay_out(pb, tok, n_tok, n_el, flip, el_g0, el_g1, w_node, w_arr, w_dep, w_start)
+    def energy_of() -> tuple[float, bool, int]:  # closure over the buffers
+        """(energy, within T_max with nothing mandatory parked, waypoints)."""
+        m, over = lay_out(pb, tok, n_el, flip, el_g0, el_g1, parked, w_node, w_arr, w_dep, w_start)
         total = correlate(
             w_node, w_arr, w_dep, w_start, pb.ptr, pb.nb, pb.rr, pb.su, pb.sv,
             pb.route_len, obs_s, obs_t, cnt, rho,
         )  # fmt: skip
-        worst = 0.0
         for r in range(n_routes):
-            if active[r]:
-                v = 1.0 if math.isnan(rho[r]) else abs(rho[r])
-                worst = max(worst, v)
-        return total + w_max * worst + w_over * over, over, m
+            dropped[r] = False
+        mandatory = 0
+        for e in range(n_el):
+            if parked[e]:
+                r = el_route[e]
+                if r < 0 or (r == 0 and pb.has_reference):
+                    mandatory += 1
+                else:
+                    dropped[r] = True
+        worst = 0.0
+        lost = 0.0
+        for r in range(n_routes):
+            if dropped[r]:
+                lost += pb.route_len[r]
+            else:
+                worst = max(worst, 1.0 if math.isnan(rho[r]) else abs(rho[r]))
+        value = total + w_max * worst + w_over * (over + mandatory) + w_drop * lost / total_len
+        return value, over == 0.0 and mandatory == 0, m
 
-    energy, over, m = energy_of()
+    energy, ok, m = energy_of()
     best = np.inf
     best_len = 0
     within = 0
@@ -267,9 +309,9 @@ def anneal(
         kind = int(r >> np.uint64(62))
         i, rng = _below(rng, n_tok)
         j, rng = _below(rng, n_tok)
-        if kind == 0:  # flip one fragment (an area has no orientation: swap instead)
+        if kind == 0:  # flip one fragment (an area or a separator has no orientation: swap)
             e = tok[i]
-            if pb.n_aoi <= e < n_el:
+            if n_aoi <= e < n_el:
                 flip[e] = not flip[e]
             else:
                 kind = 1
@@ -287,7 +329,7 @@ def anneal(
                 hi -= 1
             for c in range(min(i, j), max(i, j) + 1):
                 e = tok[c]
-                if pb.n_aoi <= e < n_el:
+                if n_aoi <= e < n_el:
                     flip[e] = not flip[e]
         elif kind == 3:  # move one token from i to j
             moved = tok[i]
@@ -298,12 +340,12 @@ def anneal(
                 for c in range(i, j, -1):
                     tok[c] = tok[c - 1]
             tok[j] = moved
-        new_e, new_over, m = energy_of()
+        new_e, new_ok, m = energy_of()
         delta = new_e - energy
         r, rng = _next(rng)
         if delta <= 0.0 or unit(r) < math.exp(-delta / temp):
-            energy, over = new_e, new_over
-            if over == 0.0:
+            energy, ok = new_e, new_ok
+            if ok:
                 within += 1
                 if energy < best:
                     tests += 1

@@ -17,15 +17,17 @@ Nothing the kernel reads tells it which route is the reference, so the law of it
 depend on it: the learned adversary of :mod:`feint.observers` is at chance against it by
 construction, and ``feint evaluate`` measures that it is.
 
-When ``PATIENCE`` runs in a row find no plan within T_max and ΔT with every route, the fleet
-cannot cover them all within the budget: one deception route, drawn uniformly, is dropped and
-the search goes on (the reference is the mission and is never dropped). Such a plan discloses,
-and its ``dropped_routes`` say so.
+A fragment may also be *parked* (not flown) at a cost to the energy of twice its route's share
+of the routes' length, more than flying it can ever cost in eq. 3.1: parking pays only when the
+fleet cannot fly every route within T_max. A parked fragment's route is then given away (it
+cannot be the reference), so such a plan discloses and its ``dropped_routes`` say which; the
+reference's fragments and the areas of interest are the mission and are never parked.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import logging
 import math
 import os
@@ -39,8 +41,9 @@ import numpy as np
 from feint._kernels.deceptive import anneal
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
+from feint.plan import Plan
 from feint.result import SolveResult, Status, Termination
-from feint.scenario import Scenario
+from feint.scenario import Scenario, edge_key
 from feint.solvers.finish import finalize_plan
 from feint.solvers.randomized import (
     RandomizedProblem,
@@ -57,12 +60,11 @@ MOVES = 20_000
 #: Runs per round with an iteration budget (spread over the workers; a time budget runs one
 #: per worker at a time, so that it overruns its deadline by one run at most).
 ROUND = 8
-#: Runs without a feasible plan, in a row, before one deception route is dropped.
-PATIENCE = 24
 #: Temperatures of the cooling (on the scale of the eq. 3.1 score, 0..1).
 T_START, T_END = 0.05, 5e-4
-#: Weight of the excess over T_max (as a share of it) and of the worst route's |ρ_r|.
-W_OVER, W_MAX = 5.0, 0.2
+#: Weights of the excess over T_max (as a share of it; also per mandatory element parked), of
+#: the worst route's |ρ_r| and of the routes' length share given away by parking.
+W_OVER, W_MAX, W_DROP = 5.0, 0.2, 2.0
 #: Fewest fragments per route (a route of fewer edges is cut into single edges): with three
 #: fragments flown one after another the rank correlation of their order cannot fall below 0.5,
 #: with four it can reach 0.
@@ -104,9 +106,7 @@ class _Run:
     passes: int
 
 
-def _one_run(
-    prob: RandomizedProblem, active: np.ndarray, seed: int, run: int, moves: int, mean: float
-) -> _Run:
+def _one_run(prob: RandomizedProblem, seed: int, run: int, moves: int, mean: float) -> _Run:
     pb = prob.arrays
     cap = pb.max_wp + 2 * int(pb.route_off[-1])
     node = np.zeros(cap, np.int64)
@@ -114,8 +114,8 @@ def _one_run(
     depart = np.zeros(cap)
     start = np.zeros(prob.n_agents + 1, np.int64)
     energy, m, within, _tests, passes = anneal(
-        run_seed(seed, run), pb, active, MIN_FRAGMENTS, mean, moves,
-        T_START, T_END, W_OVER, W_MAX, math.inf, node, arrive, depart, start,
+        run_seed(seed, run), pb, MIN_FRAGMENTS, mean, moves,
+        T_START, T_END, W_OVER, W_MAX, W_DROP, math.inf, node, arrive, depart, start,
     )  # fmt: skip
     return _Run(
         run, energy, prob.nodes[node[:m]], arrive[:m], depart[:m], start, moves, within, passes
@@ -179,22 +179,20 @@ def solve_deceptive(
     n_workers = workers if workers is not None else (os.cpu_count() or 1)
     g = graph if graph is not None else build_graph(scenario)
     prob = randomized_problem(scenario, g)
-    names = [name for name, _ in scenario.routes()]
-    active = np.ones(len(names), np.bool_)
-    drops = np.random.default_rng(np.random.SeedSequence(entropy=int(seed), spawn_key=(0xD0,)))
     mean = _mean_edges(scenario)
     # compile (or load from numba's cache) outside the budget
-    _one_run(prob, active, 0, 0, 2, mean)
+    _one_run(prob, 0, 0, 2, mean)
 
-    total_runs = math.ceil(iterations / moves) if iterations is not None else None
+    total_runs = None
+    if iterations is not None:
+        moves = min(moves, iterations)
+        total_runs = math.ceil(iterations / moves)
     t0 = time.perf_counter()
     deadline = t0 + time_limit if time_limit is not None else math.inf
     runs: list[_Run] = []
     best: _Run | None = None
     first_feasible = 0
     improvements = 0
-    fruitless = 0
-    dropped: list[str] = []
     next_run = 0
     with ThreadPoolExecutor(max_workers=n_workers) as pool:
         while True:
@@ -204,20 +202,17 @@ def solve_deceptive(
                 size = n_workers if time.perf_counter() < deadline else 0
             if size <= 0:
                 break
-            act = active.copy()
             batch = list(
                 pool.map(
-                    lambda k, act=act: _one_run(prob, act, seed, k, moves, mean),  # type: ignore[misc]
+                    lambda k: _one_run(prob, seed, k, moves, mean),
                     range(next_run, next_run + size),
                 )
             )
             next_run += size
             runs.extend(batch)
-            found = False
             for r in batch:  # in run order
                 if r.node.shape[0] == 0:
                     continue
-                found = True
                 if first_feasible == 0:
                     first_feasible = r.run + 1
                 if best is None or r.energy < best.energy:
@@ -230,16 +225,6 @@ def solve_deceptive(
                     else min(1.0, (time.perf_counter() - t0) / (time_limit or 1.0))
                 )
                 progress(frac)
-            fruitless = 0 if (found or best is not None) else fruitless + size
-            if best is None and fruitless >= PATIENCE:
-                droppable = [k for k in range(1 if scenario.reference_route else 0, len(names))
-                             if active[k]]  # fmt: skip
-                if droppable:
-                    k = int(drops.choice(droppable))
-                    active[k] = False
-                    dropped.append(names[k])
-                    fruitless = 0
-                    log.info("deceptive: no plan flies every route yet; dropping %s", names[k])
     wall = time.perf_counter() - t0
 
     stats = DeceptiveStats(
@@ -251,9 +236,7 @@ def solve_deceptive(
         workers=n_workers,
         runs=len(runs),
         feasible_runs=sum(1 for r in runs if r.node.shape[0] > 0),
-        routes=len(names),
-        routes_flown=int(active.sum()),
-        dropped_routes=dropped,
+        routes=len(scenario.routes()),
     )
     termination = Termination.ITERATIONS if total_runs is not None else Termination.TIME_LIMIT
     result = SolveResult(
@@ -275,8 +258,27 @@ def solve_deceptive(
             + "; ".join(map(str, report.violations[:3]))
         )
     stats.correlation = plan.metrics["correlation"]
+    dropped = unflown_routes(scenario, plan)
+    stats.routes_flown = stats.routes - len(dropped)
+    stats.dropped_routes = dropped
     message = (
         f"the fleet could not fly every route: {', '.join(dropped)} not flown" if dropped else ""
     )
     result = replace(result, status=Status.FEASIBLE, objective=stats.correlation, message=message)
     return result.with_plan(plan)
+
+
+def unflown_routes(scenario: Scenario, plan: Plan) -> list[str]:
+    """The routes of which the plan leaves an edge unflown (an observer who sees that knows the
+    route is not the reference)."""
+    flown = {
+        edge_key(a.node, b.node)
+        for ag in plan.agents
+        for a, b in itertools.pairwise(ag.waypoints)
+        if a.node != b.node
+    }
+    return [
+        name
+        for name, nodes in scenario.routes()
+        if any(edge_key(u, v) not in flown for u, v in itertools.pairwise(nodes))
+    ]
