@@ -63,7 +63,8 @@ METHODS: dict[str, Method] = {
     for m in (
         Method(
             "randomized",
-            "Algorithm 3.1 (thesis §3.3): random fragments, eq. 3.1 score; the mixed strategy",
+            "the mixed strategy (thesis §3.3): every route flown in random order by annealing "
+            "(default), or Algorithm 3.1 with --score thesis",
             "feint.solvers.randomized:solve",
         ),
         Method(
