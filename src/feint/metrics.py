@@ -13,9 +13,10 @@ import itertools
 import math
 from typing import Any
 
-from feint._kernels.kernels import route_correlations, route_observations
+from feint._kernels.kernels import route_correlations
 from feint.arrays import plan_arrays
 from feint.graph import EnvironmentGraph, build_graph
+from feint.observers import disclosure, plan_passes, seen_edges
 from feint.plan import Plan
 from feint.scenario import Scenario
 
@@ -45,17 +46,14 @@ def correlations(
 def observations(
     scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
 ) -> dict[str, list[tuple[int, float, float]]]:
-    """What the observers record (docs/formats.md §3), per route name: ``(agent, s, t)``."""
-    g = graph if graph is not None else build_graph(scenario)
-    pos, s, _, names = g.route_arrays()
-    out: dict[str, list[tuple[int, float, float]]] = {name: [] for name in names}
-    arr = plan_arrays(g, plan)
-    if not names or (arr.node < 0).any():
-        return out
-    for r, a, s_val, t_val in route_observations(
-        arr.node, arr.arrive, arr.depart, arr.start, pos, s
-    ):
-        out[names[r]].append((int(a), float(s_val), float(t_val)))
+    """What the observers record (docs/formats.md §3), per route name: ``(agent, s, t)``, two
+    per pass, from :func:`feint.observers.plan_passes` (the one observation model)."""
+    ps = plan_passes(scenario, plan, graph)
+    out: dict[str, list[tuple[int, float, float]]] = {name: [] for name in ps.names}
+    for r, a, s_pair, t_pair in zip(ps.route, ps.agent, ps.s, ps.t, strict=True):
+        rows = out[ps.names[r]]
+        rows.append((int(a), float(s_pair[0]), float(t_pair[0])))
+        rows.append((int(a), float(s_pair[1]), float(t_pair[1])))
     return out
 
 
@@ -75,15 +73,25 @@ def route_costs(
 def plan_metrics(
     scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
 ) -> dict[str, Any]:
-    """``max_flight_time``, ``correlation`` and ``route_correlation`` of docs/formats.md §2–3."""
-    total, per_route = correlations(scenario, plan, graph)
+    """``max_flight_time``, ``correlation``, ``route_correlation``, ``route_coverage`` and
+    ``disclosure`` of docs/formats.md §2–3.
+
+    ``route_coverage`` is the share of each route's edges flown; ``disclosure`` each static
+    adversary's ambush success at q = 1 (:func:`feint.observers.disclosure`, thesis §3.2).
+    """
+    g = graph if graph is not None else build_graph(scenario)
+    total, per_route = correlations(scenario, plan, g)
+    ps = plan_passes(scenario, plan, g)
+    share = seen_edges(ps) / [max(int(e), 1) for e in ps.edges]
     airborne = [a.airborne for a in plan.agents]
     known = all(w.node in scenario.nodes for a in plan.agents for w in a.waypoints)
-    costs = route_costs(scenario, plan, graph) if known else []
+    costs = route_costs(scenario, plan, g) if known else []
     return {
         "max_flight_time": max(airborne, default=0.0),
         "flight_times": airborne,
         "max_route_cost": max(costs, default=0.0),
         "correlation": total,
         "route_correlation": per_route,
+        "route_coverage": {n: float(v) for n, v in zip(ps.names, share, strict=True)},
+        "disclosure": disclosure(ps),
     }
