@@ -424,9 +424,7 @@ class LearnedAdversary:
     model: Any | None
 
     @classmethod
-    def fit(
-        cls, training: Sequence[tuple[Passes, int]], seed: int | None = 0
-    ) -> LearnedAdversary:
+    def fit(cls, training: Sequence[tuple[Passes, int]], seed: int | None = 0) -> LearnedAdversary:
         """Fit on ``(seen passes, index of the hypothesis' reference)`` pairs.
 
         Parameters

@@ -354,26 +354,23 @@ def _ignore_interrupts() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def run_sweep(
-    spec: SweepSpec,
+def open_store(
     out: str | Path,
+    origin: dict[str, Any],
     *,
-    workers: int | None = None,
-    scheduler: str | None = None,
-    resume: bool = False,
-    progress: Callable[[int, int], None] | None = None,
-) -> dict[str, Any]:
-    """Run (or resume) a sweep; returns counts and wall time.
+    resume: bool,
+    option: str = "-o",
+) -> tuple[ResultStore, set[int]]:
+    """The results folder of a resumable run and the indices it already holds.
 
-    ``scheduler`` (``tcp://host:port``) runs the batches on a Dask distributed cluster; else
-    a local process pool of ``workers`` (default: all cores).
-    """
+    Without ``resume`` the folder must hold no part (else :class:`FeintError` naming
+    ``option``); with it, every part must carry ``origin`` as its provenance. Temporary files
+    of a part in flight when a previous run was killed are deleted."""
     store = ResultStore(out)
     if store.parts() and not resume:
-        raise FeintError("-o", f"{str(store.path)!r} already holds results; use --resume")
+        raise FeintError(option, f"{str(store.path)!r} already holds results; use --resume")
     for tmp in store.path.glob(".part-*.tmp") if store.path.exists() else []:
         tmp.unlink()  # a batch that was in flight when a previous run was killed
-    origin = provenance(spec)
     if resume:
         for part, found in store.provenances().items():
             if found != origin:
@@ -389,44 +386,103 @@ def run_sweep(
                     "its rows would not match, so write to a new directory",
                 )
     done = store.finished() if resume else set()
-    todo = [ex for ex in executions(spec) if ex.index not in done]
-    batches = [todo[i : i + spec.batch] for i in range(0, len(todo), spec.batch)]
-    t0 = time.perf_counter()
-    finished = len(done)
+    return store, done
+
+
+def run_batches(
+    fn: Callable[[Any], list[dict[str, Any]]],
+    batches: Sequence[Any],
+    store: ResultStore,
+    origin: dict[str, Any] | None,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    finished: int = 0,
+    total: int = 0,
+    in_process: bool = False,
+) -> None:
+    """Run ``fn`` on every batch and store each batch's rows as one part as soon as it is done.
+
+    ``fn`` must be a top-level function (or a :func:`functools.partial` of one), so that process
+    pools and Dask workers can run it. ``scheduler`` (``tcp://host:port``) runs the batches on a
+    Dask distributed cluster; else a local process pool of ``workers`` (default: all cores), or
+    this process with ``in_process``. ``progress(done, total)`` is called before the first batch
+    and after each, starting from ``finished``. An interrupt or a failed batch stops the workers
+    at once: the parts already stored stay, only the batches in flight are lost."""
     if progress:
-        progress(finished, spec.total)
+        progress(finished, total)
     if scheduler:
         from distributed import Client
         from distributed import as_completed as dask_completed
 
         with Client(scheduler, timeout="20s") as client:  # type: ignore[no-untyped-call]
-            futures = [client.submit(run_batch, spec, b, pure=False) for b in batches]
+            futures = [client.submit(fn, b, pure=False) for b in batches]
             for fut in dask_completed(futures):  # type: ignore[no-untyped-call]
                 rows = fut.result()
                 store.write(rows, origin)
                 finished += len(rows)
                 if progress:
-                    progress(finished, spec.total)
+                    progress(finished, total)
+    elif in_process:
+        for b in batches:
+            rows = fn(b)
+            store.write(rows, origin)
+            finished += len(rows)
+            if progress:
+                progress(finished, total)
     else:
         n = workers or os.cpu_count() or 1
         # (a process pool that notices a worker killed from outside — the OOM killer — and
         # fails with BrokenProcessPool, where multiprocessing.Pool would wait forever)
         pool = ProcessPoolExecutor(max_workers=n, initializer=_ignore_interrupts)
         try:
-            futs = [pool.submit(run_batch, spec, b) for b in batches]
+            futs = [pool.submit(fn, b) for b in batches]
             for f in as_completed(futs):
                 rows = f.result()
                 store.write(rows, origin)
                 finished += len(rows)
                 if progress:
-                    progress(finished, spec.total)
+                    progress(finished, total)
         except BaseException:
-            # an interrupt (SIGINT to the sweep or, as with Ctrl-C, to its whole process group)
+            # an interrupt (SIGINT to the run or, as with Ctrl-C, to its whole process group)
             # or a failed batch: stop the workers now. The rows already stored stay; only the
             # batches in flight are lost, and --resume runs them again.
             _stop_now(pool)
             raise
         pool.shutdown()
+
+
+def run_sweep(
+    spec: SweepSpec,
+    out: str | Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> dict[str, Any]:
+    """Run (or resume) a sweep; returns counts and wall time.
+
+    ``scheduler`` (``tcp://host:port``) runs the batches on a Dask distributed cluster; else
+    a local process pool of ``workers`` (default: all cores).
+    """
+    origin = provenance(spec)
+    store, done = open_store(out, origin, resume=resume)
+    todo = [ex for ex in executions(spec) if ex.index not in done]
+    batches = [todo[i : i + spec.batch] for i in range(0, len(todo), spec.batch)]
+    t0 = time.perf_counter()
+    run_batches(
+        functools.partial(run_batch, spec),
+        batches,
+        store,
+        origin,
+        workers=workers,
+        scheduler=scheduler,
+        progress=progress,
+        finished=len(done),
+        total=spec.total,
+    )
     return {
         "executions": spec.total,
         "ran": len(todo),
