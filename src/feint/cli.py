@@ -64,9 +64,7 @@ def _progress(enabled: bool) -> Iterator[Callable[[float], None] | None]:
 
 
 def _summary(scenario: Scenario, result: SolveResult) -> None:
-    _err.print(
-        f"[bold]{scenario.name}[/]: method {result.method}, {len(scenario.agents)} agents"
-    )
+    _err.print(f"[bold]{scenario.name}[/]: method {result.method}, {len(scenario.agents)} agents")
     if result.plan is not None:
         times = ", ".join(f"{a.name} {a.airborne:.1f} s" for a in result.plan.agents)
         _err.print(f"  airborne: {times} (endurance {scenario.agents[0].endurance:g} s)")
@@ -243,7 +241,15 @@ def check_cmd(scenario: str, plan_file: str, agents: int | None) -> None:
     default=None,
     help="Image format (default: from the file name, else png).",
 )
-def plot_cmd(scenario: str, plan_file: str, output: str, windows: int, fmt: str | None) -> None:
+@click.option(
+    "--posteriors/--no-posteriors",
+    default=True,
+    show_default=True,
+    help="A panel of the static adversaries' posterior per route (q = 1).",
+)
+def plot_cmd(
+    scenario: str, plan_file: str, output: str, windows: int, fmt: str | None, posteriors: bool
+) -> None:
     """Draw PLAN on SCENARIO as thesis Figs 3-11 to 3-13 (and 2-19 for subtours)."""
     from pathlib import Path
 
@@ -258,7 +264,7 @@ def plot_cmd(scenario: str, plan_file: str, output: str, windows: int, fmt: str 
     if any(v.kind == "node" for v in report.violations):
         raise FeintError("plan", "names nodes the scenario does not have; nothing to draw")
     cycles = [c for per in p.solver.get("subtours_found", []) for c in per]
-    fig = plot_plan(sc, p, windows=windows, cycles=cycles or None)
+    fig = plot_plan(sc, p, windows=windows, cycles=cycles or None, posteriors=posteriors)
     out = Path(output)
     kind = fmt or (out.suffix.lstrip(".").lower() if out.suffix else "png")
     if kind not in ("png", "svg", "pdf"):
@@ -351,6 +357,98 @@ def sweep_cmd(
         f"  ran {summary['ran']:,}, skipped {summary['skipped']:,} already done, "
         f"{summary['wall_s']:.1f} s"
     )
+
+
+@cli.command("evaluate")
+@click.argument("scenario")
+@click.option("--method", default="randomized", show_default=True, help="Planning method.")
+@click.option("--plans", type=int, default=None, help="K test plans (default 100).")
+@click.option("--train", type=int, default=None, help="T training plans per hypothesis (30).")
+@click.option("--time-limit", type=float, default=None, help="Each plan's time limit, s.")
+@click.option("--q", type=float, default=1.0, show_default=True, help="Detection probability.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Master seed.")
+@click.option("--workers", type=int, default=None, help="Local processes (default: all cores).")
+@click.option("--scheduler", default=None, help="Dask scheduler address, tcp://HOST:PORT.")
+@click.option(
+    "--work", type=click.Path(file_okay=False), default=None, help="Folder of finished plans."
+)
+@click.option("--resume", is_flag=True, help="Skip the plans already in --work.")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False), default=None)
+@click.option("--markdown", "as_md", is_flag=True, help="Markdown (the default).")
+@click.option("--csv", "as_csv", is_flag=True, help="CSV.")
+@click.option("--json", "as_json", is_flag=True, help="JSON.")
+@click.option("--progress/--no-progress", default=None)
+@click.pass_context
+def evaluate_cmd(
+    ctx: click.Context,
+    scenario: str,
+    method: str,
+    plans: int | None,
+    train: int | None,
+    time_limit: float | None,
+    q: float,
+    seed: int,
+    workers: int | None,
+    scheduler: str | None,
+    work: str | None,
+    resume: bool,
+    out: str | None,
+    as_md: bool,
+    as_csv: bool,
+    as_json: bool,
+    progress: bool | None,
+) -> None:
+    """Play the ambush game of thesis §3.2 against METHOD's plans of SCENARIO: each
+    adversary's success at naming the reference, with a 95 % interval, against chance."""
+    from rich.progress import MofNCompleteColumn
+
+    from feint._io import write_text_atomic
+    from feint.evaluate import DEFAULT_PLANS, DEFAULT_TRAIN, evaluate, to_csv, to_json, to_markdown
+
+    if sum((as_md, as_csv, as_json)) > 1:
+        raise FeintError("--markdown/--csv/--json", "choose one output format")
+    if workers is not None and scheduler is not None:
+        raise FeintError("--workers", "give --workers or --scheduler, not both")
+    if resume and work is None:
+        raise FeintError("--resume", "needs --work DIR")
+    sc = load_scenario(scenario)
+    kwargs: dict[str, Any] = {
+        "method": method,
+        "plans": DEFAULT_PLANS if plans is None else plans,
+        "train": DEFAULT_TRAIN if train is None else train,
+        "time_limit": time_limit,
+        "q": q,
+        "seed": seed,
+        "workers": workers,
+        "scheduler": scheduler,
+        "work": work,
+        "resume": resume,
+    }
+    show = sys.stderr.isatty() if progress is None else progress
+    if show:
+        with Progress(
+            TextColumn("[bold]evaluate"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeRemainingColumn(),
+            console=_err,
+        ) as bar:
+            task = bar.add_task("evaluate", total=None)
+            report = evaluate(
+                sc,
+                **kwargs,
+                progress=lambda done, total: bar.update(task, completed=done, total=total),
+            )
+    else:
+        report = evaluate(sc, **kwargs)
+    text = to_csv(report) if as_csv else to_json(report) if as_json else to_markdown(report)
+    if out is not None:
+        write_text_atomic(out, text)
+        _err.print(f"report written to {out}")
+    else:
+        click.echo(text, nl=False)
+    if report["found"] == 0:
+        ctx.exit(EXIT_NOT_FOUND)
 
 
 @cli.command("analyze")

@@ -7,7 +7,10 @@
 * :func:`plot_observations` — Fig 3-13: what the observers record, (s along the route, t) per
   route, with each route's correlation in the legend.
 * :func:`plot_subtours` — Fig 2-19: cycles detached from the routes, circled.
-* :func:`plot_plan` — the composite: trajectories and observations, whole mission and windows.
+* :func:`plot_posteriors` — each static adversary's posterior over the routes at q = 1
+  (:mod:`feint.observers`, thesis §3.2): one group of bars per adversary, one bar per route.
+* :func:`plot_plan` — the composite: trajectories and observations, whole mission and windows
+  (and, with ``posteriors``, the adversaries' panel below).
 
 Every ``plot_*`` takes an optional ``ax`` and returns it. They see only a scenario and a plan.
 """
@@ -27,6 +30,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Ellipse
 
 from feint.metrics import correlations, observations
+from feint.observers import ambush_success, posteriors
 from feint.plan import Plan
 from feint.scenario import Scenario
 
@@ -190,18 +194,53 @@ def plot_subtours(
     return ax
 
 
+def plot_posteriors(scenario: Scenario, plan: Plan, ax: Axes | None = None) -> Axes:
+    """Each static adversary's posterior over the routes at q = 1 (thesis §3.2): a group of
+    bars per adversary, one bar per route (the reference black); the legend gives each
+    adversary's ambush success in the x labels."""
+    ax = ax if ax is not None else plt.figure().add_subplot()
+    post = posteriors(scenario, plan)
+    names = [n for n, _ in scenario.routes()]
+    width = 0.8 / max(len(names), 1)
+    for k, route in enumerate(names):
+        colour = "black" if route == "reference" else ROUTE_COLOURS[k % len(ROUTE_COLOURS)]
+        xs = np.arange(len(post)) + (k - (len(names) - 1) / 2) * width
+        ax.bar(xs, [p[route] for p in post.values()], width, color=colour, label=route)
+    ax.set_xticks(
+        np.arange(len(post)),
+        [f"{a}\nsuccess {ambush_success(np.array(list(p.values()))):.2f}" for a, p in post.items()],
+        fontsize=8,
+    )
+    ax.set_ylim(0, 1.05)
+    ax.set_ylabel("P(route is the reference)")
+    if names:
+        ax.axhline(1 / len(names), color="0.5", lw=0.8, ls=":")
+        ax.legend(fontsize=7, loc="best")
+    return ax
+
+
 def plot_plan(
     scenario: Scenario,
     plan: Plan,
     windows: int = 3,
     cycles: Sequence[Sequence[str]] | None = None,
+    posteriors: bool = False,
 ) -> Figure:
     """Trajectories (top row) and observations (bottom row): the whole mission, then
-    ``windows`` consecutive time windows (default thirds), as thesis Figs 3-12 and 3-13."""
+    ``windows`` consecutive time windows (default thirds), as thesis Figs 3-12 and 3-13. With
+    ``posteriors``, a third row holds :func:`plot_posteriors` (the static adversaries' posterior
+    per route at q = 1) across the figure."""
     end = max((a.waypoints[-1].arrive for a in plan.agents if a.waypoints), default=1.0)
     edges = np.linspace(0.0, end, windows + 1)
     cols = 1 + windows
-    fig, axes = plt.subplots(2, cols, figsize=(4.2 * cols, 7.6), squeeze=False)
+    if posteriors:
+        fig = plt.figure(figsize=(4.2 * cols, 11.0))
+        grid = fig.add_gridspec(3, cols, height_ratios=(1.0, 1.0, 0.8))
+        axes = np.array([[fig.add_subplot(grid[r, c]) for c in range(cols)] for r in range(2)])
+        plot_posteriors(scenario, plan, fig.add_subplot(grid[2, :]))
+        fig.axes[-1].set_title("adversaries' posterior per route (q = 1)", fontsize=10)
+    else:
+        fig, axes = plt.subplots(2, cols, figsize=(4.2 * cols, 7.6), squeeze=False)
     plot_trajectories(scenario, plan, axes[0, 0])
     if cycles:
         plot_subtours(scenario, cycles, axes[0, 0])
@@ -242,6 +281,7 @@ __all__: list[Any] = [
     "plot_environment",
     "plot_observations",
     "plot_plan",
+    "plot_posteriors",
     "plot_subtours",
     "plot_trajectories",
 ]
