@@ -1,0 +1,120 @@
+"""feint.evaluate: the ambush game over many plans (thesis §3.2, Problem 3), its interval and
+its resumable store, and the ``feint evaluate`` command."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from feint.cli import main
+from feint.evaluate import evaluate, to_csv, to_markdown, wilson_interval
+from feint.plan import Plan
+from feint.scenario import Scenario, load_scenario
+from tests.conftest import make_plan
+
+
+def leaky_planner(scenario: Scenario, seed: int) -> Plan:
+    """A planted leak: one agent flies the reference first, then the deception routes in a
+    random order and orientation (jumps between routes are no route edge, so unobserved)."""
+    rng = np.random.default_rng(seed)
+    routes = [r for _, r in scenario.routes()]
+    order = [routes[0]] + [routes[1 + int(i)] for i in rng.permutation(len(routes) - 1)]
+    speed = scenario.agents[0].speed
+    stops: list[tuple[str, float, float]] = []
+    t = 0.0
+    for k, route in enumerate(order):
+        nodes = list(route) if k == 0 or rng.random() < 0.5 else list(reversed(route))
+        for n in nodes:
+            if stops:
+                (x0, y0), (x1, y1) = scenario.nodes[stops[-1][0]], scenario.nodes[n]
+                t += math.hypot(x1 - x0, y1 - y0) / speed
+            stops.append((n, t, t))
+    return make_plan(scenario, [stops])
+
+
+def numbers(report: dict[str, Any]) -> dict[str, Any]:
+    """The report without its wall times."""
+    return {k: v for k, v in report.items() if k != "cost"}
+
+
+def test_wilson_interval_on_small_counts() -> None:
+    """Hand-checked: 0 of 5 → [0, z²/(n + z²)] = [0, 0.4345]; 5 of 5 → [n/(n + z²), 1]."""
+    lo, hi = wilson_interval(0, 5)
+    assert lo == 0.0 and hi == pytest.approx(3.8415 / 8.8415, abs=1e-4)
+    lo, hi = wilson_interval(5, 5)
+    assert lo == pytest.approx(5 / 8.8415, abs=1e-4) and hi == 1.0
+    lo, hi = wilson_interval(2.5, 5)  # fractional tie scores: symmetric about one half
+    assert lo + hi == pytest.approx(1.0)
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+
+
+def test_learned_adversary_detects_a_planted_leak() -> None:
+    """The adversary that watched the method plan every hypothesis names the reference of the
+    leaky planner (always flown first) on nearly every test plan."""
+    sc = load_scenario("flight-field")
+    report = evaluate(sc, plans=10, train=6, planner=leaky_planner, seed=3)
+    learned = next(r for r in report["adversaries"] if r["adversary"] == "learned")
+    assert report["found"] == 10 and report["routes"] == 3
+    assert learned["success"] >= 0.9
+    assert learned["chance"] == pytest.approx(1 / 3)
+    assert learned["max_entropy_bits"] == pytest.approx(math.log2(3))
+
+
+def test_rows_reproducible_by_seed_and_resume_skips(tmp_path: Path) -> None:
+    """Two runs with one seed give the same numbers (q < 1 included); a resumed run with one
+    more test plan makes only that plan, and its numbers match a fresh run's."""
+    sc = load_scenario("flight-field")
+    kw: dict[str, Any] = {"plans": 3, "train": 2, "planner": leaky_planner, "q": 0.7, "seed": 5}
+    a, b = evaluate(sc, **kw), evaluate(sc, **kw)
+    assert numbers(a) == numbers(b)
+    work = tmp_path / "work"
+    first = evaluate(sc, **kw, work=work)
+    assert first["cost"]["ran"] == 3 + 3 * 2 and numbers(first) == numbers(a)
+    more = evaluate(sc, **{**kw, "plans": 4}, work=work, resume=True)
+    assert more["cost"]["ran"] == 1 and more["cost"]["skipped"] == 9
+    assert numbers(more) == numbers(evaluate(sc, **{**kw, "plans": 4}))
+    assert "| learned |" in to_markdown(more) and to_csv(more).count("\n") == 6
+    # the same plans made in a process pool (the planner pickled by reference)
+    assert numbers(evaluate(sc, **kw, workers=2)) == numbers(a)
+
+
+def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    out, err = capsys.readouterr()
+    return int(info.value.code or 0), out, err
+
+
+def test_cli_bad_q_is_one_line_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(["evaluate", "toy-game", "--q", "2"], capsys)
+    assert code == 2 and err.count("\n") == 1 and "--q" in err
+
+
+def test_cli_tiny_evaluation_end_to_end(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The randomized method on toy-game: every plan passes check_plan; toy-game's single
+    agent has one plan, so the method plays a pure strategy and the report says so."""
+    argv = ["evaluate", "toy-game", "--plans", "4", "--train", "2", "--time-limit", "0.2"]
+    code, out, err = run([*argv, "--json", "--workers", "1"], capsys)
+    assert code == 0, err
+    report = json.loads(out)
+    assert report["method"] == "randomized" and report["found"] == 4
+    assert report["valid_share"] == 1.0 and report["training_valid_share"] == 1.0
+    assert report["deterministic"] is True and "pure" in report["strategy"]
+    assert [r["adversary"] for r in report["adversaries"]] == [
+        "coverage",
+        "density",
+        "order",
+        "timing",
+        "learned",
+    ]
+    out_file = tmp_path / "report.md"
+    code, _, err = run([*argv, "--workers", "1", "-o", str(out_file)], capsys)
+    assert code == 0, err
+    assert "| coverage |" in out_file.read_text()
