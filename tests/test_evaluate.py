@@ -95,9 +95,7 @@ def test_cli_bad_q_is_one_line_exit_2(capsys: pytest.CaptureFixture[str]) -> Non
     assert code == 2 and err.count("\n") == 1 and "--q" in err
 
 
-def test_cli_tiny_evaluation_end_to_end(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
+def test_cli_tiny_evaluation_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """The randomized method on toy-game: every plan passes check_plan; toy-game's single
     agent has one plan, so the method plays a pure strategy and the report says so."""
     argv = ["evaluate", "toy-game", "--plans", "4", "--train", "2", "--time-limit", "0.2"]
@@ -118,3 +116,18 @@ def test_cli_tiny_evaluation_end_to_end(
     code, _, err = run([*argv, "--workers", "1", "-o", str(out_file)], capsys)
     assert code == 0, err
     assert "| coverage |" in out_file.read_text()
+
+
+def no_plan(scenario: Scenario, seed: int) -> Plan | None:
+    """A planner that never finds a plan."""
+    return None
+
+
+def test_no_test_plan_found() -> None:
+    """Nothing found: the counts say so, the rates are undefined (null in JSON)."""
+    report = evaluate(load_scenario("toy-game"), plans=2, train=1, planner=no_plan)
+    assert report["found"] == 0 and report["feasible_share"] == 0.0
+    assert all(math.isnan(r["success"]) for r in report["adversaries"])
+    from feint.evaluate import to_json
+
+    assert json.loads(to_json(report))["adversaries"][0]["success"] is None

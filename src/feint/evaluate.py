@@ -237,8 +237,8 @@ def _provenance(setup: _Setup, q: float) -> dict[str, Any]:
 
 
 def _check_count(name: str, value: Any, low: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        raise FeintError(name, f"must be an integer >= {low}, got {value!r}")
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value < _BLOCK:
+        raise FeintError(name, f"must be an integer in {low}..{_BLOCK - 1}, got {value!r}")
     return value
 
 
@@ -296,7 +296,7 @@ def evaluate(
     Returns
     -------
     dict
-        The report (docs/formats.md §6): header fields and ``adversaries``, one row each.
+        The report (docs/formats.md §5): header fields and ``adversaries``, one row each.
 
     Raises
     ------

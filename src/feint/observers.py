@@ -223,7 +223,7 @@ def _argmax_posterior(score: np.ndarray, eligible: np.ndarray | None = None) -> 
         return np.full(n, 1.0 / n)
     best = score[ok].max()
     top = ok & (score >= best - _TIE * max(1.0, abs(best)))
-    return top / top.sum()
+    return np.asarray(top / top.sum(), dtype=np.float64)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -238,9 +238,11 @@ def coverage_posterior(seen: Passes, q: float = 1.0) -> np.ndarray:
     if q >= 1.0:
         full = unseen == 0
         n = len(unseen)
-        return full / full.sum() if full.any() else np.full(n, 1.0 / max(n, 1))
+        if not full.any():
+            return np.full(n, 1.0 / max(n, 1))
+        return np.asarray(full / full.sum(), dtype=np.float64)
     like = (1.0 - q) ** unseen.astype(np.float64)
-    return like / like.sum()
+    return np.asarray(like / like.sum(), dtype=np.float64)
 
 
 def density_posterior(seen: Passes, q: float = 1.0) -> np.ndarray:
@@ -256,7 +258,7 @@ def order_posterior(seen: Passes, q: float = 1.0) -> np.ndarray:
 
 
 def _times(seen: Passes, r: int) -> np.ndarray:
-    return seen.t[seen.route == r].ravel()
+    return np.asarray(seen.t[seen.route == r].ravel(), dtype=np.float64)
 
 
 def timing_posterior(seen: Passes, q: float = 1.0) -> np.ndarray:
@@ -442,13 +444,13 @@ class LearnedAdversary:
         scale = feats.std(axis=0)
         scale[scale < 1e-12] = 1.0
         x = ((feats - mean) / scale).reshape(-1, feats.shape[2])
-        y = np.zeros(feats.shape[:2], dtype=np.int64)
+        labels = np.zeros(feats.shape[:2], dtype=np.int64)
         for k, (_, h) in enumerate(training):
-            y[k, h] = 1
-        y = y.ravel()
+            labels[k, h] = 1
+        y = labels.ravel()
         if y.min() == y.max():
             return cls(mean, scale, None)
-        from sklearn.linear_model import LogisticRegression
+        from sklearn.linear_model import LogisticRegression  # type: ignore[import-untyped]
 
         model = LogisticRegression(C=1.0, max_iter=1000, random_state=seed)
         model.fit(x, y)
