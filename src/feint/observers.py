@@ -5,8 +5,9 @@ routes; player two (the ground observers) watches the routes of R = {p_r} ∪ de
 names one as the convoy's route. The observation model is the one of docs/formats.md §3 (the
 kernel :func:`feint._kernels.kernels.route_observations`): each flight of a route edge — a
 *pass* — yields ``(s(u), depart_u)`` and ``(s(v), arrive_v)`` on that route. With Assumption 2's
-imperfect sensing, each pass is seen independently with a detection probability ``q``
-(:func:`see`); ``q = 1`` sees everything.
+imperfect sensing (a detection probability q on every edge flown), each pass is seen
+independently with probability ``q`` (:func:`see`), so an edge flown twice has two chances;
+``q = 1`` sees everything.
 
 Every adversary returns a posterior over R, an array in ``scenario.routes()`` order:
 
@@ -253,7 +254,8 @@ def density_posterior(seen: Passes, q: float = 1.0) -> np.ndarray:
 
 def order_posterior(seen: Passes, q: float = 1.0) -> np.ndarray:
     """Uniform over the routes of largest |ρ_r| (eq. 3.1, thesis §3.3.3) among those with a
-    defined ρ: the reference flown in order is the clue the thesis's score hides."""
+    defined ρ: certainty grows with correlation (thesis §3.2, Assumptions 5 and 6), so the
+    reference flown in order is the clue the thesis's score hides."""
     return _argmax_posterior(np.abs(route_rho(seen)))
 
 
@@ -404,9 +406,10 @@ def route_features(seen: Passes) -> np.ndarray:
 
 @dataclass
 class LearnedAdversary:
-    """Problem 3's player two, who "will undoubtedly discover player one's deception" (thesis
-    §3.2): it has watched the method plan the same environment under every hypothesis "route h
-    is the reference" (:func:`swap_reference`) and learned what tells the reference apart.
+    """Player two of the repeated game, who "will undoubtedly discover player one's deception"
+    (thesis §3.2, Game One) and plays Problem 3's two-player zero-sum game knowing the method:
+    it has watched the method plan the same environment under every hypothesis "route h is the
+    reference" (:func:`swap_reference`) and learned what tells the reference apart.
 
     Model: a binary logistic regression on (route, plan) rows with label "this route is the
     hypothesis' reference", on the :func:`route_features` standardised *per route* (the mean
