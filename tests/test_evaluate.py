@@ -13,6 +13,8 @@ import pytest
 
 from feint.cli import main
 from feint.evaluate import evaluate, to_csv, to_markdown, wilson_interval
+from feint.graph import build_graph
+from feint.observers import LearnedAdversary, plan_passes, swap_reference
 from feint.plan import Plan
 from feint.scenario import Scenario, load_scenario
 from tests.conftest import make_plan
@@ -29,6 +31,24 @@ def leaky_planner(scenario: Scenario, seed: int) -> Plan:
     t = 0.0
     for k, route in enumerate(order):
         nodes = list(route) if k == 0 or rng.random() < 0.5 else list(reversed(route))
+        for n in nodes:
+            if stops:
+                (x0, y0), (x1, y1) = scenario.nodes[stops[-1][0]], scenario.nodes[n]
+                t += math.hypot(x1 - x0, y1 - y0) / speed
+            stops.append((n, t, t))
+    return make_plan(scenario, [stops])
+
+
+def fair_planner(scenario: Scenario, seed: int) -> Plan:
+    """No leak: one agent flies every route of R in a random order and orientation."""
+    rng = np.random.default_rng(seed)
+    routes = [r for _, r in scenario.routes()]
+    order = [routes[int(i)] for i in rng.permutation(len(routes))]
+    speed = scenario.agents[0].speed
+    stops: list[tuple[str, float, float]] = []
+    t = 0.0
+    for route in order:
+        nodes = list(route) if rng.random() < 0.5 else list(reversed(route))
         for n in nodes:
             if stops:
                 (x0, y0), (x1, y1) = scenario.nodes[stops[-1][0]], scenario.nodes[n]
@@ -63,6 +83,28 @@ def test_learned_adversary_detects_a_planted_leak() -> None:
     assert learned["success"] >= 0.9
     assert learned["chance"] == pytest.approx(1 / 3)
     assert learned["max_entropy_bits"] == pytest.approx(math.log2(3))
+
+
+def test_no_leak_stays_at_chance() -> None:
+    """Against a planner that treats every route alike, the static adversaries score exactly
+    chance and the learned one's interval holds chance: per-route standardisation keeps it from
+    keying on what a route is, which would make it name one route always."""
+    sc = load_scenario("flight-field")
+    report = evaluate(sc, plans=12, train=5, planner=fair_planner, seed=0)
+    rows = {r["adversary"]: r for r in report["adversaries"]}
+    assert rows["coverage"]["success"] == pytest.approx(1 / 3)
+    assert rows["order"]["success"] == pytest.approx(1 / 3)
+    assert rows["learned"]["low"] <= 1 / 3 <= rows["learned"]["high"]
+    assert rows["learned"]["entropy_bits"] > 0.5
+    g = build_graph(sc)
+    training = [
+        (plan_passes(sc, fair_planner(swap_reference(sc, h), 100 * h + k), g), h)
+        for h in range(3)
+        for k in range(5)
+    ]
+    model = LearnedAdversary.fit(training)
+    tests = [plan_passes(sc, fair_planner(sc, 1000 + k), g) for k in range(12)]
+    assert len({int(np.argmax(model.posterior(p))) for p in tests}) > 1
 
 
 def test_rows_reproducible_by_seed_and_resume_skips(tmp_path: Path) -> None:
