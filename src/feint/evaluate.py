@@ -441,6 +441,9 @@ def _report(
         "found": len(found),
         "train": train,
         "training_found": len(training),
+        "training_found_by_hypothesis": [
+            sum(1 for _, h in training if h == k) for k in range(n_routes)
+        ],
         "routes": n_routes,
         "q": q,
         "seed": seed,
@@ -483,8 +486,9 @@ def to_markdown(report: dict[str, Any]) -> str:
         "",
         f"- found: {report['found']} of {report['plans']}, feasible share "
         f"{_cell(report['feasible_share'])}, valid share {_cell(report['valid_share'])}",
-        f"- training plans: {report['training_found']} ({report['train']} per hypothesis, "
-        f"{report['routes']} routes)",
+        f"- training plans: {report['training_found']} of {report['train'] * report['routes']} "
+        f"({report['train']} per hypothesis, {report['routes']} routes; found per hypothesis "
+        f"{report['training_found_by_hypothesis']})",
         f"- detection probability q = {_cell(report['q'])}, seed {report['seed']}",
         f"- strategy: {report['strategy']}"
         + (
