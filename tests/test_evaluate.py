@@ -138,15 +138,25 @@ def test_cli_bad_q_is_one_line_exit_2(capsys: pytest.CaptureFixture[str]) -> Non
 
 
 def test_cli_tiny_evaluation_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """The randomized method on toy-game: every plan passes check_plan; toy-game's single
-    agent has one plan, so the method plays a pure strategy and the report says so."""
+    """The randomized method on toy-game: every plan passes check_plan, and the report names
+    every adversary; milp, deterministic, plays a pure strategy and the report says so, and
+    the adversary that knows it names the reference on every plan."""
     argv = ["evaluate", "toy-game", "--plans", "4", "--train", "2", "--time-limit", "0.2"]
     code, out, err = run([*argv, "--json", "--workers", "1"], capsys)
     assert code == 0, err
     report = json.loads(out)
     assert report["method"] == "randomized" and report["found"] == 4
     assert report["valid_share"] == 1.0 and report["training_valid_share"] == 1.0
-    assert report["deterministic"] is True and "pure" in report["strategy"]
+    code, out, err = run(
+        ["evaluate", "toy-game", "--method", "milp", "--plans", "2", "--train", "1", "--json"]
+        + ["--time-limit", "5", "--workers", "1", "--objective", "time"],
+        capsys,
+    )
+    assert code == 0, err
+    pure = json.loads(out)
+    assert pure["deterministic"] is True and "pure" in pure["strategy"]
+    assert pure["valid_share"] == 1.0
+    assert {r["adversary"]: r["success"] for r in pure["adversaries"]}["learned"] == 1.0
     assert [r["adversary"] for r in report["adversaries"]] == [
         "coverage",
         "density",

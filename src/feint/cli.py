@@ -4,6 +4,7 @@ same public functions a notebook would; bad input becomes one line on stderr and
 from __future__ import annotations
 
 import dataclasses
+import functools
 import logging
 import sys
 from collections.abc import Callable, Iterator
@@ -104,10 +105,14 @@ def _click_type(f: dataclasses.Field[Any]) -> dict[str, Any]:
     return {"type": click.Path(dir_okay=False)}
 
 
-def _method_options(command: Callable[..., Any]) -> Callable[..., Any]:
+def _method_options(
+    command: Callable[..., Any], *, exclude: tuple[str, ...] = ()
+) -> Callable[..., Any]:
     """The options of every method's params class (:mod:`feint.params`), each once, with the
-    methods that take it in its help."""
+    methods that take it in its help (but those in ``exclude``)."""
     for name, (f, users) in reversed(cli_fields().items()):
+        if name in exclude:
+            continue
         default = "" if f.default is None or f.default is False else f" [default: {f.default}]"
         help_text = f"{f.metadata['help']}{default} ({', '.join(users)})"
         command = click.option(flag_of(name), name, help=help_text, **_click_type(f))(command)
@@ -359,6 +364,10 @@ def sweep_cmd(
     )
 
 
+#: ``feint evaluate``'s own options of the same names as method options.
+EVALUATE_OWN = ("seed", "time_limit", "workers", "write_model")
+
+
 @cli.command("evaluate")
 @click.argument("scenario")
 @click.option("--method", default="randomized", show_default=True, help="Planning method.")
@@ -378,6 +387,7 @@ def sweep_cmd(
 @click.option("--csv", "as_csv", is_flag=True, help="CSV.")
 @click.option("--json", "as_json", is_flag=True, help="JSON.")
 @click.option("--progress/--no-progress", default=None)
+@functools.partial(_method_options, exclude=EVALUATE_OWN)
 @click.pass_context
 def evaluate_cmd(
     ctx: click.Context,
@@ -397,9 +407,14 @@ def evaluate_cmd(
     as_csv: bool,
     as_json: bool,
     progress: bool | None,
+    **given: Any,
 ) -> None:
     """Play the ambush game of thesis §3.2 against METHOD's plans of SCENARIO: each
-    adversary's success at naming the reference, with a 95 % interval, against chance."""
+    adversary's success at naming the reference, with a 95 % interval, against chance.
+
+    The method's own options (as ``feint plan`` takes them, e.g. ``--score thesis`` or
+    ``--objective time``) apply to every plan; ``--seed`` is the master seed and ``--workers``
+    the processes."""
     from rich.progress import MofNCompleteColumn
 
     from feint._io import write_text_atomic
@@ -423,6 +438,11 @@ def evaluate_cmd(
         "scheduler": scheduler,
         "work": work,
         "resume": resume,
+        "options": {
+            name: value
+            for name, value in given.items()
+            if ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE
+        },
     }
     show = sys.stderr.isatty() if progress is None else progress
     if show:

@@ -219,9 +219,10 @@ def run_jobs(setup: _Setup, batch: Sequence[Job]) -> list[dict[str, Any]]:
 
 
 def _provenance(setup: _Setup, q: float) -> dict[str, Any]:
-    """What a stored plan depends on besides its index: the planner's random stream, the
+    """What a stored plan depends on besides its index: the planners' random streams, the
     scenario, method, options, master seed and planner (not K, T or q: the plans do not depend
     on them, so a resumed run may ask for more plans or another q)."""
+    from feint.solvers.deceptive import STREAM as DECEPTIVE_STREAM
     from feint.solvers.randomized import STREAM
 
     planner = setup.planner
@@ -233,7 +234,7 @@ def _provenance(setup: _Setup, q: float) -> dict[str, Any]:
         "planner": None if planner is None else f"{planner.__module__}.{planner.__qualname__}",
     }
     digest = hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:16]
-    return {"stream": STREAM, "spec": digest}
+    return {"stream": STREAM, "deceptive_stream": DECEPTIVE_STREAM, "spec": digest}
 
 
 def _check_count(name: str, value: Any, low: int) -> int:

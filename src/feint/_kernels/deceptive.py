@@ -18,7 +18,10 @@ Moves: flip one fragment, swap two tokens, reverse a stretch of tokens (2-opt, f
 fragments in it) or move one token elsewhere; Metropolis acceptance under a geometric cooling.
 The energy is the eq. 3.1 score over every route (:func:`~feint._kernels.kernels.correlate`,
 the one implementation of the metric), plus ``w_max`` times the largest |ρ_r|, plus
-``w_over`` times the agents' excess over T_max as a share of it. States within endurance whose
+``w_time`` times how far each route's mean observation time lies from the middle of the
+mission (|2 t̄_r / T_end − 1|, weighted by L_r like eq. 3.1: a route watched early or late
+stands out to an observer of timing, Assumption 5), plus ``w_over`` times the agents' excess
+over T_max as a share of it, plus ``w_drop`` times the routes' length share parked. States within endurance whose
 energy improves on the run's best are laid out and tested for ΔT spacing
 (:func:`~feint._kernels.kernels.spacing_ok`, the checker's rule); the best one that passes is
 the run's plan.
@@ -202,6 +205,7 @@ def anneal(
     w_over: float,
     w_max: float,
     w_drop: float,
+    w_time: float,
     copy_below: float,
     best_node: np.ndarray,
     best_arrive: np.ndarray,
@@ -284,14 +288,30 @@ def anneal(
                     mandatory += 1
                 else:
                     dropped[r] = True
+        t_end = 1e-300
+        for ag in range(n_agents):
+            t_end = max(t_end, w_arr[w_start[ag + 1] - 1])
         worst = 0.0
         lost = 0.0
+        skew = 0.0
         for r in range(n_routes):
             if dropped[r]:
                 lost += pb.route_len[r]
-            else:
-                worst = max(worst, 1.0 if math.isnan(rho[r]) else abs(rho[r]))
-        value = total + w_max * worst + w_over * (over + mandatory) + w_drop * lost / total_len
+                continue
+            worst = max(worst, 1.0 if math.isnan(rho[r]) else abs(rho[r]))
+            c = cnt[r]
+            if c > 0:
+                mean_t = 0.0
+                for k in range(c):
+                    mean_t += obs_t[r, k]
+                skew += pb.route_len[r] * abs(2.0 * mean_t / (c * t_end) - 1.0)
+        value = (
+            total
+            + w_max * worst
+            + w_time * skew / total_len
+            + w_over * (over + mandatory)
+            + w_drop * lost / total_len
+        )
         return value, over == 0.0 and mandatory == 0, m
 
     energy, ok, m = energy_of()

@@ -65,10 +65,17 @@ T_START, T_END = 0.05, 5e-4
 #: Weights of the excess over T_max (as a share of it; also per mandatory element parked), of
 #: the worst route's |ρ_r| and of the routes' length share given away by parking.
 W_OVER, W_MAX, W_DROP = 5.0, 0.2, 2.0
+#: Weight of how far the routes' mean observation times lie from the mission's middle.
+W_TIME = 0.5
 #: Fewest fragments per route (a route of fewer edges is cut into single edges): with three
 #: fragments flown one after another the rank correlation of their order cannot fall below 0.5,
 #: with four it can reach 0.
 MIN_FRAGMENTS = 4
+
+
+#: Version of what a seed draws: raised whenever a change to the annealer makes a seed give
+#: other plans, so that stored evaluations say which planner made them.
+STREAM = 1
 
 
 def run_seed(seed: int, run: int) -> int:
@@ -115,7 +122,7 @@ def _one_run(prob: RandomizedProblem, seed: int, run: int, moves: int, mean: flo
     start = np.zeros(prob.n_agents + 1, np.int64)
     energy, m, within, _tests, passes = anneal(
         run_seed(seed, run), pb, MIN_FRAGMENTS, mean, moves,
-        T_START, T_END, W_OVER, W_MAX, W_DROP, math.inf, node, arrive, depart, start,
+        T_START, T_END, W_OVER, W_MAX, W_DROP, W_TIME, math.inf, node, arrive, depart, start,
     )  # fmt: skip
     return _Run(
         run, energy, prob.nodes[node[:m]], arrive[:m], depart[:m], start, moves, within, passes
