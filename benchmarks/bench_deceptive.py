@@ -48,7 +48,7 @@ def measure(sc: Scenario, score: str, seconds: float, seed: int, moves: int) -> 
     if res.plan is None:
         return row
     assert check_plan(sc, res.plan, g).valid
-    unflown = deceptive.unflown_routes(sc, res.plan)
+    unflown = deceptive.unflown_routes(res.plan)
     rho = res.plan.metrics["route_correlation"]
     flown = len(sc.routes()) - len(unflown)
     row.update(

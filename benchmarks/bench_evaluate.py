@@ -30,11 +30,10 @@ from feint.solvers.deceptive import unflown_routes
 HERE = Path(__file__).resolve().parent
 
 
-def plan_figures(scenario_name: str, work: Path) -> dict[str, float]:
+def plan_figures(work: Path) -> dict[str, float]:
     """eq. 3.1, the worst |ρ_r| and the share flying every route over the stored test plans."""
     import pandas as pd
 
-    sc = load_scenario(scenario_name)
     df = pd.concat([pd.read_parquet(p) for p in sorted(work.glob("part-*.parquet"))])
     tests = df[(df["kind"] == 0) & df["found"]]
     corr, worst, every = [], [], []
@@ -42,7 +41,7 @@ def plan_figures(scenario_name: str, work: Path) -> dict[str, float]:
         p = plan_from_dict(json.loads(text))
         corr.append(p.metrics["correlation"])
         worst.append(max(abs(v) for v in p.metrics["route_correlation"].values()))
-        every.append(not unflown_routes(sc, p))
+        every.append(not unflown_routes(p))
     return {
         "correlation_mean": statistics.fmean(corr),
         "correlation_max": max(corr),
@@ -79,7 +78,7 @@ def main() -> None:
             resume=work.exists(),
             progress=lambda done, total: print(f"  {done}/{total}", end="\r", flush=True),
         )
-        report["plans_figures"] = plan_figures(name, work)
+        report["plans_figures"] = plan_figures(work)
         report["bench_wall_s"] = time.perf_counter() - t0
         out = HERE / "results" / f"evaluate-{name}.json"
         out.write_text(json.dumps(report, indent=1, default=str))

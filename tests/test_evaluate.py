@@ -148,8 +148,11 @@ def test_cli_tiny_evaluation_end_to_end(tmp_path: Path, capsys: pytest.CaptureFi
     assert report["method"] == "randomized" and report["found"] == 4
     assert report["valid_share"] == 1.0 and report["training_valid_share"] == 1.0
     code, out, err = run(
-        ["evaluate", "toy-game", "--method", "milp", "--plans", "2", "--train", "1", "--json"]
-        + ["--time-limit", "5", "--workers", "1", "--objective", "time"],
+        [
+            *("evaluate", "toy-game", "--method", "milp", "--plans", "2", "--train", "1"),
+            "--json",
+            *("--time-limit", "5", "--workers", "1", "--objective", "time"),
+        ],
         capsys,
     )
     assert code == 0, err

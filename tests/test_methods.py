@@ -69,7 +69,8 @@ def test_the_randomized_method_imports_no_exact_solver() -> None:
     table loads a solver only when its method runs)."""
     code = (
         "import sys; from feint import plan, load_scenario; "
-        "out = plan(load_scenario('toy-game'), 'randomized', iterations=100_000, seed=1, workers=1); "
+        "out = plan(load_scenario('toy-game'), 'randomized', iterations=100_000, seed=1, "
+        "workers=1); "
         "print(out.status, 'pyomo' in sys.modules, 'ortools' in sys.modules)"
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -32,3 +32,5 @@ def test_notebook_runs(tmp_path: Path) -> None:
     assert "Pure strategy" in text and "Mixed strategy" in text
     assert "| milp time | milp |" in text
     assert (tmp_path / "charles-river-milp.png").exists()
+    assert "Who is fooled: Algorithm 3.1 as written flies the reference alone" in text
+    assert "score disclosure" in text and "score thesis" in text

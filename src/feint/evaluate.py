@@ -438,6 +438,8 @@ def _report(
     return {
         "scenario": scenario.name,
         "method": setup.method,
+        "options": {k: v for k, v in setup.options.items() if k != "time_limit"},
+        "time_limit": setup.options.get("time_limit"),
         "plans": plans,
         "found": len(found),
         "train": train,
@@ -483,7 +485,10 @@ def to_markdown(report: dict[str, Any]) -> str:
     """The report as Markdown: a summary list, then one table row per adversary."""
     c = report["cost"]
     lines = [
-        f"# {report['scenario']}: {report['method']}, {report['plans']} test plans",
+        f"# {report['scenario']}: {report['method']}"
+        + "".join(f" --{k.replace('_', '-')} {v}" for k, v in report["options"].items())
+        + f", {report['plans']} test plans"
+        + (f", {report['time_limit']:g} s each" if report["time_limit"] else ""),
         "",
         f"- found: {report['found']} of {report['plans']}, feasible share "
         f"{_cell(report['feasible_share'])}, valid share {_cell(report['valid_share'])}",

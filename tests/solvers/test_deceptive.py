@@ -25,7 +25,7 @@ def test_every_route_is_flown_with_low_correlation(charles: object) -> None:
     res = solve_deceptive(charles, seed=3, iterations=60_000, workers=1)
     assert res.plan is not None and res.status == "feasible"
     assert check_plan(charles, res.plan).valid
-    assert unflown_routes(charles, res.plan) == []
+    assert unflown_routes(res.plan) == []
     assert set(res.plan.metrics["route_correlation"]) == {n for n, _ in charles.routes()}
     assert res.plan.metrics["correlation"] < 0.19
     assert isinstance(res.stats, DeceptiveStats)
@@ -49,7 +49,7 @@ def test_a_fleet_too_small_for_every_route_flies_the_reference_and_says_what_it_
     toy = load_scenario("toy-game")
     short = solve_deceptive(toy, seed=1, iterations=20_000, workers=1)
     assert short.plan is not None and check_plan(toy, short.plan).valid
-    assert unflown_routes(toy, short.plan) == ["deception-1"]
+    assert unflown_routes(short.plan) == ["deception-1"]
     assert short.stats.dropped_routes == ["deception-1"]  # type: ignore[union-attr]
     assert "deception-1 not flown" in short.message
     roomy = dataclasses.replace(
@@ -57,7 +57,7 @@ def test_a_fleet_too_small_for_every_route_flies_the_reference_and_says_what_it_
     )
     full = solve_deceptive(roomy, seed=1, iterations=20_000, workers=1)
     assert full.plan is not None and check_plan(roomy, full.plan).valid
-    assert unflown_routes(roomy, full.plan) == [] and full.message == ""
+    assert unflown_routes(full.plan) == [] and full.message == ""
 
 
 def test_the_areas_of_interest_and_the_reference_are_never_parked() -> None:
@@ -70,7 +70,7 @@ def test_the_areas_of_interest_and_the_reference_are_never_parked() -> None:
     res = solve_deceptive(tight, seed=2, iterations=100_000, workers=2)
     assert res.plan is not None
     assert check_plan(tight, res.plan).valid
-    dropped = unflown_routes(tight, res.plan)
+    dropped = unflown_routes(res.plan)
     assert dropped and "reference" not in dropped
 
 

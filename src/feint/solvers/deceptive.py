@@ -27,7 +27,6 @@ reference's fragments and the areas of interest are the mission and are never pa
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import logging
 import math
 import os
@@ -43,7 +42,7 @@ from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
 from feint.plan import Plan
 from feint.result import SolveResult, Status, Termination
-from feint.scenario import Scenario, edge_key
+from feint.scenario import Scenario
 from feint.solvers.finish import finalize_plan
 from feint.solvers.randomized import (
     RandomizedProblem,
@@ -265,7 +264,7 @@ def solve_deceptive(
             + "; ".join(map(str, report.violations[:3]))
         )
     stats.correlation = plan.metrics["correlation"]
-    dropped = unflown_routes(scenario, plan)
+    dropped = unflown_routes(plan)
     stats.routes_flown = stats.routes - len(dropped)
     stats.dropped_routes = dropped
     message = (
@@ -275,17 +274,7 @@ def solve_deceptive(
     return result.with_plan(plan)
 
 
-def unflown_routes(scenario: Scenario, plan: Plan) -> list[str]:
-    """The routes of which the plan leaves an edge unflown (an observer who sees that knows the
-    route is not the reference)."""
-    flown = {
-        edge_key(a.node, b.node)
-        for ag in plan.agents
-        for a, b in itertools.pairwise(ag.waypoints)
-        if a.node != b.node
-    }
-    return [
-        name
-        for name, nodes in scenario.routes()
-        if any(edge_key(u, v) not in flown for u, v in itertools.pairwise(nodes))
-    ]
+def unflown_routes(plan: Plan) -> list[str]:
+    """The routes of which a checked plan leaves an edge unflown (its ``route_coverage`` below
+    1): an observer who sees that knows the route is not the reference."""
+    return [name for name, share in plan.metrics.get("route_coverage", {}).items() if share < 1.0]
