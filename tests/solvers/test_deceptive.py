@@ -34,9 +34,13 @@ def test_every_route_is_flown_with_low_correlation(charles: object) -> None:
 
 
 def test_iteration_budget_gives_the_same_plan_on_any_number_of_workers(charles: object) -> None:
-    one = solve_deceptive(charles, seed=5, iterations=80_000, workers=1)
-    two = solve_deceptive(charles, seed=5, iterations=80_000, workers=2)
-    other = solve_deceptive(charles, seed=6, iterations=80_000, workers=1)
+    """Twelve runs of 2,000 moves: more than one round of runs, so the rounds' boundary is
+    crossed."""
+    kw = {"iterations": 24_000, "moves": 2_000}
+    one = solve_deceptive(charles, seed=5, workers=1, **kw)
+    two = solve_deceptive(charles, seed=5, workers=2, **kw)
+    other = solve_deceptive(charles, seed=6, workers=1, **kw)
+    assert one.stats.runs == 12  # type: ignore[union-attr]
     assert one.plan is not None and two.plan is not None and other.plan is not None
     assert one.plan.agents == two.plan.agents
     assert one.plan.agents != other.plan.agents

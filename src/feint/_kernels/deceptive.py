@@ -7,29 +7,39 @@ and with every route selected almost none of them meet T_max (their joining flig
 too long). This kernel searches instead: one call of :func:`anneal` is one seeded run of
 simulated annealing over
 
-* the *fragmenting*, drawn once per run: every active route is cut into at least
+* the *fragmenting*, drawn once per run: every route is cut into at least
   ``min_fragments`` (at most its edge count) consecutive fragments, their number set by the
   route's length alone (``ceil(edges / mean_edges)``), the cut points uniform;
 * the *assignment and sequence*: one array of tokens, the elements (fragments and areas of
-  interest) and N − 1 separators; agent a flies the elements between separators a − 1 and a;
+  interest), N − 1 agent separators and a last *park* separator; agent a flies the elements
+  between separators a − 1 and a, and the elements after the park separator are not flown;
 * the *orientation* of every fragment.
 
 Moves: flip one fragment, swap two tokens, reverse a stretch of tokens (2-opt, flipping the
 fragments in it) or move one token elsewhere; Metropolis acceptance under a geometric cooling.
 The energy is the eq. 3.1 score over every route (:func:`~feint._kernels.kernels.correlate`,
-the one implementation of the metric), plus ``w_max`` times the largest |ρ_r|, plus
-``w_time`` times how far each route's mean observation time lies from the middle of the
-mission (|2 t̄_r / T_end − 1|, weighted by L_r like eq. 3.1: a route watched early or late
-stands out to an observer of timing, Assumption 5), plus ``w_over`` times the agents' excess
-over T_max as a share of it, plus ``w_drop`` times the routes' length share parked. States within endurance whose
-energy improves on the run's best are laid out and tested for ΔT spacing
+the one implementation of the metric), plus
+
+* ``w_max`` times the largest |ρ_r|;
+* ``w_time`` times how far each route's mean observation time lies from the middle of the
+  mission, |2 t̄_r / T_end − 1|, weighted by L_r as in eq. 3.1 (a route watched early or late
+  stands out to an observer of timing, thesis Assumption 5);
+* ``w_over`` times the agents' excess over T_max as a share of it, and per mandatory element
+  parked (an area of interest; with ``strict``, a fragment of the reference too);
+* ``w_drop`` times the length share of the routes with a parked fragment, each such route also
+  scored at its worst (|ρ_r| = 1, skew 1). Leaving a route out can lower eq. 3.1 by at most its
+  length share, so parking costs more than it can gain and pays only when T_max forces it.
+
+Accepted states within endurance that improve on the run's best and are plans — every route
+flown, or with ``strict`` the reference and every area — are laid out and tested for ΔT spacing
 (:func:`~feint._kernels.kernels.spacing_ok`, the checker's rule); the best one that passes is
 the run's plan.
 
-Nothing in the kernel knows which route is the reference: the fragmenting, the moves and the
-energy treat every active route alike, so the plans it draws have the same law whichever
-route is the reference (thesis §3.2: "it is imperative to make no distinction between the
-deception routes and the reference trajectory").
+Without ``strict``, the fragmenting, the moves, the energy and the test of a plan treat every
+route alike, so the plans a run returns have the same law whichever route is the reference
+(thesis §3.2: "it is imperative to make no distinction between the deception routes and the
+reference trajectory"). ``strict`` is for a fleet that cannot fly every route: the reference,
+the mission, must then be told apart from the routes that may be given away.
 """
 
 from __future__ import annotations
@@ -184,11 +194,6 @@ def lay_out(
                 break
         if t > endurance[ag]:
             excess += (t - endurance[ag]) / endurance[ag]
-    # elements after the last agent's separator are parked too
-    while q < n_tok:
-        if tok[q] < n_el:
-            parked[tok[q]] = True
-        q += 1
     w_start[n_agents] = m
     return m, excess
 
@@ -206,6 +211,7 @@ def anneal(
     w_max: float,
     w_drop: float,
     w_time: float,
+    strict: bool,
     copy_below: float,
     best_node: np.ndarray,
     best_arrive: np.ndarray,
@@ -221,8 +227,8 @@ def anneal(
     -------
     (energy, waypoints, within_endurance, spacing_tests, spacing_passes)
         ``energy`` of the best feasible state (+inf if none), the number of waypoints written
-        (0 if nothing was copied), how many visited states met T_max, how many improving ones
-        were tested for ΔT and how many passed.
+        (0 if nothing was copied), how many accepted states were feasible but for ΔT, how many
+        improving ones were tested for ΔT and how many passed.
     """
     st = seed_state(seed)
     rng = (st[0], st[1], st[2], st[3])
@@ -280,23 +286,28 @@ def anneal(
         )  # fmt: skip
         for r in range(n_routes):
             dropped[r] = False
+        # symmetric (not strict): the same cost for parking any route's fragments and a plan
+        # only when nothing is parked; strict: the reference's fragments are mandatory like
+        # the areas, and a plan may leave deception routes out
         mandatory = 0
         for e in range(n_el):
             if parked[e]:
                 r = el_route[e]
-                if r < 0 or (r == 0 and pb.has_reference):
+                if r < 0 or (strict and r == 0 and pb.has_reference):
                     mandatory += 1
                 else:
                     dropped[r] = True
-        t_end = 1e-300
+        mission_end = 1e-300
         for ag in range(n_agents):
-            t_end = max(t_end, w_arr[w_start[ag + 1] - 1])
+            mission_end = max(mission_end, w_arr[w_start[ag + 1] - 1])
         worst = 0.0
         lost = 0.0
         skew = 0.0
         for r in range(n_routes):
-            if dropped[r]:
+            if dropped[r]:  # scored at its worst too, so that parking never pays in ρ or timing
                 lost += pb.route_len[r]
+                worst = 1.0
+                skew += pb.route_len[r]
                 continue
             worst = max(worst, 1.0 if math.isnan(rho[r]) else abs(rho[r]))
             c = cnt[r]
@@ -304,7 +315,7 @@ def anneal(
                 mean_t = 0.0
                 for k in range(c):
                     mean_t += obs_t[r, k]
-                skew += pb.route_len[r] * abs(2.0 * mean_t / (c * t_end) - 1.0)
+                skew += pb.route_len[r] * abs(2.0 * mean_t / (c * mission_end) - 1.0)
         value = (
             total
             + w_max * worst
@@ -312,7 +323,8 @@ def anneal(
             + w_over * (over + mandatory)
             + w_drop * lost / total_len
         )
-        return value, over == 0.0 and mandatory == 0, m
+        feasible = over == 0.0 and mandatory == 0 and (strict or lost == 0.0)
+        return value, feasible, m
 
     energy, ok, m = energy_of()
     best = np.inf

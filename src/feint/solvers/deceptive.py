@@ -5,23 +5,27 @@ disclosure``).
 A route left unflown tells an observer that it is not the reference (thesis §3.2, Game One;
 docs/formats.md §3), and eq. 3.1 over the observed routes alone rewards exactly that. This
 planner therefore flies every candidate route — the reference and every deception route —
-whenever the fleet can, and searches for the plan whose observations are least ordered on every
-route: the eq. 3.1 score over all routes, plus a weight on the worst route's |ρ_r|.
+whenever the fleet can, and searches for the plan whose observations are least ordered and
+least telling in time on every route: the energy of :mod:`feint._kernels.deceptive` (eq. 3.1
+over all routes, the worst route's |ρ_r|, how far each route's mean observation time lies from
+the mission's middle, the excess over T_max).
 
 The search is a sequence of seeded annealing *runs* of the kernel
 :func:`feint._kernels.deceptive.anneal` (one run: a random fragmenting of every route, then
 simulated annealing over assignment, sequence and orientation). Run ``k`` is seeded from
 ``(seed, k)`` only. ``workers`` threads run a *round* of runs at a time; the plan is the best
 run's in run order, so that an iteration budget gives the same plan on any number of workers.
-Nothing the kernel reads tells it which route is the reference, so the law of its plans does not
-depend on it: the learned adversary of :mod:`feint.observers` is at chance against it by
-construction, and ``feint evaluate`` measures that it is.
+A symmetric run treats every route alike, so the law of its plans does not depend on which
+route is the reference: no adversary of :mod:`feint.observers`, the learned one included,
+can then beat chance, and ``feint evaluate`` measures how close it comes.
 
-A fragment may also be *parked* (not flown) at a cost to the energy of twice its route's share
-of the routes' length, more than flying it can ever cost in eq. 3.1: parking pays only when the
-fleet cannot fly every route within T_max. A parked fragment's route is then given away (it
-cannot be the reference), so such a plan discloses and its ``dropped_routes`` say which; the
-reference's fragments and the areas of interest are the mission and are never parked.
+A fragment may also be *parked* (not flown), at a cost to the energy above anything parking can
+gain. The runs are *symmetric* first: every route is treated alike and a plan must fly them
+all. When ``PATIENCE`` runs in a row (fewer when an iteration budget holds fewer runs) find no
+such plan, the fleet cannot fly every route within T_max, and the search goes on *strict*: the
+reference's fragments and the areas of interest are the mission and must be flown, deception
+routes may be given away. Such a plan discloses the routes it leaves out (they cannot be the
+reference); its ``dropped_routes`` say which.
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ import numpy as np
 from feint._kernels.deceptive import anneal
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
+from feint.params import RandomizedSearchParams
 from feint.plan import Plan
 from feint.result import SolveResult, Status, Termination
 from feint.scenario import Scenario
@@ -56,6 +61,8 @@ log = logging.getLogger(__name__)
 #: Moves of one annealing run: long enough to reach low scores, short enough that a time budget
 #: holds many runs.
 MOVES = 20_000
+#: Symmetric runs without a plan, in a row, before the search turns strict.
+PATIENCE = 4
 #: Runs per round with an iteration budget (spread over the workers; a time budget runs one
 #: per worker at a time, so that it overruns its deadline by one run at most).
 ROUND = 8
@@ -89,11 +96,13 @@ class DeceptiveStats(RandomizedStats):
     evaluated (one per move), ``met_endurance``: of them within T_max, ``met_spacing``: improving
     ones that also met ΔT, ``first_feasible``: 1-based index of the first run with a feasible
     plan, ``improvements``: times the best run's energy dropped, in run order — and its own:
-    annealing ``runs``, ``routes_flown`` of ``routes``, and ``dropped_routes``."""
+    annealing ``runs``, whether the search turned ``strict`` (the fleet could not fly every
+    route), ``routes_flown`` of ``routes``, and ``dropped_routes``."""
 
     score: str = "disclosure"
     runs: int = 0
     feasible_runs: int = 0
+    strict: bool = False
     routes: int = 0
     routes_flown: int = 0
     dropped_routes: list[str] = dataclasses.field(default_factory=list)
@@ -112,7 +121,9 @@ class _Run:
     passes: int
 
 
-def _one_run(prob: RandomizedProblem, seed: int, run: int, moves: int, mean: float) -> _Run:
+def _one_run(
+    prob: RandomizedProblem, seed: int, run: int, moves: int, mean: float, strict: bool
+) -> _Run:
     pb = prob.arrays
     cap = pb.max_wp + 2 * int(pb.route_off[-1])
     node = np.zeros(cap, np.int64)
@@ -120,8 +131,8 @@ def _one_run(prob: RandomizedProblem, seed: int, run: int, moves: int, mean: flo
     depart = np.zeros(cap)
     start = np.zeros(prob.n_agents + 1, np.int64)
     energy, m, within, _tests, passes = anneal(
-        run_seed(seed, run), pb, MIN_FRAGMENTS, mean, moves,
-        T_START, T_END, W_OVER, W_MAX, W_DROP, W_TIME, math.inf, node, arrive, depart, start,
+        run_seed(seed, run), pb, MIN_FRAGMENTS, mean, moves, T_START, T_END,
+        W_OVER, W_MAX, W_DROP, W_TIME, strict, math.inf, node, arrive, depart, start,
     )  # fmt: skip
     return _Run(
         run, energy, prob.nodes[node[:m]], arrive[:m], depart[:m], start, moves, within, passes
@@ -179,6 +190,8 @@ def solve_deceptive(
     """
     if moves < 1:
         raise FeintError("moves", f"must be >= 1, got {moves!r}")
+    # the same checks as the method's params (one set of rules and messages)
+    RandomizedSearchParams(seed=seed, time_limit=time_limit, iterations=iterations, workers=workers)
     if iterations is None and time_limit is None:
         rz = scenario.randomized
         iterations, time_limit = rz.budget_iterations, rz.budget_seconds
@@ -187,12 +200,15 @@ def solve_deceptive(
     prob = randomized_problem(scenario, g)
     mean = _mean_edges(scenario)
     # compile (or load from numba's cache) outside the budget
-    _one_run(prob, 0, 0, 2, mean)
+    _one_run(prob, 0, 0, 2, mean, False)
 
     total_runs = None
+    patience = PATIENCE
     if iterations is not None:
-        moves = min(moves, iterations)
+        # at least two runs, so that a budget turns strict in time when it must
+        moves = min(moves, max(1, iterations // 2))
         total_runs = math.ceil(iterations / moves)
+        patience = min(PATIENCE, max(1, total_runs // 2))
     t0 = time.perf_counter()
     deadline = t0 + time_limit if time_limit is not None else math.inf
     runs: list[_Run] = []
@@ -200,17 +216,22 @@ def solve_deceptive(
     first_feasible = 0
     improvements = 0
     next_run = 0
+    strict = False
+    fruitless = 0
     with ThreadPoolExecutor(max_workers=n_workers) as pool:
         while True:
             if total_runs is not None:
+                # rounds end where the search may turn strict, whatever the workers
                 size = min(ROUND, total_runs - next_run)
+                if not strict:
+                    size = min(size, patience - fruitless)
             else:
                 size = n_workers if time.perf_counter() < deadline else 0
             if size <= 0:
                 break
             batch = list(
                 pool.map(
-                    lambda k: _one_run(prob, seed, k, moves, mean),
+                    lambda k, strict=strict: _one_run(prob, seed, k, moves, mean, strict),
                     range(next_run, next_run + size),
                 )
             )
@@ -224,6 +245,11 @@ def solve_deceptive(
                 if best is None or r.energy < best.energy:
                     best = r
                     improvements += 1
+            if best is None and not strict:
+                fruitless += size
+                if fruitless >= patience:
+                    strict = True
+                    log.info("deceptive: no plan flies every route; the reference only must")
             if progress is not None:
                 frac = (
                     next_run / total_runs
@@ -241,6 +267,7 @@ def solve_deceptive(
         improvements=improvements,
         workers=n_workers,
         runs=len(runs),
+        strict=strict,
         feasible_runs=sum(1 for r in runs if r.node.shape[0] > 0),
         routes=len(scenario.routes()),
     )
