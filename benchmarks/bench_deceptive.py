@@ -1,5 +1,5 @@
 """Benchmark of the generators side by side: which one reaches plans that fly every route with
-uninformative order, in the same budget (the deception issue's "measure the options").
+uninformative order and timing, in the same budget.
 
 For urban-sample and charles-river, ``--seeds`` seeds, ``--seconds`` of search on all cores:
 

@@ -1,4 +1,4 @@
-"""Benchmark of deception: ``feint evaluate`` against the default planner at the issue's sizes.
+"""Benchmark of deception: ``feint evaluate`` against the default planner, K = 100 × 10 s.
 
 For urban-sample and charles-river as bundled (two agents): K = 100 test plans and T = 30
 training plans per hypothesis (|R| = 7 hypotheses), 10 s each, on all cores, every adversary

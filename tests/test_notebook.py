@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 import nbformat
+import pytest
 from nbclient import NotebookClient
 
 NOTEBOOK = Path(__file__).resolve().parents[1] / "experiments" / "exact-vs-randomized.ipynb"
@@ -32,5 +34,16 @@ def test_notebook_runs(tmp_path: Path) -> None:
     assert "Pure strategy" in text and "Mixed strategy" in text
     assert "| milp time | milp |" in text
     assert (tmp_path / "charles-river-milp.png").exists()
-    assert "Who is fooled: Algorithm 3.1 as written flies the reference alone" in text
     assert "score disclosure" in text and "score thesis" in text
+    # charles-river: Algorithm 3.1's best plans fly the reference alone, the default planner's
+    # every route (coverage at chance 1/7)
+    found = re.search(
+        r"Who is fooled: Algorithm 3.1 as written (.+?) \(the coverage observer's success "
+        r"([\d.]+)\); flying every route brings it to ([\d.]+), chance being ([\d.]+)",
+        text,
+    )
+    assert found is not None
+    verdict, thesis, disclosure, chance = found.groups()
+    assert verdict == "gives the reference away" and float(thesis) > 0.5
+    assert float(disclosure) == pytest.approx(float(chance), abs=1e-3)
+    assert "| charles-river | randomized |" in text  # the stored who-is-fooled table

@@ -12,8 +12,10 @@ independently with probability ``q`` (:func:`see`), so an edge flown twice has t
 Every adversary returns a posterior over R, an array in ``scenario.routes()`` order:
 
 * ``coverage`` — the reference is always fully flown, so under "r is the reference" each of its
-  edges is seen with probability q: the likelihood is ∝ (1 - q)^(unseen edges of r); at q = 1,
-  uniform over the fully seen routes (uniform over all if none is);
+  edges is missed with probability (1 - q) if flown once: the likelihood is taken ∝
+  (1 - q)^(unseen edges of r), a heuristic (an edge flown k times is missed with probability
+  (1 - q)^k, and the observer cannot count the passes it missed); at q = 1, uniform over the
+  fully seen routes (uniform over all if none is);
 * ``density`` — seen passes per edge; the route(s) with the highest mean;
 * ``order`` — |ρ_r| of eq. 3.1 (thesis §3.3.3) on the seen observations: the reference flown in
   order is the thesis's clue; the largest |ρ_r| among routes with a defined ρ;
@@ -233,8 +235,9 @@ def _argmax_posterior(score: np.ndarray, eligible: np.ndarray | None = None) -> 
 
 def coverage_posterior(seen: Passes, q: float = 1.0) -> np.ndarray:
     """P(r is the reference | the edges seen) ∝ (1 - q)^(unseen edges of r): the reference is
-    fully flown and each of its edges seen with probability q (Assumption 2). At q = 1 it is
-    uniform over the fully seen routes, uniform over all if none is."""
+    fully flown, and an edge flown once is missed with probability 1 - q (Assumption 2; a
+    heuristic for edges flown more often, whose missed passes the observer cannot count). At
+    q = 1 it is uniform over the fully seen routes, uniform over all if none is."""
     unseen = seen.edges - seen_edges(seen)
     if q >= 1.0:
         full = unseen == 0

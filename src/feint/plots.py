@@ -196,8 +196,8 @@ def plot_subtours(
 
 def plot_posteriors(scenario: Scenario, plan: Plan, ax: Axes | None = None) -> Axes:
     """Each static adversary's posterior over the routes at q = 1 (thesis §3.2): a group of
-    bars per adversary, one bar per route (the reference black); the legend gives each
-    adversary's ambush success in the x labels."""
+    bars per adversary, one bar per route (the reference black, named in the legend), and each
+    adversary's ambush success under its name on the x axis; the dotted line is chance."""
     ax = ax if ax is not None else plt.figure().add_subplot()
     post = posteriors(scenario, plan)
     names = [n for n, _ in scenario.routes()]
