@@ -186,3 +186,21 @@ def test_no_test_plan_found() -> None:
     from feint.evaluate import to_json
 
     assert json.loads(to_json(report))["adversaries"][0]["success"] is None
+
+
+def test_a_dask_cluster_gives_the_same_report(tmp_path: Path) -> None:
+    """The default planner with an iteration budget (its plans a function of the seed alone),
+    once in this process and once on a distributed.LocalCluster: the same numbers; every plan
+    passes the checker."""
+    from distributed import LocalCluster
+
+    sc = load_scenario("charles-river")
+    kw: dict[str, Any] = {"plans": 3, "train": 1, "seed": 2, "options": {"iterations": 8_000}}
+    local = evaluate(sc, **kw, workers=1)
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
+        remote = evaluate(sc, **kw, scheduler=cluster.scheduler_address, work=tmp_path / "w")
+    assert numbers(remote) == numbers(local)
+    assert local["valid_share"] == 1.0 and local["training_valid_share"] == 1.0
+    assert local["strategy"] == "mixed"

@@ -39,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from feint._kernels.kernels import route_observations
+from feint._kernels.kernels import observed_rho, route_observations
 from feint.arrays import plan_arrays
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
@@ -193,26 +193,20 @@ def seen_edges(passes: Passes) -> np.ndarray:
 
 def route_rho(passes: Passes) -> np.ndarray:
     """ρ_r of eq. 3.1 (thesis §3.3.3) on the seen observations, NaN where undefined (fewer than
-    two observations, or no spread in s or t). The same arithmetic and thresholds as the kernel
-    :func:`feint._kernels.kernels.correlate`, here on a subset of the observations; at q = 1 it
+    two observations, or no spread in s or t): the kernel's own computation
+    (:func:`feint._kernels.kernels.observed_rho`) on a subset of the observations; at q = 1 it
     equals :func:`feint.metrics.correlations` (a test checks it)."""
-    out = np.full(len(passes.names), np.nan)
-    for r in range(len(passes.names)):
+    n = len(passes.names)
+    cnt = np.bincount(passes.route, minlength=n).astype(np.int64) * 2
+    width = max(int(cnt.max(initial=0)), 2)
+    obs_s = np.zeros((n, width))
+    obs_t = np.zeros((n, width))
+    for r in range(n):
         here = passes.route == r
-        s = passes.s[here].ravel()
-        t = passes.t[here].ravel()
-        m = len(s)
-        if m < 2:
-            continue
-        ds, dt = s - s[0], t - t[0]
-        ss, st = ds.sum(), dt.sum()
-        sss, stt, sst = (ds * ds).sum(), (dt * dt).sum(), (ds * dt).sum()
-        vs = sss - ss * ss / m
-        vt = stt - st * st / m
-        if vs <= 1e-12 * (sss + 1e-300) or vt <= 1e-12 * (stt + 1e-300):
-            continue
-        out[r] = min(1.0, max(-1.0, (sst - ss * st / m) / math.sqrt(vs * vt)))
-    return out
+        # a pass's two observations in order, passes in plan order: the kernel's order
+        obs_s[r, : cnt[r]] = passes.s[here].ravel()
+        obs_t[r, : cnt[r]] = passes.t[here].ravel()
+    return np.asarray(observed_rho(obs_s, obs_t, cnt))
 
 
 def _argmax_posterior(score: np.ndarray, eligible: np.ndarray | None = None) -> np.ndarray:

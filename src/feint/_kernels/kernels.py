@@ -642,9 +642,8 @@ def correlate(
     (R,) receive each route's observations in order; ``rho`` receives ρ_r. Returns the total of
     :func:`route_correlations`.
 
-    Observations are first sorted into their routes, then each route's sums run in local
-    variables, shifted by the route's first observation (which keeps the variance exact when
-    all values are equal)."""
+    Observations are first sorted into their routes, then :func:`route_rho` computes eq. 3.1
+    from them."""
     n_routes = route_len.shape[0]
     for r in range(n_routes):
         cnt[r] = 0
@@ -663,6 +662,21 @@ def correlate(
                 obs_s[r, c + 1] = sv[q]
                 obs_t[r, c + 1] = arrive[i + 1]
                 cnt[r] = c + 2
+    return route_rho(obs_s, obs_t, cnt, route_len, rho)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def route_rho(
+    obs_s: np.ndarray, obs_t: np.ndarray, cnt: np.ndarray, route_len: np.ndarray, rho: np.ndarray
+) -> float:
+    """Eq. 3.1 from each route's observations: ``obs_s[r, :cnt[r]]``, ``obs_t[r, :cnt[r]]``.
+    Writes ρ_r to ``rho`` (NaN where the route does not qualify: fewer than two observations or
+    no spread in s or t) and returns Σ L_r |ρ_r| / Σ L_r over the routes that qualify (1.0 when
+    none does).
+
+    Each route's sums run in local variables, shifted by its first observation (which keeps the
+    variance exact when all values are equal)."""
+    n_routes = route_len.shape[0]
     num = 0.0
     den = 0.0
     for r in range(n_routes):
@@ -698,6 +712,15 @@ def correlate(
     if den == 0.0:
         return 1.0
     return num / den
+
+
+@njit(cache=True, nogil=True)
+def observed_rho(obs_s: np.ndarray, obs_t: np.ndarray, cnt: np.ndarray) -> np.ndarray:
+    """ρ_r of :func:`route_rho` for observations the caller sorted into routes (a subset of a
+    plan's, as the observers of :mod:`feint.observers` see them)."""
+    rho = np.empty(cnt.shape[0])
+    route_rho(obs_s, obs_t, cnt, np.ones(cnt.shape[0]), rho)
+    return rho
 
 
 @njit(cache=True, nogil=True)
