@@ -204,3 +204,14 @@ def test_a_dask_cluster_gives_the_same_report(tmp_path: Path) -> None:
     assert numbers(remote) == numbers(local)
     assert local["valid_share"] == 1.0 and local["training_valid_share"] == 1.0
     assert local["strategy"] == "mixed"
+
+
+def test_a_hypothesis_the_method_refuses_leaves_no_training_plan() -> None:
+    """The recursive method cannot stage urban-sample around a swapped reference (its source
+    is then in no first stage): those hypotheses give no training plan, the report says so,
+    and the evaluation goes on; fewer than two test plans say nothing about the strategy."""
+    sc = load_scenario("urban-sample")
+    report = evaluate(sc, "recursive", plans=1, train=1, workers=1)
+    assert report["found"] == 1 and report["valid_share"] == 1.0
+    assert report["training_found_by_hypothesis"] == [1, 0, 0, 0, 0, 0, 0]
+    assert report["strategy"].startswith("unknown")

@@ -191,9 +191,18 @@ def run_jobs(setup: _Setup, batch: Sequence[Job]) -> list[dict[str, Any]]:
             status = "feasible" if found is not None else "not_found"
         else:
             opts = _method_options(setup.method, names, seed, setup.options)
-            res = method_plan(sc, setup.method, graph, **opts)
-            status = str(res.status)
-            found = res.plan if res.status.has_plan else None
+            try:
+                res = method_plan(sc, setup.method, graph, **opts)
+            except FeintError as exc:
+                if job.kind == TEST:
+                    raise
+                # a hypothesis the method cannot take (e.g. the recursive method's stages
+                # around a swapped reference): no training plan under it, as the report says
+                res = None
+                status = f"refused: {exc}"
+            if res is not None:
+                status = str(res.status)
+            found = res.plan if res is not None and res.status.has_plan else None
         wall = time.perf_counter() - t0
         valid = feasible = False
         if found is not None:
@@ -456,7 +465,13 @@ def _report(
             sum(bool(r["valid"]) for r in trains) / len(trains) if trains else float("nan")
         ),
         "deterministic": deterministic,
-        "strategy": "pure (all test plans identical)" if deterministic else "mixed",
+        "strategy": (
+            "pure (all test plans identical)"
+            if deterministic
+            else "mixed"
+            if len(found) >= 2
+            else "unknown (fewer than two test plans)"
+        ),
         "cost": {
             "test_wall_s": float(sum(r["wall_s"] for r in tests)),
             "train_wall_s": float(sum(r["wall_s"] for r in trains)),

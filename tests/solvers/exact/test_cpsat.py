@@ -17,3 +17,14 @@ def test_cpsat_proves_charles_river_time() -> None:
     milp = solve_milp(sc, objective="time", time_limit=300)
     assert cp.status == milp.status == "optimal"
     assert cp.solver["objective"] == pytest.approx(milp.solver["objective"], abs=0.05)
+
+
+def test_cpsat_takes_any_seed() -> None:
+    """feint's seeds are any integer >= 0 (``feint evaluate`` draws 63-bit ones); CP-SAT's are
+    32-bit: a large seed still solves, and gives the same plan twice."""
+    sc = load_scenario("toy-game")
+    big = 7_649_410_250_529_249_988
+    one = solve_cpsat(sc, objective="time", seed=big, time_limit=10)
+    two = solve_cpsat(sc, objective="time", seed=big, time_limit=10)
+    assert one.status == "optimal" and one.plan is not None and two.plan is not None
+    assert one.plan.agents == two.plan.agents

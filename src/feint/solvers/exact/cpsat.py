@@ -124,7 +124,8 @@ def solve_cpsat(
     solver = cp_model.CpSolver()
     solver.parameters.num_workers = 1
     solver.parameters.linearization_level = 2
-    solver.parameters.random_seed = seed
+    # CP-SAT's seed is a 32-bit integer; feint's seeds are any integer >= 0
+    solver.parameters.random_seed = seed % (2**31 - 1)
     solver.parameters.relative_gap_limit = gap
     if time_limit is not None:
         solver.parameters.max_time_in_seconds = max(0.1, deadline - time.perf_counter())
