@@ -39,7 +39,7 @@ def test_notebook_runs(tmp_path: Path) -> None:
     # every route (coverage at chance 1/7)
     found = re.search(
         r"Who is fooled: Algorithm 3.1 as written (.+?) \(the coverage observer's success "
-        r"([\d.]+)\); flying every route brings it to ([\d.]+), chance being ([\d.]+)",
+        r"(\d+\.\d+)\); flying every route brings it to (\d+\.\d+), chance being (\d+\.\d+)",
         text,
     )
     assert found is not None

@@ -20,12 +20,12 @@ route is the reference: no adversary of :mod:`feint.observers`, the learned one 
 can then beat chance, and ``feint evaluate`` measures how close it comes.
 
 A fragment may also be *parked* (not flown), at a cost to the energy above anything parking can
-gain. The runs are *symmetric* first: every route is treated alike and a plan must fly them
-all. When ``PATIENCE`` runs in a row (fewer when an iteration budget holds fewer runs) find no
-such plan, the fleet cannot fly every route within T_max, and the search goes on *strict*: the
-reference's fragments and the areas of interest are the mission and must be flown, deception
-routes may be given away. Such a plan discloses the routes it leaves out (they cannot be the
-reference); its ``dropped_routes`` say which.
+gain. The runs are *symmetric* first: every route is treated alike and a plan must fly them all.
+When ``PATIENCE`` runs in a row (fewer when an iteration budget holds fewer runs; at most a
+quarter of a time budget) find no such plan, the fleet cannot fly every route within T_max, and
+the search goes on *strict*: the reference's fragments and the areas of interest are the mission
+and must be flown, deception routes may be given away. Such a plan discloses the routes it
+leaves out (they cannot be the reference); its ``dropped_routes`` say which.
 """
 
 from __future__ import annotations
@@ -247,7 +247,9 @@ def solve_deceptive(
                     improvements += 1
             if best is None and not strict:
                 fruitless += size
-                if fruitless >= patience:
+                # a time budget also turns strict after a quarter of it
+                late = time.perf_counter() - t0 >= (time_limit or math.inf) / 4
+                if fruitless >= patience or (total_runs is None and late):
                     strict = True
                     log.info("deceptive: no plan flies every route; the reference only must")
             if progress is not None:
