@@ -391,6 +391,7 @@ EVALUATE_OWN = ("seed", "time_limit", "workers", "write_model")
 @click.pass_context
 def evaluate_cmd(
     ctx: click.Context,
+    /,
     scenario: str,
     method: str,
     plans: int | None,

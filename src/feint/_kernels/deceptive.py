@@ -54,21 +54,22 @@ from feint._kernels import kernels
 from feint._kernels import randomized as _randomized
 from feint._kernels._cache import drop_stale_cache, source_fingerprint
 from feint._kernels.kernels import below32, correlate, seed_state, spacing_ok, step, unit
-from feint._kernels.randomized import Problem
+from feint._kernels.randomized import Problem, Rng
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _next(rng: tuple[np.uint64, np.uint64, np.uint64, np.uint64]):  # type: ignore[no-untyped-def]
+def _next(rng: Rng) -> tuple[np.uint64, Rng]:
     """64 random bits and the next state of the generator of :mod:`feint._kernels.kernels`."""
     r, s0, s1, s2, s3 = step(rng[0], rng[1], rng[2], rng[3])
     return r, (s0, s1, s2, s3)
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _below(rng: tuple[np.uint64, np.uint64, np.uint64, np.uint64], n: int):  # type: ignore[no-untyped-def]
+def _below(rng: Rng, n: int) -> tuple[int, Rng]:
     """An integer uniform on 0 .. n - 1, and the next state."""
     r, rng = _next(rng)
-    return np.int64(below32(r >> np.uint64(32), n)), rng
+    # int64, not below32's uint64: numba would unify the two to a float where they meet
+    return int(np.int64(below32(r >> np.uint64(32), n))), rng
 
 
 @njit(cache=True, nogil=True)
@@ -80,8 +81,8 @@ def _fragment(
     el_g1: np.ndarray,
     el_route: np.ndarray,
     cuts: np.ndarray,
-    rng: tuple[np.uint64, np.uint64, np.uint64, np.uint64],
-):  # type: ignore[no-untyped-def]
+    rng: Rng,
+) -> tuple[int, Rng]:
     """Cut every route into fragments (elements ``n_aoi..``); the areas of interest are
     elements ``0..n_aoi - 1`` (route -1). Returns (number of elements, rng)."""
     route_off = pb.route_off
@@ -258,10 +259,7 @@ def anneal(
     old_flip = flip.copy()
     parked = np.zeros(n_el, np.bool_)
     dropped = np.zeros(n_routes, np.bool_)
-    total_len = 0.0
-    for r in range(n_routes):
-        total_len += pb.route_len[r]
-    total_len = max(total_len, 1e-300)
+    total_len = max(float(pb.route_len.sum()), 1e-300)
 
     cap = pb.max_wp + 2 * n_rn
     w_node = np.empty(cap, np.int64)

@@ -329,9 +329,7 @@ def solve_randomized(
         (b for b in bests if b.node is not None), key=lambda b: (b.score, b.chunk), default=None
     )
     termination = Termination.ITERATIONS if iterations is not None else Termination.TIME_LIMIT
-    stats_out = RandomizedStats(
-        **counters, workers=n_workers, chunk_size=chunk_size, chunks=stats
-    )
+    stats_out = RandomizedStats(**counters, workers=n_workers, chunk_size=chunk_size, chunks=stats)
     result = SolveResult(
         "randomized",
         Status.NOT_FOUND,
@@ -343,8 +341,8 @@ def solve_randomized(
         f"({counters['met_endurance']} met endurance)",
     )
     if winner is not None:
-        assert winner.arrive is not None and winner.depart is not None
-        assert winner.start is not None
+        assert winner.node is not None and winner.arrive is not None
+        assert winner.depart is not None and winner.start is not None
         plan = plan_from_arrays(
             scenario, g, winner.node, winner.arrive, winner.depart, winner.start, seed=seed
         )
