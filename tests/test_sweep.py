@@ -240,9 +240,9 @@ def test_dask_scheduler_and_worker_processes(tmp_path: Path) -> None:
 def test_killed_sweep_resumes_without_loss(tmp_path: Path) -> None:
     """SIGKILL a real `feint sweep` once some batches are stored; every stored part stays
     readable, and --resume completes the study with each execution exactly once. The
-    executions run on a wall-clock budget (0.5–1 s each, ~12 s for the 32 on 2 workers), so
-    the kill lands mid-study whatever the kernel's speed: with an iteration budget the
-    faster kernel finished all 32 before the third part was seen (CI, 2026-12-15)."""
+    executions run on a wall-clock budget (0.5–1 s each), so the kill lands mid-study
+    whatever the kernel's speed (with an iteration budget a fast kernel can finish all 32
+    before the third part is seen)."""
     spec_file = tmp_path / "spec.yaml"
     spec_file.write_text(
         QUICK.read_text()
