@@ -20,23 +20,34 @@ from feint.scenario import Scenario, load_scenario
 from tests.conftest import make_plan
 
 
-def leaky_planner(scenario: Scenario, seed: int) -> Plan:
-    """A planted leak: one agent flies the reference first, then the deception routes in a
-    random order and orientation (jumps between routes are no route edge, so unobserved)."""
-    rng = np.random.default_rng(seed)
-    routes = [r for _, r in scenario.routes()]
-    order = [routes[0]] + [routes[1 + int(i)] for i in rng.permutation(len(routes) - 1)]
+def _fly(scenario: Scenario, routes: list[tuple[str, ...]]) -> Plan:
+    """One agent flies ``routes`` one after the other, each in the order given (jumps between
+    routes are no route edge, so unobserved)."""
     speed = scenario.agents[0].speed
     stops: list[tuple[str, float, float]] = []
     t = 0.0
-    for k, route in enumerate(order):
-        nodes = list(route) if k == 0 or rng.random() < 0.5 else list(reversed(route))
-        for n in nodes:
+    for route in routes:
+        for n in route:
             if stops:
                 (x0, y0), (x1, y1) = scenario.nodes[stops[-1][0]], scenario.nodes[n]
                 t += math.hypot(x1 - x0, y1 - y0) / speed
             stops.append((n, t, t))
     return make_plan(scenario, [stops])
+
+
+def leaky_planner(scenario: Scenario, seed: int) -> Plan:
+    """A planted leak: one agent flies the reference first, then the deception routes in a
+    random order and orientation."""
+    rng = np.random.default_rng(seed)
+    routes = [r for _, r in scenario.routes()]
+    order = [routes[0]] + [routes[1 + int(i)] for i in rng.permutation(len(routes) - 1)]
+    return _fly(
+        scenario,
+        [
+            tuple(route) if k == 0 or rng.random() < 0.5 else tuple(reversed(route))
+            for k, route in enumerate(order)
+        ],
+    )
 
 
 def fair_planner(scenario: Scenario, seed: int) -> Plan:
@@ -44,17 +55,10 @@ def fair_planner(scenario: Scenario, seed: int) -> Plan:
     rng = np.random.default_rng(seed)
     routes = [r for _, r in scenario.routes()]
     order = [routes[int(i)] for i in rng.permutation(len(routes))]
-    speed = scenario.agents[0].speed
-    stops: list[tuple[str, float, float]] = []
-    t = 0.0
-    for route in order:
-        nodes = list(route) if rng.random() < 0.5 else list(reversed(route))
-        for n in nodes:
-            if stops:
-                (x0, y0), (x1, y1) = scenario.nodes[stops[-1][0]], scenario.nodes[n]
-                t += math.hypot(x1 - x0, y1 - y0) / speed
-            stops.append((n, t, t))
-    return make_plan(scenario, [stops])
+    return _fly(
+        scenario,
+        [tuple(route) if rng.random() < 0.5 else tuple(reversed(route)) for route in order],
+    )
 
 
 def numbers(report: dict[str, Any]) -> dict[str, Any]:

@@ -14,7 +14,13 @@ from typing import Any
 import click
 from click.core import ParameterSource
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TextColumn,
+    TimeRemainingColumn,
+)
 
 from feint import __version__
 from feint.check import check_plan
@@ -45,6 +51,23 @@ def cli(verbose: int) -> None:
     """feint: deceptive collaborative UAV path planning (after Root, MIT 2005)."""
     level = logging.WARNING - 10 * min(verbose, 2)
     logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+
+
+@contextmanager
+def _count_progress(label: str, enabled: bool) -> Iterator[Callable[[int, int], None] | None]:
+    """A ``progress(done, total)`` callback drawing a bar of finished items, or None."""
+    if not enabled:
+        yield None
+        return
+    with Progress(
+        TextColumn(f"[bold]{label}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=_err,
+    ) as bar:
+        task = bar.add_task(label, total=None)
+        yield lambda done, total: bar.update(task, completed=done, total=total)
 
 
 @contextmanager
@@ -290,7 +313,7 @@ def compare_cmd(scenario: str, plans: tuple[str, ...], as_csv: bool, as_md: bool
 
     from rich.table import Table
 
-    from feint.compare import COLUMNS, _cell, compare_plans, to_csv, to_markdown
+    from feint.compare import COLUMNS, compare_plans, markdown_cell, to_csv, to_markdown
 
     sc = load_scenario(scenario)
     rows = compare_plans(sc, [read_plan(f) for f in plans], [Path(f).name for f in plans])
@@ -303,7 +326,7 @@ def compare_cmd(scenario: str, plans: tuple[str, ...], as_csv: bool, as_md: bool
         for c in COLUMNS:
             table.add_column(c)
         for r in rows:
-            table.add_row(*(_cell(r[c]) for c in COLUMNS))
+            table.add_row(*(markdown_cell(r[c]) for c in COLUMNS))
         Console(width=200).print(table)
 
 
@@ -330,7 +353,6 @@ def sweep_cmd(
     progress: bool | None,
 ) -> None:
     """Run the factor study SPEC (thesis §4.1), resumably, on local cores or a Dask cluster."""
-    from rich.progress import MofNCompleteColumn
 
     from feint.sweep import load_sweep, run_sweep
 
@@ -339,25 +361,10 @@ def sweep_cmd(
         raise FeintError("--workers", f"must be >= 1, got {workers!r}")
     show = sys.stderr.isatty() if progress is None else progress
     _err.print(f"{sp.name}: {sp.total:,} executions on {sp.scenario}")
-    if show:
-        with Progress(
-            TextColumn("[bold]sweep"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeRemainingColumn(),
-            console=_err,
-        ) as bar:
-            task = bar.add_task("sweep", total=sp.total)
-            summary = run_sweep(
-                sp,
-                out,
-                workers=workers,
-                scheduler=scheduler,
-                resume=resume,
-                progress=lambda done, total: bar.update(task, completed=done),
-            )
-    else:
-        summary = run_sweep(sp, out, workers=workers, scheduler=scheduler, resume=resume)
+    with _count_progress("sweep", show) as cb:
+        summary = run_sweep(
+            sp, out, workers=workers, scheduler=scheduler, resume=resume, progress=cb
+        )
     _err.print(
         f"  ran {summary['ran']:,}, skipped {summary['skipped']:,} already done, "
         f"{summary['wall_s']:.1f} s"
@@ -416,8 +423,6 @@ def evaluate_cmd(
     The method's own options (as ``feint plan`` takes them, e.g. ``--score thesis`` or
     ``--objective time``) apply to every plan; ``--seed`` is the master seed and ``--workers``
     the processes."""
-    from rich.progress import MofNCompleteColumn
-
     from feint._io import write_text_atomic
     from feint.evaluate import DEFAULT_PLANS, DEFAULT_TRAIN, evaluate, to_csv, to_json, to_markdown
 
@@ -446,22 +451,8 @@ def evaluate_cmd(
         },
     }
     show = sys.stderr.isatty() if progress is None else progress
-    if show:
-        with Progress(
-            TextColumn("[bold]evaluate"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeRemainingColumn(),
-            console=_err,
-        ) as bar:
-            task = bar.add_task("evaluate", total=None)
-            report = evaluate(
-                sc,
-                **kwargs,
-                progress=lambda done, total: bar.update(task, completed=done, total=total),
-            )
-    else:
-        report = evaluate(sc, **kwargs)
+    with _count_progress("evaluate", show) as cb:
+        report = evaluate(sc, **kwargs, progress=cb)
     text = to_csv(report) if as_csv else to_json(report) if as_json else to_markdown(report)
     if out is not None:
         write_text_atomic(out, text)

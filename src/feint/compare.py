@@ -64,11 +64,13 @@ def compare_plans(
     return rows
 
 
-def _cell(v: Any) -> str:
-    if v is None:
+def markdown_cell(v: Any, *, false: str = "NO") -> str:
+    """A value in a Markdown table: – for none (or NaN), yes / ``false`` for booleans, four
+    significant digits for floats."""
+    if v is None or (isinstance(v, float) and math.isnan(v)):
         return "–"
     if isinstance(v, bool):
-        return "yes" if v else "NO"
+        return "yes" if v else false
     if isinstance(v, float):
         return f"{v:.4g}"
     return str(v)
@@ -76,7 +78,7 @@ def _cell(v: Any) -> str:
 
 def to_markdown(rows: list[dict[str, Any]]) -> str:
     out = ["| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
-    out += ["| " + " | ".join(_cell(r[c]) for c in COLUMNS) + " |" for r in rows]
+    out += ["| " + " | ".join(markdown_cell(r[c]) for c in COLUMNS) + " |" for r in rows]
     return "\n".join(out) + "\n"
 
 

@@ -43,6 +43,7 @@ from typing import Any
 
 import numpy as np
 
+from feint.compare import markdown_cell
 from feint.errors import FeintError
 from feint.observers import (
     ADVERSARIES,
@@ -487,13 +488,7 @@ def _report(
 
 
 def _cell(v: Any) -> str:
-    if v is None or (isinstance(v, float) and math.isnan(v)):
-        return "–"
-    if isinstance(v, bool):
-        return "yes" if v else "no"
-    if isinstance(v, float):
-        return f"{v:.4g}"
-    return str(v)
+    return markdown_cell(v, false="no")
 
 
 def to_markdown(report: dict[str, Any]) -> str:
