@@ -81,7 +81,7 @@ def test_the_randomized_method_imports_no_exact_solver() -> None:
     "method, options",
     [
         ("randomized", {"iterations": 2000, "seed": 1, "workers": 1}),
-        ("milp", {"objective": "time", "warm_start": True, "seed": 1}),
+        ("milp", {"objective": "time", "warm_start": "randomized", "seed": 1}),
         ("cpsat", {"objective": "cost"}),
         ("recursive", {"band": 0}),
         ("exhaustive", {"objective": "time"}),

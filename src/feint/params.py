@@ -66,8 +66,18 @@ def _gap() -> Any:
     return option(1e-4, "Relative optimality gap at which the solver stops.")
 
 
+WarmStart = Literal["routing", "randomized", "none"]
+Formulation = Literal["undirected", "directed"]
+
+
 def _warm_start() -> Any:
-    return option(False, "Start from a randomized plan (MIP start or CP-SAT hints).")
+    return option(
+        "routing",
+        "The plan the solver starts from (MIP start or CP-SAT hints), kept when the solver "
+        "ends with none or a worse one: routing (OR-Tools routing over the required "
+        "elements), randomized (Algorithm 3.1) or none.",
+        choices=("routing", "randomized", "none"),
+    )
 
 
 def _write_model(formats: str) -> Any:
@@ -78,6 +88,13 @@ class Params:
     """Shared behaviour of the method parameter classes."""
 
     def _check_common(self) -> None:
+        for f in dataclasses.fields(self):  # type: ignore[arg-type]
+            allowed = f.metadata.get("choices")
+            value = getattr(self, f.name)
+            if allowed is not None and value not in allowed:
+                raise FeintError(
+                    flag_of(f.name), f"must be one of {', '.join(allowed)}, got {value!r}"
+                )
         time_limit = getattr(self, "time_limit", None)
         if time_limit is not None and not time_limit > 0:
             raise FeintError("--time-limit", f"must be > 0, got {time_limit!r}")
@@ -151,7 +168,14 @@ class MilpParams(Params):
         "Subtour elimination: lazy cutsets, single-commodity flow, or none (Model 2.2, Fig 2-19).",
         choices=("cuts", "flow", "none"),
     )
-    warm_start: bool = _warm_start()
+    formulation: Formulation = option(
+        "directed",
+        "Model 2.2 over directed arcs with flow conservation (directed, the stronger LP on "
+        "street graphs) or over undirected edges with per-agent multiplicities and parity "
+        "(undirected: half the variables, faster on complete graphs).",
+        choices=("undirected", "directed"),
+    )
+    warm_start: WarmStart = _warm_start()
     sum_bound: bool = option(
         False, "Bound the min-max by the aggregate problem min sum (up to half the time)."
     )
@@ -170,7 +194,7 @@ class CpsatParams(Params):
     objective: Objective = _objective()
     time_limit: float | None = _time_limit()
     gap: float = _gap()
-    warm_start: bool = _warm_start()
+    warm_start: WarmStart = _warm_start()
     write_model: str | None = _write_model("milp: .mps or .lp with its cuts; cpsat: .pb or .pbtxt")
     seed: int = _seed()
     workers: int | None = _workers("the warm start's threads")

@@ -44,7 +44,7 @@ def test_time_limit_keeps_a_share_for_spacing(method: str, monkeypatch: pytest.M
     sc = load_scenario("charles-river")
     limit = 6.0
     solve_fn = solve_milp if method == "milp" else solve_cpsat
-    res = solve_fn(sc, objective="cost", time_limit=limit, warm_start=True)
+    res = solve_fn(sc, objective="cost", time_limit=limit, warm_start="randomized")
     assert res.status == "feasible", res.solver
     assert res.solver["incumbent"] in {"solver", "warm_start"}
     assert len(calls) == 1 and calls[0] is not None and calls[0] <= limit

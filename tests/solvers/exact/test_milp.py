@@ -26,12 +26,15 @@ def test_sum_bound_keeps_the_optimum(subtours: str, name: str, objective: str) -
     the reported bound is at least S / N, and the proven optimum is the one found without it;
     the plan passes the checker."""
     sc = load(name)
-    plain = solve_milp(sc, objective=objective, subtours=subtours, time_limit=60)  # type: ignore[arg-type]
+    # no warm start: the routing start would meet the farthest-element bound on the cross and
+    # end the run before the aggregate phase
+    plain = solve_milp(sc, objective=objective, subtours=subtours, time_limit=60, warm_start="none")  # type: ignore[arg-type]
     res = solve_milp(
         sc,
         objective=objective,
         subtours=subtours,
         time_limit=60,
+        warm_start="none",
         sum_bound=True,  # type: ignore[arg-type]
     )
     assert plain.status == res.status == "optimal", res.solver

@@ -4,6 +4,7 @@ one ``add_circuit`` per agent), then the spacing step (thesis Fig 2-18)."""
 from __future__ import annotations
 
 import itertools
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,15 +16,15 @@ from feint._io import write_atomic
 from feint.graph import EnvironmentGraph
 from feint.models.cpsat import SCALE, build_cpsat_model
 from feint.models.routing import RoutingData
-from feint.params import CpsatParams, Objective
+from feint.params import CpsatParams, Objective, WarmStart
 from feint.result import SolveResult, Status, Termination
 from feint.scenario import Scenario
 from feint.solvers.exact.budget import remaining
 from feint.solvers.exact.model_files import CPSAT_FORMATS
 from feint.solvers.exact.prepare import prepare
 from feint.solvers.exact.walks import Routes, routes_to_plan
-from feint.solvers.exact.warm_start import prefer_warm_start
-from feint.solvers.finish import SpacedStats, finish
+from feint.solvers.exact.warm_start import prefer_warm_start, start_is_optimal
+from feint.solvers.finish import SpacedStats, finish, plan_value
 
 
 @dataclass
@@ -32,6 +33,7 @@ class CpsatStats(SpacedStats):
     start's hints and which plan was kept."""
 
     arcs: int = 0
+    floor: float | None = None
     warm_start: str | None = None
     branches: int | None = None
     conflicts: int | None = None
@@ -90,7 +92,7 @@ def solve_cpsat(
     objective: Objective = "cost",
     time_limit: float | None = None,
     gap: float = 1e-4,
-    warm_start: bool = False,
+    warm_start: WarmStart = "routing",
     seed: int = 0,
     workers: int | None = None,
     graph: EnvironmentGraph | None = None,
@@ -107,16 +109,40 @@ def solve_cpsat(
         scenario,
         method="cpsat",
         formats=CPSAT_FORMATS,
+        objective=objective,
         time_limit=time_limit,
-        use_warm_start=warm_start,
+        warm_start_kind=warm_start,
         seed=seed,
         workers=workers,
         graph=graph,
         write_model=write_model,
     )
     t0, deadline, end, g, start, d = su.started, su.deadline, su.end, su.graph, su.start, su.data
+    stats = CpsatStats(objective_kind=objective, arcs=len(d.arcs), floor=su.floor)
+    proven_start = start_is_optimal(scenario, g, objective, start, su.floor, gap, "cpsat")
+    if proven_start is not None and write_model is None:
+        stats.incumbent = "warm_start"
+        return finish(
+            scenario,
+            g,
+            proven_start[0],
+            method="cpsat",
+            termination=Termination.OPTIMAL,
+            stats=stats,
+            objective=objective,
+            model_objective=proven_start[1],
+            bound=su.floor,
+            gap_limit=gap,
+            proven=True,
+            time_limit=remaining(end),
+            started=t0,
+        )
     cm = build_cpsat_model(d, objective)
-    stats = CpsatStats(objective_kind=objective, arcs=len(d.arcs))
+    if su.floor is not None:
+        # valid for every plan: times are rounded up in the model, costs to the nearest unit
+        # per arc (at most n·U arcs a walk)
+        slack = 0.0 if objective == "time" else 0.5 * d.n * d.max_visits
+        cm.model.add(cm.objective >= math.floor(su.floor * SCALE - slack))
     if start is not None:
         stats.warm_start = hint(cm, d, *start)
     if write_model is not None:
@@ -154,6 +180,13 @@ def solve_cpsat(
             message="proven infeasible" if infeasible else "no feasible plan within the budget",
         )
     has_bound = code not in (cp_model.INFEASIBLE, cp_model.MODEL_INVALID)
+    bound = solver.best_objective_bound / SCALE if has_bound else None
+    if su.floor is not None and (bound is None or bound < su.floor):
+        bound = su.floor
+    proven = code == cp_model.OPTIMAL and incumbent != "warm_start"
+    if bound is not None and (incumbent != "warm_start" or stats.warm_start == "hinted"):
+        value = plan_value(scenario, g, plan, objective)
+        proven = proven or value - bound <= gap * max(1e-9, abs(value)) + 1e-9
     return finish(
         scenario,
         g,
@@ -163,9 +196,9 @@ def solve_cpsat(
         stats=stats,
         objective=objective,
         model_objective=solver.objective_value / SCALE if found else None,
-        bound=solver.best_objective_bound / SCALE if has_bound else None,
+        bound=bound,
         gap_limit=gap,
-        proven=code == cp_model.OPTIMAL and incumbent != "warm_start",
+        proven=proven,
         time_limit=remaining(end),
         started=t0,
     )

@@ -21,11 +21,9 @@ accepts it. ``sum_bound`` first solves the aggregate problem min Σ_k v_k
 
 from __future__ import annotations
 
-import itertools
 import logging
 import math
 import time
-from collections import Counter
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal
@@ -35,31 +33,21 @@ from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondi
 from pyomo.contrib.solver.solvers.highs import Highs
 
 from feint._io import write_atomic
+from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
-from feint.models.routing import (
-    RoutingData,
-    add_connectivity_cut,
-    add_sum_bound,
-    build_routing_model,
-    build_shortest_path_model,
-    define_sum_objective,
-    routing_data,
-)
-from feint.params import MilpParams, Objective, Subtours
+from feint.models.routing import build_shortest_path_model, routing_data
+from feint.params import Formulation as Formulation_
+from feint.params import MilpParams, Objective, Subtours, WarmStart
 from feint.result import SolveResult, Stats, Status, Termination, kept
 from feint.scenario import Scenario
 from feint.solvers.exact.budget import LP_SHARE, remaining
+from feint.solvers.exact.formulations import Directed, Formulation
+from feint.solvers.exact.formulations import formulation as make_formulation
 from feint.solvers.exact.model_files import MILP_FORMATS, check_model_file
 from feint.solvers.exact.prepare import prepare
-from feint.solvers.exact.separation import (
-    Cut,
-    seed_component_cuts,
-    separate_fractional,
-    separate_integer,
-)
-from feint.solvers.exact.walks import Routes, routes_to_plan, walks_from_arcs
-from feint.solvers.exact.warm_start import prefer_warm_start
-from feint.solvers.finish import SpacedStats, finalize_plan, finish
+from feint.solvers.exact.walks import Routes, routes_to_plan
+from feint.solvers.exact.warm_start import prefer_warm_start, start_is_optimal
+from feint.solvers.finish import SpacedStats, finalize_plan, finish, plan_value
 
 log = logging.getLogger(__name__)
 
@@ -92,7 +80,10 @@ class MilpStats(SpacedStats):
     """The MILP's record: the subtour handling, the cut loops' counters, the warm start, the
     subtours found in the last solution and ``--sum-bound``'s phase."""
 
+    formulation: str | None = None
     subtours: str | None = None
+    floor: float | None = None
+    start_s: float | None = None
     cut_rounds: int = 0
     cuts_added: int = 0
     lp_rounds: int = 0
@@ -104,21 +95,6 @@ class MilpStats(SpacedStats):
     subtours_found: list[list[list[str]]] | None = None
     sum_bound: float | None = None
     sum_phase: SumPhaseStats | None = field(default=None)
-
-
-def selected(
-    m: pyo.ConcreteModel, d: RoutingData
-) -> tuple[list[list[tuple[int, int]]], list[set[int]]]:
-    """The arcs each agent flies and the areas it loiters at in the loaded solution."""
-    chosen = [[(i, j) for i, j in d.arcs if (m.x[i, j, k].value or 0) > 0.5] for k in d.agents]
-    loiters = [{v for v, _ in d.areas if (m.z[v, k].value or 0) > 0.5} for k in d.agents]
-    return chosen, loiters
-
-
-def _relax(m: pyo.ConcreteModel, relaxed: bool) -> None:
-    for var in (m.x, m.y, m.z):
-        for v in var.values():
-            v.domain = pyo.UnitInterval if relaxed else pyo.Binary
 
 
 def _mip_start(solver: Highs, values: list[tuple[Any, float]]) -> bool:
@@ -140,28 +116,49 @@ def _mip_start(solver: Highs, values: list[tuple[Any, float]]) -> bool:
         return False
 
 
-def start_values(
-    m: pyo.ConcreteModel, d: RoutingData, walks: list[list[int]], loiters: list[set[int]]
-) -> list[tuple[Any, float]] | None:
-    """Variable values of a warm-start route set, or None when the model cannot hold it (an
-    arc flown twice in one direction, or a node visited more than ``max_visits`` times)."""
-    arcs = set(d.arcs)
-    values: list[tuple[Any, float]] = []
-    for k in d.agents:
-        walk = walks[k]
-        steps = list(itertools.pairwise(walk))
-        used = set(steps)
-        visits = Counter(walk[:-1] if d.source == d.target else walk)
-        if (
-            len(used) != len(steps)
-            or not used <= arcs
-            or max(visits.values(), default=0) > d.max_visits
-        ):
-            return None
-        values += [(m.x[i, j, k], float((i, j) in used)) for i, j in d.arcs]
-        values += [(m.y[i, k], float(i in walk)) for i in range(d.n)]
-        values += [(m.z[v, k], float(v in loiters[k])) for v, _ in d.areas]
-    return values
+def make_solver() -> Highs:
+    """A persistent Pyomo/HiGHS solver that, between solves of one model, looks only for new
+    or removed constraints (the cuts): the drivers change nothing else after the first
+    solve, and checking every variable each round costs more than HiGHS's own work on
+    a few hundred nodes."""
+    solver = Highs()
+    au = solver.config.auto_updates
+    au.check_for_new_or_removed_vars = False
+    au.check_for_new_or_removed_params = False
+    au.check_for_new_objective = False
+    au.update_constraints = False
+    au.update_vars = False
+    au.update_parameters = False
+    au.update_named_expressions = False
+    au.update_objective = False
+    return solver
+
+
+class Relaxed:
+    """The LP relaxation of the model on the persistent HiGHS instance, by switching its
+    columns to continuous in highspy and back (the Pyomo variables keep their domains, so
+    no update is sent)."""
+
+    def __init__(self, solver: Highs, m: pyo.ConcreteModel) -> None:
+        import numpy as np
+
+        if solver._model is not m:
+            solver.set_instance(m)
+        self.h = solver._solver_model
+        self.n = self.h.getNumCol()
+        self.kept = np.array(self.h.getLp().integrality_, dtype=np.uint8)
+        if len(self.kept) < self.n:
+            self.kept = np.zeros(self.n, dtype=np.uint8)
+        self.index = np.arange(self.n, dtype=np.int32)
+
+    def __enter__(self) -> Relaxed:
+        import numpy as np
+
+        self.h.changeColsIntegrality(self.n, self.index, np.zeros(self.n, dtype=np.uint8))
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.h.changeColsIntegrality(self.n, self.index, self.kept)
 
 
 def highs_threads(workers: int | None) -> int | None:
@@ -196,7 +193,7 @@ def termination_of(tc: TerminationCondition) -> Termination:
 
 def lp_cut_rounds(
     m: pyo.ConcreteModel,
-    d: RoutingData,
+    form: Formulation,
     solver: Highs,
     threads: int | None,
     deadline: float,
@@ -204,7 +201,18 @@ def lp_cut_rounds(
 ) -> None:
     """The root loop of ``cuts``: solve the LP relaxation, add the violated fractional cutset
     inequalities, repeat until none is violated (or 100 rounds, or the deadline)."""
-    _relax(m, True)
+    with Relaxed(solver, m):
+        _lp_rounds(m, form, solver, threads, deadline, stats)
+
+
+def _lp_rounds(
+    m: pyo.ConcreteModel,
+    form: Formulation,
+    solver: Highs,
+    threads: int | None,
+    deadline: float,
+    stats: CutLoopStats | MilpStats,
+) -> None:
     for _ in range(100):
         if time.perf_counter() > deadline:
             break
@@ -220,16 +228,15 @@ def lp_cut_rounds(
         res.solution_loader.load_vars()
         stats.lp_rounds += 1
         stats.lp_bound = float(res.incumbent_objective)
-        n_cuts = separate_fractional(m, d)
+        n_cuts = form.separate_fractional(m)
         stats.cuts_added += n_cuts
         if not n_cuts:
             break
-    _relax(m, False)
 
 
 def mip_cut_rounds(
     m: pyo.ConcreteModel,
-    d: RoutingData,
+    form: Formulation,
     solver: Highs,
     threads: int | None,
     deadline: float,
@@ -250,7 +257,10 @@ def mip_cut_rounds(
     routes: Routes | None = None
     while True:
         if start is not None and stats.cut_rounds == 0 and isinstance(stats, MilpStats):
-            solver.set_instance(m)
+            if solver._model is not m:
+                solver.set_instance(m)
+            else:
+                solver.update()
             stats.warm_start = "accepted" if _mip_start(solver, start) else "rejected"
         res = solver.solve(
             m,
@@ -270,11 +280,10 @@ def mip_cut_rounds(
             break
         res.solution_loader.load_vars()
         objective_value = float(res.incumbent_objective)
-        chosen, loiters = selected(m, d)
-        routes = walks_from_arcs(d.source, d.target, chosen, loiters)
+        routes = form.routes(m)
         if subtours != "cuts" or time.perf_counter() >= deadline:
             break
-        n_cuts = separate_integer(m, d, routes)
+        n_cuts = form.separate_integer(m, routes)
         stats.cuts_added += n_cuts
         if not n_cuts:
             break
@@ -282,31 +291,31 @@ def mip_cut_rounds(
 
 
 def aggregate_bound(
-    d: RoutingData,
+    form: Formulation,
     objective: Objective,
     subtours: Subtours,
     gap: float,
     threads: int | None,
     deadline: float,
     stats: MilpStats,
-) -> tuple[float, list[Cut]] | Literal["infeasible"] | None:
+) -> tuple[float, Any] | Literal["infeasible"] | None:
     """``--sum-bound``: solve the aggregate problem min Σ_k v_k (``define_sum_objective``)
     with the same subtour handling (lazy cuts, without the seeded ones) until ``deadline``; its
     best proven bound S gives the min–max model Σ_k v_k ≥ S and w ≥ S / N (``add_sum_bound``):
     max_k v_k ≥ (1/N) Σ_k v_k for every plan.
 
-    Returns (S, cuts) — S less a relative 1e-6 for the solver's tolerances, and the cutsets
-    found, each valid for every agent — or ``"infeasible"`` (the constraints are the min–max
-    model's, so it is infeasible too), or None when no bound above -inf was proved."""
+    Returns (S, the aggregate model, whose cut log holds the cuts it found, each valid for
+    every agent) — S less a relative 1e-6 for the solver's tolerances — or ``"infeasible"``
+    (the constraints are the min–max model's, so it is infeasible too), or None when no bound
+    above -inf was proved."""
     t0 = time.perf_counter()
-    ms = build_routing_model(d, objective, subtours)
-    define_sum_objective(ms, d, objective)
-    solver = Highs()
+    ms = form.sum_model(objective, subtours)
+    solver = make_solver()
     sub = CutLoopStats()
     if subtours == "cuts":
-        lp_cut_rounds(ms, d, solver, threads, deadline, sub)
+        lp_cut_rounds(ms, form, solver, threads, deadline, sub)
     termination, value, bound, _ = mip_cut_rounds(
-        ms, d, solver, threads, deadline, gap, subtours, sub
+        ms, form, solver, threads, deadline, gap, subtours, sub
     )
     stats.sum_phase = SumPhaseStats(
         termination=str(termination),
@@ -323,9 +332,7 @@ def aggregate_bound(
         return None
     lb = bound - 1e-6 * max(1.0, abs(bound))
     stats.sum_bound = lb
-    found = {(inside, rhs) for _, inside, rhs in ms.cut_log}
-    cuts = [(k, inside, rhs) for inside, rhs in found for k in d.agents]
-    return lb, cuts
+    return lb, ms
 
 
 def write_routing_model(m: pyo.ConcreteModel, path: str | Path) -> None:
@@ -346,10 +353,11 @@ def solve_milp(
     scenario: Scenario,
     *,
     objective: Objective = "cost",
+    formulation: Formulation_ = "directed",
     subtours: Subtours = "cuts",
     time_limit: float | None = None,
     gap: float = 1e-4,
-    warm_start: bool = False,
+    warm_start: WarmStart = "routing",
     seed: int = 0,
     workers: int | None = None,
     graph: EnvironmentGraph | None = None,
@@ -358,14 +366,19 @@ def solve_milp(
 ) -> SolveResult:
     """Problems 1/2 by Model 2.2 with Pyomo + HiGHS, then the spacing step (Fig 2-18).
 
+    ``formulation`` picks the model (:mod:`.formulations`): ``directed`` (the thesis's arcs,
+    :mod:`feint.models.routing`; the only one with ``subtours`` ``flow`` and ``none``) or
+    ``undirected`` (edge multiplicities with parity, :mod:`feint.models.undirected`).
+    ``warm_start`` (:mod:`.prepare`) gives the MIP start; with the farthest-element bound it
+    may prove the start optimal before HiGHS runs (``stats.incumbent`` ``warm_start``).
+
     ``write_model`` (``--write-model``, ``.mps`` or ``.lp``, checked before solving) writes
-    the routing model as HiGHS solved it last, every cutset found included
+    the routing model as HiGHS solved it last, every cut found included
     (:func:`write_routing_model`), once the routing has stopped, whatever it found.
 
     ``sum_bound`` first solves the aggregate problem min Σ_k v_k (at most half of
-    ``time_limit``) and adds its bound S as Σ_k v_k ≥ S and w ≥ S / N, with its cutsets
-    (:func:`aggregate_bound`): on Problem 2 the min–max LP bound averages identical agents'
-    routes, while the aggregate problem's integer optimum is close to the min–max one.
+    ``time_limit``) and adds its bound S as Σ_k v_k ≥ S and w ≥ S / N, with its cuts
+    (:func:`aggregate_bound`).
 
     Returns
     -------
@@ -373,59 +386,90 @@ def solve_milp(
         ``status`` ``optimal`` (proved within ``gap``), ``feasible`` (time limit, with a plan),
         ``not_found`` or ``infeasible`` (proved); ``stats`` a :class:`MilpStats`.
     """
+    if formulation == "undirected" and subtours != "cuts":
+        raise FeintError("--subtours", f"{subtours} needs --formulation directed")
     su = prepare(
         scenario,
         method="milp",
         formats=MILP_FORMATS,
+        objective=objective,
         time_limit=time_limit,
-        use_warm_start=warm_start,
+        warm_start_kind=warm_start,
         seed=seed,
         workers=workers,
         graph=graph,
         write_model=write_model,
     )
     t0, deadline, end, g, start, d = su.started, su.deadline, su.end, su.graph, su.start, su.data
-    m = build_routing_model(d, objective, subtours)
-    solver = Highs()
-    threads = highs_threads(workers)
-    stats = MilpStats(objective_kind=objective, subtours=subtours, arcs=len(d.arcs))
+    form = make_formulation(formulation, d)
+    stats = MilpStats(
+        objective_kind=objective,
+        formulation=formulation,
+        subtours=subtours,
+        arcs=len(d.arcs),
+        floor=su.floor,
+        start_s=su.start_s,
+    )
 
     def result(status: Status, termination: Termination, **kw: Any) -> SolveResult:
         return SolveResult(
             "milp", status, termination, wall_s=time.perf_counter() - t0, stats=stats, **kw
         )
 
+    proven_start = start_is_optimal(scenario, g, objective, start, su.floor, gap, "milp")
+    if proven_start is not None and write_model is None:
+        stats.incumbent = "warm_start"
+        return finish(
+            scenario,
+            g,
+            proven_start[0],
+            method="milp",
+            termination=Termination.OPTIMAL,
+            stats=stats,
+            objective=objective,
+            model_objective=proven_start[1],
+            bound=su.floor,
+            gap_limit=gap,
+            proven=True,
+            time_limit=remaining(end),
+            started=t0,
+        )
+
+    m = form.build(objective, subtours, su.floor if subtours != "none" else None)
+    solver = make_solver()
+    threads = highs_threads(workers)
+
     if sum_bound and len(d.agents) > 1:
         sum_deadline = deadline if time_limit is None else t0 + 0.5 * time_limit
-        found = aggregate_bound(d, objective, subtours, gap, threads, sum_deadline, stats)
+        found = aggregate_bound(form, objective, subtours, gap, threads, sum_deadline, stats)
         if found == "infeasible":
             if write_model is not None:
                 write_routing_model(m, write_model)  # its constraints are the aggregate's
             return result(Status.INFEASIBLE, Termination.INFEASIBLE, message="proven infeasible")
         if found is not None:
-            lb, cuts = found
-            for k, inside, rhs in cuts:
-                add_connectivity_cut(m, d, k, inside, rhs)
-            add_sum_bound(m, d, objective, lb)
+            lb, ms = found
+            form.add_sum_bound(m, objective, lb, ms)
 
     if subtours == "cuts":
         lp_deadline = time.perf_counter() + LP_SHARE * (deadline - time.perf_counter())
-        lp_cut_rounds(m, d, solver, threads, lp_deadline, stats)
-        stats.seed_cuts = seed_component_cuts(m, d)
+        lp_cut_rounds(m, form, solver, threads, lp_deadline, stats)
+        stats.seed_cuts = form.seed_cuts(m)
         stats.cuts_added += stats.seed_cuts
 
     values = None
     if start is not None:
-        values = start_values(m, d, *start)
+        values = form.start_values(m, *start, objective)
         stats.warm_start = "incompatible" if values is None else "given"
     termination, objective_value, bound, routes = mip_cut_rounds(
-        m, d, solver, threads, deadline, gap, subtours, stats, values
+        m, form, solver, threads, deadline, gap, subtours, stats, values
     )
     if write_model is not None:
         write_routing_model(m, write_model)
 
     if stats.lp_bound is not None and (bound is None or bound < stats.lp_bound):
         bound = stats.lp_bound  # the cut loop's LP relaxation, when the MIP stopped without one
+    if su.floor is not None and subtours != "none" and (bound is None or bound < su.floor):
+        bound = su.floor
     plan, has_cycles = None, False
     if routes is not None:
         has_cycles = any(routes.cycles)
@@ -442,6 +486,14 @@ def solve_milp(
         return result(
             Status.NOT_FOUND, termination, bound=bound, message="no feasible plan within the budget"
         )
+    in_model = not has_cycles and (incumbent != "warm_start" or values is not None)
+    proven = termination == Termination.OPTIMAL and not has_cycles and incumbent != "warm_start"
+    if in_model and bound is not None:
+        # a plan of the model (the solver's, or a start it held) whose value meets a proved
+        # bound — the MIP's, its LP's or the farthest element's — is optimal within the gap,
+        # whatever stopped HiGHS
+        value = plan_value(scenario, g, plan, objective)
+        proven = proven or value - bound <= gap * max(1e-9, abs(value)) + 1e-9
     res = finish(
         scenario,
         g,
@@ -453,7 +505,7 @@ def solve_milp(
         model_objective=objective_value,
         bound=bound,
         gap_limit=gap,
-        proven=termination == Termination.OPTIMAL and not has_cycles and incumbent != "warm_start",
+        proven=proven,
         time_limit=remaining(end),
         started=t0,
     )
@@ -493,8 +545,7 @@ def solve_shortest_path_baseline(
     if res.solution_status not in (SolutionStatus.feasible, SolutionStatus.optimal):
         return SolveResult("model-2.1", Status.INFEASIBLE, termination)
     res.solution_loader.load_vars()
-    chosen, loiters = selected(m, d)
-    routes = walks_from_arcs(d.source, d.target, chosen, loiters)
+    routes = Directed(d).routes(m)
     plan = routes_to_plan(scenario, g, routes, "model-2.1")
     final, _ = finalize_plan(scenario, plan, g)
     out = SolveResult(

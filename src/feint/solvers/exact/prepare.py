@@ -1,6 +1,6 @@
 """The set-up both exact drivers share, before their solver runs: the ``--write-model`` file
-checked, the run's deadlines, the graph, the warm start and the routing data built on the arc
-set (widened by the warm start's arcs)."""
+checked, the run's deadlines, the graph, the routing data, the warm start (``--warm-start``)
+and the farthest-element bound."""
 
 from __future__ import annotations
 
@@ -10,16 +10,20 @@ from pathlib import Path
 
 from feint.graph import EnvironmentGraph, build_graph
 from feint.models.routing import RoutingData, routing_data
+from feint.params import Objective, WarmStart
 from feint.scenario import Scenario
 from feint.solvers.exact.budget import deadlines
+from feint.solvers.exact.incumbent import ShortestPaths, farthest_element_bound, routing_start
 from feint.solvers.exact.model_files import check_model_file
-from feint.solvers.exact.warm_start import Start, start_arcs, warm_start
+from feint.solvers.exact.warm_start import Start, canonical_start, start_arcs, warm_start
 
 
 @dataclass(frozen=True)
 class ExactSetup:
     """What a driver starts from: the clock, the routing deadline and the end of the run
-    (``inf`` without a limit), the graph, the warm start (or None) and the routing data."""
+    (``inf`` without a limit), the graph, the warm start (or None), the routing data, the
+    farthest-element bound (or None: :func:`~.incumbent.farthest_element_bound`) and the
+    seconds the warm start took."""
 
     started: float
     deadline: float
@@ -27,6 +31,8 @@ class ExactSetup:
     graph: EnvironmentGraph
     start: Start | None
     data: RoutingData
+    floor: float | None
+    start_s: float
 
 
 def prepare(
@@ -34,22 +40,34 @@ def prepare(
     *,
     method: str,
     formats: tuple[str, ...],
+    objective: Objective,
     time_limit: float | None,
-    use_warm_start: bool,
+    warm_start_kind: WarmStart,
     seed: int,
     workers: int | None,
     graph: EnvironmentGraph | None,
     write_model: str | Path | None,
 ) -> ExactSetup:
-    """The shared set-up; ``write_model`` is checked first, before any work."""
+    """The shared set-up; ``write_model`` is checked first, before any work. The routing
+    warm start searches for a share of the routing time (:data:`~.incumbent.SEARCH_SHARE`);
+    the randomized one widens the arc set to hold its walks."""
     t0 = time.perf_counter()
     if write_model is not None:
         check_model_file(write_model, formats, method)
     deadline, end = deadlines(t0, time_limit)
     g = graph if graph is not None else build_graph(scenario)
-    start = (
-        warm_start(scenario, g, seed=seed, time_limit=time_limit, workers=workers)
-        if use_warm_start
-        else None
+    d = routing_data(scenario, g)
+    start: Start | None = None
+    if warm_start_kind == "routing" and d.arcs:
+        budget = None if time_limit is None else deadline - time.perf_counter()
+        start = routing_start(scenario, g, d, objective, budget)
+    elif warm_start_kind == "randomized":
+        start = warm_start(scenario, g, seed=seed, time_limit=time_limit, workers=workers)
+        d = routing_data(scenario, g, start_arcs(start))
+    if start is not None:
+        start = canonical_start(d, start, objective)
+    start_s = time.perf_counter() - t0
+    floor = (
+        farthest_element_bound(scenario, d, ShortestPaths.of(d, g), objective) if d.arcs else None
     )
-    return ExactSetup(t0, deadline, end, g, start, routing_data(scenario, g, start_arcs(start)))
+    return ExactSetup(t0, deadline, end, g, start, d, floor, start_s)

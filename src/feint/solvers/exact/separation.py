@@ -22,6 +22,7 @@ from scipy.sparse import csr_array
 from scipy.sparse.csgraph import breadth_first_order, maximum_flow
 
 from feint.models.routing import RoutingData, add_connectivity_cut
+from feint.models.undirected import EdgeData, add_agent_cut, add_required_cut
 from feint.solvers.exact.walks import Routes
 
 #: A cutset: (agent, S, the node or arc whose value bounds the flow into S).
@@ -176,3 +177,88 @@ def seed_component_cuts(m: pyo.ConcreteModel, d: RoutingData) -> int:
         }
         sets.update(connected_unions(comps, joined, SEED_DEPTH))
     return cut_every_agent(m, d, sets)
+
+
+# ---------------------------------------------------------------------------------------------
+# the undirected formulation (feint.models.undirected)
+
+
+def separate_integer_undirected(m: pyo.ConcreteModel, e: EdgeData, routes: Routes) -> int:
+    """Connectivity cuts for the detached components of an integer solution's routes.
+
+    A component C holding a required node gets Σ_k x_k(δ(C)) ≥ 2 — for one agent this is
+    the textbook subtour row, and it holds whatever agent serves C — and, with several agents,
+    x_k(δ(C)) ≥ 2 y_ik for the agent k flying it. A component with no required node (a
+    deception loop flown for its negative cost) gets x_k(δ(C)) ≥ 2 y_ik for every agent and
+    every node of C: another agent may fly it next round. Returns how many rows were added."""
+    required = e.required_nodes()
+    added = 0
+    seen: set[frozenset[int]] = set()
+    for k, cs in enumerate(routes.cycles):
+        for cyc in cs:
+            comp = frozenset(cyc)
+            if comp & required:
+                if comp not in seen:
+                    add_required_cut(m, e, comp)
+                    added += 1
+                if len(e.d.agents) > 1:
+                    add_agent_cut(m, e, k, comp, min(comp))
+                    added += 1
+            elif comp not in seen:
+                for kk in e.d.agents:
+                    for node in sorted(comp):
+                        add_agent_cut(m, e, kk, comp, node)
+                        added += 1
+            seen.add(comp)
+    return added
+
+
+def _support(e: EdgeData, x: dict[tuple[int, int], float]) -> dict[tuple[int, int], float]:
+    """Both directions of each edge at capacity x_e, the target merged into the source (an
+    arc of capacity 4 each way), for s → i cuts whose sink side holds neither."""
+    cap = {}
+    for (i, j), v in x.items():
+        if v > _EPS:
+            cap[i, j] = cap[j, i] = v
+    if e.path:
+        s, t = e.d.source, e.d.target
+        cap[s, t] = cap[t, s] = cap.get((s, t), 0.0) + 4.0 * max(1, len(e.d.agents))
+    return cap
+
+
+def separate_fractional_undirected(m: pyo.ConcreteModel, e: EdgeData, tol: float = 1e-4) -> int:
+    """Connectivity cuts violated by an LP point, by max flow from the source (the target
+    merged into it): per agent k and node i, a minimum s → i cut below 2 y_ik gives
+    x_k(δ(S)) ≥ 2 y_jk for the node j of the sink side S with the largest y_jk; with several
+    agents, on the capacities Σ_k x_ek, a minimum cut below 2 around a required node gives
+    Σ_k x_k(δ(S)) ≥ 2. Returns how many rows were added."""
+    d = e.d
+    ends = {d.source, d.target}
+    added = 0
+    seen: set[tuple[int | None, frozenset[int]]] = set()
+    total: dict[tuple[int, int], float] = dict.fromkeys(e.edges, 0.0)
+    for k in d.agents:
+        x = {a: m.x[a, k].value or 0.0 for a in e.edges}
+        for a, v in x.items():
+            total[a] += v
+        y = [m.y[i, k].value or 0.0 for i in range(d.n)]
+        cuts = MinCuts(d.n, _support(e, x))
+        for i in range(d.n):
+            if i in ends or 2 * y[i] <= tol:
+                continue
+            value, side = cuts.cut(d.source, i)
+            if value >= 2 * y[i] - tol or (k, side) in seen:
+                continue
+            seen.add((k, side))
+            add_agent_cut(m, e, k, side, max(side, key=lambda j: y[j]))
+            added += 1
+    if len(d.agents) > 1:
+        cuts = MinCuts(d.n, _support(e, total))
+        for i in sorted(e.required_nodes() - ends):
+            value, side = cuts.cut(d.source, i)
+            if value >= 2 - tol or (None, side) in seen:
+                continue
+            seen.add((None, side))
+            add_required_cut(m, e, side)
+            added += 1
+    return added

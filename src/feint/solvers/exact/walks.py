@@ -40,15 +40,23 @@ class Routes:
 
 
 def walks_from_arcs(
-    source: int, target: int, chosen: list[list[tuple[int, int]]], loiters: list[set[int]]
+    source: int,
+    target: int,
+    chosen: list[list[tuple[int, int]]],
+    loiters: list[set[int]],
+    directed: bool = True,
 ) -> Routes:
     """Per agent, an Euler trail source → target through the arcs connected to the source, and
-    an Euler circuit of every other component (a subtour)."""
+    an Euler circuit of every other component (a subtour). ``directed=False`` reads each pair
+    as an undirected edge, repeated as often as it is flown (the undirected model's
+    multiplicities)."""
     walks, cycles = [], []
     for arcs in chosen:
-        g = nx.DiGraph(arcs)
+        g = nx.MultiDiGraph() if directed else nx.MultiGraph()
+        g.add_edges_from(arcs)
         g.add_node(source)
-        main = nx.node_connected_component(g.to_undirected(as_view=True), source)
+        view = g.to_undirected(as_view=True) if directed else g
+        main = nx.node_connected_component(view, source)
         sub = g.subgraph(main)
         if sub.number_of_edges() == 0:
             walk = [source]
@@ -58,7 +66,8 @@ def walks_from_arcs(
             walk = [source] + [v for _, v in nx.eulerian_path(sub, source=source)]
         cyc = []
         rest = g.subgraph(set(g.nodes) - main)
-        for comp in nx.weakly_connected_components(rest):
+        comps = nx.weakly_connected_components(rest) if directed else nx.connected_components(rest)
+        for comp in comps:
             c = rest.subgraph(comp)
             if c.number_of_edges():
                 start = min(comp)

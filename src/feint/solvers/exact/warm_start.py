@@ -1,4 +1,5 @@
-"""``--warm-start``: a randomized plan (Algorithm 3.1) handed to the exact solvers.
+"""``--warm-start``: the plan handed to the exact solvers — OR-Tools routing's
+(:mod:`.incumbent`, the default) or a randomized one (Algorithm 3.1).
 
 :func:`warm_start` runs the randomized planner briefly and reads its walks;
 :func:`start_arcs` widens the model's arc set so that it can hold them (the MILP's MIP start
@@ -11,6 +12,7 @@ from __future__ import annotations
 import itertools
 
 from feint.graph import EnvironmentGraph
+from feint.models.routing import RoutingData
 from feint.params import Objective
 from feint.plan import Plan
 from feint.scenario import Scenario
@@ -55,9 +57,60 @@ def warm_start(
     return walks, loiters
 
 
+def start_values_of(d: RoutingData, start: Start, objective: Objective) -> list[float]:
+    """Per agent, the start's airborne time (``time``) or cost (``cost``) in the model's terms."""
+    out = []
+    for k, (walk, held) in enumerate(zip(*start, strict=True)):
+        hops = [(a, b) for a, b in itertools.pairwise(walk) if a != b]
+        if objective == "time":
+            value = sum(d.time[a, b, k] for a, b in hops)
+            value += sum(d.airborne_loiter.get(v, 0.0) for v in held)
+        else:
+            value = sum(d.cost[a, b, k] for a, b in hops)
+        out.append(float(value))
+    return out
+
+
+def canonical_start(d: RoutingData, start: Start, objective: Objective) -> Start:
+    """The start with identical agents relabelled as the models' symmetry scheme expects
+    (:func:`feint.models.routing.symmetry_scheme`): agents in the order of the first area of
+    interest each loiters at, those loitering nowhere last and by value, largest first.
+    Without the relabelling HiGHS would reject the MIP start."""
+    if not d.identical_agents or len(d.agents) < 2:
+        return start
+    walks, loiters = start
+    order = {v: q for q, (v, _) in enumerate(d.areas)}
+    values = start_values_of(d, start, objective)
+
+    def key(k: int) -> tuple[int, float]:
+        first = min((order[v] for v in loiters[k] if v in order), default=len(order))
+        return first, -values[k]
+
+    perm = sorted(d.agents, key=key)
+    return [walks[k] for k in perm], [loiters[k] for k in perm]
+
+
 def start_arcs(start: Start | None) -> list[tuple[int, int]]:
     """The arcs a warm start flies: added to the model's arc set so that it can hold them."""
     return [a for w in (start[0] if start else []) for a in itertools.pairwise(w)]
+
+
+def start_is_optimal(
+    scenario: Scenario,
+    g: EnvironmentGraph,
+    objective: Objective,
+    start: Start | None,
+    floor: float | None,
+    gap: float,
+    method: str,
+) -> tuple[Plan, float] | None:
+    """The warm start's plan and value when the farthest-element bound already proves it
+    optimal within ``gap`` (its value meets a bound valid for every plan), else None."""
+    if start is None or floor is None:
+        return None
+    plan = routes_to_plan(scenario, g, Routes.connected(*start), method)
+    value = plan_value(scenario, g, plan, objective)
+    return (plan, value) if value - floor <= gap * max(1e-9, abs(value)) + 1e-9 else None
 
 
 def prefer_warm_start(
@@ -68,10 +121,9 @@ def prefer_warm_start(
     start: Start | None,
     method: str,
 ) -> tuple[Plan | None, str | None]:
-    """With ``--warm-start``, the randomized planner's plan replaces the solver's when the
-    solver has none (stopped before its first incumbent, or the start did not fit the model:
-    ``warm_start`` ``incompatible``) or when it is worth less: a run with a warm start never
-    returns less than the randomized planner found.
+    """The warm start's plan replaces the solver's when the solver has none (stopped before
+    its first incumbent, or the start did not fit the model: ``warm_start`` ``incompatible``)
+    or when it is worth less: a run with a warm start never returns less than the start.
 
     Returns the plan and which one it is: ``"warm_start"`` (then it is not proven optimal),
     ``"solver"``, or None without a warm start.
