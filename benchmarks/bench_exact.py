@@ -37,7 +37,9 @@ def run(backend: str, scenario: str, n: int, objective: str, limit: float) -> di
     base, *extras = backend.split("+")
     warm = "warm" in extras
     if base == "cpsat":
-        res = solve_cpsat(sc, objective=objective, time_limit=limit, warm_start=warm)  # type: ignore[arg-type]
+        res = solve_cpsat(
+            sc, objective=objective, time_limit=limit, warm_start="randomized" if warm else "none"
+        )  # type: ignore[arg-type]
     else:
         res = solve_milp(
             sc,
@@ -45,7 +47,7 @@ def run(backend: str, scenario: str, n: int, objective: str, limit: float) -> di
             subtours=base,  # type: ignore[arg-type]
             time_limit=limit,
             sum_bound="sum" in extras,
-            warm_start=warm,
+            warm_start="randomized" if warm else "none",
         )
     wall = time.perf_counter() - t0
     s = res.solver

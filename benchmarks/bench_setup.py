@@ -155,8 +155,7 @@ def main() -> None:
     )
     p = rows["plan"]
     print(
-        f"| feint plan --time-limit 3 (exit {p['exit']}) | {p['plan_s']:.2f} | "
-        f"{p['peak_mb']:.0f} |"
+        f"| feint plan --time-limit 3 (exit {p['exit']}) | {p['plan_s']:.2f} | {p['peak_mb']:.0f} |"
     )
 
 

@@ -126,9 +126,7 @@ def _libyaml_parser(text: str) -> Any:
 
 
 #: Makes the event parser of a text.
-_new_parser: Callable[[str], Any] = (
-    _libyaml_parser if yaml.__with_libyaml__ else _PythonParser
-)
+_new_parser: Callable[[str], Any] = _libyaml_parser if yaml.__with_libyaml__ else _PythonParser
 
 
 class _EventReader:
@@ -296,7 +294,11 @@ class _EventReader:
                     yaml.ScalarNode, event.value, event.implicit
                 )
             return yaml.ScalarNode(
-                tag, event.value, start, event.end_mark, style=event.style  # type: ignore[arg-type]
+                tag,
+                event.value,
+                start,
+                event.end_mark,
+                style=event.style,  # type: ignore[arg-type]
             )
         get = self._get
         if type(event) is yaml.SequenceStartEvent:
@@ -314,9 +316,7 @@ class _EventReader:
             if tag is None or tag == "!":
                 tag = _MAP_TAG
             pairs: list[Any] = []
-            node = yaml.MappingNode(
-                tag, pairs, start, None, flow_style=event.flow_style
-            )
+            node = yaml.MappingNode(tag, pairs, start, None, flow_style=event.flow_style)
             event = get()
             while type(event) is not yaml.MappingEndEvent:
                 k = self._compose(event, depth + 1)

@@ -121,9 +121,7 @@ def make_params(method: str, **options: Any) -> Params:
     m = get_method(method)
     if options.get("write_model") is not None and not m.model_formats:
         with_model = ", ".join(n for n, k in METHODS.items() if k.model_formats)
-        raise FeintError(
-            "--write-model", f"method {m.name!r} has no solver model ({with_model})"
-        )
+        raise FeintError("--write-model", f"method {m.name!r} has no solver model ({with_model})")
     params: Params = m.params.from_options(method, options)
     return params
 

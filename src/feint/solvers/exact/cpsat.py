@@ -34,6 +34,7 @@ class CpsatStats(SpacedStats):
 
     arcs: int = 0
     floor: float | None = None
+    start_s: float | None = None
     warm_start: str | None = None
     branches: int | None = None
     conflicts: int | None = None
@@ -118,7 +119,9 @@ def solve_cpsat(
         write_model=write_model,
     )
     t0, deadline, end, g, start, d = su.started, su.deadline, su.end, su.graph, su.start, su.data
-    stats = CpsatStats(objective_kind=objective, arcs=len(d.arcs), floor=su.floor)
+    stats = CpsatStats(
+        objective_kind=objective, arcs=len(d.arcs), floor=su.floor, start_s=su.start_s
+    )
     proven_start = start_is_optimal(scenario, g, objective, start, su.floor, gap, "cpsat")
     if proven_start is not None and write_model is None:
         stats.incumbent = "warm_start"

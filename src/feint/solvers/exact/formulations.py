@@ -49,9 +49,7 @@ def _loiter_values(
 ) -> list[tuple[Any, float]]:
     """z_vk of the start, and w at the largest agent's value."""
     w = max(start_values_of(d, (walks, loiters), objective))
-    return [(m.z[v, k], float(v in loiters[k])) for k in d.agents for v, _ in d.areas] + [
-        (m.w, w)
-    ]
+    return [(m.z[v, k], float(v in loiters[k])) for k in d.agents for v, _ in d.areas] + [(m.w, w)]
 
 
 def _visits_ok(d: RoutingData, walk: list[int]) -> bool:
