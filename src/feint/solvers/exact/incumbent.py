@@ -19,8 +19,8 @@ walks' nodes while the endurance allows, best price per second first.
 The first solution (cheapest arc, then local descent to a local optimum) takes well under a
 second at the sizes feint plans; with more agents than one and a time budget, guided local
 search continues for :data:`SEARCH_SHARE` of it (at most :data:`SEARCH_MAX_S`). Areas of
-interest at the source or the target are loitered outside airborne time (:attr:`~feint.graph.EnvironmentGraph.airborne_loiter`)
-by the first agent.
+interest at the source or the target are loitered outside airborne time
+(:attr:`~feint.graph.EnvironmentGraph.airborne_loiter`) by the first agent.
 """
 
 from __future__ import annotations

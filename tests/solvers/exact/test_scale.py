@@ -1,0 +1,136 @@
+"""The exact methods' primal side and bounds (`feint.solvers.exact.incumbent`), the undirected
+formulation (`feint.models.undirected`) and the options that choose them."""
+
+from __future__ import annotations
+
+import pytest
+
+from feint.check import check_plan
+from feint.errors import FeintError
+from feint.graph import build_graph
+from feint.instances import euclidean_instance
+from feint.models.routing import routing_data
+from feint.params import MilpParams
+from feint.solvers.exact.cpsat import solve_cpsat
+from feint.solvers.exact.incumbent import ShortestPaths, farthest_element_bound, routing_start
+from feint.solvers.exact.milp import solve_milp
+from feint.solvers.exact.walks import Routes, routes_to_plan
+from feint.solvers.finish import finalize_plan, plan_value
+from tests.conftest import load
+
+
+@pytest.mark.parametrize(
+    "name, agents, objective",
+    [
+        ("cross", 2, "time"),
+        ("cross", 2, "cost"),
+        ("fig-2-13", 2, "cost"),
+        ("charles-river", 2, "cost"),
+        ("charles-river", 5, "time"),
+        ("urban-sample", 3, "cost"),
+    ],
+)
+def test_routing_start_is_a_plan_within_endurance(name: str, agents: int, objective: str) -> None:
+    """The routing start covers every reference edge and area of interest within endurance:
+    its walks, timed at full speed and launched together, break no rule but spacing (which the
+    spacing step then restores)."""
+    sc = load(name).with_agent_count(agents)
+    g = build_graph(sc)
+    d = routing_data(sc, g)
+    start = routing_start(sc, g, d, objective, None)  # type: ignore[arg-type]
+    assert start is not None
+    plan = routes_to_plan(sc, g, Routes.connected(*start), "milp")
+    _, report = finalize_plan(sc, plan, g)
+    assert {v.kind for v in report.violations} <= {"spacing"}, report.violations[:3]
+
+
+@pytest.mark.parametrize("name, objective", [("cross", "time"), ("fig-2-13", "time")])
+def test_farthest_element_bound_is_below_the_optimum(name: str, objective: str) -> None:
+    """The farthest-element round trip bounds the proved optimum from below."""
+    sc = load(name)
+    g = build_graph(sc)
+    d = routing_data(sc, g)
+    floor = farthest_element_bound(sc, d, ShortestPaths.of(d, g), objective)  # type: ignore[arg-type]
+    res = solve_milp(sc, objective=objective, warm_start="none", time_limit=60)  # type: ignore[arg-type]
+    assert res.status == "optimal" and floor is not None
+    assert 0 < floor <= res.objective + 1e-6  # type: ignore[operator]
+
+
+def test_farthest_element_bound_needs_nonnegative_costs() -> None:
+    """Problem 2 with negative deception costs has no such bound (a walk gains by shuttling)."""
+    sc = load("charles-river")
+    g = build_graph(sc)
+    d = routing_data(sc, g)
+    assert farthest_element_bound(sc, d, ShortestPaths.of(d, g), "cost") is None
+    assert farthest_element_bound(sc, d, ShortestPaths.of(d, g), "time") is not None
+
+
+@pytest.mark.parametrize("method", ["milp", "cpsat"])
+def test_a_tight_farthest_element_bound_proves_the_start(method: str) -> None:
+    """One point far out: its round trip is the min–max optimum, the routing start meets it and
+    both exact methods return it proven, checked, without a solve."""
+    sc = euclidean_instance(30, agents=4, seed=3, far=True)
+    solve = solve_milp if method == "milp" else solve_cpsat
+    res = solve(sc, objective="time", time_limit=20)
+    assert res.status == "optimal" and res.solver["incumbent"] == "warm_start"
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+    far = sc.nodes["c29"]
+    depot = sc.nodes["c0"]
+    trip = 2 * ((far[0] - depot[0]) ** 2 + (far[1] - depot[1]) ** 2) ** 0.5
+    assert res.objective == pytest.approx(trip, rel=1e-6)
+    assert res.bound == pytest.approx(trip, rel=1e-6)
+
+
+def test_cpsat_returns_a_plan_where_it_found_none_alone() -> None:
+    """A min–max instance CP-SAT alone ends without a plan on in a few seconds: with the
+    routing start it returns a checked plan, at least as good as the start."""
+    sc = euclidean_instance(40, agents=3, seed=2)
+    bare = solve_cpsat(sc, objective="time", time_limit=4, warm_start="none")
+    res = solve_cpsat(sc, objective="time", time_limit=4)
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+    assert res.status in ("feasible", "optimal")
+    if bare.plan is not None:  # on a fast machine CP-SAT may find one alone: never better
+        g = build_graph(sc)
+        assert plan_value(sc, g, res.plan, "time") <= plan_value(sc, g, bare.plan, "time") + 1e-6
+
+
+@pytest.mark.parametrize(
+    "name, objective",
+    [("cross", "time"), ("cross", "cost"), ("fig-2-13", "time"), ("fig-2-13", "cost")],
+)
+def test_undirected_formulation_proves_the_directed_optimum(name: str, objective: str) -> None:
+    """The two formulations model one problem: the same proved optimum, plans that pass the
+    checker."""
+    sc = load(name)
+    runs = [
+        solve_milp(sc, objective=objective, formulation=f, warm_start="none", time_limit=60)  # type: ignore[arg-type]
+        for f in ("directed", "undirected")
+    ]
+    for res in runs:
+        assert res.status == "optimal", res.solver
+        assert res.plan is not None and check_plan(sc, res.plan).valid
+    assert runs[1].objective == pytest.approx(runs[0].objective, rel=2e-4, abs=1e-3)
+    assert runs[1].solver["formulation"] == "undirected"
+
+
+def test_undirected_formulation_on_a_tour() -> None:
+    """One agent through 25 random points, undirected: the tour's length is proved, and
+    the routing start is handed over as a MIP start the model accepts."""
+    sc = euclidean_instance(25, seed=4)
+    res = solve_milp(sc, objective="time", formulation="undirected", time_limit=60)
+    directed = solve_milp(sc, objective="time", warm_start="none", time_limit=60)
+    assert res.status == directed.status == "optimal"
+    assert res.objective == pytest.approx(directed.objective, rel=2e-4)
+    assert res.solver["warm_start"] == "accepted"
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+
+
+def test_options_are_checked() -> None:
+    """A value outside an option's choices names the flag; the undirected model has no
+    subtour variants."""
+    with pytest.raises(FeintError, match="--warm-start"):
+        MilpParams(warm_start="yes")  # type: ignore[arg-type]
+    with pytest.raises(FeintError, match="--formulation"):
+        MilpParams(formulation="columns")  # type: ignore[arg-type]
+    with pytest.raises(FeintError, match="--subtours"):
+        solve_milp(load("cross"), formulation="undirected", subtours="none")
