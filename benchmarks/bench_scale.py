@@ -16,7 +16,7 @@ One process, one machine, the rows in this order (each written to the output as 
    (60 s): ``milp`` and ``cpsat`` (:data:`CPSAT_LIMIT` s).
 
 Usage: ``python benchmarks/bench_scale.py [--parts tsp,minmax,scenarios] [--resume]
-[--out FILE]``. Prints the rows as Markdown.
+[--out FILE]``; ``--table`` prints the output's rows as Markdown.
 """
 
 from __future__ import annotations
@@ -151,12 +151,68 @@ def _dfj(xy: np.ndarray) -> dict:
     }
 
 
+def fmt(x: Any, spec: str = ".2f") -> str:
+    return "–" if x is None else format(x, spec)
+
+
+def table(done: list[dict]) -> str:
+    """The rows as Markdown, one table per part."""
+    out = []
+    tsp = [r for r in done if r["part"] == "tsp"]
+    if tsp:
+        out += ["| points | method | status | tour | wall s | × DFJ |", "|---|---|---|---|---|---|"]
+        base = {r["n"]: r["wall_s"] for r in tsp if r["method"] == "dfj"}
+        for r in tsp:
+            ratio = r["wall_s"] / base[r["n"]] if r["n"] in base else None
+            out.append(
+                f"| {r['n']} | {r['method']} | {r['status']} | {fmt(r.get('value'))} "
+                f"| {fmt(r['wall_s'], '.1f')} | {fmt(ratio, '.1f')} |"
+            )
+        out.append("")
+    mm = [r for r in done if r["part"] == "minmax"]
+    if mm:
+        out += [
+            "| N | far | method | status | value | bound | floor | vs OR-Tools | wall s |",
+            "|---|---|---|---|---|---|---|---|---|",
+        ]
+        best = {(r["agents"], r["far"]): r.get("value") for r in mm if r["method"] == "ortools"}
+        for r in mm:
+            ref = best.get((r["agents"], r["far"]))
+            rel = r["value"] / ref - 1 if ref and r.get("value") is not None else None
+            out.append(
+                f"| {r['agents']} | {'yes' if r['far'] else 'no'} | {r['method']} | {r['status']} "
+                f"| {fmt(r.get('value'))} | {fmt(r.get('bound'))} | {fmt(r.get('floor'))} "
+                f"| {fmt(None if rel is None else 100 * rel, '+.2f')} % "
+                f"| {fmt(r['wall_s'], '.1f')} |"
+            )
+        out.append("")
+    sc = [r for r in done if r["part"] == "scenarios"]
+    if sc:
+        out += [
+            "| scenario | N | objective | method | status | value | bound | gap | wall s "
+            "| plan from |",
+            "|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        for r in sc:
+            out.append(
+                f"| {r['scenario']} | {r['agents']} | {r['objective']} | {r['method']} "
+                f"| {r['status']} | {fmt(r.get('value'))} | {fmt(r.get('bound'))} "
+                f"| {fmt(r.get('gap'), '.2e')} | {fmt(r['wall_s'], '.1f')} "
+                f"| {r.get('incumbent') or '–'} |"
+            )
+    return "\n".join(out)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--parts", default="tsp,minmax,scenarios")
     ap.add_argument("--resume", action="store_true")
+    ap.add_argument("--table", action="store_true", help="print the output's tables and stop")
     ap.add_argument("--out", type=Path, default=OUT)
     a = ap.parse_args()
+    if a.table:
+        print(table(json.loads(a.out.read_text())))
+        return
     parts = set(a.parts.split(","))
     done: list[dict] = json.loads(a.out.read_text()) if a.resume and a.out.exists() else []
     seen = [{k: v for k, v in r.items() if k in r["key_fields"]} for r in done]

@@ -134,3 +134,26 @@ def test_options_are_checked() -> None:
         MilpParams(formulation="columns")  # type: ignore[arg-type]
     with pytest.raises(FeintError, match="--subtours"):
         solve_milp(load("cross"), formulation="undirected", subtours="none")
+
+
+@pytest.mark.parametrize("method", ["milp", "cpsat"])
+def test_a_solver_plan_that_breaks_a_rule_gives_way_to_the_start(
+    method: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """When the solver's plan, cheaper than the start, fails the checker once spaced, the
+    run returns the start's plan, checked, not the failure (exit 3 only when both fail)."""
+    import feint.solvers.exact.cpsat as cpsat_mod
+    import feint.solvers.exact.milp as milp_mod
+    from feint.result import SolveResult, Status
+
+    mod = milp_mod if method == "milp" else cpsat_mod
+
+    def broken(*args: object, **kw: object) -> SolveResult:
+        return SolveResult(method, Status.NOT_FOUND, kw["termination"], stats=kw["stats"])  # type: ignore[arg-type]
+
+    monkeypatch.setattr(mod, "finish", broken)
+    sc = load("fig-2-13")
+    solve = solve_milp if method == "milp" else solve_cpsat
+    res = solve(sc, objective="cost", time_limit=20)
+    assert res.solver["incumbent"] == "warm_start"
+    assert res.status == "feasible" and res.plan is not None and check_plan(sc, res.plan).valid

@@ -23,7 +23,7 @@ from feint.solvers.exact.budget import remaining
 from feint.solvers.exact.model_files import CPSAT_FORMATS
 from feint.solvers.exact.prepare import prepare
 from feint.solvers.exact.walks import Routes, routes_to_plan
-from feint.solvers.exact.warm_start import prefer_warm_start, start_is_optimal
+from feint.solvers.exact.warm_start import finish_start, prefer_warm_start, start_is_optimal
 from feint.solvers.finish import SpacedStats, finish, plan_value
 
 
@@ -190,7 +190,7 @@ def solve_cpsat(
     if bound is not None and (incumbent != "warm_start" or stats.warm_start == "hinted"):
         value = plan_value(scenario, g, plan, objective)
         proven = proven or value - bound <= gap * max(1e-9, abs(value)) + 1e-9
-    return finish(
+    res = finish(
         scenario,
         g,
         plan,
@@ -205,6 +205,9 @@ def solve_cpsat(
         time_limit=remaining(end),
         started=t0,
     )
+    if not res.status.has_plan and incumbent == "solver" and start is not None:
+        res = finish_start(scenario, g, start, "cpsat", res, stats, objective, gap, end, t0)
+    return res
 
 
 def solve(scenario: Scenario, params: CpsatParams, graph: EnvironmentGraph) -> SolveResult:

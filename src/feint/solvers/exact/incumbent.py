@@ -27,8 +27,10 @@ from __future__ import annotations
 
 import itertools
 import math
+import time
 from collections import Counter
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.sparse import csr_array
@@ -48,6 +50,8 @@ SEARCH_MAX_S = 3.0
 #: Seconds the local descent after the first solution may take (it stops at a local optimum
 #: sooner on small instances).
 DESCENT_S = 1.0
+#: Seconds without a better largest agent after which guided local search stops.
+STALL_S = 2.0
 #: Global span coefficient: the min–max term's weight against the sum of arc costs.
 SPAN_WEIGHT = 100
 
@@ -153,12 +157,13 @@ def trip_values(
 def farthest_element_bound(
     scenario: Scenario, d: RoutingData, sp: ShortestPaths, objective: Objective
 ) -> float | None:
-    """A lower bound on every plan's min–max objective (not only the model's plans): each
-    required element — a reference edge, an area of interest — is reached from the source and
-    left for the target by some agent, so w ≥ max over the elements of the cheapest round trip
-    through it (:func:`trip_values`; an edge's cheaper direction), and w ≥ the s → t trip
-    when s ≠ t, since every agent flies it. Problem 2 has no such bound when an arc costs less
-    than zero (a walk can then gain by shuttling on it): None."""
+    """A lower bound on the min–max objective of every plan over the model's arcs, whatever
+    its visits and multiplicities (so not only the MILP's plans): each required element — a
+    reference edge, an area of interest — is reached from the source and left for the target
+    by some agent, so w ≥ max over the elements of the cheapest round trip through it
+    (:func:`trip_values`; an edge's cheaper direction), and w ≥ the s → t trip when s ≠ t,
+    since every agent flies it. Problem 2 has no such bound when an arc costs less than zero
+    (a walk can then gain by shuttling on it): None."""
     trips = trip_values(scenario, d, sp, objective)
     if trips is None:
         return None
@@ -176,9 +181,13 @@ def route_elements(
     sp: ShortestPaths,
     objective: Objective,
     time_limit: float | None,
+    floor: float | None = None,
 ) -> list[list[Element]] | None:
     """Order the required elements into one sequence per agent with OR-Tools routing (the
-    module's docstring gives the model); None when it finds no solution within endurance."""
+    module's docstring gives the model); None when it finds no solution within endurance.
+    Guided local search (``time_limit`` above :data:`DESCENT_S`, two agents or more) stops
+    early when the largest agent's value meets ``floor`` (a lower bound: nothing better
+    exists) or has not improved for :data:`STALL_S`."""
     from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
     groups = elements(d)
@@ -244,6 +253,10 @@ def route_elements(
         params.time_limit.FromMilliseconds(max(1, int(1000 * time_limit)))
     else:
         params.time_limit.FromMilliseconds(int(1000 * DESCENT_S))
+    if search:
+        routing.AddAtSolutionCallback(
+            _StopWhenDone(routing, span, n_agents, floor, STALL_S, time.perf_counter())
+        )
     solution = routing.SolveWithParameters(params)
     if solution is None:
         return None
@@ -258,6 +271,28 @@ def route_elements(
             index = solution.Value(routing.NextVar(index))
         out.append(seq)
     return out
+
+
+class _StopWhenDone:
+    """The search's at-solution callback: finish the search once the largest agent's span
+    meets the floor or has stalled."""
+
+    def __init__(
+        self, routing: Any, span: Any, n_agents: int, floor: float | None, stall: float, t0: float
+    ) -> None:
+        self.routing, self.span, self.n = routing, span, n_agents
+        self.target = None if floor is None else floor * SCALE * (1 + 1e-6) + 1
+        self.stall = stall
+        self.best = math.inf
+        self.since = t0
+
+    def __call__(self) -> None:
+        value = max(self.span.CumulVar(self.routing.End(k)).Value() for k in range(self.n))
+        now = time.perf_counter()
+        if value < self.best:
+            self.best, self.since = value, now
+        if (self.target is not None and value <= self.target) or now - self.since > self.stall:
+            self.routing.solver().FinishCurrentSearch()
 
 
 def walk_of(d: RoutingData, sp: ShortestPaths, seq: list[Element]) -> list[int]:
@@ -316,6 +351,7 @@ def routing_start(
     d: RoutingData,
     objective: Objective,
     time_limit: float | None,
+    floor: float | None = None,
 ) -> tuple[list[list[int]], list[set[int]]] | None:
     """The warm start ``routing``: walks and loiter sets from :func:`route_elements`, filled
     with deception hops under Problem 2 (:func:`fill_deception`); None without a solution."""
@@ -324,7 +360,7 @@ def routing_start(
     if not np.isfinite(sp.length[d.source, needed]).all():
         return None  # some element cannot be reached over the model's arcs
     search = None if time_limit is None else min(SEARCH_MAX_S, SEARCH_SHARE * time_limit)
-    seqs = route_elements(scenario, d, sp, objective, search)
+    seqs = route_elements(scenario, d, sp, objective, search, floor)
     if seqs is None:
         return None
     ends = {d.source, d.target}

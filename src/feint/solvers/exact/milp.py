@@ -46,7 +46,7 @@ from feint.solvers.exact.formulations import formulation as make_formulation
 from feint.solvers.exact.model_files import MILP_FORMATS, check_model_file
 from feint.solvers.exact.prepare import prepare
 from feint.solvers.exact.walks import Routes, routes_to_plan
-from feint.solvers.exact.warm_start import prefer_warm_start, start_is_optimal
+from feint.solvers.exact.warm_start import finish_start, prefer_warm_start, start_is_optimal
 from feint.solvers.finish import SpacedStats, finalize_plan, finish, plan_value
 
 log = logging.getLogger(__name__)
@@ -509,6 +509,8 @@ def solve_milp(
         time_limit=remaining(end),
         started=t0,
     )
+    if not res.status.has_plan and incumbent == "solver" and start is not None:
+        res = finish_start(scenario, g, start, "milp", res, stats, objective, gap, end, t0)
     if subtours == "none" and has_cycles:
         # the model's solution is the route plus detached cycles: it cannot be flown. The plan
         # of the routes alone is kept as the draft for inspection (Fig 2-19), not as the answer.

@@ -58,16 +58,17 @@ def prepare(
     g = graph if graph is not None else build_graph(scenario)
     d = routing_data(scenario, g)
     start: Start | None = None
-    if warm_start_kind == "routing" and d.arcs:
-        budget = None if time_limit is None else deadline - time.perf_counter()
-        start = routing_start(scenario, g, d, objective, budget)
-    elif warm_start_kind == "randomized":
+    if warm_start_kind == "randomized":
         start = warm_start(scenario, g, seed=seed, time_limit=time_limit, workers=workers)
         d = routing_data(scenario, g, start_arcs(start))
-    if start is not None:
-        start = canonical_start(d, start, objective)
-    start_s = time.perf_counter() - t0
+    # over the model's arcs (widened by a randomized start): valid for every plan they carry
     floor = (
         farthest_element_bound(scenario, d, ShortestPaths.of(d, g), objective) if d.arcs else None
     )
+    if warm_start_kind == "routing" and d.arcs:
+        budget = None if time_limit is None else deadline - time.perf_counter()
+        start = routing_start(scenario, g, d, objective, budget, floor)
+    if start is not None:
+        start = canonical_start(d, start, objective)
+    start_s = time.perf_counter() - t0
     return ExactSetup(t0, deadline, end, g, start, d, floor, start_s)

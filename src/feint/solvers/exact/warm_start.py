@@ -15,9 +15,11 @@ from feint.graph import EnvironmentGraph
 from feint.models.routing import RoutingData
 from feint.params import Objective
 from feint.plan import Plan
+from feint.result import SolveResult
 from feint.scenario import Scenario
+from feint.solvers.exact.budget import remaining
 from feint.solvers.exact.walks import Routes, routes_to_plan
-from feint.solvers.finish import plan_value
+from feint.solvers.finish import SpacedStats, plan_value
 
 #: A warm start: per agent the walk (node indices) and the areas of interest it loiters at.
 Start = tuple[list[list[int]], list[set[int]]]
@@ -108,9 +110,14 @@ def start_is_optimal(
     optimal within ``gap`` (its value meets a bound valid for every plan), else None."""
     if start is None or floor is None:
         return None
-    plan = routes_to_plan(scenario, g, Routes.connected(*start), method)
+    plan = start_plan(scenario, g, start, method)
     value = plan_value(scenario, g, plan, objective)
     return (plan, value) if value - floor <= gap * max(1e-9, abs(value)) + 1e-9 else None
+
+
+def start_plan(scenario: Scenario, g: EnvironmentGraph, start: Start, method: str) -> Plan:
+    """The warm start's walks timed at full speed, launched together."""
+    return routes_to_plan(scenario, g, Routes.connected(*start), method)
 
 
 def prefer_warm_start(
@@ -130,8 +137,49 @@ def prefer_warm_start(
     """
     if start is None:
         return plan, None
-    start_plan = routes_to_plan(scenario, g, Routes.connected(*start), method)
-    take = plan is None or plan_value(scenario, g, start_plan, objective) < plan_value(
+    theirs = start_plan(scenario, g, start, method)
+    take = plan is None or plan_value(scenario, g, theirs, objective) < plan_value(
         scenario, g, plan, objective
     )
-    return (start_plan, "warm_start") if take else (plan, "solver")
+    return (theirs, "warm_start") if take else (plan, "solver")
+
+
+def finish_start(
+    scenario: Scenario,
+    g: EnvironmentGraph,
+    start: Start,
+    method: str,
+    failed: SolveResult,
+    stats: SpacedStats,
+    objective: Objective,
+    gap: float,
+    end: float,
+    started: float,
+) -> SolveResult:
+    """When the solver's plan, cheaper than the start, still breaks a rule once spaced and
+    checked (a patched walk, a spacing the step could not keep), finish the start instead:
+    a run with a start never ends without a plan the start would have given. The failed
+    plan's violations stay in ``stats.violations``; ``incumbent`` becomes ``warm_start``."""
+    from feint.solvers.finish import finish
+
+    violations = stats.violations
+    stats.incumbent = "warm_start"
+    res = finish(
+        scenario,
+        g,
+        start_plan(scenario, g, start, method),
+        method=method,
+        termination=failed.termination,
+        stats=stats,
+        objective=objective,
+        model_objective=None,
+        bound=failed.bound,
+        gap_limit=gap,
+        proven=False,
+        time_limit=remaining(end),
+        started=started,
+    )
+    if not res.status.has_plan:
+        return failed
+    stats.violations = violations
+    return res
