@@ -97,6 +97,25 @@ def routing_data(
     )
 
 
+def visit_caps(d: RoutingData, objective: Objective) -> list[int]:
+    """Per node, the most visits an agent's walk makes in the model: U = ``max_visits``, or 1
+    where a second visit can never pay. That is so when every pair of nodes is an arc and the
+    objective obeys the triangle inequality (Problem 1, whose times are straight-line
+    distances; Problem 2 when every cost is the time): a walk through i twice, a → i → b,
+    is shortcut to a → b at no loss and no gain of airborne time, i keeping its other
+    visit (and its loiter). Nodes at a reference edge (whose hops must stay), the source and
+    the target keep U."""
+    n = d.n
+    complete = len(d.arcs) == n * (n - 1)
+    metric = objective == "time" or all(
+        abs(d.cost[key] - d.time[key]) <= 1e-9 * max(1.0, d.time[key]) for key in d.cost
+    )
+    if not (complete and metric) or d.max_visits < 2:
+        return [d.max_visits] * n
+    keep = {d.source, d.target} | {i for e in d.reference_edges for i in e}
+    return [d.max_visits if i in keep else 1 for i in range(n)]
+
+
 # ---------------------------------------------------------------------------------------------
 # constraint families
 
@@ -113,14 +132,17 @@ def define_flow_variables(m: pyo.ConcreteModel, d: RoutingData) -> None:
     m.z = pyo.Var(m.VA, m.K, domain=pyo.Binary)
 
 
-def define_conservation_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
+def define_conservation_constraints(
+    m: pyo.ConcreteModel, d: RoutingData, caps: list[int] | None = None
+) -> None:
     """Flow conservation source → target for every agent and node i:
     Σ_j x_jik − Σ_j x_ijk = −1 at i = s, +1 at i = t, 0 elsewhere (all 0 when s = t);
     at most U visits: Σ_j x_jik ≤ U y_ik and Σ_j x_ijk ≤ U y_ik, where for s ≠ t the take-off
-    counts as a visit of s (Σ_j x_jsk ≤ U − 1) and the landing as one of t (Σ_j x_tjk ≤ U − 1)."""
+    counts as a visit of s (Σ_j x_jsk ≤ U − 1) and the landing as one of t (Σ_j x_tjk ≤ U − 1).
+    ``caps`` gives U per node (:func:`visit_caps`; ``max_visits`` everywhere by default)."""
     ins = {i: d.in_arcs(i) for i in range(d.n)}
     outs = {i: d.out_arcs(i) for i in range(d.n)}
-    u = d.max_visits
+    caps = caps if caps is not None else [d.max_visits] * d.n
     path = d.source != d.target
 
     def balance(m: pyo.ConcreteModel, i: int, k: int) -> object:
@@ -134,10 +156,12 @@ def define_conservation_constraints(m: pyo.ConcreteModel, d: RoutingData) -> Non
     m.conservation = pyo.Constraint(m.V, m.K, rule=balance)
 
     def degree_in(m: pyo.ConcreteModel, i: int, k: int) -> object:
+        u = caps[i]
         cap = u - 1 if path and i == d.source else u
         return sum(m.x[a, b, k] for a, b in ins[i]) <= cap * m.y[i, k]
 
     def degree_out(m: pyo.ConcreteModel, i: int, k: int) -> object:
+        u = caps[i]
         cap = u - 1 if path and i == d.target else u
         return sum(m.x[a, b, k] for a, b in outs[i]) <= cap * m.y[i, k]
 
@@ -335,7 +359,7 @@ def build_routing_model(
     may hold cycles detached from the route, Fig 2-19)."""
     m = pyo.ConcreteModel(name=f"model-2.2-{objective}-{subtours}")
     define_flow_variables(m, d)
-    define_conservation_constraints(m, d)
+    define_conservation_constraints(m, d, visit_caps(d, objective))
     define_visit_constraints(m, d)
     define_reference_constraints(m, d)
     define_area_constraints(m, d)

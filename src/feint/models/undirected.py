@@ -13,7 +13,9 @@ trail. Notation of :mod:`feint.models.routing`; edges e = {i, j} ∈ E (the pair
 * y_ik ∈ {0, 1}: agent k visits node i; z_vk ∈ {0, 1}: it loiters at area v;
 * p_ik ∈ ℤ≥0: half the degree — x_k(δ(i)) = 2 p_ik + b_i, b_i = 1 at the ends of a path
   (s ≠ t) and 0 elsewhere (**parity**: every node but a path's ends is entered as often as
-  left); p_ik ≤ U y_ik (U − 1 at a path's ends), U = ``max_visits`` visits per node;
+  left); p_ik ≤ U_i y_ik (U_i − 1 at a path's ends), U_i the visits allowed at node i
+  (:func:`feint.models.routing.visit_caps`: ``max_visits``, or 1 where a second visit
+  cannot pay);
 * **linking**: x_ek ≤ 2 y_ik for e ∋ i, y_ik ≤ p_ik for i ∉ {s, t};
 * **connectivity** (lazy): x_k(δ(S)) ≥ 2 y_ik for S ∌ s, t and i ∈ S (an agent visiting S
   enters and leaves it), and Σ_k x_k(δ(S)) ≥ 2 for such S holding a required element (an area
@@ -38,7 +40,7 @@ from typing import Any
 import numpy as np
 import pyomo.environ as pyo
 
-from feint.models.routing import Objective, RoutingData, symmetry_scheme
+from feint.models.routing import Objective, RoutingData, symmetry_scheme, visit_caps
 
 
 @dataclass(frozen=True, eq=False)
@@ -88,33 +90,40 @@ class EdgeData:
         )
 
 
-def define_variables(m: pyo.ConcreteModel, e: EdgeData) -> None:
-    """x_ek ∈ {0, 1, 2}, y_ik, z_vk ∈ {0, 1}, p_ik ∈ {0, …, U}."""
+def define_variables(m: pyo.ConcreteModel, e: EdgeData, caps: list[int]) -> None:
+    """x_ek ∈ {0, 1, 2} (≤ 1 between two nodes of U_i = 1), y_ik, z_vk ∈ {0, 1},
+    p_ik ∈ {0, …, U_i} (``caps``: :func:`feint.models.routing.visit_caps`)."""
     d = e.d
     m.E = pyo.Set(initialize=list(e.edges), dimen=2, ordered=True)
     m.V = pyo.RangeSet(0, d.n - 1)
     m.K = pyo.Set(initialize=list(d.agents), ordered=True)
     m.VA = pyo.Set(initialize=[v for v, _ in d.areas], ordered=True)
-    m.x = pyo.Var(m.E, m.K, domain=pyo.NonNegativeIntegers, bounds=(0, 2))
+    # an edge between two nodes visited at most once is flown at most once: twice would close
+    # it into a cycle of its own, detached from the source
+    m.x = pyo.Var(
+        m.E,
+        m.K,
+        domain=pyo.NonNegativeIntegers,
+        bounds=lambda m, i, j, k: (0, 1 if caps[i] == caps[j] == 1 else 2),
+    )
     m.y = pyo.Var(m.V, m.K, domain=pyo.Binary)
     m.z = pyo.Var(m.VA, m.K, domain=pyo.Binary)
-    m.p = pyo.Var(m.V, m.K, domain=pyo.NonNegativeIntegers, bounds=(0, d.max_visits))
+    m.p = pyo.Var(m.V, m.K, domain=pyo.NonNegativeIntegers, bounds=lambda m, i, k: (0, caps[i]))
 
 
-def define_degree_constraints(m: pyo.ConcreteModel, e: EdgeData) -> None:
+def define_degree_constraints(m: pyo.ConcreteModel, e: EdgeData, caps: list[int]) -> None:
     """Parity x_k(δ(i)) = 2 p_ik + b_i; visits p_ik ≤ U y_ik (U − 1 at a path's ends, whose
     take-off or landing is a visit); linking x_ek ≤ 2 y_ik for e ∋ i and y_ik ≤ p_ik off the
     ends; y_sk = y_tk = 1 for a path (every agent takes off and lands), y_sk ≥ y_ik for a
     round trip (an agent that flies leaves from the source)."""
     d = e.d
-    u = d.max_visits
     ends = (d.source, d.target)
 
     def parity(m: pyo.ConcreteModel, i: int, k: int) -> object:
         return sum(m.x[a, k] for a in e.at[i]) == 2 * m.p[i, k] + e.odd(i)
 
     def visits(m: pyo.ConcreteModel, i: int, k: int) -> object:
-        cap = u - 1 if e.path and i in ends else u
+        cap = caps[i] - 1 if e.path and i in ends else caps[i]
         return m.p[i, k] <= cap * m.y[i, k]
 
     def visited(m: pyo.ConcreteModel, i: int, k: int) -> object:
@@ -127,7 +136,10 @@ def define_degree_constraints(m: pyo.ConcreteModel, e: EdgeData) -> None:
     m.parity = pyo.Constraint(m.V, m.K, rule=parity)
     m.visits = pyo.Constraint(m.V, m.K, rule=visits)
     m.visited = pyo.Constraint(m.V, m.K, rule=visited)
-    pairs = [(a, i, k) for a in e.edges for i in a for k in d.agents]
+    # a node every agent must visit (one agent: an area of interest, a path's ends) needs no
+    # linking row: y_ik = 1 in every solution
+    fixed = set(ends if e.path else ()) | ({v for v, _ in d.areas} if len(d.agents) == 1 else set())
+    pairs = [(a, i, k) for a in e.edges for i in a if i not in fixed for k in d.agents]
     m.link = pyo.Constraint(
         range(len(pairs)),
         rule=lambda m, q: m.x[pairs[q][0], pairs[q][2]] <= 2 * m.y[pairs[q][1], pairs[q][2]],
@@ -241,8 +253,9 @@ def build_undirected_model(
     """The undirected Model 2.2 (module docstring) with an empty ``cuts`` list for the lazy
     connectivity cuts."""
     m = pyo.ConcreteModel(name=f"model-2.2-undirected-{objective}")
-    define_variables(m, e)
-    define_degree_constraints(m, e)
+    caps = visit_caps(e.d, objective)
+    define_variables(m, e, caps)
+    define_degree_constraints(m, e, caps)
     define_reference_constraints(m, e)
     define_area_constraints(m, e)
     define_endurance_and_objective(m, e, objective, floor)

@@ -24,6 +24,8 @@ from feint.solvers.exact.warm_start import start_values_of
 class Formulation(Protocol):
     name: str
     d: RoutingData
+    #: Whether the driver runs the root loop of fractional cuts before the MIP.
+    lp_rounds: bool
 
     def build(self, objective: Objective, subtours: Subtours, floor: float | None) -> Any: ...
 
@@ -52,15 +54,18 @@ def _loiter_values(
     return [(m.z[v, k], float(v in loiters[k])) for k in d.agents for v, _ in d.areas] + [(m.w, w)]
 
 
-def _visits_ok(d: RoutingData, walk: list[int]) -> bool:
+def _visits_ok(d: RoutingData, walk: list[int], objective: Objective) -> bool:
+    """Whether the walk visits no node more often than the model allows."""
     visits = Counter(walk[:-1] if d.source == d.target else walk)
-    return max(visits.values(), default=0) <= d.max_visits
+    caps = routing.visit_caps(d, objective)
+    return all(c <= caps[i] for i, c in visits.items())
 
 
 class Directed:
     """The directed Model 2.2 of :mod:`feint.models.routing`."""
 
     name = "directed"
+    lp_rounds = True
 
     def __init__(self, d: RoutingData) -> None:
         self.d = d
@@ -96,7 +101,7 @@ class Directed:
             walk = walks[k]
             steps = list(itertools.pairwise(walk))
             used = set(steps)
-            if len(used) != len(steps) or not used <= arcs or not _visits_ok(d, walk):
+            if len(used) != len(steps) or not used <= arcs or not _visits_ok(d, walk, objective):
                 return None
             values += [(m.x[i, j, k], float((i, j) in used)) for i, j in d.arcs]
             values += [(m.y[i, k], float(i in walk)) for i in range(d.n)]
@@ -119,6 +124,9 @@ class Undirected:
     """The undirected Model 2.2 of :mod:`feint.models.undirected`."""
 
     name = "undirected"
+    # Its LP relaxes parity, so fractional cutsets lift the bound little; the integer loop
+    # alone (the textbook DFJ loop's) proves tours sooner (benchmarks/README.md, Scale).
+    lp_rounds = False
 
     def __init__(self, d: RoutingData) -> None:
         self.d = d
@@ -155,7 +163,7 @@ class Undirected:
             mult = Counter((min(a, b), max(a, b)) for a, b in itertools.pairwise(walk) if a != b)
             if not set(mult) <= edges or max(mult.values(), default=0) > 2:
                 return None
-            if not _visits_ok(d, walk):
+            if not _visits_ok(d, walk, objective):
                 return None
             degree = Counter()
             for (a, b), c in mult.items():

@@ -312,7 +312,7 @@ def aggregate_bound(
     ms = form.sum_model(objective, subtours)
     solver = make_solver()
     sub = CutLoopStats()
-    if subtours == "cuts":
+    if subtours == "cuts" and form.lp_rounds:
         lp_cut_rounds(ms, form, solver, threads, deadline, sub)
     termination, value, bound, _ = mip_cut_rounds(
         ms, form, solver, threads, deadline, gap, subtours, sub
@@ -450,7 +450,7 @@ def solve_milp(
             lb, ms = found
             form.add_sum_bound(m, objective, lb, ms)
 
-    if subtours == "cuts":
+    if subtours == "cuts" and form.lp_rounds:
         lp_deadline = time.perf_counter() + LP_SHARE * (deadline - time.perf_counter())
         lp_cut_rounds(m, form, solver, threads, lp_deadline, stats)
         stats.seed_cuts = form.seed_cuts(m)
