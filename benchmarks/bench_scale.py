@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -74,12 +75,12 @@ def feint_row(method: str, sc: Scenario, objective: str, limit: float | None, **
 
 def ortools_row(sc: Scenario, limit: float) -> dict:
     """OR-Tools routing alone: the model of :mod:`feint.solvers.exact.incumbent`, guided local
-    search for the whole limit."""
+    search for the whole limit (no floor, no stall rule)."""
     t0 = time.perf_counter()
     g = build_graph(sc)
     d = routing_data(sc, g)
     sp = incumbent.ShortestPaths.of(d, g)
-    seqs = incumbent.route_elements(sc, d, sp, "time", limit)
+    seqs = incumbent.route_elements(sc, d, sp, "time", limit, stall=math.inf)
     wall = time.perf_counter() - t0
     if seqs is None:
         return {"status": "not_found", "wall_s": wall}
@@ -169,7 +170,11 @@ def table(done: list[dict]) -> str:
                 f"| {fmt(r['wall_s'], '.1f')} | {fmt(ratio, '.1f')} |"
             )
         out.append("")
-    mm = [r for r in done if r["part"] == "minmax"]
+    order = {"ortools": 0, "milp": 1, "cpsat": 2}
+    mm = sorted(
+        (r for r in done if r["part"] == "minmax"),
+        key=lambda r: (r["far"], r["agents"], order[r["method"]]),
+    )
     if mm:
         out += [
             "| N | far | method | status | value | bound | floor | vs OR-Tools | wall s |",

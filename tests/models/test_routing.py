@@ -8,14 +8,14 @@ from dataclasses import replace
 
 import networkx as nx
 import pytest
-from pyomo.contrib.solver.solvers.highs import Highs
 
 from feint.check import check_plan
 from feint.graph import build_graph
 from feint.models import routing
 from feint.models.routing import build_routing_model, routing_data, symmetry_scheme
 from feint.scenario import load_scenario
-from feint.solvers.exact.milp import MilpStats, lp_cut_rounds, solve_milp
+from feint.solvers.exact.formulations import Directed
+from feint.solvers.exact.milp import MilpStats, lp_cut_rounds, make_solver, solve_milp
 from feint.solvers.exact.separation import seed_component_cuts
 from tests.conftest import cross_scenario as cross
 from tests.conftest import load
@@ -66,7 +66,7 @@ def test_arc_cutsets_lift_the_root_bound_and_seed_the_mip() -> None:
     d = routing_data(sc, g)
     m = build_routing_model(d, "cost", "cuts")
     info = MilpStats()
-    lp_cut_rounds(m, d, Highs(), None, math.inf, info)
+    lp_cut_rounds(m, Directed(d), make_solver(), None, math.inf, info)
     assert info.lp_bound is not None and 330.0 < info.lp_bound <= 381.43
     assert info.lp_rounds > 1 and info.cuts_added == len(m.cut_log)
     assert any(isinstance(rhs, tuple) for _, _, rhs in m.cut_log)  # arc right-hand sides used

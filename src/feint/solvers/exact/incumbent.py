@@ -18,7 +18,8 @@ walks' nodes while the endurance allows, best price per second first.
 
 The first solution (cheapest arc, then local descent to a local optimum) takes well under a
 second at the sizes feint plans; with more agents than one and a time budget, guided local
-search continues for :data:`SEARCH_SHARE` of it (at most :data:`SEARCH_MAX_S`). Areas of
+search continues for :data:`SEARCH_SHARE` of it (at most :data:`SEARCH_MAX_S`), or until it
+meets the farthest-element bound. Areas of
 interest at the source or the target are loitered outside airborne time
 (:attr:`~feint.graph.EnvironmentGraph.airborne_loiter`) by the first agent.
 """
@@ -50,8 +51,6 @@ SEARCH_MAX_S = 3.0
 #: Seconds the local descent after the first solution may take (it stops at a local optimum
 #: sooner on small instances).
 DESCENT_S = 1.0
-#: Seconds without a better largest agent after which guided local search stops.
-STALL_S = 2.0
 #: Global span coefficient: the min–max term's weight against the sum of arc costs.
 SPAN_WEIGHT = 100
 
@@ -172,7 +171,8 @@ def farthest_element_bound(
         best = max(best, min(trips[e] for e in group))
     if d.source != d.target:
         best = max(best, trips[Element(d.source, d.source)])
-    return best
+    # less the shortest paths' rounding (each arc weighs 1e-12 more than it is)
+    return best - 1e-9 * max(1.0, abs(best))
 
 
 def route_elements(
@@ -182,12 +182,15 @@ def route_elements(
     objective: Objective,
     time_limit: float | None,
     floor: float | None = None,
+    stall: float = math.inf,
 ) -> list[list[Element]] | None:
     """Order the required elements into one sequence per agent with OR-Tools routing (the
     module's docstring gives the model); None when it finds no solution within endurance.
     Guided local search (``time_limit`` above :data:`DESCENT_S`, two agents or more) stops
     early when the largest agent's value meets ``floor`` (a lower bound: nothing better
-    exists) or has not improved for :data:`STALL_S`."""
+    exists) or, given ``stall``, has not improved for that many seconds (off by default: with
+    many agents the search improves in rare steps, and a stall rule ends it too soon:
+    benchmarks/README.md, Exact methods at scale)."""
     from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
     groups = elements(d)
@@ -255,7 +258,7 @@ def route_elements(
         params.time_limit.FromMilliseconds(int(1000 * DESCENT_S))
     if search:
         routing.AddAtSolutionCallback(
-            _StopWhenDone(routing, span, n_agents, floor, STALL_S, time.perf_counter())
+            _StopWhenDone(routing, span, n_agents, floor, stall, time.perf_counter())
         )
     solution = routing.SolveWithParameters(params)
     if solution is None:
