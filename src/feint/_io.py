@@ -297,8 +297,8 @@ class _EventReader:
                 tag,
                 event.value,
                 start,
-                event.end_mark,
-                style=event.style,  # type: ignore[arg-type]
+                event.end_mark,  # type: ignore[arg-type, unused-ignore]
+                style=event.style,  # type: ignore[arg-type, unused-ignore]
             )
         get = self._get
         if type(event) is yaml.SequenceStartEvent:

@@ -220,7 +220,7 @@ def crossing_edges(e: EdgeData, inside: frozenset[int]) -> np.ndarray:
 def x_vars(m: pyo.ConcreteModel, e: EdgeData, k: int) -> list[Any]:
     """Agent k's x_ek in ``e.edges`` order, looked up once per model (indexing a Pyomo
     variable is slow, and every cut reads hundreds of them)."""
-    cache = m.__dict__.setdefault("_x_of_agent", {})
+    cache: dict[int, list[Any]] = m.__dict__.setdefault("_x_of_agent", {})
     if k not in cache:
         cache[k] = [m.x[a, k] for a in e.edges]
     return cache[k]

@@ -165,7 +165,7 @@ class Undirected:
                 return None
             if not _visits_ok(d, walk, objective):
                 return None
-            degree = Counter()
+            degree: Counter[int] = Counter()
             for (a, b), c in mult.items():
                 degree[a] += c
                 degree[b] += c

@@ -243,13 +243,13 @@ def route_elements(
     span.SetGlobalSpanCostCoefficient(SPAN_WEIGHT)
     for k in range(n_agents):
         routing.SetArcCostEvaluatorOfVehicle(cost_cb[k], k)
-    for group in disjunctions:
-        routing.AddDisjunction([manager.NodeToIndex(i) for i in group])
+    for alternatives in disjunctions:
+        routing.AddDisjunction([manager.NodeToIndex(i) for i in alternatives])
 
     params = pywrapcp.DefaultRoutingSearchParameters()
     params.first_solution_strategy = routing_enums_pb2.FirstSolutionStrategy.PATH_CHEAPEST_ARC
     search = time_limit is not None and n_agents > 1 and time_limit > DESCENT_S
-    if search:
+    if search and time_limit is not None:
         params.local_search_metaheuristic = (
             routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
         )

@@ -10,6 +10,7 @@ plan when the solver ends with none or a worse one.
 from __future__ import annotations
 
 import itertools
+from typing import Any
 
 from feint.graph import EnvironmentGraph
 from feint.models.routing import RoutingData
@@ -19,7 +20,7 @@ from feint.result import SolveResult
 from feint.scenario import Scenario
 from feint.solvers.exact.budget import remaining
 from feint.solvers.exact.walks import Routes, routes_to_plan
-from feint.solvers.finish import SpacedStats, plan_value
+from feint.solvers.finish import plan_value
 
 #: A warm start: per agent the walk (node indices) and the areas of interest it loiters at.
 Start = tuple[list[list[int]], list[set[int]]]
@@ -150,7 +151,7 @@ def finish_start(
     start: Start,
     method: str,
     failed: SolveResult,
-    stats: SpacedStats,
+    stats: Any,
     objective: Objective,
     gap: float,
     end: float,
@@ -159,7 +160,9 @@ def finish_start(
     """When the solver's plan, cheaper than the start, still breaks a rule once spaced and
     checked (a patched walk, a spacing the step could not keep), finish the start instead:
     a run with a start never ends without a plan the start would have given. The failed
-    plan's violations stay in ``stats.violations``; ``incumbent`` becomes ``warm_start``."""
+    plan's violations stay in ``stats.violations``; ``incumbent`` becomes ``warm_start``
+    (``stats``: the driver's record, a :class:`~feint.solvers.finish.SpacedStats` with an
+    ``incumbent`` field)."""
     from feint.solvers.finish import finish
 
     violations = stats.violations
