@@ -45,14 +45,19 @@ def test_routing_start_is_a_plan_within_endurance(name: str, agents: int, object
 
 
 @pytest.mark.parametrize("name, objective", [("cross", "time"), ("fig-2-13", "time")])
-def test_farthest_element_bound_is_below_the_optimum(name: str, objective: str) -> None:
-    """The farthest-element round trip bounds the proved optimum from below."""
+def test_farthest_element_bound_is_below_the_optimum(
+    name: str, objective: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The farthest-element round trip bounds from below the optimum proved without it."""
+    import feint.solvers.exact.prepare as prepare_mod
+
     sc = load(name)
     g = build_graph(sc)
     d = routing_data(sc, g)
     floor = farthest_element_bound(sc, d, ShortestPaths.of(d, g), objective)  # type: ignore[arg-type]
+    monkeypatch.setattr(prepare_mod, "farthest_element_bound", lambda *a, **kw: None)
     res = solve_milp(sc, objective=objective, warm_start="none", time_limit=60)  # type: ignore[arg-type]
-    assert res.status == "optimal" and floor is not None
+    assert res.status == "optimal" and res.solver.get("floor") is None and floor is not None
     assert 0 < floor <= res.objective + 1e-6  # type: ignore[operator]
 
 
@@ -81,17 +86,40 @@ def test_a_tight_farthest_element_bound_proves_the_start(method: str) -> None:
     assert res.bound == pytest.approx(trip, rel=1e-6)
 
 
-def test_cpsat_returns_a_plan_where_it_found_none_alone() -> None:
-    """A min–max instance CP-SAT alone ends without a plan on in a few seconds: with the
-    routing start it returns a checked plan, at least as good as the start."""
+def test_cpsat_returns_a_plan_no_worse_than_the_start() -> None:
+    """A min–max instance of 40 points and 3 agents, 4 s: CP-SAT returns a checked plan, and
+    never one worse than the routing start it was handed."""
     sc = euclidean_instance(40, agents=3, seed=2)
-    bare = solve_cpsat(sc, objective="time", time_limit=4, warm_start="none")
+    g = build_graph(sc)
+    d = routing_data(sc, g)
+    start = routing_start(sc, g, d, "time", None)
+    assert start is not None
+    start_value = plan_value(sc, g, routes_to_plan(sc, g, Routes.connected(*start), "x"), "time")
     res = solve_cpsat(sc, objective="time", time_limit=4)
     assert res.plan is not None and check_plan(sc, res.plan).valid
     assert res.status in ("feasible", "optimal")
-    if bare.plan is not None:  # on a fast machine CP-SAT may find one alone: never better
-        g = build_graph(sc)
-        assert plan_value(sc, g, res.plan, "time") <= plan_value(sc, g, bare.plan, "time") + 1e-6
+    assert res.solver["warm_start"].startswith("hinted")
+    assert res.objective is not None and res.objective <= start_value + 1e-6
+
+
+def test_only_a_start_that_holds_is_kept() -> None:
+    """A start is kept only when it breaks no rule but spacing: the routing start holds, a
+    start that skips the reference does not; and with an endurance no plan meets there is no
+    start, and the model proves infeasibility (exit 4)."""
+    from dataclasses import replace
+
+    from feint.solvers.exact.warm_start import start_holds
+
+    sc = load("cross")
+    g = build_graph(sc)
+    d = routing_data(sc, g)
+    start = routing_start(sc, g, d, "time", None)
+    assert start is not None and start_holds(sc, g, start)
+    home = g.index["H"]
+    assert not start_holds(sc, g, ([[home], [home]], [set(), set()]))
+    tight = replace(sc, agents=tuple(replace(a, endurance=5.0) for a in sc.agents))
+    res = solve_milp(tight, objective="time", time_limit=20)
+    assert res.status == "infeasible" and res.plan is None
 
 
 @pytest.mark.parametrize(

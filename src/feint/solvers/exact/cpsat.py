@@ -23,7 +23,12 @@ from feint.solvers.exact.budget import remaining
 from feint.solvers.exact.model_files import CPSAT_FORMATS
 from feint.solvers.exact.prepare import prepare
 from feint.solvers.exact.walks import Routes, routes_to_plan
-from feint.solvers.exact.warm_start import finish_start, prefer_warm_start, start_is_optimal
+from feint.solvers.exact.warm_start import (
+    finish_start,
+    prefer_warm_start,
+    start_is_optimal,
+    start_values_of,
+)
 from feint.solvers.finish import SpacedStats, finish, plan_value
 
 
@@ -147,6 +152,11 @@ def solve_cpsat(
         slack = 0.0 if objective == "time" else 0.5 * d.n * d.max_visits
         cm.model.add(cm.objective >= math.floor(su.floor * SCALE - slack))
     if start is not None:
+        if d.identical_agents:
+            # CP-SAT orders identical agents by value, largest first (feint.models.cpsat)
+            values = start_values_of(d, start, objective)
+            order = sorted(d.agents, key=lambda k: -values[k])
+            start = [start[0][k] for k in order], [start[1][k] for k in order]
         stats.warm_start = hint(cm, d, *start)
     if write_model is not None:
         write_atomic(write_model, lambda tmp: _export_cpsat(cm.model, tmp))

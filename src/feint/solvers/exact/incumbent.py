@@ -171,6 +171,8 @@ def farthest_element_bound(
         best = max(best, min(trips[e] for e in group))
     if d.source != d.target:
         best = max(best, trips[Element(d.source, d.source)])
+    if not math.isfinite(best):
+        return None  # an element out of reach: the model decides (infeasible)
     # less the shortest paths' rounding (each arc weighs 1e-12 more than it is)
     return best - 1e-9 * max(1.0, abs(best))
 
@@ -223,7 +225,8 @@ def route_elements(
         if objective == "cost":
             hop_c = sp.along(d, {a: d.cost[a[0], a[1], k] for a in d.arcs}, exit_, entry)
         serve_t = np.array([own(e, k, d.time) for e in nodes])
-        t_mat = np.rint((hop_t + serve_t[:, None]) * SCALE).astype(np.int64)
+        # rounded up, so that a route within the horizon is within endurance in floats
+        t_mat = np.ceil((hop_t + serve_t[:, None]) * SCALE - 1e-9).astype(np.int64)
         c_mat = t_mat
         if objective == "cost":
             serve_c = np.array([own(e, k, d.cost) for e in nodes])
@@ -255,7 +258,8 @@ def route_elements(
         )
         params.time_limit.FromMilliseconds(max(1, int(1000 * time_limit)))
     else:
-        params.time_limit.FromMilliseconds(int(1000 * DESCENT_S))
+        budget = DESCENT_S if time_limit is None else min(DESCENT_S, time_limit)
+        params.time_limit.FromMilliseconds(max(1, int(1000 * budget)))
     if search:
         routing.AddAtSolutionCallback(
             _StopWhenDone(routing, span, n_agents, floor, stall, time.perf_counter())

@@ -15,7 +15,13 @@ from feint.scenario import Scenario
 from feint.solvers.exact.budget import deadlines
 from feint.solvers.exact.incumbent import ShortestPaths, farthest_element_bound, routing_start
 from feint.solvers.exact.model_files import check_model_file
-from feint.solvers.exact.warm_start import Start, canonical_start, start_arcs, warm_start
+from feint.solvers.exact.warm_start import (
+    Start,
+    canonical_start,
+    start_arcs,
+    start_holds,
+    warm_start,
+)
 
 
 @dataclass(frozen=True)
@@ -68,6 +74,8 @@ def prepare(
     if warm_start_kind == "routing" and d.arcs:
         budget = None if time_limit is None else deadline - time.perf_counter()
         start = routing_start(scenario, g, d, objective, budget, floor)
+    if start is not None and not start_holds(scenario, g, start):
+        start = None
     if start is not None:
         start = canonical_start(d, start, objective)
     start_s = time.perf_counter() - t0

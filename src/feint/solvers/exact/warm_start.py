@@ -116,6 +116,17 @@ def start_is_optimal(
     return (plan, value) if value - floor <= gap * max(1e-9, abs(value)) + 1e-9 else None
 
 
+def start_holds(scenario: Scenario, g: EnvironmentGraph, start: Start) -> bool:
+    """Whether the start's plan breaks no rule but spacing (which the spacing step restores:
+    at worst the agents launch one after the other). A start that breaks another rule is
+    dropped, so that it never stands in for the solver or claims a proof."""
+    from feint.check import check_plan
+
+    plan = start_plan(scenario, g, start, "start")
+    report = check_plan(scenario, plan, g)
+    return all(v.kind in ("spacing", "flag") for v in report.violations)
+
+
 def start_plan(scenario: Scenario, g: EnvironmentGraph, start: Start, method: str) -> Plan:
     """The warm start's walks timed at full speed, launched together."""
     return routes_to_plan(scenario, g, Routes.connected(*start), method)
