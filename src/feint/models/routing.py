@@ -16,7 +16,7 @@ gave the thesis its trivial cycles (Fig 2-19).
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -292,21 +292,30 @@ def symmetry_scheme(d: RoutingData) -> tuple[list[tuple[int, int]], list[tuple[i
     return fixed, ordered
 
 
-def define_symmetry_constraints(m: pyo.ConcreteModel, d: RoutingData, objective: Objective) -> None:
+def define_symmetry_constraints(
+    m: pyo.ConcreteModel,
+    d: RoutingData,
+    objective: Objective,
+    value: Callable[[pyo.ConcreteModel, int], Any] | None = None,
+) -> None:
     """Identical agents are interchangeable; keep one of the N! copies of each solution
     (:func:`symmetry_scheme`): z_vjk = 0 for k > j for the j-th area of interest, and the
     objective's own quantity ordered among the agents that loiter nowhere,
-    T_k ≥ T_(k+1) (or C_k ≥ C_(k+1)) for k ≥ |V_A| — all agents when there is no area."""
+    T_k ≥ T_(k+1) (or C_k ≥ C_(k+1)) for k ≥ |V_A| — all agents when there is no area.
+    ``value(m, k)`` is agent k's quantity (default: this model's :func:`per_agent_value`;
+    the undirected model passes its own)."""
     fixed, ordered = symmetry_scheme(d)
     if fixed:
         m.symmetry_areas = pyo.Constraint(
             range(len(fixed)), rule=lambda m, q: m.z[fixed[q][0], fixed[q][1]] == 0
         )
     if ordered:
-        value = per_agent_value(objective)
+        if value is None:
+            of = per_agent_value(objective)
+            value = lambda m, k: of(m, d, k)  # noqa: E731
         m.symmetry = pyo.Constraint(
             range(len(ordered)),
-            rule=lambda m, q: value(m, d, ordered[q][0]) >= value(m, d, ordered[q][1]),
+            rule=lambda m, q: value(m, ordered[q][0]) >= value(m, ordered[q][1]),
         )
 
 

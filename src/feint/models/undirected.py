@@ -40,7 +40,8 @@ from typing import Any
 import numpy as np
 import pyomo.environ as pyo
 
-from feint.models.routing import Objective, RoutingData, symmetry_scheme, visit_caps
+from feint.models import routing
+from feint.models.routing import Objective, RoutingData, visit_caps
 
 
 @dataclass(frozen=True, eq=False)
@@ -196,18 +197,9 @@ def define_endurance_and_objective(
 
 def define_symmetry_constraints(m: pyo.ConcreteModel, e: EdgeData, objective: Objective) -> None:
     """Identical agents: the area fixings and value order of
-    :func:`feint.models.routing.symmetry_scheme`."""
-    fixed, ordered = symmetry_scheme(e.d)
-    if fixed:
-        m.symmetry_areas = pyo.Constraint(
-            range(len(fixed)), rule=lambda m, q: m.z[fixed[q][0], fixed[q][1]] == 0
-        )
-    if ordered:
-        value = per_agent_value(objective)
-        m.symmetry = pyo.Constraint(
-            range(len(ordered)),
-            rule=lambda m, q: value(m, e, ordered[q][0]) >= value(m, e, ordered[q][1]),
-        )
+    :func:`feint.models.routing.define_symmetry_constraints`, over this model's values."""
+    value = per_agent_value(objective)
+    routing.define_symmetry_constraints(m, e.d, objective, lambda m, k: value(m, e, k))
 
 
 def crossing_edges(e: EdgeData, inside: frozenset[int]) -> np.ndarray:

@@ -24,9 +24,9 @@ from feint.solvers.exact.model_files import CPSAT_FORMATS
 from feint.solvers.exact.prepare import prepare
 from feint.solvers.exact.walks import Routes, routes_to_plan
 from feint.solvers.exact.warm_start import (
+    finish_proven_start,
     finish_start,
     prefer_warm_start,
-    start_is_optimal,
     start_values_of,
 )
 from feint.solvers.finish import SpacedStats, finish, plan_value
@@ -127,24 +127,25 @@ def solve_cpsat(
     stats = CpsatStats(
         objective_kind=objective, arcs=len(d.arcs), floor=su.floor, start_s=su.start_s
     )
-    proven_start = start_is_optimal(scenario, g, objective, start, su.floor, gap, "cpsat")
-    if proven_start is not None and write_model is None:
-        stats.incumbent = "warm_start"
-        return finish(
+    # --write-model wants the solver's model: the run solves even when the bound proves the start
+    proven_start = (
+        None
+        if write_model is not None
+        else finish_proven_start(
             scenario,
             g,
-            proven_start[0],
+            objective,
+            start,
+            su.floor,
+            gap,
             method="cpsat",
-            termination=Termination.OPTIMAL,
             stats=stats,
-            objective=objective,
-            model_objective=proven_start[1],
-            bound=su.floor,
-            gap_limit=gap,
-            proven=True,
-            time_limit=remaining(end),
+            end=end,
             started=t0,
         )
+    )
+    if proven_start is not None:
+        return proven_start
     cm = build_cpsat_model(d, objective)
     if su.floor is not None:
         # valid for every plan: times are rounded up in the model, costs to the nearest unit

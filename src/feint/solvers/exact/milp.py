@@ -46,7 +46,7 @@ from feint.solvers.exact.formulations import formulation as make_formulation
 from feint.solvers.exact.model_files import MILP_FORMATS, check_model_file
 from feint.solvers.exact.prepare import prepare
 from feint.solvers.exact.walks import Routes, routes_to_plan
-from feint.solvers.exact.warm_start import finish_start, prefer_warm_start, start_is_optimal
+from feint.solvers.exact.warm_start import finish_proven_start, finish_start, prefer_warm_start
 from feint.solvers.finish import SpacedStats, finalize_plan, finish, plan_value
 
 log = logging.getLogger(__name__)
@@ -202,36 +202,25 @@ def lp_cut_rounds(
     """The root loop of ``cuts``: solve the LP relaxation, add the violated fractional cutset
     inequalities, repeat until none is violated (or 100 rounds, or the deadline)."""
     with Relaxed(solver, m):
-        _lp_rounds(m, form, solver, threads, deadline, stats)
-
-
-def _lp_rounds(
-    m: pyo.ConcreteModel,
-    form: Formulation,
-    solver: Highs,
-    threads: int | None,
-    deadline: float,
-    stats: CutLoopStats | MilpStats,
-) -> None:
-    for _ in range(100):
-        if time.perf_counter() > deadline:
-            break
-        res = solver.solve(
-            m,
-            time_limit=remaining(deadline),
-            load_solutions=False,
-            raise_exception_on_nonoptimal_result=False,
-            threads=threads,
-        )
-        if res.termination_condition != TerminationCondition.convergenceCriteriaSatisfied:
-            break
-        res.solution_loader.load_vars()
-        stats.lp_rounds += 1
-        stats.lp_bound = float(res.incumbent_objective)
-        n_cuts = form.separate_fractional(m)
-        stats.cuts_added += n_cuts
-        if not n_cuts:
-            break
+        for _ in range(100):
+            if time.perf_counter() > deadline:
+                break
+            res = solver.solve(
+                m,
+                time_limit=remaining(deadline),
+                load_solutions=False,
+                raise_exception_on_nonoptimal_result=False,
+                threads=threads,
+            )
+            if res.termination_condition != TerminationCondition.convergenceCriteriaSatisfied:
+                break
+            res.solution_loader.load_vars()
+            stats.lp_rounds += 1
+            stats.lp_bound = float(res.incumbent_objective)
+            n_cuts = form.separate_fractional(m)
+            stats.cuts_added += n_cuts
+            if not n_cuts:
+                break
 
 
 def mip_cut_rounds(
@@ -416,24 +405,25 @@ def solve_milp(
             "milp", status, termination, wall_s=time.perf_counter() - t0, stats=stats, **kw
         )
 
-    proven_start = start_is_optimal(scenario, g, objective, start, su.floor, gap, "milp")
-    if proven_start is not None and write_model is None:
-        stats.incumbent = "warm_start"
-        return finish(
+    # --write-model wants the solver's model: the run solves even when the bound proves the start
+    proven_start = (
+        None
+        if write_model is not None
+        else finish_proven_start(
             scenario,
             g,
-            proven_start[0],
+            objective,
+            start,
+            su.floor,
+            gap,
             method="milp",
-            termination=Termination.OPTIMAL,
             stats=stats,
-            objective=objective,
-            model_objective=proven_start[1],
-            bound=su.floor,
-            gap_limit=gap,
-            proven=True,
-            time_limit=remaining(end),
+            end=end,
             started=t0,
         )
+    )
+    if proven_start is not None:
+        return proven_start
 
     m = form.build(objective, subtours, su.floor if subtours != "none" else None)
     solver = make_solver()

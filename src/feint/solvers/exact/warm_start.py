@@ -16,7 +16,7 @@ from feint.graph import EnvironmentGraph
 from feint.models.routing import RoutingData
 from feint.params import Objective
 from feint.plan import Plan
-from feint.result import SolveResult
+from feint.result import SolveResult, Termination
 from feint.scenario import Scenario
 from feint.solvers.exact.budget import remaining
 from feint.solvers.exact.walks import Routes, routes_to_plan
@@ -98,22 +98,48 @@ def start_arcs(start: Start | None) -> list[tuple[int, int]]:
     return [a for w in (start[0] if start else []) for a in itertools.pairwise(w)]
 
 
-def start_is_optimal(
+def finish_proven_start(
     scenario: Scenario,
     g: EnvironmentGraph,
     objective: Objective,
     start: Start | None,
     floor: float | None,
     gap: float,
+    *,
     method: str,
-) -> tuple[Plan, float] | None:
-    """The warm start's plan and value when the farthest-element bound already proves it
-    optimal within ``gap`` (its value meets a bound valid for every plan), else None."""
+    stats: Any,
+    end: float,
+    started: float,
+) -> SolveResult | None:
+    """The finished run when the farthest-element bound already proves the warm start
+    optimal within ``gap`` (its value meets a bound valid for every plan over the model's
+    arcs): the start spaced, checked and reported ``optimal`` with ``incumbent``
+    ``warm_start``, without a solve. None when the bound does not meet it (``stats``: the
+    driver's record, as in :func:`finish_start`)."""
+    from feint.solvers.finish import finish
+
     if start is None or floor is None:
         return None
     plan = start_plan(scenario, g, start, method)
     value = plan_value(scenario, g, plan, objective)
-    return (plan, value) if value - floor <= gap * max(1e-9, abs(value)) + 1e-9 else None
+    if value - floor > gap * max(1e-9, abs(value)) + 1e-9:
+        return None
+    stats.incumbent = "warm_start"
+    return finish(
+        scenario,
+        g,
+        plan,
+        method=method,
+        termination=Termination.OPTIMAL,
+        stats=stats,
+        objective=objective,
+        model_objective=value,
+        bound=floor,
+        gap_limit=gap,
+        proven=True,
+        time_limit=remaining(end),
+        started=started,
+    )
 
 
 def start_holds(scenario: Scenario, g: EnvironmentGraph, start: Start) -> bool:
