@@ -246,30 +246,50 @@ def define_objective(m: pyo.ConcreteModel, d: RoutingData, objective: Objective)
     m.objective = pyo.Objective(expr=m.w, sense=pyo.minimize)
 
 
-def define_sum_objective(m: pyo.ConcreteModel, d: RoutingData, objective: Objective) -> None:
+AgentValue = Callable[[pyo.ConcreteModel, int], Any]
+
+
+def _agent_value(d: RoutingData, objective: Objective, value: AgentValue | None) -> AgentValue:
+    """``value`` itself, or this model's :func:`per_agent_value` as a function of (m, k)."""
+    if value is not None:
+        return value
+    of = per_agent_value(objective)
+    return lambda m, k: of(m, d, k)
+
+
+def define_sum_objective(
+    m: pyo.ConcreteModel, d: RoutingData, objective: Objective, value: AgentValue | None = None
+) -> None:
     """The aggregate problem behind ``--sum-bound``: minimise Σ_k T_k (``time``) or Σ_k C_k
     (``cost``) over the same constraints, in place of the min–max objective. Since
     max_k v_k ≥ (1/N) Σ_k v_k for every solution, its optimum S* (or any lower bound of it)
     gives w ≥ S*/N for the min–max problem: the Lagrangian bound of w ≥ v_k with equal
     multipliers 1/N, solved as an integer programme rather than relaxed. Symmetry breaking
     by value order is dropped (the area fixings stay): the aggregate problem over more
-    solutions has the same optimum."""
-    value = per_agent_value(objective)
+    solutions has the same optimum. ``value(m, k)``: agent k's quantity (default this model's;
+    the undirected model passes its own)."""
+    value = _agent_value(d, objective, value)
     m.objective.deactivate()
     m.minmax.deactivate()
     if hasattr(m, "symmetry"):
         # the order T_1 ≥ T_2 ≥ … keeps the same optimum here (any permutation of a solution
         # has its sum) but slows HiGHS down on the aggregate problem
         m.symmetry.deactivate()
-    m.sum_objective = pyo.Objective(expr=sum(value(m, d, k) for k in d.agents), sense=pyo.minimize)
+    m.sum_objective = pyo.Objective(expr=sum(value(m, k) for k in d.agents), sense=pyo.minimize)
 
 
-def add_sum_bound(m: pyo.ConcreteModel, d: RoutingData, objective: Objective, bound: float) -> None:
+def add_sum_bound(
+    m: pyo.ConcreteModel,
+    d: RoutingData,
+    objective: Objective,
+    bound: float,
+    value: AgentValue | None = None,
+) -> None:
     """A lower bound S ≤ S* of the aggregate problem (:func:`define_sum_objective`) as two
     valid inequalities of the min–max model: Σ_k v_k ≥ S (every feasible solution is one of
     the aggregate problem's) and w ≥ S / N (w ≥ v_k for every k)."""
-    value = per_agent_value(objective)
-    m.sum_bound = pyo.Constraint(expr=sum(value(m, d, k) for k in d.agents) >= bound)
+    value = _agent_value(d, objective, value)
+    m.sum_bound = pyo.Constraint(expr=sum(value(m, k) for k in d.agents) >= bound)
     m.sum_bound_w = pyo.Constraint(expr=m.w >= bound / len(d.agents))
 
 
@@ -296,7 +316,7 @@ def define_symmetry_constraints(
     m: pyo.ConcreteModel,
     d: RoutingData,
     objective: Objective,
-    value: Callable[[pyo.ConcreteModel, int], Any] | None = None,
+    value: AgentValue | None = None,
 ) -> None:
     """Identical agents are interchangeable; keep one of the N! copies of each solution
     (:func:`symmetry_scheme`): z_vjk = 0 for k > j for the j-th area of interest, and the
@@ -310,9 +330,7 @@ def define_symmetry_constraints(
             range(len(fixed)), rule=lambda m, q: m.z[fixed[q][0], fixed[q][1]] == 0
         )
     if ordered:
-        if value is None:
-            of = per_agent_value(objective)
-            value = lambda m, k: of(m, d, k)  # noqa: E731
+        value = _agent_value(d, objective, value)
         m.symmetry = pyo.Constraint(
             range(len(ordered)),
             rule=lambda m, q: value(m, ordered[q][0]) >= value(m, ordered[q][1]),

@@ -258,21 +258,13 @@ def build_undirected_model(
 
 
 def define_sum_objective(m: pyo.ConcreteModel, e: EdgeData, objective: Objective) -> None:
-    """The aggregate problem behind ``--sum-bound`` (as
-    :func:`feint.models.routing.define_sum_objective`): min Σ_k v_k over the same constraints,
-    the value order among identical agents dropped."""
+    """The aggregate problem behind ``--sum-bound``
+    (:func:`feint.models.routing.define_sum_objective`) over this model's values."""
     value = per_agent_value(objective)
-    m.objective.deactivate()
-    m.minmax.deactivate()
-    if hasattr(m, "symmetry"):
-        m.symmetry.deactivate()
-    m.sum_objective = pyo.Objective(
-        expr=sum(value(m, e, k) for k in e.d.agents), sense=pyo.minimize
-    )
+    routing.define_sum_objective(m, e.d, objective, lambda m, k: value(m, e, k))
 
 
 def add_sum_bound(m: pyo.ConcreteModel, e: EdgeData, objective: Objective, bound: float) -> None:
-    """Σ_k v_k ≥ S and w ≥ S / N for a lower bound S of the aggregate problem."""
+    """Σ_k v_k ≥ S and w ≥ S / N (:func:`feint.models.routing.add_sum_bound`)."""
     value = per_agent_value(objective)
-    m.sum_bound = pyo.Constraint(expr=sum(value(m, e, k) for k in e.d.agents) >= bound)
-    m.sum_bound_w = pyo.Constraint(expr=m.w >= bound / len(e.d.agents))
+    routing.add_sum_bound(m, e.d, objective, bound, lambda m, k: value(m, e, k))
