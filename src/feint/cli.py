@@ -394,6 +394,11 @@ EVALUATE_OWN = ("seed", "time_limit", "workers", "write_model")
 @click.option("--csv", "as_csv", is_flag=True, help="CSV.")
 @click.option("--json", "as_json", is_flag=True, help="JSON.")
 @click.option("--progress/--no-progress", default=None)
+@click.option(
+    "--game/--no-game",
+    default=None,
+    help="Report the exact game's value beside (default: when the game can be enumerated).",
+)
 @functools.partial(_method_options, exclude=EVALUATE_OWN)
 @click.pass_context
 def evaluate_cmd(
@@ -415,6 +420,7 @@ def evaluate_cmd(
     as_csv: bool,
     as_json: bool,
     progress: bool | None,
+    game: bool | None,
     **given: Any,
 ) -> None:
     """Play the ambush game of thesis §3.2 against METHOD's plans of SCENARIO: each
@@ -444,6 +450,7 @@ def evaluate_cmd(
         "scheduler": scheduler,
         "work": work,
         "resume": resume,
+        "game": game,
         "options": {
             name: value
             for name, value in given.items()
@@ -461,6 +468,79 @@ def evaluate_cmd(
         click.echo(text, nl=False)
     if report["found"] == 0:
         ctx.exit(EXIT_NOT_FOUND)
+
+
+@cli.command("game")
+@click.argument("scenario", required=False, default="toy-game")
+@click.option("--q", type=float, default=1.0, show_default=True, help="Detection probability.")
+@click.option(
+    "--tmax",
+    type=int,
+    default=None,
+    help="T_max in edges, travel between them disregarded (default: the fleet's endurance).",
+)
+@click.option("--threshold", type=float, default=None, help="Assumption 4's c′ in [0, 1].")
+@click.option(
+    "--observe",
+    type=click.Choice(["set", "ordered"]),
+    default="set",
+    show_default=True,
+    help="What player two sees: the seen edges, or also their times and directions.",
+)
+@click.option(
+    "--order",
+    type=click.Choice(["any", "sequential"]),
+    default="any",
+    show_default=True,
+    help="With --observe ordered: any order and orientation, or Game Four's sequential one.",
+)
+@click.option("--time-limit", type=float, default=None, help="Seconds to decide the flights.")
+@click.option("--top", type=int, default=20, show_default=True, help="Observations listed.")
+@click.option("--json", "as_json", is_flag=True, help="One JSON object (value, mixture, ...).")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False), default=None)
+@click.pass_context
+def game_cmd(
+    ctx: click.Context,
+    /,
+    scenario: str,
+    q: float,
+    tmax: int | None,
+    threshold: float | None,
+    observe: str,
+    order: str,
+    time_limit: float | None,
+    top: int,
+    as_json: bool,
+    out: str | None,
+) -> None:
+    """Solve the ambush game of thesis §3.2 on SCENARIO exactly (default toy-game): the
+    value, player one's equilibrium mixture, and player two's certainty c and best response
+    per observation. Exit 4 when no route can be flown."""
+    from feint._io import write_text_atomic
+    from feint.game import InfeasibleGame, solve_game, to_json, to_markdown
+
+    if top < 0:
+        raise FeintError("--top", f"must be >= 0, got {top}")
+    sc = load_scenario(scenario)
+    try:
+        result = solve_game(
+            sc,
+            q=q,
+            tmax=tmax,
+            threshold=threshold,
+            observe=observe,  # type: ignore[arg-type]
+            order=order,  # type: ignore[arg-type]
+            time_limit=time_limit,
+        )
+    except InfeasibleGame as exc:
+        _err.print(f"feint: {exc}")
+        ctx.exit(EXIT_INFEASIBLE)
+    text = to_json(result) if as_json else to_markdown(result, top)
+    if out is not None:
+        write_text_atomic(out, text)
+        _err.print(f"game written to {out}")
+    else:
+        click.echo(text, nl=False)
 
 
 @cli.command("analyze")

@@ -66,6 +66,8 @@ log = logging.getLogger(__name__)
 #: plans, enough for the logistic regression's ten coefficients.
 DEFAULT_TRAIN = 30
 DEFAULT_PLANS = 100
+#: Seconds for deciding the game's flights beside a report.
+GAME_TIME_S = 60.0
 #: z of the two-sided 95 % interval.
 Z95 = 1.959963984540054
 TEST, TRAIN = 0, 1
@@ -269,6 +271,7 @@ def evaluate(
     planner: Planner | None = None,
     options: Mapping[str, Any] | None = None,
     progress: Callable[[int, int], None] | None = None,
+    game: bool | None = None,
 ) -> dict[str, Any]:
     """Play the ambush game of thesis §3.2 against a method's plans and report each adversary.
 
@@ -303,6 +306,10 @@ def evaluate(
         Further options of the method (``iterations``, ...).
     progress : callable or None
         ``progress(done, total)`` after each plan.
+    game : bool or None
+        Report the exact game's value for the same q beside the adversaries (:func:`game_beside`):
+        True requires it, False skips it, None (default) solves it when the scenario's game
+        can be enumerated.
 
     Returns
     -------
@@ -370,10 +377,30 @@ def evaluate(
         )
         rows = _read_rows(store, {j.index for j in wanted})
     report = _report(scenario, setup, rows, plans, train, q, seed)
+    report["game"] = game_beside(scenario, q, game)
     report["cost"]["ran"] = len(todo)
     report["cost"]["skipped"] = len(wanted) - len(todo)
     report["cost"]["elapsed_s"] = time.perf_counter() - t_start
     return report
+
+
+def game_beside(scenario: Scenario, q: float, want: bool | None = None) -> dict[str, Any]:
+    """The yardstick of the report: the exact game of thesis §3.2 (:func:`feint.game.
+    solve_game`) on the scenario's own flights (its fleet and endurance) for the same q. Its
+    value is the least any planner discloses to a player two who knows the planner's mixture and
+    sees each flown edge with probability q; the adversaries' success sits beside it.
+
+    ``want`` None skips a game too large to enumerate (``{"skipped": reason}``); True raises."""
+    from feint.game import game_summary, solve_game
+
+    if want is False:
+        return {"skipped": "not asked for (--no-game)"}
+    try:
+        return game_summary(solve_game(scenario, q=q, time_limit=GAME_TIME_S))
+    except FeintError as exc:
+        if want:
+            raise
+        return {"skipped": str(exc)}
 
 
 def _read_rows(store: Any, wanted: set[int]) -> list[dict[str, Any]]:
@@ -515,12 +542,25 @@ def to_markdown(report: dict[str, Any]) -> str:
         ),
         f"- cost: test plans {c['test_wall_s']:.1f} s, training plans {c['train_wall_s']:.1f} s, "
         f"fitting {c['fit_wall_s']:.2f} s, {c['plans_made']} plans",
+        _game_line(report.get("game")),
         "",
         "| " + " | ".join(COLUMNS) + " |",
         "|" + "---|" * len(COLUMNS),
     ]
     lines += ["| " + " | ".join(_cell(r[k]) for k in COLUMNS) + " |" for r in report["adversaries"]]
     return "\n".join(lines) + "\n"
+
+
+def _game_line(game: dict[str, Any] | None) -> str:
+    if not game:
+        return "- game value: not computed"
+    if "skipped" in game:
+        return f"- game value: not computed ({game['skipped']})"
+    return (
+        f"- game value (thesis §3.2, exact): {_cell(game['value'])} at q = {_cell(game['q'])} — "
+        "the least any planner discloses to a player two who knows its mixture "
+        f"({game['strategies']} pure strategies of player one; `feint game`)"
+    )
 
 
 HEADER = [
@@ -538,10 +578,11 @@ HEADER = [
 def to_csv(report: dict[str, Any]) -> str:
     """One CSV row per adversary, with the report's header fields repeated."""
     buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=HEADER + COLUMNS)
+    w = csv.DictWriter(buf, fieldnames=[*HEADER, "game_value", *COLUMNS])
     w.writeheader()
+    value = (report.get("game") or {}).get("value")
     for r in report["adversaries"]:
-        w.writerow({**{k: report[k] for k in HEADER}, **r})
+        w.writerow({**{k: report[k] for k in HEADER}, "game_value": value, **r})
     return buf.getvalue()
 
 
@@ -558,6 +599,7 @@ __all__ = [
     "DEFAULT_TRAIN",
     "Job",
     "evaluate",
+    "game_beside",
     "plan_seed",
     "run_jobs",
     "to_csv",

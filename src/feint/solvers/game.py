@@ -1,0 +1,616 @@
+"""The ambush game of thesis §3.2 solved exactly: player one's equilibrium mixture, player two's
+best response and certainty per observation, and the game's value (docs/modelling.md, "The
+game of §3.2").
+
+Thesis §3.3 stops at "the computation of the exact solution to the game … is computationally
+very involved"; for the toy environment (Fig 3-1) and any scenario whose strategies can be
+enumerated it is one linear program (:func:`feint.models.game.define_game_lp`), or with
+Assumption 4's threshold one mixed-integer program (:func:`~feint.models.game.
+define_threshold_milp`), solved by HiGHS through cvxpy.
+
+Player one's pure strategy is a reference r ∈ R and a flight p: a set of route edges with
+r ⊆ p. With ``tmax`` a flight is feasible when |p| ≤ T (the thesis's toy games count edges and
+disregard travel between them); without it, when the scenario's fleet can fly every edge of p,
+and visit every area of interest, within its endurance — decided by Model 2.2 for Problem 1
+(:func:`flight_feasible`). Each flown edge is observed independently with probability q
+(Assumption 2). With ``observe="ordered"`` (Games Four and Five, Assumption 5) a flight is also
+an order and an orientation of its edges, and the observer sees when (the pass's index: travel
+is disregarded) and in which direction each seen edge was flown; ``order="sequential"`` holds
+player one to Game Four's coverage — the reference first, from source to objective, then the
+other edges in their routes' order and orientation — and ``order="any"`` lets him fly them in
+any order and orientation (Game Five's non-sequential coverage).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+import time
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+import scipy.sparse as sp
+
+from feint.errors import FeintError
+from feint.graph import EnvironmentGraph, build_graph
+from feint.models.game import GameData, GameModel, define_game_lp, define_threshold_milp
+from feint.observers import check_q
+from feint.scenario import Scenario
+from feint.tolerances import EPS_S
+
+Observe = Literal["set", "ordered"]
+Order = Literal["any", "sequential"]
+OBSERVE: tuple[Observe, ...] = ("set", "ordered")
+ORDER: tuple[Order, ...] = ("any", "sequential")
+
+#: At most this many (strategy, observation) pairs of positive probability are enumerated: the
+#: likelihood matrix's non-zeros.
+MAX_ENTRIES = 2_000_000
+#: At most this many distinct flights are decided by the exact Problem 1 model.
+MAX_FLIGHT_CHECKS = 4096
+#: Mixture weights and observation probabilities below this are reported as zero.
+REPORT_TOL = 1e-9
+
+
+class InfeasibleGame(FeintError):
+    """No route of R can be flown: player one has no strategy (exit 4 on the command line
+    when the fleet's endurance rules every flight out, as ``feint plan``'s proven infeasible)."""
+
+
+#: A pass of an ordered flight: (edge index, direction), +1 along the edge's stored
+#: orientation (:attr:`RouteSet.edges`), -1 against it.
+Pass = tuple[int, int]
+
+
+@dataclass(frozen=True)
+class RouteSet:
+    """The routes R of a scenario and their edges E_R.
+
+    Attributes
+    ----------
+    names : tuple of str
+        Route names in ``scenario.routes()`` order (``reference``, ``deception-1``, …).
+    edges : tuple of (str, str)
+        The distinct route edges, each in the orientation of the first route that has it.
+    passes : tuple of tuple of Pass
+        Per route, its edges in route order, oriented from the route's first node.
+    """
+
+    names: tuple[str, ...]
+    edges: tuple[tuple[str, str], ...]
+    passes: tuple[tuple[Pass, ...], ...]
+
+    def mask(self, r: int) -> int:
+        """Route r's edges as a bit mask over :attr:`edges`."""
+        return sum(1 << e for e, _ in self.passes[r])
+
+    def edge_name(self, e: int, direction: int = 1) -> str:
+        u, v = self.edges[e]
+        return f"{u}-{v}" if direction > 0 else f"{v}-{u}"
+
+
+def route_set(scenario: Scenario) -> RouteSet:
+    """R and E_R of ``scenario`` (an edge shared by two routes is one edge).
+
+    Examples
+    --------
+    >>> from feint.scenario import load_scenario
+    >>> route_set(load_scenario("toy-game")).edges
+    (('s', 'y'), ('y', 't'), ('s', 'z'), ('z', 't'))
+    """
+    index: dict[frozenset[str], int] = {}
+    edges: list[tuple[str, str]] = []
+    names, passes = [], []
+    for name, nodes in scenario.routes():
+        names.append(name)
+        route: list[Pass] = []
+        for u, v in itertools.pairwise(nodes):
+            key = frozenset((u, v))
+            if key not in index:
+                index[key] = len(edges)
+                edges.append((u, v))
+            e = index[key]
+            route.append((e, 1 if edges[e] == (u, v) else -1))
+        passes.append(tuple(route))
+    return RouteSet(tuple(names), tuple(edges), tuple(passes))
+
+
+def _bits(mask: int) -> list[int]:
+    return [i for i in range(mask.bit_length()) if mask >> i & 1]
+
+
+def _submasks(mask: int) -> Iterator[int]:
+    """Every subset of ``mask``, ``mask`` itself first and 0 last."""
+    sub = mask
+    while True:
+        yield sub
+        if sub == 0:
+            return
+        sub = (sub - 1) & mask
+
+
+# ---------------------------------------------------------------------------------------------
+# Size of the game before it is enumerated
+
+
+def game_size(
+    rs: RouteSet, q: float, tmax: int | None, observe: Observe, order: Order
+) -> tuple[int, int]:
+    """Upper bounds on (player one's pure strategies, likelihood non-zeros) before feasibility
+    prunes any flight: every flight r ⊆ p ⊆ E_R (|p| ≤ T with ``tmax``), times its orders and
+    orientations when ordered, times its 2^|p| observations when q < 1."""
+    n = len(rs.edges)
+    strategies = entries = 0
+    for r in range(len(rs.names)):
+        base = bin(rs.mask(r)).count("1")
+        free = n - base
+        top = free if tmax is None else min(free, tmax - base)
+        for j in range(max(top, -1) + 1):
+            k = base + j
+            orders = math.factorial(k) * 2**k if observe == "ordered" and order == "any" else 1
+            count = math.comb(free, j) * orders
+            strategies += count
+            entries += count * (2**k if q < 1.0 else 1)
+    return strategies, entries
+
+
+# ---------------------------------------------------------------------------------------------
+# Feasibility of a flight under the scenario's fleet (Problem 1)
+
+
+def flight_feasible(
+    scenario: Scenario,
+    graph: EnvironmentGraph,
+    rs: RouteSet,
+    mask: int,
+    deadline: float = math.inf,
+) -> tuple[tuple[str, ...], ...] | None:
+    """Whether the fleet can fly every edge of the flight ``mask`` and visit every area of
+    interest within its endurance: Model 2.2 for Problem 1 (thesis §2.4) with the flight's edges
+    as the required edges, by the exact MILP's cut loop. Returns the agents' walks (node ids)
+    when it can, None when it is proven that it cannot.
+
+    The endurance is the checker's (:data:`~feint.tolerances.EPS_S` of slack); ΔT spacing is
+    not a constraint of the game.
+
+    Raises
+    ------
+    FeintError
+        ``--time-limit`` when the model is not decided by ``deadline``.
+    """
+    from feint.models.routing import routing_data
+    from feint.solvers.exact.formulations import formulation
+    from feint.solvers.exact.milp import CutLoopStats, make_solver, mip_cut_rounds
+
+    d = routing_data(scenario, graph)
+    idx = graph.index
+    d = dataclasses.replace(
+        d,
+        reference_edges=tuple((idx[rs.edges[e][0]], idx[rs.edges[e][1]]) for e in _bits(mask)),
+        endurance=tuple(e + EPS_S for e in d.endurance),
+    )
+    form = formulation("directed", d)
+    m = form.build("time", "cuts", None)
+    # feasibility only: the first incumbent without a detached cycle settles it
+    from feint.result import Termination
+
+    termination, _, _, routes = mip_cut_rounds(
+        m, form, make_solver(), None, deadline, 1.0, "cuts", CutLoopStats()
+    )
+    if termination == Termination.INFEASIBLE:
+        return None
+    if routes is None or any(routes.cycles):
+        names = ", ".join(rs.edge_name(e) for e in _bits(mask))
+        raise FeintError(
+            "--time-limit", f"could not decide within the limit whether the fleet flies {names}"
+        )
+    return tuple(tuple(d.ids[i] for i in w) for w in routes.walks)
+
+
+# ---------------------------------------------------------------------------------------------
+# The strategies and the observations
+
+
+@dataclass(frozen=True)
+class Strategy:
+    """A pure strategy of player one: the reference, the flight's edges (a bit mask over
+    :attr:`RouteSet.edges`), its passes in order when observations are ordered, and the fleet's
+    walks when the flight was decided on the scenario (Problem 1)."""
+
+    route: int
+    mask: int
+    passes: tuple[Pass, ...] | None = None
+    walks: tuple[tuple[str, ...], ...] | None = None
+
+
+def _sequential(rs: RouteSet, r: int, mask: int) -> tuple[Pass, ...]:
+    """Game Four's coverage: the reference from source to objective, then the flight's other
+    edges route by route, each in route order and orientation."""
+    out: list[Pass] = []
+    done = 0
+    for a in (r, *(b for b in range(len(rs.names)) if b != r)):
+        for e, direction in rs.passes[a]:
+            if mask >> e & 1 and not done >> e & 1:
+                out.append((e, direction))
+                done |= 1 << e
+    return tuple(out)
+
+
+def _orders(rs: RouteSet, r: int, mask: int, order: Order) -> Iterator[tuple[Pass, ...]]:
+    if order == "sequential":
+        yield _sequential(rs, r, mask)
+        return
+    edges = _bits(mask)
+    for perm in itertools.permutations(edges):
+        for dirs in itertools.product((1, -1), repeat=len(edges)):
+            yield tuple(zip(perm, dirs, strict=True))
+
+
+def enumerate_strategies(
+    scenario: Scenario,
+    rs: RouteSet,
+    *,
+    tmax: int | None,
+    observe: Observe,
+    order: Order,
+    graph: EnvironmentGraph | None = None,
+    deadline: float = math.inf,
+) -> tuple[list[Strategy], int]:
+    """Player one's feasible pure strategies, and how many flights Problem 1 decided.
+
+    Flights grow from each route by adding edges; a flight holding one that the fleet cannot fly
+    is skipped without a solve (flying more never takes less), and each distinct flight is
+    decided once whichever route it serves."""
+    n = len(rs.edges)
+    full = (1 << n) - 1
+    verdict: dict[int, tuple[tuple[str, ...], ...] | None] = {}
+    cannot: list[int] = []
+    g = graph
+    out: list[Strategy] = []
+    for r in range(len(rs.names)):
+        base = rs.mask(r)
+        free = _bits(full & ~base)
+        top = len(free) if tmax is None else tmax - len(_bits(base))
+        for j in range(min(top, len(free)) + 1):
+            for extra in itertools.combinations(free, j):
+                mask = base | sum(1 << e for e in extra)
+                walks = None
+                if tmax is None:
+                    if mask not in verdict:
+                        if any(c & ~mask == 0 for c in cannot):
+                            verdict[mask] = None
+                        else:
+                            if len(verdict) >= MAX_FLIGHT_CHECKS:
+                                raise FeintError(
+                                    "scenario",
+                                    f"more than {MAX_FLIGHT_CHECKS} flights to decide by "
+                                    "Problem 1: pass --tmax to count edges instead",
+                                )
+                            if g is None:
+                                g = build_graph(scenario)
+                            verdict[mask] = flight_feasible(scenario, g, rs, mask, deadline)
+                            if verdict[mask] is None:
+                                cannot.append(mask)
+                    walks = verdict[mask]
+                    if walks is None:
+                        continue
+                if observe == "ordered":
+                    out.extend(Strategy(r, mask, seq) for seq in _orders(rs, r, mask, order))
+                else:
+                    out.append(Strategy(r, mask, None, walks))
+    return out, len(verdict)
+
+
+ObservationKey = int | tuple[tuple[int, int, int], ...]
+
+
+def likelihood(
+    strategies: Sequence[Strategy], q: float
+) -> tuple[sp.csc_array, list[ObservationKey]]:
+    """P(O | s) for every strategy s and every observation O it can yield: each flown edge (each
+    pass, when ordered) seen independently with probability q. Observations are keyed by the
+    bit mask of the seen edges, or by the seen passes ``(time, edge, direction)`` when ordered.
+    """
+    index: dict[ObservationKey, int] = {}
+    rows: list[int] = []
+    cols: list[int] = []
+    vals: list[float] = []
+    for s, st in enumerate(strategies):
+        if st.passes is None:
+            k = bin(st.mask).count("1")
+            subs = [st.mask] if q >= 1.0 else list(_submasks(st.mask))
+            for sub in subs:
+                seen = bin(sub).count("1")
+                key: ObservationKey = sub
+                rows.append(index.setdefault(key, len(index)))
+                cols.append(s)
+                vals.append(q**seen * (1.0 - q) ** (k - seen))
+        else:
+            k = len(st.passes)
+            for sub in [(1 << k) - 1] if q >= 1.0 else _submasks((1 << k) - 1):
+                at = _bits(sub)
+                key = tuple((i, *st.passes[i]) for i in at)
+                rows.append(index.setdefault(key, len(index)))
+                cols.append(s)
+                vals.append(q ** len(at) * (1.0 - q) ** (k - len(at)))
+    mat = sp.csc_array((vals, (rows, cols)), shape=(len(index), len(strategies)))
+    keys = sorted(index, key=index.__getitem__)
+    return mat, keys
+
+
+# ---------------------------------------------------------------------------------------------
+# The result
+
+
+@dataclass(frozen=True)
+class Response:
+    """Player two on one observation: what he saw, its probability P(O), his certainty c over
+    R (Fig 3-5), the routes he would name (all of the argmax; empty when the threshold keeps
+    him from ambushing) and the mass m_{O,a} of the route he names."""
+
+    observed: tuple[str, ...]
+    probability: float
+    certainty: tuple[float, ...]
+    ambush: tuple[str, ...]
+    success: float
+
+
+@dataclass(frozen=True)
+class MixtureEntry:
+    """One pure strategy of player one's equilibrium mixture and its probability."""
+
+    route: str
+    edges: tuple[str, ...]
+    probability: float
+    passes: tuple[str, ...] | None = None
+    walks: tuple[tuple[str, ...], ...] | None = None
+
+
+@dataclass(frozen=True)
+class GameResult:
+    """The game's solution.
+
+    ``value`` is player two's probability of naming the reference at equilibrium (with a
+    threshold: of ambushing on it), ``chance`` = 1/|R|; ``mixture`` player one's equilibrium
+    strategy, ``responses`` player two's per observation (most probable first).
+    """
+
+    scenario: str
+    q: float
+    tmax: int | None
+    threshold: float | None
+    observe: Observe
+    order: Order
+    routes: tuple[str, ...]
+    edges: tuple[str, ...]
+    value: float
+    chance: float
+    ambush_probability: float
+    strategies: int
+    observations: int
+    flights_decided: int
+    mixture: tuple[MixtureEntry, ...]
+    responses: tuple[Response, ...]
+    solver: str
+    wall_s: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON-ready data (docs/formats.md §6)."""
+        out = dataclasses.asdict(self)
+        out["format"] = "feint-game/1"
+        return out
+
+
+def _observed(rs: RouteSet, key: ObservationKey) -> tuple[str, ...]:
+    if isinstance(key, int):
+        return tuple(rs.edge_name(e) for e in _bits(key))
+    return tuple(f"{t}:{rs.edge_name(e, d)}" for t, e, d in key)
+
+
+def _solve_model(model: GameModel) -> str:
+    import cvxpy as cp
+    from pyomo.common.tee import capture_output
+
+    # HiGHS prints its banner on the process's stdout, where `feint game --json` writes: the
+    # file descriptor is captured. Tolerances sit well below the threshold's slack, so that
+    # "below c′" holds as declared.
+    with capture_output(capture_fd=True):
+        model.problem.solve(  # type: ignore[no-untyped-call]
+            solver=cp.HIGHS,
+            primal_feasibility_tolerance=1e-10,
+            dual_feasibility_tolerance=1e-10,
+            mip_feasibility_tolerance=1e-10,
+            mip_rel_gap=1e-9,
+        )
+    if model.problem.status != cp.OPTIMAL:
+        raise RuntimeError(f"HiGHS ended the game's program {model.problem.status}")
+    return "HIGHS"
+
+
+def check_game_options(
+    q: float, tmax: int | None, threshold: float | None, observe: str, order: str
+) -> float:
+    """The options of :func:`solve_game`, each checked; returns q as a float."""
+    q = check_q(q, "--q")
+    if tmax is not None and (isinstance(tmax, bool) or not isinstance(tmax, int) or tmax < 1):
+        raise FeintError("--tmax", f"must be an integer >= 1 (edges), got {tmax!r}")
+    if threshold is not None and (
+        isinstance(threshold, bool)
+        or not isinstance(threshold, (int, float))
+        or not 0.0 <= threshold <= 1.0
+    ):
+        raise FeintError("--threshold", f"must be in [0, 1], got {threshold!r}")
+    if observe not in OBSERVE:
+        raise FeintError("--observe", f"must be one of {', '.join(OBSERVE)}, got {observe!r}")
+    if order not in ORDER:
+        raise FeintError("--order", f"must be one of {', '.join(ORDER)}, got {order!r}")
+    if order != "any" and observe != "ordered":
+        raise FeintError("--order", "orders matter only with --observe ordered")
+    if observe == "ordered" and tmax is None:
+        raise FeintError(
+            "--observe",
+            "ordered observations need --tmax: a pass's time is its index when "
+            "travel between edges is disregarded",
+        )
+    return q
+
+
+def solve_game(
+    scenario: Scenario,
+    *,
+    q: float = 1.0,
+    tmax: int | None = None,
+    threshold: float | None = None,
+    observe: Observe = "set",
+    order: Order = "any",
+    time_limit: float | None = None,
+    graph: EnvironmentGraph | None = None,
+) -> GameResult:
+    """Solve the ambush game of thesis §3.2 on ``scenario`` exactly.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        R is its reference and deception routes (at least two).
+    q : float
+        Detection probability of each flown edge (Assumption 2), in (0, 1].
+    tmax : int or None
+        T_max counted in edges with travel between them disregarded, as in the thesis's toy
+        games; None decides each flight with the scenario's fleet and endurance (Problem 1).
+    threshold : float or None
+        Assumption 4's c′: player two ambushes only where max c ≥ c′ (a MILP).
+    observe : {"set", "ordered"}
+        What player two sees: the set of seen edges, or also their times and directions
+        (Assumption 5; needs ``tmax``).
+    order : {"any", "sequential"}
+        With ordered observations, the orders player one may fly (module docstring).
+    time_limit : float or None
+        Seconds for deciding the flights by Problem 1 (without ``tmax``).
+    graph : EnvironmentGraph or None
+        The scenario's graph, if built already.
+
+    Returns
+    -------
+    GameResult
+
+    Raises
+    ------
+    FeintError
+        Bad options (naming the flag), a scenario with fewer than two routes, a game too large
+        to enumerate (saying its size), or no route the fleet can fly (``scenario``).
+
+    Examples
+    --------
+    >>> from feint.scenario import load_scenario
+    >>> round(solve_game(load_scenario("toy-game"), q=0.5, tmax=2).value, 9)
+    0.875
+    """
+    t0 = time.perf_counter()
+    q = check_game_options(q, tmax, threshold, observe, order)
+    routes = scenario.routes()
+    if len(routes) < 2:
+        raise FeintError("scenario", "the game needs a reference and at least one deception route")
+    if time_limit is not None and not time_limit > 0:
+        raise FeintError("--time-limit", f"must be > 0, got {time_limit!r}")
+    rs = route_set(scenario)
+    n_strategies, n_entries = game_size(rs, q, tmax, observe, order)
+    if n_entries > MAX_ENTRIES:
+        raise FeintError(
+            "scenario",
+            f"the game of {scenario.name} has up to {n_strategies:,} strategies of player one "
+            f"over {len(rs.edges)} route edges and {n_entries:,} (strategy, observation) pairs; "
+            f"at most {MAX_ENTRIES:,} pairs are enumerated (a smaller --tmax or scenario helps)",
+        )
+    deadline = math.inf if time_limit is None else t0 + time_limit
+    strategies, decided = enumerate_strategies(
+        scenario, rs, tmax=tmax, observe=observe, order=order, graph=graph, deadline=deadline
+    )
+    if not strategies:
+        what = f"within T_max = {tmax} edges" if tmax is not None else "within its endurance"
+        raise InfeasibleGame("scenario", f"no route of R can be flown {what}")
+    mat, keys = likelihood(strategies, q)
+    route = np.array([s.route for s in strategies], dtype=np.int64)
+    d = GameData(len(rs.names), route, mat)
+    model = define_game_lp(d) if threshold is None else define_threshold_milp(d, threshold)
+    solver = _solve_model(model)
+    x = np.clip(np.asarray(model.x.value, dtype=np.float64), 0.0, None)
+    mass = np.zeros((d.observations, d.routes))
+    for a in range(d.routes):
+        cols = d.columns(a)
+        if len(cols):
+            mass[:, a] = mat[:, cols] @ x[cols]
+    seen = mass.sum(axis=1)
+    responses = []
+    for o in np.argsort(-seen, kind="stable"):
+        if seen[o] <= REPORT_TOL:
+            continue
+        cert = mass[o] / seen[o]
+        top = cert.max()
+        ambush = threshold is None or top >= threshold - REPORT_TOL
+        best: list[int] = np.flatnonzero(cert >= top - REPORT_TOL).tolist() if ambush else []
+        names = tuple(rs.names[a] for a in best)
+        responses.append(
+            Response(
+                _observed(rs, keys[o]),
+                float(seen[o]),
+                tuple(float(c) for c in cert),
+                names,
+                float(mass[o].max()) if ambush else 0.0,
+            )
+        )
+    mixture = tuple(
+        MixtureEntry(
+            rs.names[st.route],
+            tuple(rs.edge_name(e) for e in _bits(st.mask)),
+            float(x[s]),
+            None if st.passes is None else tuple(rs.edge_name(e, dr) for e, dr in st.passes),
+            st.walks,
+        )
+        for s, st in sorted(enumerate(strategies), key=lambda p: -x[p[0]])
+        if x[s] > REPORT_TOL
+    )
+    value = float(model.problem.value)
+    return GameResult(
+        scenario=scenario.name,
+        q=q,
+        tmax=tmax,
+        threshold=None if threshold is None else float(threshold),
+        observe=observe,
+        order=order,
+        routes=rs.names,
+        edges=tuple(rs.edge_name(e) for e in range(len(rs.edges))),
+        value=value,
+        chance=1.0 / len(rs.names),
+        ambush_probability=float(sum(r.probability for r in responses if r.ambush)),
+        strategies=len(strategies),
+        observations=d.observations,
+        flights_decided=decided,
+        mixture=mixture,
+        responses=tuple(responses),
+        solver=solver,
+        wall_s=time.perf_counter() - t0,
+    )
+
+
+__all__ = [
+    "MAX_ENTRIES",
+    "MAX_FLIGHT_CHECKS",
+    "OBSERVE",
+    "ORDER",
+    "GameResult",
+    "InfeasibleGame",
+    "MixtureEntry",
+    "Response",
+    "RouteSet",
+    "Strategy",
+    "check_game_options",
+    "enumerate_strategies",
+    "flight_feasible",
+    "game_size",
+    "likelihood",
+    "route_set",
+    "solve_game",
+]
