@@ -46,6 +46,40 @@ Fig 2-6 and 3 for Fig 2-8. The straight line s-t (E2) is 1.414 m."""
     return scenario_from_dict(data), header
 
 
+def toy_hexagon() -> tuple[Scenario, str]:
+    h = math.sqrt(3) / 2
+    data: dict[str, Any] = {
+        "format": "feint-scenario/1",
+        "name": "toy-hexagon",
+        "description": "The two-route game with three-edge routes on a regular hexagon",
+        "nodes": {
+            "s": [0.0, 0.0],
+            "y1": [0.5, h],
+            "y2": [1.5, h],
+            "z1": [0.5, -h],
+            "z2": [1.5, -h],
+            "t": [2.0, 0.0],
+        },
+        "streets": [
+            {"nodes": ["s", "y1", "y2", "t"], "military": True, "name": "Y"},
+            {"nodes": ["s", "z1", "z2", "t"], "military": True, "name": "Z"},
+        ],
+        "reference": ["s", "y1", "y2", "t"],
+        "deception_routes": [["s", "z1", "z2", "t"]],
+        "agents": {"count": 1, "speed": 1.0, "endurance": 6.0},
+        "spacing": 0,
+        "costs": {"reference": 2.0, "deception": -0.5},
+    }
+    header = """\
+toy-hexagon: the game of thesis §3.2 (Fig 3-1) with routes of three edges.
+Source s and objective t are opposite corners of a regular hexagon of 1 m sides; the routes
+Y = s-y1-y2-t (the reference) and Z = s-z1-z2-t are its two halves, mirror images of each
+other, so that a game solved on it is symmetric in the routes as the toy game is. The agent
+flies 1 m/s, so endurance counts edge lengths; the straight lines of E2 (s-t 2 m, y1-z1 1.73 m,
+...) connect any two corners. Endurance 6 flies the reference and three more edges' worth."""
+    return scenario_from_dict(data), header
+
+
 def fig_2_13() -> tuple[Scenario, str]:
     nodes = {
         "s": [0, 50],
@@ -268,7 +302,7 @@ spacing 5 s are this file's choice for the small field."""
     return sc, header
 
 
-ALL = [toy_game, fig_2_13, charles_river, urban_sample, flight_field]
+ALL = [toy_game, toy_hexagon, fig_2_13, charles_river, urban_sample, flight_field]
 
 
 def render_all() -> dict[str, str]:

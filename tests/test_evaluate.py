@@ -118,6 +118,8 @@ def test_rows_reproducible_by_seed_and_resume_skips(tmp_path: Path) -> None:
     kw: dict[str, Any] = {"plans": 3, "train": 2, "planner": leaky_planner, "q": 0.7, "seed": 5}
     a, b = evaluate(sc, **kw), evaluate(sc, **kw)
     assert numbers(a) == numbers(b)
+    # flight-field's 36 route edges: the game is not enumerated, and the report says why
+    assert "up to" in a["game"]["skipped"] and "game value: not computed" in to_markdown(a)
     work = tmp_path / "work"
     first = evaluate(sc, **kw, work=work)
     assert first["cost"]["ran"] == 3 + 3 * 2 and numbers(first) == numbers(a)
@@ -151,6 +153,10 @@ def test_cli_tiny_evaluation_end_to_end(tmp_path: Path, capsys: pytest.CaptureFi
     report = json.loads(out)
     assert report["method"] == "randomized" and report["found"] == 4
     assert report["valid_share"] == 1.0 and report["training_valid_share"] == 1.0
+    # the yardstick beside: the exact game on toy-game's own flights (q = 1: every flight a
+    # route and at most one more edge, which names the route)
+    assert report["game"]["value"] == pytest.approx(1.0, abs=1e-9)
+    assert report["game"]["strategies"] == 6 and report["game"]["q"] == 1.0
     code, out, err = run(
         [
             *("evaluate", "toy-game", "--method", "milp", "--plans", "2", "--train", "1"),
@@ -175,6 +181,7 @@ def test_cli_tiny_evaluation_end_to_end(tmp_path: Path, capsys: pytest.CaptureFi
     code, _, err = run([*argv, "--workers", "1", "-o", str(out_file)], capsys)
     assert code == 0, err
     assert "| coverage |" in out_file.read_text()
+    assert "game value (thesis §3.2, exact): 1 at q = 1" in out_file.read_text()
 
 
 def no_plan(scenario: Scenario, seed: int) -> Plan | None:

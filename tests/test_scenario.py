@@ -19,7 +19,7 @@ from feint.scenario import (
     write_scenario,
 )
 
-BUNDLED = ["charles-river", "fig-2-13", "flight-field", "toy-game", "urban-sample"]
+BUNDLED = ["charles-river", "fig-2-13", "flight-field", "toy-game", "toy-hexagon", "urban-sample"]
 MALFORMED = sorted((Path(__file__).parent / "malformed").glob("*.yaml"))
 
 

@@ -12,6 +12,7 @@ reference; player two's certainty is c_a(O) = m_{O,a} / Σ_b m_{O,b} (Fig 3-5's 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import cvxpy as cp
 import numpy as np
@@ -76,8 +77,7 @@ def joint_mass(d: GameData, x: cp.Variable | np.ndarray, a: int) -> cp.Expressio
 
 def _total(v: cp.Variable) -> cp.Expression:
     """Σ of a vector variable (cvxpy's ``sum`` is untyped for mypy)."""
-    total: cp.Expression = np.ones(v.shape[0]) @ v
-    return total
+    return cast(cp.Expression, np.ones(v.shape[0]) @ v)
 
 
 def define_mixture(d: GameData) -> cp.Variable:

@@ -1,0 +1,218 @@
+"""The games of thesis §3.2 solved exactly (feint.solvers.game): the values that follow from the
+thesis's own reasoning on the toy environment, Assumption 4's threshold, the ordered
+observations of Games Four and Five, flights decided by Problem 1, and the command line."""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import json
+import math
+
+import numpy as np
+import pytest
+
+from feint.cli import main
+from feint.errors import FeintError
+from feint.game import mixture_by_route, responses_of, to_markdown
+from feint.graph import build_graph
+from feint.scenario import Scenario, load_scenario
+from feint.solvers.game import (
+    InfeasibleGame,
+    flight_feasible,
+    game_size,
+    likelihood,
+    route_set,
+    solve_game,
+)
+
+
+@pytest.fixture(scope="module")
+def toy() -> Scenario:
+    return load_scenario("toy-game")
+
+
+def with_endurance(sc: Scenario, endurance: float) -> Scenario:
+    return dataclasses.replace(
+        sc, agents=tuple(dataclasses.replace(a, endurance=endurance) for a in sc.agents)
+    )
+
+
+@pytest.mark.parametrize(
+    ("tmax", "q", "value"),
+    [
+        (2, 1.0, 1.0),  # Game One: only a route can be flown, and it is seen
+        (2, 0.5, 0.875),  # nothing seen w.p. 1/4: a coin flip; else the route is named
+        (4, 1.0, 0.5),  # Game Two: everything flown, nothing learned
+        (4, 0.5, 0.5),
+        (4, 0.25, 0.5),
+        (3, 1.0, 1.0),  # Game Three: the extra edge of a half-flown route gives it away
+    ],
+)
+def test_the_values_the_thesis_argues(toy: Scenario, tmax: int, q: float, value: float) -> None:
+    r = solve_game(toy, q=q, tmax=tmax)
+    assert abs(r.value - value) <= 1e-9
+    assert r.chance == 0.5
+
+
+def test_game_four_by_hand(toy: Scenario) -> None:
+    """T_max = 3, q = 1/2: flying the reference and one edge of the other route, each of the
+    four such flights w.p. 1/4, gives 11/16 (the table of docs/modelling.md), and nothing does
+    better; player one's mixture is then symmetric in the routes."""
+    r = solve_game(toy, q=0.5, tmax=3)
+    assert r.value == pytest.approx(11 / 16, abs=1e-9)
+    assert sum(m.probability for m in r.mixture) == pytest.approx(1.0, abs=1e-9)
+    assert mixture_by_route(r) == pytest.approx({"reference": 0.5, "deception-1": 0.5})
+    # what player two sees sums to one; each certainty vector c sums to one (Fig 3-5)
+    assert sum(o.probability for o in r.responses) == pytest.approx(1.0)
+    assert all(sum(o.certainty) == pytest.approx(1.0) for o in r.responses)
+    # he names the most certain route, and his successes add up to the value
+    assert sum(o.success for o in r.responses) == pytest.approx(r.value, abs=1e-9)
+    nothing = responses_of(r, [])
+    assert nothing is not None and nothing.certainty == pytest.approx((0.5, 0.5))
+    both = responses_of(r, ["s-y", "y-t"])
+    assert both is not None and both.ambush == ("reference",) and both.certainty[0] == 1.0
+
+
+def test_a_flight_the_fleet_cannot_fly_is_no_strategy(toy: Scenario) -> None:
+    """Without --tmax, Problem 1 decides the flights with travel included: on toy-game every
+    edge is 1 m, so endurance 4 flies a route and one more edge (s-z-s-y-t) but not all four
+    (5.41 m) — Game Three's strategies; endurance 2 only a route (Game One); 6 all of R."""
+    assert solve_game(toy, q=0.5).value == pytest.approx(11 / 16, abs=1e-9)
+    assert solve_game(with_endurance(toy, 2.0), q=0.5).value == pytest.approx(0.875, abs=1e-9)
+    assert solve_game(with_endurance(toy, 6.0), q=0.5).value == pytest.approx(0.5, abs=1e-9)
+    g = build_graph(toy)
+    rs = route_set(toy)
+    walks = flight_feasible(toy, g, rs, 0b0111)  # s-y, y-t, s-z
+    assert walks is not None and len(walks) == 1
+    walk = walks[0]
+    assert walk[0] == "s" and walk[-1] == "t"
+    flown = {frozenset(p) for p in itertools.pairwise(walk)}
+    assert {frozenset(e) for e in [("s", "y"), ("y", "t"), ("s", "z")]} <= flown
+    length = sum(float(g.distance[g.index[a], g.index[b]]) for a, b in itertools.pairwise(walk))
+    assert length <= toy.agents[0].endurance + 1e-6
+    assert flight_feasible(toy, g, rs, 0b1111) is None
+
+
+def test_the_threshold_of_assumption_4(toy: Scenario) -> None:
+    """c′ at or below 1/|R| changes nothing (max c ≥ 1/2 always); at T_max = 2, q = 1/2 and
+    c′ = 0.6 player one keeps the empty observation at c = (1/2, 1/2), where player two does
+    not ambush, and loses only when a route is seen: 3/4. At q = 1 every observation is
+    certain, so any c′ leaves the value at 1."""
+    assert solve_game(toy, q=0.5, tmax=2, threshold=0.5).value == pytest.approx(0.875, abs=1e-6)
+    r = solve_game(toy, q=0.5, tmax=2, threshold=0.6)
+    assert r.value == pytest.approx(0.75, abs=1e-6)
+    assert r.ambush_probability == pytest.approx(0.75, abs=1e-6)
+    nothing = responses_of(r, [])
+    assert nothing is not None and nothing.ambush == () and nothing.success == 0.0
+    assert solve_game(toy, q=1.0, tmax=2, threshold=1.0).value == pytest.approx(1.0, abs=1e-6)
+    # with every edge flown player two is never sure enough
+    assert solve_game(toy, q=0.5, tmax=4, threshold=0.6).value == pytest.approx(0.0, abs=1e-6)
+    # raising the threshold never helps player two
+    values = [solve_game(toy, q=0.5, tmax=3, threshold=c).value for c in (0.4, 0.6, 0.8, 1.0)]
+    assert all(a >= b - 1e-6 for a, b in itertools.pairwise(values))
+
+
+@pytest.mark.parametrize(("tmax", "q"), [(2, 0.5), (3, 0.5), (3, 1.0), (4, 1.0), (4, 0.5)])
+def test_ordered_observations(toy: Scenario, tmax: int, q: float) -> None:
+    """Games Four and Five: seeing times and directions gains player two nothing when player
+    one may fly any order and orientation (he randomises them), and Game Four's sequential
+    coverage — the reference first, in order — never does better; with all of R flown and
+    q = 1 it gives the reference away (the first pass names it)."""
+    plain = solve_game(toy, q=q, tmax=tmax).value
+    free = solve_game(toy, q=q, tmax=tmax, observe="ordered")
+    seq = solve_game(toy, q=q, tmax=tmax, observe="ordered", order="sequential")
+    assert free.value == pytest.approx(plain, abs=1e-8)
+    assert seq.value >= plain - 1e-9
+    if (tmax, q) == (4, 1.0):
+        assert seq.value == pytest.approx(1.0, abs=1e-9) and plain == pytest.approx(0.5)
+    assert all(m.passes is not None for m in free.mixture)
+    assert "passes" in to_markdown(free)
+
+
+def test_likelihood_columns_are_distributions(toy: Scenario) -> None:
+    """Each pure strategy's observations have probabilities summing to one, for the set and
+    the ordered observations."""
+    from feint.solvers.game import enumerate_strategies
+
+    rs = route_set(toy)
+    for observe in ("set", "ordered"):
+        strategies, _ = enumerate_strategies(toy, rs, tmax=3, observe=observe, order="any")
+        mat, keys = likelihood(strategies, 0.3)
+        assert np.allclose(np.asarray(mat.sum(axis=0)).ravel(), 1.0)
+        assert len(keys) == mat.shape[0] == len(set(keys))
+
+
+def test_a_game_too_large_is_refused_with_its_size() -> None:
+    sc = load_scenario("urban-sample")
+    with pytest.raises(FeintError) as info:
+        solve_game(sc, q=0.5)
+    assert info.value.field == "scenario" and "strategies" in str(info.value)
+    assert "route edges" in str(info.value)
+    strategies, entries = game_size(route_set(sc), 0.5, None, "set", "any")
+    assert f"{strategies:,}" in str(info.value) and entries > strategies
+
+
+@pytest.mark.parametrize(
+    ("kw", "flag"),
+    [
+        ({"q": 0.0}, "--q"),
+        ({"tmax": 0}, "--tmax"),
+        ({"threshold": 1.5}, "--threshold"),
+        ({"observe": "ordered"}, "--observe"),
+        ({"order": "sequential"}, "--order"),
+        ({"observe": "all"}, "--observe"),
+    ],
+)
+def test_bad_options_name_the_flag(toy: Scenario, kw: dict[str, object], flag: str) -> None:
+    with pytest.raises(FeintError) as info:
+        solve_game(toy, **kw)  # type: ignore[arg-type]
+    assert info.value.field == flag
+
+
+def test_no_route_within_tmax_is_infeasible(toy: Scenario) -> None:
+    with pytest.raises(InfeasibleGame):
+        solve_game(toy, tmax=1)
+
+
+def test_the_hexagon_game() -> None:
+    """toy-hexagon, routes of three edges: endurance 8 flies all of R (s-y1-y2-t-z2-z1-s, then
+    s-t: 8 m), so nothing is learned; T_max = 3 flies a route alone, named unless all three
+    edges go unseen (1 - 1/16); every further edge lowers the value, to 1/2 at T_max = 6."""
+    sc = load_scenario("toy-hexagon")
+    assert solve_game(with_endurance(sc, 8.0), q=0.5).value == pytest.approx(0.5, abs=1e-9)
+    assert solve_game(sc, q=0.5, tmax=3).value == pytest.approx(1 - 0.5**3 / 2, abs=1e-9)
+    values = [solve_game(sc, q=0.5, tmax=t).value for t in (3, 4, 5, 6)]
+    assert all(a >= b - 1e-9 for a, b in itertools.pairwise(values)) and values[
+        -1
+    ] == pytest.approx(0.5, abs=1e-9)
+
+
+def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    out, err = capsys.readouterr()
+    return int(info.value.code or 0), out, err
+
+
+def test_cli_game_json_and_markdown(capsys: pytest.CaptureFixture[str]) -> None:
+    """`feint game --json` prints one JSON object whose value is the game's value, and
+    nothing else on stdout; the Markdown report lists the mixture and the certainties."""
+    code, out, err = run(["game", "toy-game", "--q", "0.5", "--tmax", "2", "--json"], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["format"] == "feint-game/1" and abs(d["value"] - 0.875) <= 1e-9
+    assert math.isclose(sum(m["probability"] for m in d["mixture"]), 1.0)
+    assert {"observed", "probability", "certainty", "ambush"} <= set(d["responses"][0])
+    code, out, err = run(["game", "toy-game", "--q", "0.5", "--tmax", "3"], capsys)
+    assert code == 0, err
+    assert "value: 0.6875" in out and "| c reference | c deception-1 |" in out
+
+
+def test_cli_game_errors(capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(["game", "toy-game", "--tmax", "1"], capsys)
+    assert code == 4 and "no route" in err
+    code, _, err = run(["game", "urban-sample"], capsys)
+    assert code == 2 and err.count("\n") == 1 and "strategies" in err
+    code, _, err = run(["game", "toy-game", "--threshold", "2"], capsys)
+    assert code == 2 and "--threshold" in err
