@@ -372,7 +372,7 @@ def sweep_cmd(
 
 
 #: ``feint evaluate``'s own options of the same names as method options.
-EVALUATE_OWN = ("seed", "time_limit", "workers", "write_model")
+EVALUATE_OWN = ("seed", "time_limit", "workers", "write_model", "q")
 
 
 @cli.command("evaluate")

@@ -342,6 +342,8 @@ def evaluate(
         from feint.methods import get_method, make_params
 
         names = get_method(method).params.names()
+        if "q" in names:
+            given.setdefault("q", q)  # the game method plays the game of the q observed
         make_params(method, **_method_options(method, names, 0, given))  # fails before any plan
     in_process = scheduler is None and workers == 1
     setup = _Setup(

@@ -93,6 +93,13 @@ METHODS: dict[str, Method] = {
             "feint.solvers.recursive:solve_enumeration",
             requires=("pyomo.environ", "highspy"),
         ),
+        Method(
+            "game",
+            "a flight drawn from the exact game's equilibrium mixture (thesis §3.2, cvxpy); "
+            "small scenarios only",
+            "feint.solvers.game:solve",
+            requires=("cvxpy", "pyomo.environ", "highspy"),
+        ),
     )
 }
 

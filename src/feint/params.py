@@ -235,6 +235,22 @@ class ExhaustiveParams(Params):
         self._check_common()
 
 
+@dataclass(frozen=True)
+class GameParams(Params):
+    """A plan drawn from player one's equilibrium mixture of the exact game (thesis §3.2)."""
+
+    q: float = option(
+        1.0, "Game method: detection probability q of the game (Assumption 2), in (0, 1]."
+    )
+    seed: int = _seed()
+    time_limit: float | None = _time_limit()
+
+    def __post_init__(self) -> None:
+        if isinstance(self.q, bool) or not isinstance(self.q, (int, float)) or not 0 < self.q <= 1:
+            raise FeintError("--q", f"detection probability must be in (0, 1], got {self.q!r}")
+        self._check_common()
+
+
 #: The params class of every method, by method name.
 PARAMS: dict[str, type[Params]] = {
     "randomized": RandomizedSearchParams,
@@ -242,6 +258,7 @@ PARAMS: dict[str, type[Params]] = {
     "cpsat": CpsatParams,
     "recursive": RecursiveParams,
     "exhaustive": ExhaustiveParams,
+    "game": GameParams,
 }
 
 

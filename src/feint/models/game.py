@@ -75,8 +75,8 @@ def joint_mass(d: GameData, x: cp.Variable | np.ndarray, a: int) -> cp.Expressio
     return out
 
 
-def _total(v: cp.Variable) -> cp.Expression:
-    """Σ of a vector variable (cvxpy's ``sum`` is untyped for mypy)."""
+def _total(v: cp.Expression) -> cp.Expression:
+    """Σ of a vector expression (cvxpy's ``sum`` is untyped for mypy)."""
     return cast(cp.Expression, np.ones(v.shape[0]) @ v)
 
 
@@ -85,21 +85,39 @@ def define_mixture(d: GameData) -> cp.Variable:
     return cp.Variable(d.strategies, nonneg=True, name="x")
 
 
-def define_game_lp(d: GameData) -> GameModel:
+def define_prior_constraints(
+    d: GameData, x: cp.Variable, prior: np.ndarray | None
+) -> list[cp.Constraint]:
+    """Σ_s x_s = 1, and with a ``prior`` π over R, Σ_{s : r_s = a} x_s = π_a: the reference is
+    drawn by the mission with a law player two knows, and player one chooses only the
+    flights."""
+    cons: list[cp.Constraint] = [_total(x) == 1]
+    if prior is not None:
+        for a in range(d.routes):
+            cols = d.columns(a)
+            if len(cols):
+                cons.append(_total(x[cols]) == float(prior[a]))
+    return cons
+
+
+def define_game_lp(d: GameData, prior: np.ndarray | None = None) -> GameModel:
     """The equilibrium LP (player two best-responds to each observation):
 
-        min Σ_O u_O   s.t.   u_O ≥ m_{O,a}(x)  ∀ O, a;   Σ_s x_s = 1;   x ≥ 0.
+        min Σ_O u_O   s.t.   u_O ≥ m_{O,a}(x)  ∀ O, a;   Σ_s x_s = 1;   x ≥ 0
 
-    At the optimum u_O = max_a m_{O,a}: player two names the most likely route on each O, and
-    Σ_O u_O is his probability of naming the reference, the game's value."""
+    (and the ``prior``'s rows, :func:`define_prior_constraints`). At the optimum
+    u_O = max_a m_{O,a}: player two names the most likely route on each O, and Σ_O u_O is his
+    probability of naming the reference, the game's value."""
     x = define_mixture(d)
     u = cp.Variable(d.observations, nonneg=True, name="u")
-    cons = [_total(x) == 1]
+    cons = define_prior_constraints(d, x, prior)
     cons += [u >= joint_mass(d, x, a) for a in range(d.routes) if len(d.columns(a))]
     return GameModel(cp.Problem(cp.Minimize(_total(u)), cons), x, u, None)
 
 
-def define_threshold_milp(d: GameData, threshold: float) -> GameModel:
+def define_threshold_milp(
+    d: GameData, threshold: float, prior: np.ndarray | None = None
+) -> GameModel:
     """Assumption 4: player two ambushes on O only if max_a c_a(O) ≥ c′ (``threshold``).
 
     With b_O = 1 where he ambushes (big-M 1: every mass is ≤ 1):
@@ -117,7 +135,7 @@ def define_threshold_milp(d: GameData, threshold: float) -> GameModel:
     b = cp.Variable(d.observations, boolean=True, name="ambush")
     seen = d.likelihood @ x  # Σ_b m_{O,b}
     eps = THRESHOLD_SLACK
-    cons = [_total(x) == 1]
+    cons = define_prior_constraints(d, x, prior)
     for a in range(d.routes):
         if not len(d.columns(a)):
             continue
@@ -133,6 +151,7 @@ __all__ = [
     "GameModel",
     "define_game_lp",
     "define_mixture",
+    "define_prior_constraints",
     "define_threshold_milp",
     "joint_mass",
 ]

@@ -38,13 +38,19 @@ from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
 from feint.models.game import GameData, GameModel, define_game_lp, define_threshold_milp
 from feint.observers import check_q
+from feint.params import GameParams
+from feint.result import SolveResult, Termination
 from feint.scenario import Scenario
+from feint.solvers.exact.walks import Routes, routes_to_plan
+from feint.solvers.finish import SpacedStats, finish
 from feint.tolerances import EPS_S
 
 Observe = Literal["set", "ordered"]
 Order = Literal["any", "sequential"]
+Prior = Literal["free", "uniform"]
 OBSERVE: tuple[Observe, ...] = ("set", "ordered")
 ORDER: tuple[Order, ...] = ("any", "sequential")
+PRIOR: tuple[Prior, ...] = ("free", "uniform")
 
 #: At most this many (strategy, observation) pairs of positive probability are enumerated: the
 #: likelihood matrix's non-zeros.
@@ -161,17 +167,25 @@ def game_size(
 # Feasibility of a flight under the scenario's fleet (Problem 1)
 
 
+@dataclass(frozen=True)
+class Flown:
+    """How the fleet flies a flight: per agent its walk and the areas it loiters at (ids)."""
+
+    walks: tuple[tuple[str, ...], ...]
+    loiters: tuple[tuple[str, ...], ...]
+
+
 def flight_feasible(
     scenario: Scenario,
     graph: EnvironmentGraph,
     rs: RouteSet,
     mask: int,
     deadline: float = math.inf,
-) -> tuple[tuple[str, ...], ...] | None:
+) -> Flown | None:
     """Whether the fleet can fly every edge of the flight ``mask`` and visit every area of
     interest within its endurance: Model 2.2 for Problem 1 (thesis §2.4) with the flight's edges
-    as the required edges, by the exact MILP's cut loop. Returns the agents' walks (node ids)
-    when it can, None when it is proven that it cannot.
+    as the required edges, by the exact MILP's cut loop. Returns the agents' walks and the areas
+    each loiters at (node ids) when it can, None when it is proven that it cannot.
 
     The endurance is the checker's (:data:`~feint.tolerances.EPS_S` of slack); ΔT spacing is
     not a constraint of the game.
@@ -195,8 +209,6 @@ def flight_feasible(
     form = formulation("directed", d)
     m = form.build("time", "cuts", None)
     # feasibility only: the first incumbent without a detached cycle settles it
-    from feint.result import Termination
-
     termination, _, _, routes = mip_cut_rounds(
         m, form, make_solver(), None, deadline, 1.0, "cuts", CutLoopStats()
     )
@@ -207,7 +219,10 @@ def flight_feasible(
         raise FeintError(
             "--time-limit", f"could not decide within the limit whether the fleet flies {names}"
         )
-    return tuple(tuple(d.ids[i] for i in w) for w in routes.walks)
+    return Flown(
+        tuple(tuple(d.ids[i] for i in w) for w in routes.walks),
+        tuple(tuple(sorted(d.ids[i] for i in lo)) for lo in routes.loiters),
+    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -223,7 +238,7 @@ class Strategy:
     route: int
     mask: int
     passes: tuple[Pass, ...] | None = None
-    walks: tuple[tuple[str, ...], ...] | None = None
+    flown: Flown | None = None
 
 
 def _sequential(rs: RouteSet, r: int, mask: int) -> tuple[Pass, ...]:
@@ -266,7 +281,7 @@ def enumerate_strategies(
     decided once whichever route it serves."""
     n = len(rs.edges)
     full = (1 << n) - 1
-    verdict: dict[int, tuple[tuple[str, ...], ...] | None] = {}
+    verdict: dict[int, Flown | None] = {}
     cannot: list[int] = []
     g = graph
     out: list[Strategy] = []
@@ -277,7 +292,7 @@ def enumerate_strategies(
         for j in range(min(top, len(free)) + 1):
             for extra in itertools.combinations(free, j):
                 mask = base | sum(1 << e for e in extra)
-                walks = None
+                flown = None
                 if tmax is None:
                     if mask not in verdict:
                         if any(c & ~mask == 0 for c in cannot):
@@ -294,13 +309,13 @@ def enumerate_strategies(
                             verdict[mask] = flight_feasible(scenario, g, rs, mask, deadline)
                             if verdict[mask] is None:
                                 cannot.append(mask)
-                    walks = verdict[mask]
-                    if walks is None:
+                    flown = verdict[mask]
+                    if flown is None:
                         continue
                 if observe == "ordered":
                     out.extend(Strategy(r, mask, seq) for seq in _orders(rs, r, mask, order))
                 else:
-                    out.append(Strategy(r, mask, None, walks))
+                    out.append(Strategy(r, mask, None, flown))
     return out, len(verdict)
 
 
@@ -367,6 +382,7 @@ class MixtureEntry:
     probability: float
     passes: tuple[str, ...] | None = None
     walks: tuple[tuple[str, ...], ...] | None = None
+    loiters: tuple[tuple[str, ...], ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -384,6 +400,7 @@ class GameResult:
     threshold: float | None
     observe: Observe
     order: Order
+    prior: Prior
     routes: tuple[str, ...]
     edges: tuple[str, ...]
     value: float
@@ -466,6 +483,7 @@ def solve_game(
     threshold: float | None = None,
     observe: Observe = "set",
     order: Order = "any",
+    prior: Prior = "free",
     time_limit: float | None = None,
     graph: EnvironmentGraph | None = None,
 ) -> GameResult:
@@ -487,6 +505,10 @@ def solve_game(
         (Assumption 5; needs ``tmax``).
     order : {"any", "sequential"}
         With ordered observations, the orders player one may fly (module docstring).
+    prior : {"free", "uniform"}
+        ``free``: player one also picks the reference (the thesis's game); ``uniform``: the
+        mission draws it uniformly from R, player two knows that, and player one picks only
+        the flights (the law ``feint evaluate``'s balanced hypotheses assume).
     time_limit : float or None
         Seconds for deciding the flights by Problem 1 (without ``tmax``).
     graph : EnvironmentGraph or None
@@ -510,6 +532,8 @@ def solve_game(
     """
     t0 = time.perf_counter()
     q = check_game_options(q, tmax, threshold, observe, order)
+    if prior not in PRIOR:
+        raise FeintError("--prior", f"must be one of {', '.join(PRIOR)}, got {prior!r}")
     routes = scenario.routes()
     if len(routes) < 2:
         raise FeintError("scenario", "the game needs a reference and at least one deception route")
@@ -534,7 +558,14 @@ def solve_game(
     mat, keys = likelihood(strategies, q)
     route = np.array([s.route for s in strategies], dtype=np.int64)
     d = GameData(len(rs.names), route, mat)
-    model = define_game_lp(d) if threshold is None else define_threshold_milp(d, threshold)
+    pi = None
+    if prior == "uniform":
+        flyable = np.bincount(route, minlength=d.routes) > 0
+        if not flyable.all():
+            missing = ", ".join(rs.names[a] for a in np.flatnonzero(~flyable))
+            raise InfeasibleGame("scenario", f"no flight covers {missing}: no uniform prior")
+        pi = np.full(d.routes, 1.0 / d.routes)
+    model = define_game_lp(d, pi) if threshold is None else define_threshold_milp(d, threshold, pi)
     solver = _solve_model(model)
     x = np.clip(np.asarray(model.x.value, dtype=np.float64), 0.0, None)
     mass = np.zeros((d.observations, d.routes))
@@ -567,7 +598,8 @@ def solve_game(
             tuple(rs.edge_name(e) for e in _bits(st.mask)),
             float(x[s]),
             None if st.passes is None else tuple(rs.edge_name(e, dr) for e, dr in st.passes),
-            st.walks,
+            None if st.flown is None else st.flown.walks,
+            None if st.flown is None else st.flown.loiters,
         )
         for s, st in sorted(enumerate(strategies), key=lambda p: -x[p[0]])
         if x[s] > REPORT_TOL
@@ -580,6 +612,7 @@ def solve_game(
         threshold=None if threshold is None else float(threshold),
         observe=observe,
         order=order,
+        prior=prior,
         routes=rs.names,
         edges=tuple(rs.edge_name(e) for e in range(len(rs.edges))),
         value=value,
@@ -595,12 +628,86 @@ def solve_game(
     )
 
 
+# ---------------------------------------------------------------------------------------------
+# The planning method: a plan drawn from the equilibrium
+
+
+@dataclass
+class GameStats(SpacedStats):
+    """The ``game`` method's record: the game's value, its size, and the drawn flight's
+    probability given the scenario's reference."""
+
+    value: float | None = None
+    q: float | None = None
+    strategies: int | None = None
+    flights: int | None = None
+    drawn_edges: list[str] | None = None
+    drawn_probability: float | None = None
+
+
+def solve(scenario: Scenario, params: GameParams, graph: EnvironmentGraph) -> SolveResult:
+    """The ``game`` method of :data:`feint.methods.METHODS`: player one's equilibrium mixed
+    strategy, played. The game is solved with the reference drawn uniformly from R
+    (``prior="uniform"``, the law ``feint evaluate`` assumes; on a game symmetric in the routes
+    it is the thesis's game), then one flight is drawn with its probability given the scenario's
+    reference, x(r, p) / Σ_p' x(r, p'), from the seed, and flown as Problem 1 flew it; the plan
+    is spaced and checked as every method's is.
+
+    Refused (``scenario``, exit 2) where the game cannot be enumerated, as ``exhaustive`` is."""
+    t0 = time.perf_counter()
+    game = solve_game(
+        scenario, q=params.q, prior="uniform", time_limit=params.time_limit, graph=graph
+    )
+    stats = GameStats(
+        objective_kind="time",
+        value=game.value,
+        q=game.q,
+        strategies=game.strategies,
+        flights=game.flights_decided,
+    )
+    mine = [m for m in game.mixture if m.route == game.routes[0] and m.walks is not None]
+    weights = np.array([m.probability for m in mine])
+    rng = np.random.default_rng(params.seed)
+    pick = mine[int(rng.choice(len(mine), p=weights / weights.sum()))]
+    stats.drawn_edges = list(pick.edges)
+    stats.drawn_probability = float(pick.probability / weights.sum())
+    assert pick.walks is not None and pick.loiters is not None
+    idx = graph.index
+    routes = Routes.connected(
+        [[idx[v] for v in w] for w in pick.walks], [[idx[v] for v in lo] for lo in pick.loiters]
+    )
+    plan = routes_to_plan(scenario, graph, routes, "game", objective="time")
+    left = (
+        None
+        if params.time_limit is None
+        else max(0.05, params.time_limit - (time.perf_counter() - t0))
+    )
+    return finish(
+        scenario,
+        graph,
+        plan,
+        method="game",
+        termination=Termination.COMPLETED,
+        stats=stats,
+        objective="time",
+        model_objective=None,
+        bound=None,
+        gap_limit=0.0,
+        proven=False,
+        time_limit=left,
+        started=t0,
+    )
+
+
 __all__ = [
     "MAX_ENTRIES",
     "MAX_FLIGHT_CHECKS",
     "OBSERVE",
     "ORDER",
+    "PRIOR",
+    "Flown",
     "GameResult",
+    "GameStats",
     "InfeasibleGame",
     "MixtureEntry",
     "Response",
@@ -612,5 +719,6 @@ __all__ = [
     "game_size",
     "likelihood",
     "route_set",
+    "solve",
     "solve_game",
 ]
