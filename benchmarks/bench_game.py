@@ -11,6 +11,9 @@ Rows, each written to the output as it finishes (``--resume`` skips those alread
   flight drawn from the equilibrium), beside the game on the scenario's own flights (travel
   included, Problem 1) and the game with travel disregarded (``--tmax``, toy-game only, where
   endurance counts edges) — target: the learned adversary within 0.05 of the game's value.
+  Success is reported on the test plans (the scenario's reference) and ``balanced`` (over every
+  hypothesis, cross-validated on the training plans: :func:`feint.evaluate.balanced_success`),
+  which is what the game's value measures.
 
 Usage: ``python benchmarks/bench_game.py [--plans K] [--train T] [--time-limit S] [--resume]
 [--out FILE]``; ``--table`` prints the output's rows as Markdown.
@@ -27,6 +30,7 @@ from typing import Any
 
 from feint.evaluate import evaluate
 from feint.game import solve_game
+from feint.observers import STATIC
 from feint.scenario import Scenario, load_scenario
 
 OUT = Path(__file__).parent / "results" / "game.json"
@@ -94,8 +98,11 @@ def yardstick_row(
         "learned": learned["success"],
         "learned_low": learned["low"],
         "learned_high": learned["high"],
-        "best_static": max(rows[a]["success"] for a in rows if a != "learned"),
-        "difference": learned["success"] - game.value,
+        "learned_balanced": learned["balanced"],
+        "bayes": rows["bayes"]["success"],
+        "bayes_balanced": rows["bayes"]["balanced"],
+        "best_static": max(rows[a]["balanced"] for a in STATIC),
+        "difference": learned["balanced"] - game.value,
         "found": rep["found"],
         "valid_share": rep["valid_share"],
         "wall_s": time.perf_counter() - t0,
@@ -112,8 +119,9 @@ def table(rows: list[dict[str, Any]]) -> str:
     out += [
         "",
         "| scenario | endurance | q | method | game (flights) | game (travel ignored) "
-        "| learned [95 %] | learned − game | best static | valid |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| learned: test [95 %] | learned: balanced | bayes: balanced | best static: balanced "
+        "| learned balanced − game | valid |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         if r["part"] != "yardstick":
@@ -123,15 +131,16 @@ def table(rows: list[dict[str, Any]]) -> str:
             f"| {r['scenario']} | {r['endurance']:g} | {r['q']:g} | {r['method']} "
             f"| {r['game_value']:.4g} | {ign} "
             f"| {r['learned']:.3f} [{r['learned_low']:.3f}, {r['learned_high']:.3f}] "
-            f"| {r['difference']:+.3f} | {r['best_static']:.3f} | {r['valid_share']:g} |"
+            f"| {r['learned_balanced']:.3f} | {r['bayes_balanced']:.3f} | {r['best_static']:.3f} "
+            f"| {r['difference']:+.3f} | {r['valid_share']:g} |"
         )
     return "\n".join(out) + "\n"
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--plans", type=int, default=400)
-    ap.add_argument("--train", type=int, default=60)
+    ap.add_argument("--plans", type=int, default=200)
+    ap.add_argument("--train", type=int, default=100)
     ap.add_argument("--time-limit", type=float, default=0.2)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--resume", action="store_true")

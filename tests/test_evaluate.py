@@ -176,6 +176,7 @@ def test_cli_tiny_evaluation_end_to_end(tmp_path: Path, capsys: pytest.CaptureFi
         "order",
         "timing",
         "learned",
+        "bayes",
     ]
     out_file = tmp_path / "report.md"
     code, _, err = run([*argv, "--workers", "1", "-o", str(out_file)], capsys)
@@ -226,3 +227,36 @@ def test_a_hypothesis_the_method_refuses_leaves_no_training_plan() -> None:
     assert report["found"] == 1 and report["valid_share"] == 1.0
     assert report["training_found_by_hypothesis"] == [1, 0, 0, 0, 0, 0, 0]
     assert report["strategy"].startswith("unknown")
+
+
+def route_only_planner(scenario: Scenario, seed: int) -> Plan:
+    """Flies the reference alone: what the observers see of it names it, unless nothing is
+    seen."""
+    return _fly(scenario, [tuple(scenario.reference_route)])
+
+
+def test_bayes_and_balanced_on_the_game_of_one_route() -> None:
+    """toy-game with the reference flown alone, q = 1/2 (Game One): the game's value is 7/8 —
+    a route seen is named, nothing seen (probability 1/4) is a coin flip. The static adversaries
+    and the bayes adversary (player two of the game, on seen edge sets) are at 7/8 averaged
+    over the hypotheses (``balanced``), each within sampling error. (On the test plans alone a
+    trained adversary names one fixed route on "nothing seen", all or nothing there: why
+    ``balanced`` exists.)"""
+    sc = load_scenario("toy-game")
+    report = evaluate(sc, plans=40, train=80, planner=route_only_planner, q=0.5, seed=1)
+    rows = {r["adversary"]: r for r in report["adversaries"]}
+    assert report["game"]["value"] == pytest.approx(11 / 16)  # toy-game's own fleet: Game Three
+    for name in ("coverage", "bayes"):
+        assert rows[name]["balanced"] == pytest.approx(0.875, abs=0.08), name
+    assert "| balanced |" in to_markdown(report)
+
+
+def test_bayes_reads_a_leak_off_the_seen_edges() -> None:
+    """The leaky planner flies every route of flight-field, so the edges seen tell nothing at
+    q = 1 and the bayes adversary (edge sets only) stays at chance where the learned one, who
+    sees order and time, names the reference."""
+    sc = load_scenario("flight-field")
+    report = evaluate(sc, plans=10, train=6, planner=leaky_planner, seed=3)
+    rows = {r["adversary"]: r for r in report["adversaries"]}
+    assert rows["bayes"]["success"] == pytest.approx(1 / 3, abs=1e-9)
+    assert rows["learned"]["balanced"] >= 0.8

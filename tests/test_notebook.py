@@ -47,3 +47,6 @@ def test_notebook_runs(tmp_path: Path) -> None:
     assert verdict == "gives the reference away" and float(thesis) > 0.5
     assert float(disclosure) == pytest.approx(float(chance), abs=1e-3)
     assert "| charles-river | randomized |" in text  # the stored who-is-fooled table
+    # the game of §3.2: Game One 7/8 at q = 1/2, Game Four 11/16, Game Two 1/2
+    assert "q = 0.5: 0.875, 0.6875, 0.5" in text and "q = 1: 1, 1, 0.5" in text
+    assert (tmp_path / "game-values.png").exists()

@@ -48,6 +48,7 @@ from feint.errors import FeintError
 from feint.observers import (
     ADVERSARIES,
     STATIC_ADVERSARIES,
+    BayesAdversary,
     LearnedAdversary,
     Passes,
     ambush_success,
@@ -66,6 +67,8 @@ log = logging.getLogger(__name__)
 #: plans, enough for the logistic regression's ten coefficients.
 DEFAULT_TRAIN = 30
 DEFAULT_PLANS = 100
+#: Folds of the cross-validation behind ``balanced``.
+FOLDS = 5
 #: Seconds for deciding the game's flights beside a report.
 GAME_TIME_S = 60.0
 #: z of the two-sided 95 % interval.
@@ -81,6 +84,7 @@ COLUMNS = [
     "success",
     "low",
     "high",
+    "balanced",
     "chance",
     "ratio",
     "high_ratio",
@@ -284,7 +288,8 @@ def evaluate(
     plans : int
         K, the test plans (true reference), each with its own seed.
     train : int
-        T, the training plans per hypothesis for the learned adversary (0: it stays uniform).
+        T, the training plans per hypothesis for the learned and bayes adversaries (0: they stay
+        uniform).
     time_limit : float or None
         Passed to the method as ``time_limit`` when given.
     q : float
@@ -386,6 +391,38 @@ def evaluate(
     return report
 
 
+def balanced_success(
+    training: Sequence[tuple[Passes, int]], routes: int, q: float, seed: int
+) -> dict[str, float]:
+    """Each adversary's success averaged over the hypotheses, on the training plans: every
+    plan of hypothesis h scored against h, by an adversary fitted without it (``FOLDS``-fold
+    cross-validation; the static ones need no fit). The test plans all have the scenario's
+    reference, so a trained adversary's choice on an observation that tells nothing (say,
+    nothing seen) scores all or nothing there; averaged over the hypotheses it scores its
+    worth, as the game's player two does (:func:`game_beside`). NaN without two training
+    plans."""
+    out = dict.fromkeys(ADVERSARIES, float("nan"))
+    if len(training) < 2:
+        return out
+    per: dict[str, list[list[float]]] = {a: [[] for _ in range(routes)] for a in ADVERSARIES}
+    for seen, h in training:
+        for name, fn in STATIC_ADVERSARIES.items():
+            per[name][h].append(ambush_success(fn(seen, q), h))
+    folds = min(FOLDS, len(training))
+    for f in range(folds):
+        fit = [t for k, t in enumerate(training) if k % folds != f]
+        held = [t for k, t in enumerate(training) if k % folds == f]
+        learned = LearnedAdversary.fit(fit, seed=seed)
+        bayes = BayesAdversary.fit(fit, routes)
+        for seen, h in held:
+            per["learned"][h].append(ambush_success(learned.posterior(seen, q), h))
+            per["bayes"][h].append(ambush_success(bayes.posterior(seen, q), h))
+    for a in ADVERSARIES:
+        means = [float(np.mean(v)) for v in per[a] if v]
+        out[a] = float(np.mean(means)) if means else float("nan")
+    return out
+
+
 def game_beside(scenario: Scenario, q: float, want: bool | None = None) -> dict[str, Any]:
     """The yardstick of the report: the exact game of thesis §3.2 (:func:`feint.game.
     solve_game`) on the scenario's own flights (its fleet and endurance) for the same q. Its
@@ -439,6 +476,8 @@ def _report(
     t0 = time.perf_counter()
     training = [(seen_of(r)[1], int(r["hypothesis"])) for r in trains if r["found"]]
     learned = LearnedAdversary.fit(training, seed=seed)
+    bayes = BayesAdversary.fit(training, n_routes)
+    balanced = balanced_success(training, n_routes, q, seed)
     fit_s = time.perf_counter() - t0
     found = [r for r in tests if r["found"]]
     scores: dict[str, list[float]] = {a: [] for a in ADVERSARIES}
@@ -451,6 +490,7 @@ def _report(
         )
         post = {name: fn(seen, q) for name, fn in STATIC_ADVERSARIES.items()}
         post["learned"] = learned.posterior(seen, q)
+        post["bayes"] = bayes.posterior(seen, q)
         for a in ADVERSARIES:
             scores[a].append(ambush_success(post[a]))
             ent[a].append(entropy_bits(post[a]))
@@ -466,6 +506,7 @@ def _report(
                 "success": success,
                 "low": low if n else float("nan"),
                 "high": high if n else float("nan"),
+                "balanced": balanced[a],
                 "chance": chance,
                 "ratio": success / chance,
                 "high_ratio": high / chance if n else float("nan"),
@@ -600,6 +641,7 @@ __all__ = [
     "DEFAULT_PLANS",
     "DEFAULT_TRAIN",
     "Job",
+    "balanced_success",
     "evaluate",
     "game_beside",
     "plan_seed",

@@ -22,7 +22,11 @@ Every adversary returns a posterior over R, an array in ``scenario.routes()`` or
 * ``timing`` — the mean time of a route's seen observations: the route reconnoitred earliest
   (the convoy follows its reconnaissance), among the routes seen at all;
 * ``learned`` — :class:`LearnedAdversary`, Problem 3's player two who knows the method and
-  learns from its plans what tells the reference apart.
+  learns from its plans what tells the reference apart;
+* ``bayes`` — :class:`BayesAdversary`, the player two of the game of §3.2 (:mod:`feint.game`):
+  he sees which route edges were seen, and names the route most likely under the method's
+  mixture as its training plans show it — the best response to the method on the game's
+  observations, as the training plans estimate it.
 
 The *ambush success* of a posterior is P(top guess is the reference) with ties broken
 uniformly, ``[ref ∈ argmax] / |argmax|`` (:func:`ambush_success`): a plan symmetric in two
@@ -49,7 +53,7 @@ from feint.scenario import Scenario
 #: The adversaries that need no training, in report order.
 STATIC = ("coverage", "density", "order", "timing")
 #: Every adversary, in report order.
-ADVERSARIES = (*STATIC, "learned")
+ADVERSARIES = (*STATIC, "learned", "bayes")
 #: Feature names of :func:`route_features` (per route, per plan).
 FEATURES = (
     "coverage",
@@ -467,10 +471,60 @@ class LearnedAdversary:
         return np.asarray(w / w.sum())
 
 
+def seen_key(seen: Passes) -> tuple[tuple[int, int], ...]:
+    """The game's observation of a plan's seen passes: the set of (route, edge) seen."""
+    return tuple(sorted({(int(r), int(e)) for r, e in zip(seen.route, seen.edge, strict=True)}))
+
+
+@dataclass
+class BayesAdversary:
+    """Player two of the game of thesis §3.2 against the method's empirical mixture.
+
+    The game's observation O is the set of route edges seen (:func:`seen_key`); the training
+    plans of hypothesis h estimate P(O | h) as (n_h(O) + α) / (n_h + α K), K the distinct
+    observations in training plus one for the unseen, α = :attr:`ALPHA` (add-one-half
+    smoothing). With balanced hypotheses the posterior over R is ∝ that likelihood. Against the
+    game's equilibrium planner, with enough training plans, its success tends to the game's
+    value (:func:`feint.game.solve_game`); it ignores times and order, which the learned
+    adversary weighs. On a scenario where nearly every plan's observation is new (many route
+    edges) it stays near uniform.
+    """
+
+    ALPHA = 0.5
+
+    counts: dict[tuple[tuple[int, int], ...], np.ndarray]
+    totals: np.ndarray
+
+    @classmethod
+    def fit(cls, training: Sequence[tuple[Passes, int]], routes: int) -> BayesAdversary:
+        """Count each hypothesis' observations; ``routes`` is |R|."""
+        counts: dict[tuple[tuple[int, int], ...], np.ndarray] = {}
+        totals = np.zeros(routes)
+        for seen, h in training:
+            counts.setdefault(seen_key(seen), np.zeros(routes))[h] += 1
+            totals[h] += 1
+        return cls(counts, totals)
+
+    def posterior(self, seen: Passes, q: float = 1.0) -> np.ndarray:
+        """The posterior over R on one plan's seen passes."""
+        n = len(self.totals)
+        if n == 0:
+            return np.zeros(0)
+        if not self.totals.any():
+            return np.full(n, 1.0 / n)
+        k = len(self.counts) + 1
+        hits = self.counts.get(seen_key(seen), np.zeros(n))
+        like = (hits + self.ALPHA) / (self.totals + self.ALPHA * k)
+        like[self.totals == 0] = 0.0  # a hypothesis the method never planned is not evidence
+        total = like.sum()
+        return np.asarray(like / total) if total > 0 else np.full(n, 1.0 / n)
+
+
 __all__ = [
     "ADVERSARIES",
     "FEATURES",
     "STATIC",
+    "BayesAdversary",
     "LearnedAdversary",
     "Passes",
     "ambush_success",
@@ -486,6 +540,7 @@ __all__ = [
     "route_rho",
     "see",
     "seen_edges",
+    "seen_key",
     "static_posteriors",
     "swap_reference",
     "timing_posterior",

@@ -83,9 +83,9 @@ def test_a_flight_the_fleet_cannot_fly_is_no_strategy(toy: Scenario) -> None:
     assert solve_game(with_endurance(toy, 6.0), q=0.5).value == pytest.approx(0.5, abs=1e-9)
     g = build_graph(toy)
     rs = route_set(toy)
-    walks = flight_feasible(toy, g, rs, 0b0111)  # s-y, y-t, s-z
-    assert walks is not None and len(walks) == 1
-    walk = walks[0]
+    flown = flight_feasible(toy, g, rs, 0b0111)  # s-y, y-t, s-z
+    assert flown is not None and len(flown.walks) == 1 and flown.loiters == ((),)
+    walk = flown.walks[0]
     assert walk[0] == "s" and walk[-1] == "t"
     flown = {frozenset(p) for p in itertools.pairwise(walk)}
     assert {frozenset(e) for e in [("s", "y"), ("y", "t"), ("s", "z")]} <= flown
@@ -216,3 +216,38 @@ def test_cli_game_errors(capsys: pytest.CaptureFixture[str]) -> None:
     assert code == 2 and err.count("\n") == 1 and "strategies" in err
     code, _, err = run(["game", "toy-game", "--threshold", "2"], capsys)
     assert code == 2 and "--threshold" in err
+
+
+def test_the_game_method_plays_the_equilibrium(toy: Scenario) -> None:
+    """`--method game` draws a flight with its equilibrium probability given the reference: on
+    toy-game at q = 1/2 (Game Three's strategies) the reference and one edge of Z, s-z or z-t,
+    each half the time; every plan passes the checker; the seed decides the draw."""
+    from feint.check import check_plan
+    from feint.methods import plan
+
+    drawn = []
+    for seed in range(40):
+        res = plan(toy, "game", q=0.5, seed=seed)
+        assert res.plan is not None and check_plan(toy, res.plan).valid
+        assert res.stats.value == pytest.approx(11 / 16, abs=1e-9)
+        drawn.append(tuple(res.stats.drawn_edges))
+    assert set(drawn) == {("s-y", "y-t", "s-z"), ("s-y", "y-t", "z-t")}
+    assert 10 <= drawn.count(("s-y", "y-t", "s-z")) <= 30
+    again = plan(toy, "game", q=0.5, seed=7)
+    assert again.stats.drawn_edges == list(drawn[7])
+    with pytest.raises(FeintError, match="^--q"):
+        plan(toy, "game", q=1.5)
+    with pytest.raises(FeintError, match="strategies"):
+        plan(load_scenario("urban-sample"), "game")
+
+
+def test_the_uniform_prior() -> None:
+    """With the reference drawn uniformly, each route's mixture weight is 1/|R|; on a game
+    symmetric in the routes the value is the free game's."""
+    sc = load_scenario("toy-hexagon")
+    free = solve_game(sc, q=0.5, tmax=4)
+    fixed = solve_game(sc, q=0.5, tmax=4, prior="uniform")
+    assert fixed.value == pytest.approx(free.value, abs=1e-9)
+    assert mixture_by_route(fixed) == pytest.approx({"reference": 0.5, "deception-1": 0.5})
+    with pytest.raises(FeintError, match="^--prior"):
+        solve_game(sc, prior="skewed")  # type: ignore[arg-type]
