@@ -8,8 +8,9 @@ Rows, each written to the output as it finishes (``--resume`` skips those alread
 * ``yardstick``: ``toy-game`` with endurance T_max ∈ {2, 3, 4} and ``toy-hexagon`` with
   endurance ∈ {5, 8}, q ∈ {0.5, 1}: ``evaluate`` with K test plans and T training plans per
   hypothesis of the ``randomized`` method (its default score) and of the ``game`` method (a
-  flight drawn from the equilibrium), beside the game on the scenario's own flights (travel
-  included, Problem 1) and the game with travel disregarded (``--tmax``, toy-game only, where
+  strategy drawn from the equilibrium), beside the game of passes on the scenario's own walks
+  (``observe="passes"``: what evaluate's observers see), the game of seen edge sets on its
+  flights (Problem 1) and the game with travel disregarded (``--tmax``, toy-game only, where
   endurance counts edges) — target: the learned adversary within 0.05 of the game's value.
   Success is reported on the test plans (the scenario's reference) and ``balanced`` (over every
   hypothesis, cross-validated on the training plans: :func:`feint.evaluate.balanced_success`),
@@ -70,7 +71,8 @@ def yardstick_row(
     name: str, endurance: float, q: float, method: str, args: argparse.Namespace
 ) -> dict:
     sc = with_endurance(load_scenario(name), endurance)
-    game = solve_game(sc, q=q)
+    game = solve_game(sc, q=q, observe="passes")
+    edge_sets = solve_game(sc, q=q).value
     ignored = solve_game(sc, q=q, tmax=int(endurance)).value if name == "toy-game" else None
     t0 = time.perf_counter()
     rep = evaluate(
@@ -94,6 +96,7 @@ def yardstick_row(
         "endurance": endurance,
         "q": q,
         "game_value": game.value,
+        "game_edge_sets": edge_sets,
         "game_travel_ignored": ignored,
         "learned": learned["success"],
         "learned_low": learned["low"],
@@ -118,10 +121,11 @@ def table(rows: list[dict[str, Any]]) -> str:
     ]
     out += [
         "",
-        "| scenario | endurance | q | method | game (flights) | game (travel ignored) "
+        "| scenario | endurance | q | method | game: passes | game: edge sets "
+        "| game: travel ignored "
         "| learned: test [95 %] | learned: balanced | bayes: balanced | best static: balanced "
         "| learned balanced − game | valid |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         if r["part"] != "yardstick":
@@ -129,7 +133,7 @@ def table(rows: list[dict[str, Any]]) -> str:
         ign = "–" if r["game_travel_ignored"] is None else f"{r['game_travel_ignored']:.4g}"
         out.append(
             f"| {r['scenario']} | {r['endurance']:g} | {r['q']:g} | {r['method']} "
-            f"| {r['game_value']:.4g} | {ign} "
+            f"| {r['game_value']:.4g} | {r['game_edge_sets']:.4g} | {ign} "
             f"| {r['learned']:.3f} [{r['learned_low']:.3f}, {r['learned_high']:.3f}] "
             f"| {r['learned_balanced']:.3f} | {r['bayes_balanced']:.3f} | {r['best_static']:.3f} "
             f"| {r['difference']:+.3f} | {r['valid_share']:g} |"

@@ -425,9 +425,11 @@ def balanced_success(
 
 def game_beside(scenario: Scenario, q: float, want: bool | None = None) -> dict[str, Any]:
     """The yardstick of the report: the exact game of thesis §3.2 (:func:`feint.game.
-    solve_game`) on the scenario's own flights (its fleet and endurance) for the same q. Its
-    value is the least any planner discloses to a player two who knows the planner's mixture and
-    sees each flown edge with probability q; the adversaries' success sits beside it.
+    solve_game`) on the scenario's own flights for the same q — with one agent the game of
+    passes (``observe="passes"``), whose observer sees what this report's observers see (each
+    pass with probability q, with its time and direction), else the game of seen edge sets. Its
+    value is the least any planner discloses to a player two who knows the planner's mixture;
+    the adversaries' ``balanced`` success sits beside it.
 
     ``want`` None skips a game too large to enumerate (``{"skipped": reason}``); True raises."""
     from feint.game import game_summary, solve_game
@@ -435,6 +437,11 @@ def game_beside(scenario: Scenario, q: float, want: bool | None = None) -> dict[
     if want is False:
         return {"skipped": "not asked for (--no-game)"}
     try:
+        if len(scenario.agents) == 1:
+            try:
+                return game_summary(solve_game(scenario, q=q, observe="passes"))
+            except FeintError:
+                pass  # too many walks: the game of edge sets may still be enumerable
         return game_summary(solve_game(scenario, q=q, time_limit=GAME_TIME_S))
     except FeintError as exc:
         if want:
@@ -599,10 +606,12 @@ def _game_line(game: dict[str, Any] | None) -> str:
         return "- game value: not computed"
     if "skipped" in game:
         return f"- game value: not computed ({game['skipped']})"
+    seen = "passes with times" if game.get("observe") == "passes" else "seen edge sets"
     return (
-        f"- game value (thesis §3.2, exact): {_cell(game['value'])} at q = {_cell(game['q'])} — "
-        "the least any planner discloses to a player two who knows its mixture "
-        f"({game['strategies']} pure strategies of player one; `feint game`)"
+        f"- game value (thesis §3.2, exact): {_cell(game['value'])} at q = {_cell(game['q'])} on "
+        f"{seen} — the least any planner discloses to a player two who knows its mixture; "
+        f"compare the `balanced` column ({game['strategies']} pure strategies of player one; "
+        "`feint game`)"
     )
 
 

@@ -36,11 +36,14 @@ def _header(r: GameResult) -> str:
     flights = (
         f"T_max = {r.tmax} edges, travel between them disregarded"
         if r.tmax is not None
+        else "walks the agent can fly within its endurance"
+        if r.observe == "passes"
         else "flights the fleet can fly within its endurance (Problem 1)"
     )
     seen = {
         "set": "the set of seen edges",
         "ordered": f"the seen passes with their times and directions, {r.order} order",
+        "passes": "each pass of the agent's walk with probability q, with its time and direction",
     }[r.observe]
     out = f"q = {r.q:g}, {flights}; player two sees {seen}"
     if r.threshold is not None:
@@ -51,7 +54,7 @@ def _header(r: GameResult) -> str:
 def to_markdown(r: GameResult, top: int = 20) -> str:
     """The result as Markdown: the value, player one's mixture and player two's ``top`` most
     probable observations with his certainty c and response."""
-    ordered = r.observe == "ordered"
+    ordered = r.observe != "set"
     lines = [
         f"# {r.scenario}: the game of thesis §3.2",
         "",
@@ -103,6 +106,7 @@ def game_summary(r: GameResult) -> dict[str, Any]:
     return {
         "value": r.value,
         "q": r.q,
+        "observe": r.observe,
         "tmax": r.tmax,
         "strategies": r.strategies,
         "observations": r.observations,

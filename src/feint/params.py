@@ -242,6 +242,12 @@ class GameParams(Params):
     q: float = option(
         1.0, "Game method: detection probability q of the game (Assumption 2), in (0, 1]."
     )
+    observe: str = option(
+        "auto",
+        "Game method: the game's observations — passes with times (one agent), seen edge sets, "
+        "or auto (passes where they can be enumerated).",
+        choices=("auto", "passes", "set"),
+    )
     seed: int = _seed()
     time_limit: float | None = _time_limit()
 

@@ -219,26 +219,60 @@ def test_cli_game_errors(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_the_game_method_plays_the_equilibrium(toy: Scenario) -> None:
-    """`--method game` draws a flight with its equilibrium probability given the reference: on
-    toy-game at q = 1/2 (Game Three's strategies) the reference and one edge of Z, s-z or z-t,
-    each half the time; every plan passes the checker; the seed decides the draw."""
+    """`--method game --observe set` draws a flight with its equilibrium probability given the
+    reference: on toy-game at q = 1/2 (Game Three's strategies) the reference and one edge of
+    Z, s-z or z-t, each half the time; every plan passes the checker; the seed decides the
+    draw."""
     from feint.check import check_plan
     from feint.methods import plan
 
     drawn = []
     for seed in range(40):
-        res = plan(toy, "game", q=0.5, seed=seed)
+        res = plan(toy, "game", q=0.5, seed=seed, observe="set")
         assert res.plan is not None and check_plan(toy, res.plan).valid
         assert res.stats.value == pytest.approx(11 / 16, abs=1e-9)
         drawn.append(tuple(res.stats.drawn_edges))
     assert set(drawn) == {("s-y", "y-t", "s-z"), ("s-y", "y-t", "z-t")}
     assert 10 <= drawn.count(("s-y", "y-t", "s-z")) <= 30
-    again = plan(toy, "game", q=0.5, seed=7)
+    again = plan(toy, "game", q=0.5, seed=7, observe="set")
     assert again.stats.drawn_edges == list(drawn[7])
     with pytest.raises(FeintError, match="^--q"):
         plan(toy, "game", q=1.5)
     with pytest.raises(FeintError, match="strategies"):
         plan(load_scenario("urban-sample"), "game")
+
+
+def test_the_game_of_passes(toy: Scenario) -> None:
+    """observe="passes": the game feint evaluate plays — walks of the one agent, each pass seen
+    with probability q, with its time and direction. Where only a route fits (endurance 2) it
+    is Game One (7/8 at q = 1/2); with everything flyable it is Game Two (1/2). On toy-game's
+    endurance 4 seeing passes and times is worth more to player two than seeing edge sets
+    (11/16): the walks that fly a Z edge fly it twice, out and back, and times tell which route
+    came last. The game method plays it by default with one agent, flying the drawn walk."""
+    from feint.check import check_plan
+    from feint.methods import plan
+
+    assert solve_game(with_endurance(toy, 2.0), q=0.5, observe="passes").value == pytest.approx(
+        0.875, abs=1e-9
+    )
+    assert solve_game(with_endurance(toy, 5.5), q=0.5, observe="passes").value == pytest.approx(
+        0.5, abs=1e-9
+    )
+    r = solve_game(toy, q=0.5, observe="passes")
+    assert 11 / 16 + 0.1 < r.value < 0.875
+    assert all(m.walks is not None and m.passes for m in r.mixture)
+    assert sum(o.success for o in r.responses) == pytest.approx(r.value, abs=1e-9)
+    res = plan(toy, "game", q=0.5, seed=3)
+    assert res.stats.observe == "passes" and res.stats.value == pytest.approx(r.value)
+    assert res.plan is not None and check_plan(toy, res.plan).valid
+    uniform = solve_game(toy, q=0.5, observe="passes", prior="uniform")
+    assert uniform.value == pytest.approx(r.value, abs=1e-9)  # toy-game is symmetric
+    walks = {m.walks[0] for m in uniform.mixture if m.route == "reference" and m.walks}
+    assert tuple(w.node for w in res.plan.agents[0].waypoints) in walks
+    with pytest.raises(FeintError, match="^--observe"):
+        solve_game(load_scenario("charles-river"), observe="passes")
+    with pytest.raises(FeintError, match="^--observe"):
+        solve_game(toy, observe="passes", tmax=3)
 
 
 def test_the_uniform_prior() -> None:

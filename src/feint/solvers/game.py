@@ -19,6 +19,13 @@ is disregarded) and in which direction each seen edge was flown; ``order="sequen
 player one to Game Four's coverage — the reference first, from source to objective, then the
 other edges in their routes' order and orientation — and ``order="any"`` lets him fly them in
 any order and orientation (Game Five's non-sequential coverage).
+
+With ``observe="passes"`` (one agent, the scenario's own fleet) the game is the one
+``feint evaluate`` plays: a pure strategy is a reference and a *walk* from source to target over
+the model's arcs within the endurance, covering the reference and every area of interest, and
+the observer sees each pass over a route edge independently with probability q, with its time
+and direction (docs/formats.md §3 and §5) — an edge flown twice has two chances
+(:func:`enumerate_walks`).
 """
 
 from __future__ import annotations
@@ -45,10 +52,10 @@ from feint.solvers.exact.walks import Routes, routes_to_plan
 from feint.solvers.finish import SpacedStats, finish
 from feint.tolerances import EPS_S
 
-Observe = Literal["set", "ordered"]
+Observe = Literal["set", "ordered", "passes"]
 Order = Literal["any", "sequential"]
 Prior = Literal["free", "uniform"]
-OBSERVE: tuple[Observe, ...] = ("set", "ordered")
+OBSERVE: tuple[Observe, ...] = ("set", "ordered", "passes")
 ORDER: tuple[Order, ...] = ("any", "sequential")
 PRIOR: tuple[Prior, ...] = ("free", "uniform")
 
@@ -57,6 +64,8 @@ PRIOR: tuple[Prior, ...] = ("free", "uniform")
 MAX_ENTRIES = 2_000_000
 #: At most this many distinct flights are decided by the exact Problem 1 model.
 MAX_FLIGHT_CHECKS = 4096
+#: At most this many walks are enumerated for ``observe="passes"``.
+MAX_WALKS = 200_000
 #: Mixture weights and observation probabilities below this are reported as zero.
 REPORT_TOL = 1e-9
 
@@ -239,6 +248,7 @@ class Strategy:
     mask: int
     passes: tuple[Pass, ...] | None = None
     flown: Flown | None = None
+    walk: Walk | None = None
 
 
 def _sequential(rs: RouteSet, r: int, mask: int) -> tuple[Pass, ...]:
@@ -279,6 +289,16 @@ def enumerate_strategies(
     Flights grow from each route by adding edges; a flight holding one that the fleet cannot fly
     is skipped without a solve (flying more never takes less), and each distinct flight is
     decided once whichever route it serves."""
+    if observe == "passes":
+        g0 = graph if graph is not None else build_graph(scenario)
+        walks = enumerate_walks(scenario, g0, rs)
+        out_w = [
+            Strategy(r, w.mask, None, Flown((w.nodes,), (w.loiters,)), w)
+            for w in walks
+            for r in range(len(rs.names))
+            if rs.mask(r) & ~w.mask == 0
+        ]
+        return out_w, 0
     n = len(rs.edges)
     full = (1 << n) - 1
     verdict: dict[int, Flown | None] = {}
@@ -319,7 +339,103 @@ def enumerate_strategies(
     return out, len(verdict)
 
 
-ObservationKey = int | tuple[tuple[int, int, int], ...]
+@dataclass(frozen=True)
+class Walk:
+    """A walk of the one agent: its nodes (ids), the areas it loiters at, and its passes over
+    route edges in order as (depart time, edge index, direction)."""
+
+    nodes: tuple[str, ...]
+    loiters: tuple[str, ...]
+    passes: tuple[tuple[float, int, int], ...]
+
+    @property
+    def mask(self) -> int:
+        out = 0
+        for _, e, _ in self.passes:
+            out |= 1 << e
+        return out
+
+
+def enumerate_walks(
+    scenario: Scenario, graph: EnvironmentGraph, rs: RouteSet, limit: int = MAX_WALKS
+) -> list[Walk]:
+    """Every walk of the scenario's one agent from source to target over the model's arcs
+    (``graph.arcs()``) within its endurance that visits every area of interest, loitering at
+    the first visit (at the target: on arrival, outside airborne time, as the exact methods
+    time it). Depth-first, pruned by the time-shortest path to the target.
+
+    Raises
+    ------
+    FeintError
+        ``scenario`` when the fleet has more than one agent, or the walks exceed ``limit``.
+    """
+    import networkx as nx
+
+    if len(scenario.agents) != 1:
+        raise FeintError(
+            "--observe",
+            f"passes are enumerated for one agent; the fleet has {len(scenario.agents)}",
+        )
+    ag = scenario.agents[0]
+    budget = ag.endurance + EPS_S
+    g = graph
+    succ: dict[int, list[int]] = {}
+    for i, j in g.arcs():
+        succ.setdefault(i, []).append(j)
+    dg = nx.DiGraph()
+    dg.add_weighted_edges_from((i, j, float(g.distance[i, j]) / ag.speed) for i, j in g.arcs())
+    to_target = (
+        nx.single_source_dijkstra_path_length(dg.reverse(copy=False), g.target)
+        if g.target in dg
+        else {}
+    )
+    edge_of: dict[tuple[str, str], tuple[int, int]] = {}
+    for e, (u, v) in enumerate(rs.edges):
+        edge_of[u, v] = (e, 1)
+        edge_of[v, u] = (e, -1)
+    loiter = dict(g.airborne_loiter)
+    areas = frozenset(v for v, _ in g.areas)
+    ids = g.ids
+    out: list[Walk] = []
+
+    def visit(
+        node: int,
+        t: float,
+        path: list[int],
+        seen: frozenset[int],
+        passes: list[tuple[float, int, int]],
+    ) -> None:
+        if node == g.target and len(path) > 1 and seen >= areas - {g.target}:
+            if len(out) >= limit:
+                raise FeintError(
+                    "scenario",
+                    f"more than {limit:,} walks within the endurance: the game of "
+                    "passes is for small scenarios (try --observe set)",
+                )
+            at = sorted(ids[v] for v in (seen | ({g.target} & areas)))
+            out.append(Walk(tuple(ids[v] for v in path), tuple(at), tuple(passes)))
+        for nxt in succ.get(node, ()):
+            leg = float(g.distance[node, nxt]) / ag.speed
+            wait = loiter.get(nxt, 0.0) if nxt in areas and nxt not in seen else 0.0
+            arrive = t + leg
+            if arrive + wait + to_target.get(nxt, math.inf) > budget:
+                continue
+            hop = edge_of.get((ids[node], ids[nxt]))
+            if hop:
+                passes.append((round(t, 6), *hop))
+            path.append(nxt)
+            visit(nxt, arrive + wait, path, seen | ({nxt} & areas), passes)
+            path.pop()
+            if hop:
+                passes.pop()
+
+    start_wait = 0.0  # the source's loiter is outside airborne time
+    visit(g.source, start_wait, [g.source], frozenset({g.source}) & areas, [])
+    return out
+
+
+#: An observation: the bit mask of the seen edges, or the seen passes in order.
+ObservationKey = int | tuple[Any, ...]
 
 
 def likelihood(
@@ -334,23 +450,25 @@ def likelihood(
     cols: list[int] = []
     vals: list[float] = []
     for s, st in enumerate(strategies):
-        if st.passes is None:
-            k = bin(st.mask).count("1")
-            subs = [st.mask] if q >= 1.0 else list(_submasks(st.mask))
-            for sub in subs:
-                seen = bin(sub).count("1")
-                key: ObservationKey = sub
-                rows.append(index.setdefault(key, len(index)))
-                cols.append(s)
-                vals.append(q**seen * (1.0 - q) ** (k - seen))
+        # what can be seen of the strategy, one independent sighting each
+        atoms: list[Any]
+        if st.walk is not None:
+            atoms = list(st.walk.passes)
+        elif st.passes is not None:
+            atoms = [(i, *p) for i, p in enumerate(st.passes)]
         else:
-            k = len(st.passes)
-            for sub in [(1 << k) - 1] if q >= 1.0 else _submasks((1 << k) - 1):
-                at = _bits(sub)
-                key = tuple((i, *st.passes[i]) for i in at)
-                rows.append(index.setdefault(key, len(index)))
-                cols.append(s)
-                vals.append(q ** len(at) * (1.0 - q) ** (k - len(at)))
+            atoms = _bits(st.mask)
+        k = len(atoms)
+        for sub in [(1 << k) - 1] if q >= 1.0 else _submasks((1 << k) - 1):
+            at = _bits(sub)
+            key: ObservationKey = (
+                sum(1 << atoms[i] for i in at)
+                if st.walk is None and st.passes is None
+                else tuple(atoms[i] for i in at)
+            )
+            rows.append(index.setdefault(key, len(index)))
+            cols.append(s)
+            vals.append(q ** len(at) * (1.0 - q) ** (k - len(at)))
     mat = sp.csc_array((vals, (rows, cols)), shape=(len(index), len(strategies)))
     keys = sorted(index, key=index.__getitem__)
     return mat, keys
@@ -424,7 +542,7 @@ class GameResult:
 def _observed(rs: RouteSet, key: ObservationKey) -> tuple[str, ...]:
     if isinstance(key, int):
         return tuple(rs.edge_name(e) for e in _bits(key))
-    return tuple(f"{t}:{rs.edge_name(e, d)}" for t, e, d in key)
+    return tuple(f"{t:g}:{rs.edge_name(e, d)}" for t, e, d in key)
 
 
 def _solve_model(model: GameModel) -> str:
@@ -466,6 +584,8 @@ def check_game_options(
         raise FeintError("--order", f"must be one of {', '.join(ORDER)}, got {order!r}")
     if order != "any" and observe != "ordered":
         raise FeintError("--order", "orders matter only with --observe ordered")
+    if observe == "passes" and tmax is not None:
+        raise FeintError("--observe", "passes are timed on the scenario's own walks: drop --tmax")
     if observe == "ordered" and tmax is None:
         raise FeintError(
             "--observe",
@@ -540,7 +660,9 @@ def solve_game(
     if time_limit is not None and not time_limit > 0:
         raise FeintError("--time-limit", f"must be > 0, got {time_limit!r}")
     rs = route_set(scenario)
-    n_strategies, n_entries = game_size(rs, q, tmax, observe, order)
+    n_strategies, n_entries = (
+        game_size(rs, q, tmax, observe, order) if observe != "passes" else (0, 0)
+    )
     if n_entries > MAX_ENTRIES:
         raise FeintError(
             "scenario",
@@ -555,6 +677,15 @@ def solve_game(
     if not strategies:
         what = f"within T_max = {tmax} edges" if tmax is not None else "within its endurance"
         raise InfeasibleGame("scenario", f"no route of R can be flown {what}")
+    if observe == "passes":
+        entries = sum(2 ** len(st.walk.passes) if q < 1.0 else 1 for st in strategies if st.walk)
+        if entries > MAX_ENTRIES:
+            raise FeintError(
+                "scenario",
+                f"the game of passes on {scenario.name} has {len(strategies):,} strategies and "
+                f"{entries:,} (strategy, observation) pairs; at most {MAX_ENTRIES:,} are "
+                "enumerated",
+            )
     mat, keys = likelihood(strategies, q)
     route = np.array([s.route for s in strategies], dtype=np.int64)
     d = GameData(len(rs.names), route, mat)
@@ -597,7 +728,11 @@ def solve_game(
             rs.names[st.route],
             tuple(rs.edge_name(e) for e in _bits(st.mask)),
             float(x[s]),
-            None if st.passes is None else tuple(rs.edge_name(e, dr) for e, dr in st.passes),
+            tuple(f"{t:g}:{rs.edge_name(e, dr)}" for t, e, dr in st.walk.passes)
+            if st.walk is not None
+            else None
+            if st.passes is None
+            else tuple(rs.edge_name(e, dr) for e, dr in st.passes),
             None if st.flown is None else st.flown.walks,
             None if st.flown is None else st.flown.loiters,
         )
@@ -639,6 +774,7 @@ class GameStats(SpacedStats):
 
     value: float | None = None
     q: float | None = None
+    observe: str | None = None
     strategies: int | None = None
     flights: int | None = None
     drawn_edges: list[str] | None = None
@@ -649,19 +785,35 @@ def solve(scenario: Scenario, params: GameParams, graph: EnvironmentGraph) -> So
     """The ``game`` method of :data:`feint.methods.METHODS`: player one's equilibrium mixed
     strategy, played. The game is solved with the reference drawn uniformly from R
     (``prior="uniform"``, the law ``feint evaluate`` assumes; on a game symmetric in the routes
-    it is the thesis's game), then one flight is drawn with its probability given the scenario's
-    reference, x(r, p) / Σ_p' x(r, p'), from the seed, and flown as Problem 1 flew it; the plan
-    is spaced and checked as every method's is.
+    it is the thesis's game) — the game of passes with times (``observe`` ``passes``, one
+    agent: what evaluate's observers see) or of seen edge sets (``set``, any fleet; ``auto``
+    picks passes where they can be enumerated) — then one strategy is drawn with its probability
+    given the scenario's reference, x(r, p) / Σ_p' x(r, p'), from the seed, and flown as its
+    walk (passes) or as Problem 1 flew the flight (set); the plan is spaced and checked as every
+    method's is.
 
     Refused (``scenario``, exit 2) where the game cannot be enumerated, as ``exhaustive`` is."""
     t0 = time.perf_counter()
-    game = solve_game(
-        scenario, q=params.q, prior="uniform", time_limit=params.time_limit, graph=graph
-    )
+    kw: dict[str, Any] = {
+        "q": params.q,
+        "prior": "uniform",
+        "time_limit": params.time_limit,
+        "graph": graph,
+    }
+    game = None
+    if params.observe == "passes" or (params.observe == "auto" and len(scenario.agents) == 1):
+        try:
+            game = solve_game(scenario, observe="passes", **kw)
+        except FeintError:
+            if params.observe == "passes":
+                raise
+    if game is None:
+        game = solve_game(scenario, observe="set", **kw)
     stats = GameStats(
         objective_kind="time",
         value=game.value,
         q=game.q,
+        observe=game.observe,
         strategies=game.strategies,
         flights=game.flights_decided,
     )
@@ -713,8 +865,10 @@ __all__ = [
     "Response",
     "RouteSet",
     "Strategy",
+    "Walk",
     "check_game_options",
     "enumerate_strategies",
+    "enumerate_walks",
     "flight_feasible",
     "game_size",
     "likelihood",
