@@ -126,7 +126,7 @@ def test_rows_reproducible_by_seed_and_resume_skips(tmp_path: Path) -> None:
     more = evaluate(sc, **{**kw, "plans": 4}, work=work, resume=True)
     assert more["cost"]["ran"] == 1 and more["cost"]["skipped"] == 9
     assert numbers(more) == numbers(evaluate(sc, **{**kw, "plans": 4}))
-    assert "| learned |" in to_markdown(more) and to_csv(more).count("\n") == 6
+    assert "| learned |" in to_markdown(more) and to_csv(more).count("\n") == 7
     # the same plans made in a process pool (the planner pickled by reference)
     assert numbers(evaluate(sc, **kw, workers=2)) == numbers(a)
 
@@ -153,10 +153,11 @@ def test_cli_tiny_evaluation_end_to_end(tmp_path: Path, capsys: pytest.CaptureFi
     report = json.loads(out)
     assert report["method"] == "randomized" and report["found"] == 4
     assert report["valid_share"] == 1.0 and report["training_valid_share"] == 1.0
-    # the yardstick beside: the exact game on toy-game's own flights (q = 1: every flight a
-    # route and at most one more edge, which names the route)
+    # the yardstick beside: the exact game of passes on toy-game's one agent (q = 1: every walk
+    # flies a route and at most one more edge, which names the route)
     assert report["game"]["value"] == pytest.approx(1.0, abs=1e-9)
-    assert report["game"]["strategies"] == 6 and report["game"]["q"] == 1.0
+    assert report["game"]["observe"] == "passes" and report["game"]["q"] == 1.0
+    assert report["game"]["strategies"] == 10  # the walks of 4 m or less covering Y or Z
     code, out, err = run(
         [
             *("evaluate", "toy-game", "--method", "milp", "--plans", "2", "--train", "1"),
@@ -245,7 +246,8 @@ def test_bayes_and_balanced_on_the_game_of_one_route() -> None:
     sc = load_scenario("toy-game")
     report = evaluate(sc, plans=40, train=80, planner=route_only_planner, q=0.5, seed=1)
     rows = {r["adversary"]: r for r in report["adversaries"]}
-    assert report["game"]["value"] == pytest.approx(11 / 16)  # toy-game's own fleet: Game Three
+    # toy-game's own walks, each pass seen: 55/64 (docs/modelling.md)
+    assert report["game"]["value"] == pytest.approx(55 / 64, abs=1e-9)
     for name in ("coverage", "bayes"):
         assert rows[name]["balanced"] == pytest.approx(0.875, abs=0.08), name
     assert "| balanced |" in to_markdown(report)

@@ -25,6 +25,7 @@ SECOND_METHOD = {
     "charles-river": "recursive",
     "urban-sample": "randomized",
     "flight-field": "milp",
+    "toy-hexagon": "game",
 }
 
 
@@ -32,7 +33,9 @@ def _plans(name: str):  # type: ignore[no-untyped-def]
     sc = load_scenario(name)
     first = plan(sc, "randomized", iterations=20_000, seed=3, workers=1).plan
     other_method = SECOND_METHOD[name]
-    kw = {"seed": 4, "iterations": 20_000} if other_method == "randomized" else {"time_limit": 60}
+    kw: dict[str, object] = (
+        {"seed": 4, "iterations": 20_000} if other_method == "randomized" else {"time_limit": 60}
+    )
     if other_method == "milp":
         kw["objective"] = "time"
     second = plan(sc, other_method, **kw).plan

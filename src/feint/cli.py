@@ -482,10 +482,11 @@ def evaluate_cmd(
 @click.option("--threshold", type=float, default=None, help="Assumption 4's c′ in [0, 1].")
 @click.option(
     "--observe",
-    type=click.Choice(["set", "ordered"]),
+    type=click.Choice(["set", "ordered", "passes"]),
     default="set",
     show_default=True,
-    help="What player two sees: the seen edges, or also their times and directions.",
+    help="What player two sees: the seen edges; with --tmax also their times and directions "
+    "(ordered); or each pass of one agent's walk with its time (passes, as feint evaluate).",
 )
 @click.option(
     "--order",

@@ -285,3 +285,25 @@ def test_the_uniform_prior() -> None:
     assert mixture_by_route(fixed) == pytest.approx({"reference": 0.5, "deception-1": 0.5})
     with pytest.raises(FeintError, match="^--prior"):
         solve_game(sc, prior="skewed")  # type: ignore[arg-type]
+
+
+def test_the_game_method_builds_the_graph_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The game method, like every method, builds the scenario's graph once for the whole solve
+    (walks, Problem 1's flights, spacing, check and metrics)."""
+    from feint.graph import EnvironmentGraph
+    from feint.methods import plan
+
+    built: list[int] = []
+    init = EnvironmentGraph.__init__
+
+    def counting(self: EnvironmentGraph, *args: object, **kw: object) -> None:
+        built.append(1)
+        init(self, *args, **kw)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(EnvironmentGraph, "__init__", counting)
+    sc = load_scenario("toy-hexagon")
+    for observe in ("passes", "set"):
+        built.clear()
+        res = plan(sc, "game", q=0.5, observe=observe)
+        assert len(built) == 1, observe
+        assert res.plan is not None and res.exit_code == 0
