@@ -23,7 +23,6 @@ Usage: ``python benchmarks/bench_game.py [--plans K] [--train T] [--time-limit S
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import time
 from pathlib import Path
@@ -32,17 +31,12 @@ from typing import Any
 from feint.evaluate import evaluate
 from feint.game import solve_game
 from feint.observers import STATIC
-from feint.scenario import Scenario, load_scenario
+from feint.scenario import load_scenario
 
 OUT = Path(__file__).parent / "results" / "game.json"
 CASES = [("toy-game", e) for e in (2.0, 3.0, 4.0)] + [("toy-hexagon", e) for e in (5.0, 8.0)]
 METHODS = ("randomized", "game")
 QS = (0.5, 1.0)
-
-
-def with_endurance(sc: Scenario, endurance: float) -> Scenario:
-    agents = tuple(dataclasses.replace(a, endurance=endurance) for a in sc.agents)
-    return dataclasses.replace(sc, agents=agents)
 
 
 def lp_rows() -> list[dict[str, Any]]:
@@ -70,8 +64,8 @@ def lp_rows() -> list[dict[str, Any]]:
 def yardstick_row(
     name: str, endurance: float, q: float, method: str, args: argparse.Namespace
 ) -> dict:
-    sc = with_endurance(load_scenario(name), endurance)
-    game = solve_game(sc, q=q, observe="passes")
+    sc = load_scenario(name).with_endurance(endurance)
+    game = solve_game(sc, q=q, observe="passes", prior="uniform")
     edge_sets = solve_game(sc, q=q).value
     ignored = solve_game(sc, q=q, tmax=int(endurance)).value if name == "toy-game" else None
     t0 = time.perf_counter()

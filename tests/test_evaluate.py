@@ -237,12 +237,13 @@ def route_only_planner(scenario: Scenario, seed: int) -> Plan:
 
 
 def test_bayes_and_balanced_on_the_game_of_one_route() -> None:
-    """toy-game with the reference flown alone, q = 1/2 (Game One): the game's value is 7/8 —
-    a route seen is named, nothing seen (probability 1/4) is a coin flip. The static adversaries
-    and the bayes adversary (player two of the game, on seen edge sets) are at 7/8 averaged
-    over the hypotheses (``balanced``), each within sampling error. (On the test plans alone a
-    trained adversary names one fixed route on "nothing seen", all or nothing there: why
-    ``balanced`` exists.)"""
+    """toy-game with the reference flown alone, q = 1/2, as in Game One: a route seen is named,
+    nothing seen (probability 1/4) is a coin flip, so this planner discloses 7/8 — more than
+    the 55/64 of the game of passes on toy-game's own walks, which the report gives beside.
+    The static adversaries and the bayes adversary (player two of the game, on seen edge sets)
+    are at 7/8 averaged over the hypotheses (``balanced``), each within sampling error. (On the
+    test plans alone a trained adversary names one fixed route on "nothing seen", all or
+    nothing there: why ``balanced`` exists.)"""
     sc = load_scenario("toy-game")
     report = evaluate(sc, plans=40, train=80, planner=route_only_planner, q=0.5, seed=1)
     rows = {r["adversary"]: r for r in report["adversaries"]}
@@ -262,3 +263,17 @@ def test_bayes_reads_a_leak_off_the_seen_edges() -> None:
     rows = {r["adversary"]: r for r in report["adversaries"]}
     assert rows["bayes"]["success"] == pytest.approx(1 / 3, abs=1e-9)
     assert rows["learned"]["balanced"] >= 0.8
+
+
+def test_bayes_ties_whatever_the_counts() -> None:
+    """Two hypotheses that always show the same observation tie, even when one found fewer
+    training plans: the bayes adversary compares shares, not smoothed counts."""
+    from feint.observers import BayesAdversary, see
+
+    sc = load_scenario("toy-game")
+    passes = plan_passes(sc, _fly(sc, [tuple(sc.reference_route)]))
+    nothing = see(passes, 1e-9, seed=0)  # nothing seen
+    model = BayesAdversary.fit([(nothing, 0)] * 100 + [(nothing, 1)] * 99, 2)
+    assert model.posterior(nothing).tolist() == [0.5, 0.5]
+    # an observation no training plan showed tells nothing either
+    assert model.posterior(passes).tolist() == [0.5, 0.5]

@@ -350,6 +350,7 @@ def evaluate(
         if "q" in names:
             given.setdefault("q", q)  # the game method plays the game of the q observed
         make_params(method, **_method_options(method, names, 0, given))  # fails before any plan
+    yardstick = game_beside(scenario, q, game)  # before any plan: --game fails at once
     in_process = scheduler is None and workers == 1
     setup = _Setup(
         scenario_to_dict(scenario),
@@ -384,7 +385,7 @@ def evaluate(
         )
         rows = _read_rows(store, {j.index for j in wanted})
     report = _report(scenario, setup, rows, plans, train, q, seed)
-    report["game"] = game_beside(scenario, q, game)
+    report["game"] = yardstick
     report["cost"]["ran"] = len(todo)
     report["cost"]["skipped"] = len(wanted) - len(todo)
     report["cost"]["elapsed_s"] = time.perf_counter() - t_start
@@ -425,11 +426,12 @@ def balanced_success(
 
 def game_beside(scenario: Scenario, q: float, want: bool | None = None) -> dict[str, Any]:
     """The yardstick of the report: the exact game of thesis §3.2 (:func:`feint.game.
-    solve_game`) on the scenario's own flights for the same q — with one agent the game of
-    passes (``observe="passes"``), whose observer sees what this report's observers see (each
-    pass with probability q, with its time and direction), else the game of seen edge sets. Its
-    value is the least any planner discloses to a player two who knows the planner's mixture;
-    the adversaries' ``balanced`` success sits beside it.
+    solve_game`) on the scenario's own flights for the same q, with the reference drawn
+    uniformly as the report's balanced hypotheses have it — with one agent the game of passes,
+    whose observer sees what this report's observers see (each pass with probability q, with
+    its time and direction), else the game of seen edge sets (``observe="auto"``). Its value is
+    the least any planner discloses to a player two who knows the planner's mixture; the
+    adversaries' ``balanced`` success sits beside it.
 
     ``want`` None skips a game too large to enumerate (``{"skipped": reason}``); True raises."""
     from feint.game import game_summary, solve_game
@@ -437,16 +439,12 @@ def game_beside(scenario: Scenario, q: float, want: bool | None = None) -> dict[
     if want is False:
         return {"skipped": "not asked for (--no-game)"}
     try:
-        if len(scenario.agents) == 1:
-            try:
-                return game_summary(solve_game(scenario, q=q, observe="passes"))
-            except FeintError:
-                pass  # too many walks: the game of edge sets may still be enumerable
-        return game_summary(solve_game(scenario, q=q, time_limit=GAME_TIME_S))
+        game = solve_game(scenario, q=q, observe="auto", prior="uniform", time_limit=GAME_TIME_S)
     except FeintError as exc:
         if want:
             raise
         return {"skipped": str(exc)}
+    return {**game_summary(game), "wall_s": game.wall_s}
 
 
 def _read_rows(store: Any, wanted: set[int]) -> list[dict[str, Any]]:

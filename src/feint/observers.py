@@ -47,6 +47,7 @@ from feint._kernels.kernels import observed_rho, route_observations
 from feint.arrays import plan_arrays
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
+from feint.params import check_q
 from feint.plan import Plan
 from feint.scenario import Scenario
 
@@ -154,13 +155,6 @@ def plan_passes(scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None =
         end=float(end) if end > 0 else 1.0,
         agents=len(plan.agents),
     )
-
-
-def check_q(q: float, field: str = "q") -> float:
-    """A detection probability of Assumption 2: in (0, 1]; else :class:`FeintError`."""
-    if isinstance(q, bool) or not isinstance(q, (int, float)) or not 0.0 < q <= 1.0:
-        raise FeintError(field, f"detection probability must be in (0, 1], got {q!r}")
-    return float(q)
 
 
 def see(passes: Passes, q: float = 1.0, seed: int | np.random.Generator | None = None) -> Passes:
@@ -480,17 +474,16 @@ def seen_key(seen: Passes) -> tuple[tuple[int, int], ...]:
 class BayesAdversary:
     """Player two of the game of thesis §3.2 against the method's empirical mixture.
 
-    The game's observation O is the set of route edges seen (:func:`seen_key`); the training
-    plans of hypothesis h estimate P(O | h) as (n_h(O) + α) / (n_h + α K), K the distinct
-    observations in training plus one for the unseen, α = :attr:`ALPHA` (add-one-half
-    smoothing). With balanced hypotheses the posterior over R is ∝ that likelihood. Against the
-    game's equilibrium planner, with enough training plans, its success tends to the game's
-    value (:func:`feint.game.solve_game`); it ignores times and order, which the learned
-    adversary weighs. On a scenario where nearly every plan's observation is new (many route
-    edges) it stays near uniform.
+    The observation O is the set of route edges seen (:func:`seen_key`); the training plans of
+    hypothesis h estimate P(O | h) by the share n_h(O) / n_h of its plans that showed O. With
+    balanced hypotheses the posterior over R is ∝ that share (uniform on an observation no
+    training plan showed). Shares rather than smoothed counts: two hypotheses that always show
+    the same observation tie, however many plans each found. It ignores times and order, which
+    the learned adversary weighs, so against a method its success tends to the best that edge
+    sets allow — the value of the game of edge sets for the method's mixture, at most the value
+    of the game of passes (:func:`feint.game.solve_game`). On a scenario where nearly every
+    plan's observation is new (many route edges) it stays near uniform.
     """
-
-    ALPHA = 0.5
 
     counts: dict[tuple[tuple[int, int], ...], np.ndarray]
     totals: np.ndarray
@@ -510,14 +503,10 @@ class BayesAdversary:
         n = len(self.totals)
         if n == 0:
             return np.zeros(0)
-        if not self.totals.any():
-            return np.full(n, 1.0 / n)
-        k = len(self.counts) + 1
         hits = self.counts.get(seen_key(seen), np.zeros(n))
-        like = (hits + self.ALPHA) / (self.totals + self.ALPHA * k)
-        like[self.totals == 0] = 0.0  # a hypothesis the method never planned is not evidence
-        total = like.sum()
-        return np.asarray(like / total) if total > 0 else np.full(n, 1.0 / n)
+        share = np.divide(hits, self.totals, out=np.zeros(n), where=self.totals > 0)
+        total = share.sum()
+        return np.asarray(share / total) if total > 0 else np.full(n, 1.0 / n)
 
 
 __all__ = [

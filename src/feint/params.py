@@ -33,6 +33,14 @@ def option(default: Any, help: str, *, choices: tuple[str, ...] | None = None) -
     return field(default=default, metadata=meta)
 
 
+def check_q(q: float, field: str = "q") -> float:
+    """A detection probability of Assumption 2 (thesis §3.2): in (0, 1]; else
+    :class:`FeintError` naming ``field``."""
+    if isinstance(q, bool) or not isinstance(q, (int, float)) or not 0.0 < q <= 1.0:
+        raise FeintError(field, f"detection probability must be in (0, 1], got {q!r}")
+    return float(q)
+
+
 def flag_of(name: str) -> str:
     """The command-line flag of a params field: ``time_limit`` → ``--time-limit``."""
     return "--" + name.replace("_", "-")
@@ -252,8 +260,7 @@ class GameParams(Params):
     time_limit: float | None = _time_limit()
 
     def __post_init__(self) -> None:
-        if isinstance(self.q, bool) or not isinstance(self.q, (int, float)) or not 0 < self.q <= 1:
-            raise FeintError("--q", f"detection probability must be in (0, 1], got {self.q!r}")
+        check_q(self.q, "--q")
         self._check_common()
 
 

@@ -181,6 +181,18 @@ class Scenario:
         agents = tuple(replace(template, name=f"uav{i + 1}") for i in range(count))
         return replace(self, agents=agents)
 
+    def with_endurance(self, endurance: float) -> Scenario:
+        """The same mission with every agent's endurance set to ``endurance`` (seconds)."""
+        if (
+            isinstance(endurance, bool)
+            or not isinstance(endurance, (int, float))
+            or not (endurance > 0)
+        ):
+            raise FeintError("agents.endurance", f"must be > 0, got {endurance!r}")
+        return replace(
+            self, agents=tuple(replace(a, endurance=float(endurance)) for a in self.agents)
+        )
+
     def routes(self) -> list[tuple[str, tuple[str, ...]]]:
         """Observed routes of docs/formats.md §3: ``reference`` then ``deception-1``, … in file
         order."""

@@ -4,7 +4,6 @@ observations of Games Four and Five, flights decided by Problem 1, and the comma
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import json
 import math
@@ -30,12 +29,6 @@ from feint.solvers.game import (
 @pytest.fixture(scope="module")
 def toy() -> Scenario:
     return load_scenario("toy-game")
-
-
-def with_endurance(sc: Scenario, endurance: float) -> Scenario:
-    return dataclasses.replace(
-        sc, agents=tuple(dataclasses.replace(a, endurance=endurance) for a in sc.agents)
-    )
 
 
 @pytest.mark.parametrize(
@@ -79,8 +72,8 @@ def test_a_flight_the_fleet_cannot_fly_is_no_strategy(toy: Scenario) -> None:
     edge is 1 m, so endurance 4 flies a route and one more edge (s-z-s-y-t) but not all four
     (5.41 m) — Game Three's strategies; endurance 2 only a route (Game One); 6 all of R."""
     assert solve_game(toy, q=0.5).value == pytest.approx(11 / 16, abs=1e-9)
-    assert solve_game(with_endurance(toy, 2.0), q=0.5).value == pytest.approx(0.875, abs=1e-9)
-    assert solve_game(with_endurance(toy, 6.0), q=0.5).value == pytest.approx(0.5, abs=1e-9)
+    assert solve_game(toy.with_endurance(2.0), q=0.5).value == pytest.approx(0.875, abs=1e-9)
+    assert solve_game(toy.with_endurance(6.0), q=0.5).value == pytest.approx(0.5, abs=1e-9)
     g = build_graph(toy)
     rs = route_set(toy)
     flown = flight_feasible(toy, g, rs, 0b0111)  # s-y, y-t, s-z
@@ -108,6 +101,11 @@ def test_the_threshold_of_assumption_4(toy: Scenario) -> None:
     assert solve_game(toy, q=1.0, tmax=2, threshold=1.0).value == pytest.approx(1.0, abs=1e-6)
     # with every edge flown player two is never sure enough
     assert solve_game(toy, q=0.5, tmax=4, threshold=0.6).value == pytest.approx(0.0, abs=1e-6)
+    # the responses account for the value: he wins the mass of the route he names where he
+    # ambushes, nothing elsewhere
+    r = solve_game(toy, q=0.5, tmax=3, threshold=0.6)
+    assert sum(o.success for o in r.responses) == pytest.approx(r.value, abs=1e-5)
+    assert all(o.success == 0.0 for o in r.responses if not o.ambush)
     # raising the threshold never helps player two
     values = [solve_game(toy, q=0.5, tmax=3, threshold=c).value for c in (0.4, 0.6, 0.8, 1.0)]
     assert all(a >= b - 1e-6 for a, b in itertools.pairwise(values))
@@ -180,7 +178,7 @@ def test_the_hexagon_game() -> None:
     s-t: 8 m), so nothing is learned; T_max = 3 flies a route alone, named unless all three
     edges go unseen (1 - 1/16); every further edge lowers the value, to 1/2 at T_max = 6."""
     sc = load_scenario("toy-hexagon")
-    assert solve_game(with_endurance(sc, 8.0), q=0.5).value == pytest.approx(0.5, abs=1e-9)
+    assert solve_game(sc.with_endurance(8.0), q=0.5).value == pytest.approx(0.5, abs=1e-9)
     assert solve_game(sc, q=0.5, tmax=3).value == pytest.approx(1 - 0.5**3 / 2, abs=1e-9)
     values = [solve_game(sc, q=0.5, tmax=t).value for t in (3, 4, 5, 6)]
     assert all(a >= b - 1e-9 for a, b in itertools.pairwise(values)) and values[
@@ -252,14 +250,14 @@ def test_the_game_of_passes(toy: Scenario) -> None:
     from feint.check import check_plan
     from feint.methods import plan
 
-    assert solve_game(with_endurance(toy, 2.0), q=0.5, observe="passes").value == pytest.approx(
+    assert solve_game(toy.with_endurance(2.0), q=0.5, observe="passes").value == pytest.approx(
         0.875, abs=1e-9
     )
-    assert solve_game(with_endurance(toy, 5.5), q=0.5, observe="passes").value == pytest.approx(
+    assert solve_game(toy.with_endurance(5.5), q=0.5, observe="passes").value == pytest.approx(
         0.5, abs=1e-9
     )
     r = solve_game(toy, q=0.5, observe="passes")
-    assert 11 / 16 + 0.1 < r.value < 0.875
+    assert r.value == pytest.approx(55 / 64, abs=1e-9)
     assert all(m.walks is not None and m.passes for m in r.mixture)
     assert sum(o.success for o in r.responses) == pytest.approx(r.value, abs=1e-9)
     res = plan(toy, "game", q=0.5, seed=3)
@@ -307,3 +305,21 @@ def test_the_game_method_builds_the_graph_once(monkeypatch: pytest.MonkeyPatch) 
         res = plan(sc, "game", q=0.5, observe=observe)
         assert len(built) == 1, observe
         assert res.plan is not None and res.exit_code == 0
+
+
+def test_a_strategy_is_what_its_walk_flies() -> None:
+    """Problem 1 may fly route edges beyond the flight asked for (on toy-hexagon at endurance
+    8, a walk for three edges of Z and one of Y can cross s-y1 too): a strategy's edges are
+    those its walk flies, so nothing flown goes unobservable, and flights flown alike are one
+    strategy."""
+    from feint.solvers.game import enumerate_strategies
+
+    sc = load_scenario("toy-hexagon").with_endurance(8.0)
+    rs = route_set(sc)
+    strategies, solved = enumerate_strategies(sc, rs, tmax=None, observe="set", order="any")
+    assert solved >= 1
+    for st in strategies:
+        assert st.flown is not None
+        assert rs.mask_of_walks(st.flown.walks) == st.mask
+        assert rs.mask(st.route) & ~st.mask == 0
+    assert len({(st.route, st.mask) for st in strategies}) == len(strategies)

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import logging
 import math
 import time
 from collections.abc import Iterator, Sequence
@@ -43,19 +44,26 @@ import scipy.sparse as sp
 
 from feint.errors import FeintError
 from feint.graph import EnvironmentGraph, build_graph
-from feint.models.game import GameData, GameModel, define_game_lp, define_threshold_milp
-from feint.observers import check_q
-from feint.params import GameParams
+from feint.models.game import (
+    GameData,
+    GameModel,
+    define_game_lp,
+    define_threshold_milp,
+    joint_mass,
+)
+from feint.params import GameParams, check_q
 from feint.result import SolveResult, Termination
 from feint.scenario import Scenario
 from feint.solvers.exact.walks import Routes, routes_to_plan
 from feint.solvers.finish import SpacedStats, finish
 from feint.tolerances import EPS_S
 
-Observe = Literal["set", "ordered", "passes"]
+log = logging.getLogger(__name__)
+
+Observe = Literal["set", "ordered", "passes", "auto"]
 Order = Literal["any", "sequential"]
 Prior = Literal["free", "uniform"]
-OBSERVE: tuple[Observe, ...] = ("set", "ordered", "passes")
+OBSERVE: tuple[Observe, ...] = ("set", "ordered", "passes", "auto")
 ORDER: tuple[Order, ...] = ("any", "sequential")
 PRIOR: tuple[Prior, ...] = ("free", "uniform")
 
@@ -68,6 +76,11 @@ MAX_FLIGHT_CHECKS = 4096
 MAX_WALKS = 200_000
 #: Mixture weights and observation probabilities below this are reported as zero.
 REPORT_TOL = 1e-9
+
+
+class GameTooLarge(FeintError):
+    """The game's strategies or observations are too many to enumerate (``scenario``); the
+    message gives the counts."""
 
 
 class InfeasibleGame(FeintError):
@@ -97,6 +110,27 @@ class RouteSet:
     names: tuple[str, ...]
     edges: tuple[tuple[str, str], ...]
     passes: tuple[tuple[Pass, ...], ...]
+
+    def edge_index(self, u: str, v: str) -> int | None:
+        """The index of route edge {u, v} in :attr:`edges`, None if it is no route edge."""
+        for e, (a, b) in enumerate(self.edges):
+            if (a, b) in ((u, v), (v, u)):
+                return e
+        return None
+
+    def mask_of_walks(self, walks: Sequence[Sequence[str]]) -> int:
+        """The route edges the walks fly, as a bit mask."""
+        out = 0
+        for w in walks:
+            for u, v in itertools.pairwise(w):
+                e = self.edge_index(u, v)
+                if e is not None:
+                    out |= 1 << e
+        return out
+
+    def pass_label(self, t: float, e: int, direction: int) -> str:
+        """A timed pass as ``time:u-v``."""
+        return f"{t:g}:{self.edge_name(e, direction)}"
 
     def mask(self, r: int) -> int:
         """Route r's edges as a bit mask over :attr:`edges`."""
@@ -284,11 +318,13 @@ def enumerate_strategies(
     graph: EnvironmentGraph | None = None,
     deadline: float = math.inf,
 ) -> tuple[list[Strategy], int]:
-    """Player one's feasible pure strategies, and how many flights Problem 1 decided.
+    """Player one's feasible pure strategies, and how many flights Problem 1 solved.
 
     Flights grow from each route by adding edges; a flight holding one that the fleet cannot fly
     is skipped without a solve (flying more never takes less), and each distinct flight is
-    decided once whichever route it serves."""
+    decided once whichever route it serves. A strategy's edges are those its walks fly: Problem
+    1 may fly route edges beyond the flight asked for, and what is flown is what can be seen;
+    two flights flown alike are one strategy."""
     if observe == "passes":
         g0 = graph if graph is not None else build_graph(scenario)
         walks = enumerate_walks(scenario, g0, rs)
@@ -303,6 +339,8 @@ def enumerate_strategies(
     full = (1 << n) - 1
     verdict: dict[int, Flown | None] = {}
     cannot: list[int] = []
+    solved = 0
+    kept: set[tuple[int, int]] = set()
     g = graph
     out: list[Strategy] = []
     for r in range(len(rs.names)):
@@ -318,14 +356,15 @@ def enumerate_strategies(
                         if any(c & ~mask == 0 for c in cannot):
                             verdict[mask] = None
                         else:
-                            if len(verdict) >= MAX_FLIGHT_CHECKS:
-                                raise FeintError(
+                            if solved >= MAX_FLIGHT_CHECKS:
+                                raise GameTooLarge(
                                     "scenario",
                                     f"more than {MAX_FLIGHT_CHECKS} flights to decide by "
                                     "Problem 1: pass --tmax to count edges instead",
                                 )
                             if g is None:
                                 g = build_graph(scenario)
+                            solved += 1
                             verdict[mask] = flight_feasible(scenario, g, rs, mask, deadline)
                             if verdict[mask] is None:
                                 cannot.append(mask)
@@ -334,9 +373,12 @@ def enumerate_strategies(
                         continue
                 if observe == "ordered":
                     out.extend(Strategy(r, mask, seq) for seq in _orders(rs, r, mask, order))
-                else:
-                    out.append(Strategy(r, mask, None, flown))
-    return out, len(verdict)
+                    continue
+                flies = mask if flown is None else rs.mask_of_walks(flown.walks)
+                if (r, flies) not in kept:
+                    kept.add((r, flies))
+                    out.append(Strategy(r, flies, None, flown))
+    return out, solved
 
 
 @dataclass(frozen=True)
@@ -407,7 +449,7 @@ def enumerate_walks(
     ) -> None:
         if node == g.target and len(path) > 1 and seen >= areas - {g.target}:
             if len(out) >= limit:
-                raise FeintError(
+                raise GameTooLarge(
                     "scenario",
                     f"more than {limit:,} walks within the endurance: the game of "
                     "passes is for small scenarios (try --observe set)",
@@ -542,13 +584,19 @@ class GameResult:
 def _observed(rs: RouteSet, key: ObservationKey) -> tuple[str, ...]:
     if isinstance(key, int):
         return tuple(rs.edge_name(e) for e in _bits(key))
-    return tuple(f"{t:g}:{rs.edge_name(e, d)}" for t, e, d in key)
+    if key and isinstance(key[0][0], float):
+        return tuple(rs.pass_label(t, e, d) for t, e, d in key)
+    return tuple(f"{t}:{rs.edge_name(e, d)}" for t, e, d in key)
 
 
-def _solve_model(model: GameModel) -> str:
+def _solve_model(model: GameModel, deadline: float = math.inf) -> str:
+    """Solve with HiGHS; an unsolved program (the time limit) is :class:`FeintError`."""
     import cvxpy as cp
     from pyomo.common.tee import capture_output
 
+    limit = (
+        {} if math.isinf(deadline) else {"time_limit": max(0.05, deadline - time.perf_counter())}
+    )
     # HiGHS prints its banner on the process's stdout, where `feint game --json` writes: the
     # file descriptor is captured. Tolerances sit well below the threshold's slack, so that
     # "below c′" holds as declared.
@@ -559,10 +607,24 @@ def _solve_model(model: GameModel) -> str:
             dual_feasibility_tolerance=1e-10,
             mip_feasibility_tolerance=1e-10,
             mip_rel_gap=1e-9,
+            **limit,
         )
     if model.problem.status != cp.OPTIMAL:
-        raise RuntimeError(f"HiGHS ended the game's program {model.problem.status}")
+        raise FeintError(
+            "--time-limit" if limit else "scenario",
+            f"HiGHS did not solve the game's program ({model.problem.status})",
+        )
     return "HIGHS"
+
+
+def _check_size(scenario: Scenario, rs: RouteSet, strategies: int, entries: int, up: str) -> None:
+    if entries > MAX_ENTRIES:
+        raise GameTooLarge(
+            "scenario",
+            f"the game of {scenario.name} has {up}{strategies:,} strategies of player one over "
+            f"{len(rs.edges)} route edges and {entries:,} (strategy, observation) pairs; at most "
+            f"{MAX_ENTRIES:,} pairs are enumerated (a smaller --tmax or scenario helps)",
+        )
 
 
 def check_game_options(
@@ -620,9 +682,11 @@ def solve_game(
         games; None decides each flight with the scenario's fleet and endurance (Problem 1).
     threshold : float or None
         Assumption 4's c′: player two ambushes only where max c ≥ c′ (a MILP).
-    observe : {"set", "ordered"}
-        What player two sees: the set of seen edges, or also their times and directions
-        (Assumption 5; needs ``tmax``).
+    observe : {"set", "ordered", "passes", "auto"}
+        What player two sees: the set of seen edges; with ``tmax`` also their times and
+        directions (``ordered``, Assumption 5); each pass of one agent's walk with its time and
+        direction (``passes``, as ``feint evaluate``'s observers); ``auto``: passes for one agent
+        where they can be enumerated, else the set.
     order : {"any", "sequential"}
         With ordered observations, the orders player one may fly (module docstring).
     prior : {"free", "uniform"}
@@ -650,6 +714,22 @@ def solve_game(
     >>> round(solve_game(load_scenario("toy-game"), q=0.5, tmax=2).value, 9)
     0.875
     """
+    if observe == "auto":
+        kw: dict[str, Any] = {
+            "q": q,
+            "tmax": tmax,
+            "threshold": threshold,
+            "order": order,
+            "prior": prior,
+            "time_limit": time_limit,
+            "graph": graph,
+        }
+        if len(scenario.agents) == 1 and tmax is None:
+            try:
+                return solve_game(scenario, observe="passes", **kw)
+            except GameTooLarge as exc:
+                log.info("the game of passes is too large (%s): the game of edge sets", exc)
+        return solve_game(scenario, observe="set", **kw)
     t0 = time.perf_counter()
     q = check_game_options(q, tmax, threshold, observe, order)
     if prior not in PRIOR:
@@ -660,16 +740,8 @@ def solve_game(
     if time_limit is not None and not time_limit > 0:
         raise FeintError("--time-limit", f"must be > 0, got {time_limit!r}")
     rs = route_set(scenario)
-    n_strategies, n_entries = (
-        game_size(rs, q, tmax, observe, order) if observe != "passes" else (0, 0)
-    )
-    if n_entries > MAX_ENTRIES:
-        raise FeintError(
-            "scenario",
-            f"the game of {scenario.name} has up to {n_strategies:,} strategies of player one "
-            f"over {len(rs.edges)} route edges and {n_entries:,} (strategy, observation) pairs; "
-            f"at most {MAX_ENTRIES:,} pairs are enumerated (a smaller --tmax or scenario helps)",
-        )
+    if observe != "passes":
+        _check_size(scenario, rs, *game_size(rs, q, tmax, observe, order), "up to ")
     deadline = math.inf if time_limit is None else t0 + time_limit
     strategies, decided = enumerate_strategies(
         scenario, rs, tmax=tmax, observe=observe, order=order, graph=graph, deadline=deadline
@@ -679,13 +751,7 @@ def solve_game(
         raise InfeasibleGame("scenario", f"no route of R can be flown {what}")
     if observe == "passes":
         entries = sum(2 ** len(st.walk.passes) if q < 1.0 else 1 for st in strategies if st.walk)
-        if entries > MAX_ENTRIES:
-            raise FeintError(
-                "scenario",
-                f"the game of passes on {scenario.name} has {len(strategies):,} strategies and "
-                f"{entries:,} (strategy, observation) pairs; at most {MAX_ENTRIES:,} are "
-                "enumerated",
-            )
+        _check_size(scenario, rs, len(strategies), entries, "")
     mat, keys = likelihood(strategies, q)
     route = np.array([s.route for s in strategies], dtype=np.int64)
     d = GameData(len(rs.names), route, mat)
@@ -697,21 +763,23 @@ def solve_game(
             raise InfeasibleGame("scenario", f"no flight covers {missing}: no uniform prior")
         pi = np.full(d.routes, 1.0 / d.routes)
     model = define_game_lp(d, pi) if threshold is None else define_threshold_milp(d, threshold, pi)
-    solver = _solve_model(model)
+    solver = _solve_model(model, deadline)
     x = np.clip(np.asarray(model.x.value, dtype=np.float64), 0.0, None)
-    mass = np.zeros((d.observations, d.routes))
-    for a in range(d.routes):
-        cols = d.columns(a)
-        if len(cols):
-            mass[:, a] = mat[:, cols] @ x[cols]
+    mass = np.stack([np.asarray(joint_mass(d, x, a)) for a in range(d.routes)], axis=1)
     seen = mass.sum(axis=1)
+    # where player two ambushes: on every observation, or where the MILP's b_O says so
+    ambushes = (
+        np.ones(d.observations, dtype=bool)
+        if model.ambush is None
+        else np.asarray(model.ambush.value, dtype=np.float64) > 0.5
+    )
     responses = []
     for o in np.argsort(-seen, kind="stable"):
         if seen[o] <= REPORT_TOL:
             continue
         cert = mass[o] / seen[o]
         top = cert.max()
-        ambush = threshold is None or top >= threshold - REPORT_TOL
+        ambush = bool(ambushes[o])
         best: list[int] = np.flatnonzero(cert >= top - REPORT_TOL).tolist() if ambush else []
         names = tuple(rs.names[a] for a in best)
         responses.append(
@@ -728,7 +796,7 @@ def solve_game(
             rs.names[st.route],
             tuple(rs.edge_name(e) for e in _bits(st.mask)),
             float(x[s]),
-            tuple(f"{t:g}:{rs.edge_name(e, dr)}" for t, e, dr in st.walk.passes)
+            tuple(rs.pass_label(t, e, dr) for t, e, dr in st.walk.passes)
             if st.walk is not None
             else None
             if st.passes is None
@@ -800,15 +868,7 @@ def solve(scenario: Scenario, params: GameParams, graph: EnvironmentGraph) -> So
         "time_limit": params.time_limit,
         "graph": graph,
     }
-    game = None
-    if params.observe == "passes" or (params.observe == "auto" and len(scenario.agents) == 1):
-        try:
-            game = solve_game(scenario, observe="passes", **kw)
-        except FeintError:
-            if params.observe == "passes":
-                raise
-    if game is None:
-        game = solve_game(scenario, observe="set", **kw)
+    game = solve_game(scenario, observe=params.observe, **kw)  # type: ignore[arg-type]
     stats = GameStats(
         objective_kind="time",
         value=game.value,
@@ -860,6 +920,7 @@ __all__ = [
     "Flown",
     "GameResult",
     "GameStats",
+    "GameTooLarge",
     "InfeasibleGame",
     "MixtureEntry",
     "Response",
