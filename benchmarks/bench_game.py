@@ -7,7 +7,8 @@ Rows, each written to the output as it finishes (``--resume`` skips those alread
   under 1 s) and value;
 * ``yardstick``: ``toy-game`` with endurance T_max ∈ {2, 3, 4} and ``toy-hexagon`` with
   endurance ∈ {5, 8}, q ∈ {0.5, 1}: ``evaluate`` with K test plans and T training plans per
-  hypothesis of the ``randomized`` method (its default score) and of the ``game`` method (a
+  hypothesis of the ``randomized`` method (its default score, ``--time-limit`` per plan) and
+  of the ``game`` method (no time limit: a
   strategy drawn from the equilibrium), beside the game of passes on the scenario's own walks
   (``observe="passes"``: what evaluate's observers see), the game of seen edge sets on its
   flights (Problem 1) and the game with travel disregarded (``--tmax``, toy-game only, where
@@ -74,7 +75,7 @@ def yardstick_row(
         method,
         plans=args.plans,
         train=args.train,
-        time_limit=args.time_limit,
+        time_limit=args.time_limit if method == "randomized" else None,
         q=q,
         seed=args.seed,
         workers=2,

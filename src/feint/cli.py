@@ -482,11 +482,12 @@ def evaluate_cmd(
 @click.option("--threshold", type=float, default=None, help="Assumption 4's c′ in [0, 1].")
 @click.option(
     "--observe",
-    type=click.Choice(["set", "ordered", "passes"]),
+    type=click.Choice(["set", "ordered", "passes", "auto"]),
     default="set",
     show_default=True,
     help="What player two sees: the seen edges; with --tmax also their times and directions "
-    "(ordered); or each pass of one agent's walk with its time (passes, as feint evaluate).",
+    "(ordered); each pass of one agent's walk with its time (passes, as feint evaluate); "
+    "auto: passes where they can be enumerated, else set.",
 )
 @click.option(
     "--order",
@@ -516,9 +517,9 @@ def game_cmd(
 ) -> None:
     """Solve the ambush game of thesis §3.2 on SCENARIO exactly (default toy-game): the
     value, player one's equilibrium mixture, and player two's certainty c and best response
-    per observation. Exit 4 when no route can be flown."""
+    per observation. Exit 4 when no route can be flown, 3 when --time-limit runs out."""
     from feint._io import write_text_atomic
-    from feint.game import InfeasibleGame, solve_game, to_json, to_markdown
+    from feint.game import GameTimeLimit, InfeasibleGame, solve_game, to_json, to_markdown
 
     if top < 0:
         raise FeintError("--top", f"must be >= 0, got {top}")
@@ -536,6 +537,9 @@ def game_cmd(
     except InfeasibleGame as exc:
         _err.print(f"feint: {exc}")
         ctx.exit(EXIT_INFEASIBLE)
+    except GameTimeLimit as exc:
+        _err.print(f"feint: {exc}")
+        ctx.exit(EXIT_NOT_FOUND)
     text = to_json(result) if as_json else to_markdown(result, top)
     if out is not None:
         write_text_atomic(out, text)

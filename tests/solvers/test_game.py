@@ -323,3 +323,16 @@ def test_a_strategy_is_what_its_walk_flies() -> None:
         assert rs.mask_of_walks(st.flown.walks) == st.mask
         assert rs.mask(st.route) & ~st.mask == 0
     assert len({(st.route, st.mask) for st in strategies}) == len(strategies)
+
+
+def test_a_time_limit_that_runs_out_is_no_answer(capsys: pytest.CaptureFixture[str]) -> None:
+    """The game method with too little time returns no plan (exit 3), as a planner out of
+    budget does; `feint game` likewise exits 3."""
+    from feint.methods import plan
+    from feint.result import Status
+
+    sc = load_scenario("toy-hexagon").with_endurance(8.0)
+    res = plan(sc, "game", q=0.5, time_limit=1e-3)
+    assert res.status == Status.NOT_FOUND and res.plan is None and res.exit_code == 3
+    code, _, err = run(["game", "toy-hexagon", "--q", "0.5", "--time-limit", "0.001"], capsys)
+    assert code == 3 and "--time-limit" in err

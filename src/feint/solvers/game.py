@@ -35,6 +35,7 @@ import itertools
 import logging
 import math
 import time
+import warnings
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -52,7 +53,7 @@ from feint.models.game import (
     joint_mass,
 )
 from feint.params import GameParams, check_q
-from feint.result import SolveResult, Termination
+from feint.result import SolveResult, Status, Termination
 from feint.scenario import Scenario
 from feint.solvers.exact.walks import Routes, routes_to_plan
 from feint.solvers.finish import SpacedStats, finish
@@ -81,6 +82,11 @@ REPORT_TOL = 1e-9
 class GameTooLarge(FeintError):
     """The game's strategies or observations are too many to enumerate (``scenario``); the
     message gives the counts."""
+
+
+class GameTimeLimit(FeintError):
+    """The time limit ran out before the game was solved (``--time-limit``): no answer, as a
+    plan not found within its budget (exit 3)."""
 
 
 class InfeasibleGame(FeintError):
@@ -259,7 +265,7 @@ def flight_feasible(
         return None
     if routes is None or any(routes.cycles):
         names = ", ".join(rs.edge_name(e) for e in _bits(mask))
-        raise FeintError(
+        raise GameTimeLimit(
             "--time-limit", f"could not decide within the limit whether the fleet flies {names}"
         )
     return Flown(
@@ -600,7 +606,9 @@ def _solve_model(model: GameModel, deadline: float = math.inf) -> str:
     # HiGHS prints its banner on the process's stdout, where `feint game --json` writes: the
     # file descriptor is captured. Tolerances sit well below the threshold's slack, so that
     # "below c′" holds as declared.
-    with capture_output(capture_fd=True):
+    # cvxpy warns of an inaccurate solution when the limit stops HiGHS: the status says so
+    with capture_output(capture_fd=True), warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
         model.problem.solve(  # type: ignore[no-untyped-call]
             solver=cp.HIGHS,
             primal_feasibility_tolerance=1e-10,
@@ -610,10 +618,11 @@ def _solve_model(model: GameModel, deadline: float = math.inf) -> str:
             **limit,
         )
     if model.problem.status != cp.OPTIMAL:
-        raise FeintError(
-            "--time-limit" if limit else "scenario",
-            f"HiGHS did not solve the game's program ({model.problem.status})",
-        )
+        if limit:
+            raise GameTimeLimit(
+                "--time-limit", f"HiGHS did not solve the game's program ({model.problem.status})"
+            )
+        raise RuntimeError(f"HiGHS ended the game's program {model.problem.status}")
     return "HIGHS"
 
 
@@ -868,7 +877,17 @@ def solve(scenario: Scenario, params: GameParams, graph: EnvironmentGraph) -> So
         "time_limit": params.time_limit,
         "graph": graph,
     }
-    game = solve_game(scenario, observe=params.observe, **kw)  # type: ignore[arg-type]
+    try:
+        game = solve_game(scenario, observe=params.observe, **kw)  # type: ignore[arg-type]
+    except GameTimeLimit as exc:
+        return SolveResult(
+            "game",
+            Status.NOT_FOUND,
+            Termination.TIME_LIMIT,
+            wall_s=time.perf_counter() - t0,
+            stats=GameStats(objective_kind="time", q=params.q),
+            message=f"the game was not solved within the time limit ({exc.detail})",
+        )
     stats = GameStats(
         objective_kind="time",
         value=game.value,
@@ -920,6 +939,7 @@ __all__ = [
     "Flown",
     "GameResult",
     "GameStats",
+    "GameTimeLimit",
     "GameTooLarge",
     "InfeasibleGame",
     "MixtureEntry",
