@@ -9,6 +9,7 @@ import logging
 import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from pathlib import Path
 from typing import Any
 
 import click
@@ -546,6 +547,36 @@ def game_cmd(
         _err.print(f"game written to {out}")
     else:
         click.echo(text, nl=False)
+
+
+@cli.command("export")
+@click.argument("scenario")
+@click.argument("plan_file", metavar="PLAN", type=click.Path(dir_okay=False))
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["geojson", "kml", "csv"]),
+    required=True,
+    help="GeoJSON or KML (need the scenario's origin), or CSV.",
+)
+@click.option("-o", "--output", "out", type=click.Path(file_okay=False), default=".")
+def export_cmd(scenario: str, plan_file: str, fmt: str, out: str) -> None:
+    """Write PLAN of SCENARIO as GeoJSON, KML or CSV in the folder -o (default: here). The
+    plan is checked first: an invalid plan is not exported."""
+    from feint.export import export_plan
+
+    sc = load_scenario(scenario)
+    p = read_plan(plan_file)
+    report = check_plan(sc, p)
+    if not report.valid:
+        raise FeintError(
+            "PLAN",
+            f"{plan_file} breaks {len(report.violations)} rule(s) of the "
+            f"scenario (feint check): not exported",
+        )
+    stem = Path(plan_file).stem
+    for path in export_plan(sc, p, fmt, out, stem=stem):
+        _err.print(f"wrote {path}")
 
 
 @cli.command("analyze")
