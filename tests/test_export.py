@@ -139,5 +139,81 @@ def test_cli_export(
         capsys,
     )
     assert code == 2 and "origin" in err and not (tmp_path / "none").exists()
+    for fmt, suffix in (("qgc", ".plan"), ("wpl", ".waypoints")):
+        code, _, err = run(
+            ["export", "flight-field", str(plan_file), "--format", fmt, "-o", str(out)], capsys
+        )
+        assert code == 0, err
+        assert all((out / f"mission-{a.name}{suffix}").exists() for a in p.agents)
     with pytest.raises(FeintError, match="^--format"):
         export_plan(sc, p, "shp", tmp_path)
+    with pytest.raises(FeintError, match="^--altitude"):
+        export_plan(sc, p, "qgc", tmp_path / "alt", altitude=0.0)
+    assert not (tmp_path / "alt").exists()
+
+
+def test_wpl_reads_back_with_pymavlink(field: tuple[Scenario, Plan], tmp_path: Path) -> None:
+    """One WPL 110 file per agent; pymavlink reads each back: home at the source, the speed,
+    take-off, a waypoint per later node with the plan's wait as hold (a loiter-time item at an
+    area of interest) and a landing at the target, at the plan's positions within 0.1 m."""
+    from feint.export import (
+        MAV_CMD_DO_CHANGE_SPEED,
+        MAV_CMD_NAV_LAND,
+        MAV_CMD_NAV_LOITER_TIME,
+        MAV_CMD_NAV_TAKEOFF,
+        MAV_CMD_NAV_WAYPOINT,
+        read_wpl,
+    )
+
+    sc, p = field
+    frame = LocalFrame(sc.origin)  # type: ignore[arg-type]
+    files = export_plan(sc, p, "wpl", tmp_path, stem="m", stack=10.0)
+    assert [f.name for f in files] == [f"m-{a.name}.waypoints" for a in p.agents]
+    assert files[0].read_text().startswith("QGC WPL 110\n")
+    areas = {a.node for a in sc.areas_of_interest}
+    for k, (ag, path) in enumerate(zip(p.agents, files, strict=True)):
+        items = read_wpl(path)
+        assert items[0].command == MAV_CMD_NAV_WAYPOINT  # home
+        assert items[1].command == MAV_CMD_DO_CHANGE_SPEED and items[1].params[1] == 3.5
+        nav = [i for i in items if i.command != MAV_CMD_DO_CHANGE_SPEED][1:]
+        nav = [i for i in nav if i.command != 93]  # a launch delay, when spaced
+        assert nav[0].command == MAV_CMD_NAV_TAKEOFF and nav[0].alt == pytest.approx(50 + 10 * k)
+        assert nav[-1].command == MAV_CMD_NAV_LAND
+        later = nav[1:]
+        assert len(later) == len(ag.waypoints) - 1
+        for item, w in zip(later, ag.waypoints[1:], strict=True):
+            x, y = frame.to_local(item.lon, item.lat)
+            assert abs(float(x) - w.x) < 0.1 and abs(float(y) - w.y) < 0.1
+            if item.command != MAV_CMD_NAV_LAND:
+                assert item.params[0] == pytest.approx(w.wait, abs=1e-3)
+                loiter = w.node in areas and w.wait > 0
+                assert (item.command == MAV_CMD_NAV_LOITER_TIME) == loiter
+
+
+def test_qgc_plan_has_what_qgroundcontrol_requires(
+    field: tuple[Scenario, Plan], tmp_path: Path
+) -> None:
+    """The `.plan` JSON has QGroundControl's required keys (fileType Plan, version 1, mission
+    version 2 with firmware and vehicle types, speeds, planned home, items; geoFence and
+    rallyPoints), SimpleItems with 7 params and consecutive doJumpIds, the same commands as the
+    WPL after home."""
+    from feint.export import mission_items
+
+    sc, p = field
+    files = export_plan(sc, p, "qgc", tmp_path, stem="m")
+    assert len(files) == len(p.agents)
+    doc = json.loads(files[0].read_text())
+    assert doc["fileType"] == "Plan" and doc["version"] == 1
+    assert doc["groundStation"] == "QGroundControl"
+    mission = doc["mission"]
+    assert mission["version"] == 2
+    assert {"firmwareType", "vehicleType", "cruiseSpeed", "hoverSpeed"} <= set(mission)
+    assert len(mission["plannedHomePosition"]) == 3
+    assert doc["geoFence"]["version"] == 2 and doc["rallyPoints"]["version"] == 2
+    items = mission["items"]
+    assert [i["doJumpId"] for i in items] == list(range(1, len(items) + 1))
+    assert all(i["type"] == "SimpleItem" and len(i["params"]) == 7 for i in items)
+    frame = LocalFrame(sc.origin)  # type: ignore[arg-type]
+    want = mission_items(sc, p, 0, frame)[1:]
+    assert [i["command"] for i in items] == [w.command for w in want]
+    assert [i["params"][4:6] for i in items] == [[w.lat, w.lon] for w in want]

@@ -555,14 +555,20 @@ def game_cmd(
 @click.option(
     "--format",
     "fmt",
-    type=click.Choice(["geojson", "kml", "csv"]),
+    type=click.Choice(["qgc", "wpl", "geojson", "kml", "csv"]),
     required=True,
-    help="GeoJSON or KML (need the scenario's origin), or CSV.",
+    help="QGroundControl .plan or MAVLink WPL 110 (one per agent), GeoJSON, KML (these four "
+    "need the scenario's origin), or CSV.",
 )
+@click.option("--altitude", type=float, default=50.0, show_default=True, help="Cruise, m.")
+@click.option("--stack", type=float, default=0.0, show_default=True, help="Added per agent, m.")
 @click.option("-o", "--output", "out", type=click.Path(file_okay=False), default=".")
-def export_cmd(scenario: str, plan_file: str, fmt: str, out: str) -> None:
-    """Write PLAN of SCENARIO as GeoJSON, KML or CSV in the folder -o (default: here). The
-    plan is checked first: an invalid plan is not exported."""
+def export_cmd(
+    scenario: str, plan_file: str, fmt: str, altitude: float, stack: float, out: str
+) -> None:
+    """Write PLAN of SCENARIO as autopilot missions (qgc, wpl: one file per agent) or as
+    GeoJSON, KML or CSV in the folder -o (default: here). The plan is checked first: an invalid
+    plan is not exported."""
     from feint.export import export_plan
 
     sc = load_scenario(scenario)
@@ -575,7 +581,7 @@ def export_cmd(scenario: str, plan_file: str, fmt: str, out: str) -> None:
             f"scenario (feint check): not exported",
         )
     stem = Path(plan_file).stem
-    for path in export_plan(sc, p, fmt, out, stem=stem):
+    for path in export_plan(sc, p, fmt, out, stem=stem, altitude=altitude, stack=stack):
         _err.print(f"wrote {path}")
 
 

@@ -1,4 +1,5 @@
-"""Plans out of feint: GeoJSON, KML and CSV of the timed waypoints (docs/formats.md §7).
+"""Plans out of feint: autopilot missions (QGroundControl ``.plan``, MAVLink WPL 110) and
+GeoJSON, KML and CSV of the timed waypoints (docs/formats.md §7).
 
 Every export is of a checked plan and its scenario: each agent's waypoints with their node,
 local metres, arrival and departure times (seconds from launch) and, for a scenario with an
@@ -6,6 +7,11 @@ local metres, arrival and departure times (seconds from launch) and, for a scena
 origin; CSV carries the local metres always and the coordinates when there is one.
 :func:`read_geojson` reads a GeoJSON export back to timed waypoints, so that a web map's file
 can be checked against the plan it came from.
+
+The missions are one file per agent, of MAVLink common-set commands (:func:`mission_items`):
+home, the planned speed, a launch delay when the plan spaces the launch, take-off, a waypoint
+per node with the plan's wait as its hold time — a loiter-time item at an area of interest —
+and a landing at the target. pymavlink writes and reads the WPL files.
 """
 
 from __future__ import annotations
@@ -26,7 +32,197 @@ from feint.plan import Plan
 from feint.scenario import Scenario
 
 #: The formats :func:`export_plan` writes, with their file suffixes.
-FORMATS = {"geojson": ".geojson", "kml": ".kml", "csv": ".csv"}
+FORMATS = {
+    "qgc": ".plan",
+    "wpl": ".waypoints",
+    "geojson": ".geojson",
+    "kml": ".kml",
+    "csv": ".csv",
+}
+#: The formats written one file per agent.
+PER_AGENT = ("qgc", "wpl")
+#: Cruise altitude above the home position (m) by default; ``stack`` adds per agent.
+ALTITUDE_M = 50.0
+
+# MAVLink common message set: MAV_CMD and MAV_FRAME values (pymavlink's dialect has them; the
+# numbers are the standard's, kept here so that the JSON writer needs no MAVLink import)
+MAV_CMD_NAV_WAYPOINT = 16
+MAV_CMD_NAV_LOITER_TIME = 19
+MAV_CMD_NAV_LAND = 21
+MAV_CMD_NAV_TAKEOFF = 22
+MAV_CMD_NAV_DELAY = 93
+MAV_CMD_DO_CHANGE_SPEED = 178
+MAV_FRAME_GLOBAL = 0
+MAV_FRAME_MISSION = 2
+MAV_FRAME_GLOBAL_RELATIVE_ALT = 3
+
+
+@dataclass(frozen=True)
+class MissionItem:
+    """One MAVLink mission item: command, frame, param1–4, latitude, longitude, altitude."""
+
+    command: int
+    frame: int
+    params: tuple[float, float, float, float]
+    lat: float
+    lon: float
+    alt: float
+
+
+def mission_items(
+    scenario: Scenario,
+    plan: Plan,
+    agent: int,
+    frame: LocalFrame,
+    altitude: float = ALTITUDE_M,
+    stack: float = 0.0,
+) -> list[MissionItem]:
+    """Agent ``agent``'s mission, home first: home at the source; DO_CHANGE_SPEED to the
+    agent's speed; NAV_DELAY by the launch delay (if any); NAV_TAKEOFF to its altitude
+    (``altitude`` + ``agent`` × ``stack``); per later node NAV_WAYPOINT with the plan's wait as
+    hold time, NAV_LOITER_TIME where the node is an area of interest with a wait; NAV_LAND at
+    the target."""
+    ag = plan.agents[agent]
+    speed = scenario.agents[min(agent, len(scenario.agents) - 1)].speed
+    alt = altitude + agent * stack
+    areas = {a.node for a in scenario.areas_of_interest}
+    wps = ag.waypoints
+    if not wps:
+        return []
+    lons, lats = frame.to_lonlat([w.x for w in wps], [w.y for w in wps])
+    first = wps[0]
+    items = [
+        MissionItem(MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL, (0, 0, 0, 0), lats[0], lons[0], 0.0),
+        MissionItem(MAV_CMD_DO_CHANGE_SPEED, MAV_FRAME_MISSION, (1, speed, -1, 0), 0, 0, 0),
+    ]
+    if first.depart > 1e-9:
+        items.append(
+            MissionItem(MAV_CMD_NAV_DELAY, MAV_FRAME_MISSION, (first.depart, -1, -1, -1), 0, 0, 0)
+        )
+    items.append(
+        MissionItem(
+            MAV_CMD_NAV_TAKEOFF, MAV_FRAME_GLOBAL_RELATIVE_ALT, (0, 0, 0, 0), lats[0], lons[0], alt
+        )
+    )
+    for k in range(1, len(wps)):
+        w = wps[k]
+        if k == len(wps) - 1:
+            cmd, hold = MAV_CMD_NAV_LAND, 0.0
+        elif w.node in areas and w.wait > 0:
+            cmd, hold = MAV_CMD_NAV_LOITER_TIME, w.wait
+        else:
+            cmd, hold = MAV_CMD_NAV_WAYPOINT, w.wait
+        z = 0.0 if cmd == MAV_CMD_NAV_LAND else alt
+        items.append(
+            MissionItem(cmd, MAV_FRAME_GLOBAL_RELATIVE_ALT, (hold, 0, 0, 0), lats[k], lons[k], z)
+        )
+    return [
+        MissionItem(
+            i.command,
+            i.frame,
+            (float(i.params[0]), float(i.params[1]), float(i.params[2]), float(i.params[3])),
+            float(i.lat),
+            float(i.lon),
+            float(i.alt),
+        )
+        for i in items
+    ]
+
+
+def to_qgc(
+    scenario: Scenario,
+    plan: Plan,
+    agent: int,
+    altitude: float = ALTITUDE_M,
+    stack: float = 0.0,
+) -> dict[str, Any]:
+    """Agent ``agent``'s QGroundControl ``.plan`` (JSON, mission version 2): the items of
+    :func:`mission_items` after home as SimpleItems, home as the planned home position; ArduPilot
+    firmware type, fixed-wing vehicle type, the agent's speed as cruise speed."""
+    frame = frame_of(scenario, "autopilot missions")
+    items = mission_items(scenario, plan, agent, frame, altitude, stack)
+    speed = scenario.agents[min(agent, len(scenario.agents) - 1)].speed
+    home = items[0]
+    simple = [
+        {
+            "type": "SimpleItem",
+            "autoContinue": True,
+            "command": it.command,
+            "doJumpId": k + 1,
+            "frame": it.frame,
+            "params": [*it.params, it.lat, it.lon, it.alt],
+            "AMSLAltAboveTerrain": None,
+            "Altitude": it.alt,
+            "AltitudeMode": 1,
+        }
+        for k, it in enumerate(items[1:])
+    ]
+    return {
+        "fileType": "Plan",
+        "version": 1,
+        "groundStation": "QGroundControl",
+        "mission": {
+            "version": 2,
+            "firmwareType": 3,  # MAV_AUTOPILOT_ARDUPILOTMEGA
+            "vehicleType": 1,  # MAV_TYPE_FIXED_WING
+            "cruiseSpeed": speed,
+            "hoverSpeed": speed,
+            "plannedHomePosition": [home.lat, home.lon, 0.0],
+            "items": simple,
+        },
+        "geoFence": {"circles": [], "polygons": [], "version": 2},
+        "rallyPoints": {"points": [], "version": 2},
+    }
+
+
+def write_wpl(
+    scenario: Scenario,
+    plan: Plan,
+    agent: int,
+    path: str | Path,
+    altitude: float = ALTITUDE_M,
+    stack: float = 0.0,
+) -> None:
+    """Agent ``agent``'s mission as MAVLink WPL 110 text, written by pymavlink's loader."""
+    from pymavlink import mavutil, mavwp
+
+    frame = frame_of(scenario, "autopilot missions")
+    loader = mavwp.MAVWPLoader()
+    for seq, it in enumerate(mission_items(scenario, plan, agent, frame, altitude, stack)):
+        loader.add(
+            mavutil.mavlink.MAVLink_mission_item_message(
+                0,
+                0,
+                seq,
+                it.frame,
+                it.command,
+                1 if seq == 0 else 0,
+                1,
+                *it.params,
+                it.lat,
+                it.lon,
+                it.alt,
+            )
+        )
+    from feint._io import write_atomic
+
+    write_atomic(path, lambda tmp: loader.save(str(tmp)))
+
+
+def read_wpl(path: str | Path) -> list[MissionItem]:
+    """A WPL 110 file's items, read by pymavlink."""
+    from pymavlink import mavwp
+
+    loader = mavwp.MAVWPLoader()
+    loader.load(str(path))
+    return [
+        MissionItem(
+            int(w.command), int(w.frame), (w.param1, w.param2, w.param3, w.param4), w.x, w.y, w.z
+        )
+        for w in (loader.wp(i) for i in range(loader.count()))
+    ]
+
+
 KML_NS = "http://www.opengis.net/kml/2.2"
 
 
@@ -195,25 +391,54 @@ def to_csv(scenario: Scenario, plan: Plan) -> str:
 
 
 def export_plan(
-    scenario: Scenario, plan: Plan, fmt: str, out_dir: str | Path, stem: str | None = None
+    scenario: Scenario,
+    plan: Plan,
+    fmt: str,
+    out_dir: str | Path,
+    stem: str | None = None,
+    altitude: float = ALTITUDE_M,
+    stack: float = 0.0,
 ) -> list[Path]:
-    """Write the plan in ``fmt`` (:data:`FORMATS`) to ``out_dir`` as ``stem`` + suffix
-    (default: the scenario's name and the method); returns the files written. Nothing is
-    written when the format or the scenario is refused."""
+    """Write the plan in ``fmt`` (:data:`FORMATS`) to ``out_dir`` as ``stem`` + suffix, or
+    ``stem-<agent>`` + suffix for the per-agent missions (default stem: the scenario's name and
+    the method); returns the files written. Nothing is written when the format or the scenario
+    is refused."""
     if fmt not in FORMATS:
         raise FeintError("--format", f"must be one of {', '.join(FORMATS)}, got {fmt!r}")
-    text = {
-        "geojson": lambda: json.dumps(to_geojson(scenario, plan), indent=1) + "\n",
-        "kml": lambda: to_kml(scenario, plan),
-        "csv": lambda: to_csv(scenario, plan),
-    }[fmt]()
+    if not altitude > 0:
+        raise FeintError("--altitude", f"must be > 0, got {altitude!r}")
+    if not stack >= 0:
+        raise FeintError("--stack", f"must be >= 0, got {stack!r}")
+    stem = stem or f"{scenario.name}-{plan.method}"
+    texts: dict[str, str] = {}
+    if fmt in ("geojson", "kml", "csv"):
+        texts[stem] = {
+            "geojson": lambda: json.dumps(to_geojson(scenario, plan), indent=1) + "\n",
+            "kml": lambda: to_kml(scenario, plan),
+            "csv": lambda: to_csv(scenario, plan),
+        }[fmt]()
+    elif fmt == "qgc":
+        for k, ag in enumerate(plan.agents):
+            qgc = to_qgc(scenario, plan, k, altitude, stack)
+            texts[f"{stem}-{ag.name}"] = json.dumps(qgc, indent=1) + "\n"
+    else:
+        frame_of(scenario, "autopilot missions")  # refuse before anything is written
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise FeintError("-o", f"{out} is not a folder")
     out.mkdir(parents=True, exist_ok=True)
-    path = out / f"{stem or f'{scenario.name}-{plan.method}'}{FORMATS[fmt]}"
-    write_text_atomic(path, text)
-    return [path]
+    written = []
+    if fmt == "wpl":
+        for k, ag in enumerate(plan.agents):
+            path = out / f"{stem}-{ag.name}{FORMATS[fmt]}"
+            write_wpl(scenario, plan, k, path, altitude, stack)
+            written.append(path)
+        return written
+    for name, text in texts.items():
+        path = out / f"{name}{FORMATS[fmt]}"
+        write_text_atomic(path, text)
+        written.append(path)
+    return written
 
 
 def read_kml_points(text: str) -> list[dict[str, Any]]:
@@ -233,14 +458,20 @@ def read_kml_points(text: str) -> list[dict[str, Any]]:
 
 
 __all__: Sequence[str] = [
+    "ALTITUDE_M",
     "CSV_COLUMNS",
     "FORMATS",
+    "MissionItem",
     "TimedPoint",
     "export_plan",
+    "mission_items",
     "read_geojson",
     "read_kml_points",
+    "read_wpl",
     "timed_points",
     "to_csv",
     "to_geojson",
     "to_kml",
+    "to_qgc",
+    "write_wpl",
 ]
