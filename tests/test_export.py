@@ -42,8 +42,9 @@ def test_the_frame_keeps_distances_from_the_origin() -> None:
 
     frame = LocalFrame((42.3601, -71.0942))
     lon, lat = frame.to_lonlat(1000.0, 0.0)
-    _, _, dist = Geod(ellps="WGS84").inv(-71.0942, 42.3601, float(lon), float(lat))
+    azimuth, _, dist = Geod(ellps="WGS84").inv(-71.0942, 42.3601, float(lon), float(lat))
     assert dist == pytest.approx(1000.0, abs=1e-6)
+    assert azimuth == pytest.approx(90.0, abs=1e-9)  # x is east
     x, y = frame.to_local(lon, lat)
     assert (float(x), float(y)) == pytest.approx((1000.0, 0.0), abs=1e-6)
     with pytest.raises(FeintError, match="^origin"):
@@ -148,8 +149,17 @@ def test_cli_export(
     with pytest.raises(FeintError, match="^--format"):
         export_plan(sc, p, "shp", tmp_path)
     with pytest.raises(FeintError, match="^--altitude"):
-        export_plan(sc, p, "qgc", tmp_path / "alt", altitude=0.0)
+        export_plan(sc, p, "qgc", tmp_path / "alt", altitude=float("inf"))
     assert not (tmp_path / "alt").exists()
+    # two agents of one name would write one file over the other: refused, nothing written
+    import dataclasses
+
+    twins = dataclasses.replace(
+        p, agents=tuple(dataclasses.replace(a, name="uav") for a in p.agents)
+    )
+    with pytest.raises(FeintError, match="^agents|^plan"):
+        export_plan(sc, twins, "wpl", tmp_path / "twins")
+    assert not (tmp_path / "twins").exists()
 
 
 def test_wpl_reads_back_with_pymavlink(field: tuple[Scenario, Plan], tmp_path: Path) -> None:
@@ -168,6 +178,7 @@ def test_wpl_reads_back_with_pymavlink(field: tuple[Scenario, Plan], tmp_path: P
     sc, p = field
     frame = LocalFrame(sc.origin)  # type: ignore[arg-type]
     files = export_plan(sc, p, "wpl", tmp_path, stem="m", stack=10.0)
+    assert files[0].read_text().count("\n") == 1 + len(read_wpl(files[0]))
     assert [f.name for f in files] == [f"m-{a.name}.waypoints" for a in p.agents]
     assert files[0].read_text().startswith("QGC WPL 110\n")
     areas = {a.node for a in sc.areas_of_interest}
@@ -217,3 +228,14 @@ def test_qgc_plan_has_what_qgroundcontrol_requires(
     want = mission_items(sc, p, 0, frame)[1:]
     assert [i["command"] for i in items] == [w.command for w in want]
     assert [i["params"][4:6] for i in items] == [[w.lat, w.lon] for w in want]
+    # fixed values: speed first (ground speed, 3.5 m/s), take-off to 50 m at the source, the
+    # landing at the target; a multirotor, which honours hold times
+    assert items[0]["command"] == 178 and items[0]["params"][:2] == [1.0, 3.5]
+    takeoff = next(i for i in items if i["command"] == 22)
+    assert takeoff["frame"] == 3 and takeoff["params"][6] == 50.0
+    lon, lat = frame.to_lonlat(p.agents[0].waypoints[0].x, p.agents[0].waypoints[0].y)
+    assert takeoff["params"][4:6] == pytest.approx([float(lat), float(lon)], abs=1e-12)
+    assert items[-1]["command"] == 21 and items[-1]["params"][6] == 0.0
+    assert mission["vehicleType"] == 2 and mission["cruiseSpeed"] == 3.5
+    second = json.loads(files[1].read_text())["mission"]["items"]
+    assert next(i for i in second if i["command"] == 22)["params"][6] == 60.0  # stacked

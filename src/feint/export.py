@@ -19,6 +19,9 @@ from __future__ import annotations
 import csv
 import io
 import json
+import math
+import re
+import tempfile
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -41,8 +44,15 @@ FORMATS = {
 }
 #: The formats written one file per agent.
 PER_AGENT = ("qgc", "wpl")
-#: Cruise altitude above the home position (m) by default; ``stack`` adds per agent.
+#: Cruise altitude above the home position (m) by default, and the vertical separation added per
+#: agent index: the missions do not enforce the plan's timings between waypoints (only its
+#: holds), so agents are stacked by default.
 ALTITUDE_M = 50.0
+STACK_M = 10.0
+#: QGroundControl's vehicle types (MAV_TYPE): a multirotor honours a waypoint's hold time, which
+#: ArduPilot's fixed-wing firmware ignores.
+VEHICLES = {"multirotor": 2, "fixed-wing": 1}
+_SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 
 # MAVLink common message set: MAV_CMD and MAV_FRAME values (pymavlink's dialect has them; the
 # numbers are the standard's, kept here so that the JSON writer needs no MAVLink import)
@@ -75,7 +85,7 @@ def mission_items(
     agent: int,
     frame: LocalFrame,
     altitude: float = ALTITUDE_M,
-    stack: float = 0.0,
+    stack: float = STACK_M,
 ) -> list[MissionItem]:
     """Agent ``agent``'s mission, home first: home at the source; DO_CHANGE_SPEED to the
     agent's speed; NAV_DELAY by the launch delay (if any); NAV_TAKEOFF to its altitude
@@ -134,11 +144,12 @@ def to_qgc(
     plan: Plan,
     agent: int,
     altitude: float = ALTITUDE_M,
-    stack: float = 0.0,
+    stack: float = STACK_M,
+    vehicle: str = "multirotor",
 ) -> dict[str, Any]:
     """Agent ``agent``'s QGroundControl ``.plan`` (JSON, mission version 2): the items of
     :func:`mission_items` after home as SimpleItems, home as the planned home position; ArduPilot
-    firmware type, fixed-wing vehicle type, the agent's speed as cruise speed."""
+    firmware type, the ``vehicle`` type (:data:`VEHICLES`), the agent's speed as cruise speed."""
     frame = frame_of(scenario, "autopilot missions")
     items = mission_items(scenario, plan, agent, frame, altitude, stack)
     speed = scenario.agents[min(agent, len(scenario.agents) - 1)].speed
@@ -164,7 +175,7 @@ def to_qgc(
         "mission": {
             "version": 2,
             "firmwareType": 3,  # MAV_AUTOPILOT_ARDUPILOTMEGA
-            "vehicleType": 1,  # MAV_TYPE_FIXED_WING
+            "vehicleType": VEHICLES[vehicle],
             "cruiseSpeed": speed,
             "hoverSpeed": speed,
             "plannedHomePosition": [home.lat, home.lon, 0.0],
@@ -175,14 +186,13 @@ def to_qgc(
     }
 
 
-def write_wpl(
+def to_wpl(
     scenario: Scenario,
     plan: Plan,
     agent: int,
-    path: str | Path,
     altitude: float = ALTITUDE_M,
-    stack: float = 0.0,
-) -> None:
+    stack: float = STACK_M,
+) -> str:
     """Agent ``agent``'s mission as MAVLink WPL 110 text, written by pymavlink's loader."""
     from pymavlink import mavutil, mavwp
 
@@ -204,9 +214,10 @@ def write_wpl(
                 it.alt,
             )
         )
-    from feint._io import write_atomic
-
-    write_atomic(path, lambda tmp: loader.save(str(tmp)))
+    with tempfile.TemporaryDirectory(prefix="feint-wpl-") as tmp:
+        path = Path(tmp) / "mission.waypoints"
+        loader.save(str(path))
+        return path.read_text(encoding="utf-8")
 
 
 def read_wpl(path: str | Path) -> list[MissionItem]:
@@ -397,43 +408,57 @@ def export_plan(
     out_dir: str | Path,
     stem: str | None = None,
     altitude: float = ALTITUDE_M,
-    stack: float = 0.0,
+    stack: float = STACK_M,
+    vehicle: str = "multirotor",
 ) -> list[Path]:
-    """Write the plan in ``fmt`` (:data:`FORMATS`) to ``out_dir`` as ``stem`` + suffix, or
-    ``stem-<agent>`` + suffix for the per-agent missions (default stem: the scenario's name and
-    the method); returns the files written. Nothing is written when the format or the scenario
-    is refused."""
+    """Write the checked plan in ``fmt`` (:data:`FORMATS`) to ``out_dir`` as ``stem`` + suffix,
+    or ``stem-<agent>`` + suffix for the per-agent missions (default stem: the scenario's name
+    and the method); returns the files written. Every file is made before any is written, so a
+    refusal (an invalid plan, no origin, a bad option or agent name) writes nothing."""
+    from feint.check import check_plan
+
     if fmt not in FORMATS:
         raise FeintError("--format", f"must be one of {', '.join(FORMATS)}, got {fmt!r}")
-    if not altitude > 0:
-        raise FeintError("--altitude", f"must be > 0, got {altitude!r}")
-    if not stack >= 0:
-        raise FeintError("--stack", f"must be >= 0, got {stack!r}")
+    if not (math.isfinite(altitude) and altitude > 0):
+        raise FeintError("--altitude", f"must be a finite number > 0, got {altitude!r}")
+    if not (math.isfinite(stack) and stack >= 0):
+        raise FeintError("--stack", f"must be a finite number >= 0, got {stack!r}")
+    if vehicle not in VEHICLES:
+        raise FeintError("--vehicle", f"must be one of {', '.join(VEHICLES)}, got {vehicle!r}")
+    report = check_plan(scenario, plan)
+    if not report.valid:
+        raise FeintError(
+            "plan", f"breaks {len(report.violations)} rule(s) of the scenario (feint check)"
+        )
+    names = [a.name for a in plan.agents]
+    if fmt in PER_AGENT:
+        bad = [n for n in names if not _SAFE_NAME.match(n)]
+        if bad or len(set(names)) != len(names):
+            raise FeintError(
+                "agents", f"names must be distinct and safe as file names, got {names!r}"
+            )
+        if any(not a.waypoints for a in plan.agents):
+            raise FeintError("agents", "an agent without waypoints has no mission")
     stem = stem or f"{scenario.name}-{plan.method}"
     texts: dict[str, str] = {}
-    if fmt in ("geojson", "kml", "csv"):
+    if fmt == "qgc":
+        for k, name in enumerate(names):
+            qgc = to_qgc(scenario, plan, k, altitude, stack, vehicle)
+            texts[f"{stem}-{name}"] = json.dumps(qgc, indent=1, allow_nan=False) + "\n"
+    elif fmt == "wpl":
+        for k, name in enumerate(names):
+            texts[f"{stem}-{name}"] = to_wpl(scenario, plan, k, altitude, stack)
+    else:
         texts[stem] = {
             "geojson": lambda: json.dumps(to_geojson(scenario, plan), indent=1) + "\n",
             "kml": lambda: to_kml(scenario, plan),
             "csv": lambda: to_csv(scenario, plan),
         }[fmt]()
-    elif fmt == "qgc":
-        for k, ag in enumerate(plan.agents):
-            qgc = to_qgc(scenario, plan, k, altitude, stack)
-            texts[f"{stem}-{ag.name}"] = json.dumps(qgc, indent=1) + "\n"
-    else:
-        frame_of(scenario, "autopilot missions")  # refuse before anything is written
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise FeintError("-o", f"{out} is not a folder")
     out.mkdir(parents=True, exist_ok=True)
     written = []
-    if fmt == "wpl":
-        for k, ag in enumerate(plan.agents):
-            path = out / f"{stem}-{ag.name}{FORMATS[fmt]}"
-            write_wpl(scenario, plan, k, path, altitude, stack)
-            written.append(path)
-        return written
     for name, text in texts.items():
         path = out / f"{name}{FORMATS[fmt]}"
         write_text_atomic(path, text)
@@ -461,6 +486,8 @@ __all__: Sequence[str] = [
     "ALTITUDE_M",
     "CSV_COLUMNS",
     "FORMATS",
+    "STACK_M",
+    "VEHICLES",
     "MissionItem",
     "TimedPoint",
     "export_plan",
@@ -473,5 +500,5 @@ __all__: Sequence[str] = [
     "to_geojson",
     "to_kml",
     "to_qgc",
-    "write_wpl",
+    "to_wpl",
 ]
