@@ -590,6 +590,57 @@ def export_cmd(
         _err.print(f"wrote {path}")
 
 
+@cli.command("fly")
+@click.argument("scenario")
+@click.argument("plan_file", metavar="PLAN", type=click.Path(dir_okay=False))
+@click.option(
+    "--model", type=click.Choice(["point-mass", "dubins"]), default="point-mass", show_default=True
+)
+@click.option("--turn-rate", type=float, default=90.0, show_default=True, help="Limit, deg/s.")
+@click.option("--accept", type=float, default=1.0, show_default=True, help="Waypoint radius, m.")
+@click.option("--wind", default="0,0", show_default=True, help="Wind east,north in m/s.")
+@click.option("--json", "as_json", is_flag=True)
+@click.pass_context
+def fly_cmd(
+    ctx: click.Context,
+    /,
+    scenario: str,
+    plan_file: str,
+    model: str,
+    turn_rate: float,
+    accept: float,
+    wind: str,
+    as_json: bool,
+) -> None:
+    """The flight check of thesis §4.2: fly PLAN's waypoints with a kinematic vehicle and say
+    whether the endurance and ΔT spacing hold on the flown timing (exit 0) or not (exit 1)."""
+    import json
+    import math
+
+    from feint.fly import Vehicle, fly_plan
+
+    try:
+        we, wn = (float(v) for v in wind.split(","))
+    except ValueError:
+        raise FeintError("--wind", f"expected EAST,NORTH in m/s, got {wind!r}") from None
+    vehicle = Vehicle(model, math.radians(turn_rate), accept, (we, wn))  # type: ignore[arg-type]
+    sc = load_scenario(scenario)
+    report = fly_plan(sc, read_plan(plan_file), vehicle)
+    if as_json:
+        click.echo(json.dumps(report.to_dict(), indent=2))
+    else:
+        for a in report.agents:
+            click.echo(
+                f"{a.name}: cross-track max {a.max_cross_track:.2f} m, mean "
+                f"{a.mean_cross_track:.2f} m; arrival slip max {a.max_slip:.2f} s"
+                + ("" if a.reached else "; waypoints not reached")
+            )
+        for v in report.violations:
+            click.echo(v)
+        click.echo("flown plan holds" if report.holds else "flown plan breaks the mission")
+    ctx.exit(EXIT_OK if report.holds else EXIT_VIOLATIONS)
+
+
 @cli.command("analyze")
 @click.argument("results", type=click.Path(file_okay=False))
 @click.option("-o", "--output", "out", required=True, type=click.Path(file_okay=False))

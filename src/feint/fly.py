@@ -1,0 +1,197 @@
+"""The flight check of thesis §4.2: can a real vehicle fly the plan's waypoints on time?
+
+The thesis flew its plans with two vehicles on a 9-m grid at 3.5 m/s (§4.2, Fig 4-2) and found
+the spacing dynamically realisable. :func:`fly_plan` simulates each agent following its
+waypoints with a kinematic vehicle: a unicycle at the agent's speed whose heading turns toward
+the next waypoint at most at ``turn_rate`` (pure-pursuit guidance on the waypoint), pushed by an
+optional constant wind, reaching a waypoint within ``accept`` metres. At a wait a
+``point-mass`` vehicle (a multirotor) holds its position; a ``dubins`` vehicle (a fixed wing)
+cannot stop and circles at its turn rate. The flown times at each waypoint then replace the
+plan's, and the one checker (:func:`feint.check.check_plan`) says whether the endurance and the
+ΔT spacing still hold on the flown timing.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+
+from feint.check import check_plan
+from feint.errors import FeintError
+from feint.plan import AgentPath, Plan, Waypoint
+from feint.scenario import Scenario
+
+Model = Literal["point-mass", "dubins"]
+MODELS: tuple[Model, ...] = ("point-mass", "dubins")
+#: Integration step, s.
+DT = 0.05
+#: A waypoint not reached within this many times its planned leg (plus a minute) is missed.
+PATIENCE = 20.0
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """The kinematic vehicle: ``model``, turn-rate limit (rad/s), acceptance radius (m), wind
+    (east, north, m/s)."""
+
+    model: Model = "point-mass"
+    turn_rate: float = math.radians(90.0)
+    accept: float = 1.0
+    wind: tuple[float, float] = (0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        if self.model not in MODELS:
+            raise FeintError("--model", f"must be one of {', '.join(MODELS)}, got {self.model!r}")
+        if not (math.isfinite(self.turn_rate) and self.turn_rate > 0):
+            raise FeintError("--turn-rate", f"must be > 0, got {self.turn_rate!r}")
+        if not (math.isfinite(self.accept) and self.accept > 0):
+            raise FeintError("--accept", f"must be > 0, got {self.accept!r}")
+        if not all(math.isfinite(w) for w in self.wind):
+            raise FeintError("--wind", f"must be finite, got {self.wind!r}")
+
+
+@dataclass(frozen=True)
+class FlownAgent:
+    """One agent as flown: its track (t, x, y), the flown arrival and departure at each
+    waypoint, the largest and mean cross-track error (m, from the planned leg) and the
+    largest arrival slip (s, flown − planned)."""
+
+    name: str
+    track: np.ndarray
+    arrive: tuple[float, ...]
+    depart: tuple[float, ...]
+    max_cross_track: float
+    mean_cross_track: float
+    max_slip: float
+    reached: bool
+
+
+def _cross_track(px: float, py: float, a: Waypoint, b: Waypoint) -> float:
+    dx, dy = b.x - a.x, b.y - a.y
+    n = math.hypot(dx, dy)
+    if n < 1e-12:
+        return math.hypot(px - a.x, py - a.y)
+    return abs((px - a.x) * dy - (py - a.y) * dx) / n
+
+
+def fly_agent(path: AgentPath, speed: float, vehicle: Vehicle) -> FlownAgent:
+    """Simulate one agent's waypoints (module docstring)."""
+    wps = path.waypoints
+    if not wps:
+        return FlownAgent(path.name, np.zeros((0, 3)), (), (), 0.0, 0.0, 0.0, True)
+    x, y, t = wps[0].x, wps[0].y, wps[0].arrive
+    rows = [(t, x, y)]
+    arrive = [wps[0].arrive]
+    depart = [wps[0].depart]
+    t = wps[0].depart  # the launch, as planned
+    heading = math.atan2(wps[1].y - y, wps[1].x - x) if len(wps) > 1 else 0.0
+    wx, wy = vehicle.wind
+    errs: list[float] = []
+    reached = True
+    for k in range(1, len(wps)):
+        a, b = wps[k - 1], wps[k]
+        leg = math.hypot(b.x - a.x, b.y - a.y) / speed
+        give_up = t + PATIENCE * leg + 60.0
+        while math.hypot(b.x - x, b.y - y) > vehicle.accept:
+            want = math.atan2(b.y - y, b.x - x)
+            turn = (want - heading + math.pi) % (2 * math.pi) - math.pi
+            step = vehicle.turn_rate * DT
+            heading += max(-step, min(step, turn))
+            x += (speed * math.cos(heading) + wx) * DT
+            y += (speed * math.sin(heading) + wy) * DT
+            t += DT
+            rows.append((t, x, y))
+            errs.append(_cross_track(x, y, a, b))
+            if t > give_up:
+                reached = False
+                break
+        if not reached:
+            break
+        arrive.append(t)
+        wait = b.depart - b.arrive
+        if wait > 0:
+            end = t + wait
+            while t < end - 1e-12:
+                dt = min(DT, end - t)
+                if vehicle.model == "dubins":  # cannot stop: circle at the turn rate
+                    heading += vehicle.turn_rate * dt
+                    x += (speed * math.cos(heading) + wx) * dt
+                    y += (speed * math.sin(heading) + wy) * dt
+                t += dt
+                rows.append((t, x, y))
+        depart.append(t)
+    slips = [fa - w.arrive for fa, w in zip(arrive, wps, strict=False)]
+    return FlownAgent(
+        path.name,
+        np.array(rows),
+        tuple(arrive),
+        tuple(depart),
+        max(errs, default=0.0),
+        float(np.mean(errs)) if errs else 0.0,
+        max(slips, default=0.0),
+        reached,
+    )
+
+
+@dataclass(frozen=True)
+class FlightReport:
+    """The flight check: each agent as flown, the plan with the flown times, and the checker's
+    violations of it (endurance and spacing on the flown timing; empty when they hold)."""
+
+    agents: tuple[FlownAgent, ...]
+    flown: Plan | None
+    violations: tuple[str, ...]
+
+    @property
+    def holds(self) -> bool:
+        return self.flown is not None and not self.violations
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "holds": self.holds,
+            "violations": list(self.violations),
+            "agents": [
+                {
+                    "agent": a.name,
+                    "reached": a.reached,
+                    "max_cross_track_m": a.max_cross_track,
+                    "mean_cross_track_m": a.mean_cross_track,
+                    "max_slip_s": a.max_slip,
+                    "flown_end_s": a.depart[-1] if a.depart else None,
+                }
+                for a in self.agents
+            ],
+        }
+
+
+def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> FlightReport:
+    """The flight check of ``plan`` (module docstring)."""
+    vehicle = vehicle or Vehicle()
+    speeds = {a.name: a.speed for a in scenario.agents}
+    default = scenario.agents[0].speed
+    flown_agents = tuple(fly_agent(p, speeds.get(p.name, default), vehicle) for p in plan.agents)
+    if not all(a.reached for a in flown_agents):
+        missed = [a.name for a in flown_agents if not a.reached]
+        return FlightReport(flown_agents, None, (f"waypoints not reached by {', '.join(missed)}",))
+    paths = []
+    for p, f in zip(plan.agents, flown_agents, strict=True):
+        wps = tuple(
+            dataclasses.replace(w, arrive=a, depart=d)
+            for w, a, d in zip(p.waypoints, f.arrive, f.depart, strict=True)
+        )
+        paths.append(dataclasses.replace(p, waypoints=wps))
+    flown = dataclasses.replace(plan, agents=tuple(paths), feasible=True)
+    report = check_plan(scenario, flown)
+    kept = tuple(
+        f"{v.kind}: {v.agent + ' ' if v.agent else ''}{v.message}"
+        for v in report.violations
+        if v.kind in ("endurance", "spacing")
+    )
+    return FlightReport(flown_agents, flown, kept)
+
+
+__all__ = ["DT", "MODELS", "FlightReport", "FlownAgent", "Vehicle", "fly_agent", "fly_plan"]

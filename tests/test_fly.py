@@ -1,0 +1,103 @@
+"""feint.fly: the flight check of thesis §4.2 on hand-checkable plans and on flight-field."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from feint.cli import main
+from feint.errors import FeintError
+from feint.fly import Vehicle, fly_agent, fly_plan
+from feint.methods import plan as run_plan
+from feint.plan import write_plan
+from feint.scenario import load_scenario
+
+
+def test_a_quick_turner_flies_the_plan_and_a_slow_one_slips() -> None:
+    """toy-game's reference s-y-t turns 90° at y: a vehicle turning 10 000°/s flies the legs
+    exactly (slip under one step plus the acceptance radius, no cross-track error); one turning
+    200°/s (a 0.29-m turn radius on 1-m legs) overshoots the corner (cross-track error) and
+    arrives late."""
+    sc = load_scenario("toy-game").with_endurance(10.0)
+    p = run_plan(sc, "milp", objective="time").plan
+    assert p is not None
+    path = p.agents[0]
+    fast = fly_agent(path, 1.0, Vehicle(turn_rate=math.radians(10_000), accept=0.03))
+    assert fast.reached and fast.max_cross_track < 0.05
+    assert fast.max_slip < 0.1
+    slow = fly_agent(path, 1.0, Vehicle(turn_rate=math.radians(200), accept=0.05))
+    assert slow.reached and slow.max_cross_track > 0.2 and slow.max_slip > fast.max_slip + 0.1
+
+
+def test_the_flown_timing_is_checked() -> None:
+    """The game method's plans on toy-game fly a route and one more edge in exactly its
+    endurance, 4 s, with a reversal: any turning delay breaks the endurance on the flown
+    timing, which the one checker reports; with room to spare the same flight holds."""
+    sc = load_scenario("toy-game")
+    p = run_plan(sc, "game", q=0.5, seed=3).plan
+    assert p is not None and max(w.arrive for w in p.agents[0].waypoints) > 3.9
+    vehicle = Vehicle(turn_rate=math.radians(200), accept=0.05)
+    report = fly_plan(sc, p, vehicle)
+    assert not report.holds and any(v.startswith("endurance") for v in report.violations)
+    assert fly_plan(sc.with_endurance(10.0), p, vehicle).holds
+
+
+def test_a_fixed_wing_circles_through_a_wait() -> None:
+    """At a wait a point-mass vehicle holds its position, a dubins one circles at its turn rate
+    and so is elsewhere while it waits; both leave on time."""
+    sc = load_scenario("flight-field")
+    p = run_plan(sc, "randomized", iterations=20_000, seed=3, workers=1).plan
+    assert p is not None
+    path = next(a for a in p.agents if any(w.depart - w.arrive > 1 for w in a.waypoints[1:]))
+    hover = fly_agent(path, 3.5, Vehicle("point-mass"))
+    circle = fly_agent(path, 3.5, Vehicle("dubins"))
+    assert hover.reached and circle.reached
+    k = next(i for i, w in enumerate(path.waypoints) if i and w.depart - w.arrive > 1)
+    in_wait = hover.track[
+        (hover.track[:, 0] > hover.arrive[k]) & (hover.track[:, 0] < hover.depart[k])
+    ]
+    assert len(in_wait) and float(in_wait[:, 1].std() + in_wait[:, 2].std()) < 1e-9
+    moving = circle.track[
+        (circle.track[:, 0] > circle.arrive[k]) & (circle.track[:, 0] < circle.depart[k])
+    ]
+    assert float(moving[:, 1].std() + moving[:, 2].std()) > 0.1
+
+
+def test_bad_vehicles_name_the_option() -> None:
+    for kw, flag in (
+        ({"model": "glider"}, "--model"),
+        ({"turn_rate": 0.0}, "--turn-rate"),
+        ({"accept": -1.0}, "--accept"),
+        ({"wind": (math.inf, 0.0)}, "--wind"),
+    ):
+        with pytest.raises(FeintError, match=f"^{flag}"):
+            Vehicle(**kw)  # type: ignore[arg-type]
+
+
+def test_cli_fly(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`feint fly` on flight-field (§4.2): at 90°/s the plan holds (exit 0); at 20°/s the
+    vehicle orbits waypoints it cannot reach within 1 m (exit 1); --json reports each agent."""
+    sc = load_scenario("flight-field")
+    p = run_plan(sc, "randomized", iterations=20_000, seed=3, workers=1).plan
+    assert p is not None
+    f = tmp_path / "field.json"
+    write_plan(p, f)
+
+    def run(argv: list[str]) -> tuple[int, str, str]:
+        with pytest.raises(SystemExit) as info:
+            main(argv)
+        out, err = capsys.readouterr()
+        return int(info.value.code or 0), out, err
+
+    code, out, err = run(["fly", "flight-field", str(f), "--json"])
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["holds"] is True and len(d["agents"]) == 2
+    assert all(a["max_cross_track_m"] > 0 for a in d["agents"])
+    code, out, _ = run(["fly", "flight-field", str(f), "--turn-rate", "20"])
+    assert code == 1 and "not reached" in out
+    code, _, err = run(["fly", "flight-field", str(f), "--wind", "north"])
+    assert code == 2 and "--wind" in err
