@@ -101,3 +101,10 @@ def test_cli_fly(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert code == 1 and "not reached" in out
     code, _, err = run(["fly", "flight-field", str(f), "--wind", "north"])
     assert code == 2 and "--wind" in err
+    # planned against flown, drawn
+    png = tmp_path / "flown.png"
+    code, _, err = run(["fly", "flight-field", str(f), "--plot", str(png)])
+    assert code == 0, err
+    assert png.exists() and png.stat().st_size > 10_000
+    code, _, err = run(["fly", "flight-field", str(f), "--plot", str(tmp_path / "x.gif")])
+    assert code == 2 and "--plot" in err

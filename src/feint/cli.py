@@ -600,6 +600,13 @@ def export_cmd(
 @click.option("--accept", type=float, default=1.0, show_default=True, help="Waypoint radius, m.")
 @click.option("--wind", default="0,0", show_default=True, help="Wind east,north in m/s.")
 @click.option("--json", "as_json", is_flag=True)
+@click.option(
+    "--plot",
+    "plot_file",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Also draw planned against flown to this image (png, svg or pdf).",
+)
 @click.pass_context
 def fly_cmd(
     ctx: click.Context,
@@ -611,6 +618,7 @@ def fly_cmd(
     accept: float,
     wind: str,
     as_json: bool,
+    plot_file: str | None,
 ) -> None:
     """The flight check of thesis §4.2: fly PLAN's waypoints with a kinematic vehicle and say
     whether the endurance and ΔT spacing hold on the flown timing (exit 0) or not (exit 1)."""
@@ -625,7 +633,20 @@ def fly_cmd(
         raise FeintError("--wind", f"expected EAST,NORTH in m/s, got {wind!r}") from None
     vehicle = Vehicle(model, math.radians(turn_rate), accept, (we, wn))  # type: ignore[arg-type]
     sc = load_scenario(scenario)
-    report = fly_plan(sc, read_plan(plan_file), vehicle)
+    plan = read_plan(plan_file)
+    kind = None
+    if plot_file is not None:
+        kind = Path(plot_file).suffix.lstrip(".").lower() or "png"
+        if kind not in ("png", "svg", "pdf"):
+            raise FeintError("--plot", f"unknown image format {kind!r}")
+    report = fly_plan(sc, plan, vehicle)
+    if plot_file is not None:
+        from feint._io import write_atomic
+        from feint.plots import plot_flight
+
+        fig = plot_flight(sc, plan, report)
+        write_atomic(plot_file, lambda tmp: fig.savefig(tmp, format=kind, dpi=90))
+        _err.print(f"figure written to {plot_file}")
     if as_json:
         click.echo(json.dumps(report.to_dict(), indent=2))
     else:

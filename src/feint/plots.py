@@ -270,6 +270,36 @@ def plot_plan(
     return fig
 
 
+def plot_flight(scenario: Scenario, plan: Plan, report: Any) -> Figure:
+    """The flight check of thesis §4.2 (:func:`feint.fly.fly_plan`'s ``report``): each agent's
+    planned legs (dashed) against its flown track (solid) on the environment, titled with
+    whether the flown timing holds."""
+    fig = plt.figure(figsize=(8, 6))
+    ax = fig.add_subplot()
+    plot_environment(scenario, ax)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (p, f) in enumerate(zip(plan.agents, report.agents, strict=True)):
+        c = colors[k % len(colors)]
+        ax.plot(
+            [w.x for w in p.waypoints],
+            [w.y for w in p.waypoints],
+            ls="--",
+            color=c,
+            lw=1.0,
+            zorder=4,
+            label=f"{p.name} planned",
+        )
+        if len(f.track):
+            ax.plot(
+                f.track[:, 1], f.track[:, 2], color=c, lw=1.6, zorder=5, label=f"{p.name} flown"
+            )
+    verdict = "flown timing holds" if report.holds else "; ".join(report.violations)[:120]
+    ax.set_title(f"{scenario.name}: planned against flown — {verdict}", fontsize=9)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(fontsize=7, loc="best")
+    return fig
+
+
 def legend_labels(ax: Axes) -> list[str]:
     """The labels an axes' legend shows (for tests and reports)."""
     leg = ax.get_legend()
@@ -279,6 +309,7 @@ def legend_labels(ax: Axes) -> list[str]:
 __all__: list[Any] = [
     "legend_labels",
     "plot_environment",
+    "plot_flight",
     "plot_observations",
     "plot_plan",
     "plot_posteriors",
