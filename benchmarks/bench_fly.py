@@ -32,15 +32,23 @@ def main() -> None:
         if res.plan is None:
             rows.append({"part": "time", "scenario": name, "plan": False})
             continue
+        legs = [
+            math.hypot(b.x - a.x, b.y - a.y)
+            for ag in res.plan.agents
+            for a, b in zip(ag.waypoints, ag.waypoints[1:], strict=False)
+            if (a.x, a.y) != (b.x, b.y)
+        ]
+        accept = min(1.0, min(legs) / 4)  # under half the shortest leg (toy edges are 1 m)
         for model in ("point-mass", "dubins"):
             t0 = time.perf_counter()
-            rep = fly_plan(sc, res.plan, Vehicle(model))
+            rep = fly_plan(sc, res.plan, Vehicle(model, accept=accept))
             rows.append(
                 {
                     "part": "time",
                     "scenario": name,
                     "plan": True,
                     "model": model,
+                    "accept_m": accept,
                     "wall_s": time.perf_counter() - t0,
                     "holds": rep.holds,
                     "max_cross_track_m": max(a.max_cross_track for a in rep.agents),
@@ -71,12 +79,16 @@ def main() -> None:
             print(json.dumps(rows[-1]), flush=True)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(rows, indent=1))
-    print("| scenario | model | mission s | fly wall s | holds | max cross-track m | max slip s |")
-    print("|---|---|---|---|---|---|---|")
+    print(
+        "| scenario | model | accept m | mission s | fly wall s | holds | max cross-track m "
+        "| max slip s |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         if r["part"] == "time" and r["plan"]:
             print(
-                f"| {r['scenario']} | {r['model']} | {r['mission_s']:.0f} | {r['wall_s']:.2f} "
+                f"| {r['scenario']} | {r['model']} | {r['accept_m']:.3g} | {r['mission_s']:.0f} "
+                f"| {r['wall_s']:.2f} "
                 f"| {r['holds']} | {r['max_cross_track_m']:.2f} | {r['max_slip_s']:.2f} |"
             )
     print()

@@ -645,7 +645,10 @@ def fly_cmd(
         from feint.plots import plot_flight
 
         fig = plot_flight(sc, plan, report)
-        write_atomic(plot_file, lambda tmp: fig.savefig(tmp, format=kind, dpi=90))
+        try:
+            write_atomic(plot_file, lambda tmp: fig.savefig(tmp, format=kind, dpi=90))
+        except OSError as exc:
+            raise FeintError("--plot", f"cannot write {plot_file}: {exc.strerror}") from None
         _err.print(f"figure written to {plot_file}")
     if as_json:
         click.echo(json.dumps(report.to_dict(), indent=2))

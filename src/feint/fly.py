@@ -6,14 +6,18 @@ waypoints with a kinematic vehicle: a unicycle at the agent's speed whose headin
 the next waypoint at most at ``turn_rate`` (pure-pursuit guidance on the waypoint), pushed by an
 optional constant wind, reaching a waypoint within ``accept`` metres. At a wait a
 ``point-mass`` vehicle (a multirotor) holds its position; a ``dubins`` vehicle (a fixed wing)
-cannot stop and circles at its turn rate. The flown times at each waypoint then replace the
-plan's, and the one checker (:func:`feint.check.check_plan`) says whether the endurance and the
-ΔT spacing still hold on the flown timing.
+cannot stop and circles at its turn rate. A wait is flown as the exported mission flies it
+(:mod:`feint.export`): a hold of the planned duration from the flown arrival, so lateness
+carries on. The flown times at each waypoint then replace the plan's, and the one checker
+(:func:`feint.check.check_plan`) says whether the endurance and the ΔT spacing still hold on
+the flown timing — spacing at the plan's shared points, with the flown times (the tracks'
+cross-track error is reported, not checked against other agents).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -68,6 +72,7 @@ class FlownAgent:
     mean_cross_track: float
     max_slip: float
     reached: bool
+    min_slip: float = 0.0
 
 
 def _cross_track(px: float, py: float, a: Waypoint, b: Waypoint) -> float:
@@ -124,7 +129,7 @@ def fly_agent(path: AgentPath, speed: float, vehicle: Vehicle) -> FlownAgent:
                 t += dt
                 rows.append((t, x, y))
         depart.append(t)
-    slips = [fa - w.arrive for fa, w in zip(arrive, wps, strict=False)]
+    slips = [fa - w.arrive for fa, w in zip(arrive[1:], wps[1:], strict=False)]
     return FlownAgent(
         path.name,
         np.array(rows),
@@ -134,6 +139,7 @@ def fly_agent(path: AgentPath, speed: float, vehicle: Vehicle) -> FlownAgent:
         float(np.mean(errs)) if errs else 0.0,
         max(slips, default=0.0),
         reached,
+        min(slips, default=0.0),
     )
 
 
@@ -161,6 +167,7 @@ class FlightReport:
                     "max_cross_track_m": a.max_cross_track,
                     "mean_cross_track_m": a.mean_cross_track,
                     "max_slip_s": a.max_slip,
+                    "min_slip_s": a.min_slip,
                     "flown_end_s": a.depart[-1] if a.depart else None,
                 }
                 for a in self.agents
@@ -171,9 +178,28 @@ class FlightReport:
 def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> FlightReport:
     """The flight check of ``plan`` (module docstring)."""
     vehicle = vehicle or Vehicle()
-    speeds = {a.name: a.speed for a in scenario.agents}
-    default = scenario.agents[0].speed
-    flown_agents = tuple(fly_agent(p, speeds.get(p.name, default), vehicle) for p in plan.agents)
+    given = check_plan(scenario, plan)
+    if not given.valid:
+        raise FeintError(
+            "plan", f"breaks {len(given.violations)} rule(s) of the scenario (feint check)"
+        )
+    legs = [
+        math.hypot(b.x - a.x, b.y - a.y)
+        for p in plan.agents
+        for a, b in itertools.pairwise(p.waypoints)
+        if (a.x, a.y) != (b.x, b.y)
+    ]
+    if legs and vehicle.accept >= 0.5 * min(legs):
+        raise FeintError(
+            "--accept",
+            f"{vehicle.accept:g} m is half the shortest leg ({min(legs):.3g} m) or more: "
+            "waypoints would count as reached before they are flown",
+        )
+    # the checker matches agents by position; so does the fleet's speed
+    flown_agents = tuple(
+        fly_agent(p, scenario.agents[min(k, len(scenario.agents) - 1)].speed, vehicle)
+        for k, p in enumerate(plan.agents)
+    )
     if not all(a.reached for a in flown_agents):
         missed = [a.name for a in flown_agents if not a.reached]
         return FlightReport(flown_agents, None, (f"waypoints not reached by {', '.join(missed)}",))
