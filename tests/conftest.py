@@ -65,3 +65,30 @@ def make_plan(
         wps = tuple(Waypoint(n, *scenario.nodes[n], arrive=a, depart=d) for n, a, d in stops)
         paths.append(AgentPath(f"uav{k + 1}", wps))
     return Plan(scenario.name, "manual", tuple(paths), feasible=feasible)
+
+
+def run_cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    """Run the ``feint`` command line in-process: (exit code, stdout, stderr)."""
+    from feint.cli import main
+
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    out, err = capsys.readouterr()
+    return int(info.value.code or 0), out, err
+
+
+@pytest.fixture
+def graph_builds(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    """A list that grows by one each time an EnvironmentGraph is built (to prove a solve builds
+    the scenario's graph once); ``monkeypatch.undo()`` stops counting."""
+    from feint.graph import EnvironmentGraph
+
+    built: list[int] = []
+    init = EnvironmentGraph.__init__
+
+    def counting(self: EnvironmentGraph, *args: object, **kw: object) -> None:
+        built.append(1)
+        init(self, *args, **kw)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(EnvironmentGraph, "__init__", counting)
+    return built

@@ -10,14 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from feint.cli import main
+from tests.conftest import run_cli
 
-
-def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    with pytest.raises(SystemExit) as info:
-        main(argv)
-    out, err = capsys.readouterr()
-    return int(info.value.code or 0), out, err
+run = run_cli
 
 
 def test_version_and_lists(capsys: pytest.CaptureFixture[str]) -> None:

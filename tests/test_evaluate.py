@@ -11,13 +11,12 @@ from typing import Any
 import numpy as np
 import pytest
 
-from feint.cli import main
 from feint.evaluate import evaluate, to_csv, to_markdown, wilson_interval
 from feint.graph import build_graph
 from feint.observers import LearnedAdversary, plan_passes, swap_reference
 from feint.plan import Plan
 from feint.scenario import Scenario, load_scenario
-from tests.conftest import make_plan
+from tests.conftest import make_plan, run_cli
 
 
 def _fly(scenario: Scenario, routes: list[tuple[str, ...]]) -> Plan:
@@ -131,11 +130,7 @@ def test_rows_reproducible_by_seed_and_resume_skips(tmp_path: Path) -> None:
     assert numbers(evaluate(sc, **kw, workers=2)) == numbers(a)
 
 
-def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    with pytest.raises(SystemExit) as info:
-        main(argv)
-    out, err = capsys.readouterr()
-    return int(info.value.code or 0), out, err
+run = run_cli
 
 
 def test_cli_bad_q_is_one_line_exit_2(capsys: pytest.CaptureFixture[str]) -> None:

@@ -10,13 +10,13 @@ from pathlib import Path
 
 import pytest
 
-from feint.cli import main
 from feint.errors import FeintError
 from feint.export import export_plan, read_geojson, read_kml_points, to_csv, to_geojson, to_kml
 from feint.geo import LocalFrame
 from feint.methods import plan as run_plan
 from feint.plan import Plan, write_plan
 from feint.scenario import Scenario, load_scenario
+from tests.conftest import run_cli
 
 
 @pytest.fixture(scope="module")
@@ -102,11 +102,7 @@ def test_without_an_origin() -> None:
     assert rows and all(r["lon"] == "" and r["lat"] == "" for r in rows)
 
 
-def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    with pytest.raises(SystemExit) as info:
-        main(argv)
-    out, err = capsys.readouterr()
-    return int(info.value.code or 0), out, err
+run = run_cli
 
 
 def test_cli_export(

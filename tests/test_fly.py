@@ -8,12 +8,12 @@ from pathlib import Path
 
 import pytest
 
-from feint.cli import main
 from feint.errors import FeintError
 from feint.fly import Vehicle, fly_agent, fly_plan
 from feint.methods import plan as run_plan
 from feint.plan import write_plan
 from feint.scenario import load_scenario
+from tests.conftest import run_cli
 
 
 def test_a_quick_turner_flies_the_plan_and_a_slow_one_slips() -> None:
@@ -87,10 +87,7 @@ def test_cli_fly(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     write_plan(p, f)
 
     def run(argv: list[str]) -> tuple[int, str, str]:
-        with pytest.raises(SystemExit) as info:
-            main(argv)
-        out, err = capsys.readouterr()
-        return int(info.value.code or 0), out, err
+        return run_cli(argv, capsys)
 
     code, out, err = run(["fly", "flight-field", str(f), "--json"])
     assert code == 0, err

@@ -15,7 +15,6 @@ import pytest
 from feint.check import check_plan
 from feint.cli import main
 from feint.errors import FeintError
-from feint.graph import EnvironmentGraph
 from feint.methods import METHODS, Method, get_method, plan
 from feint.params import PARAMS, MilpParams, cli_fields, flag_of
 from feint.result import SolveResult, Status, Termination
@@ -88,22 +87,17 @@ def test_the_randomized_method_imports_no_exact_solver() -> None:
     ],
 )
 def test_one_result_shape_and_one_graph(
-    method: str, options: dict[str, object], monkeypatch: pytest.MonkeyPatch
+    method: str,
+    options: dict[str, object],
+    graph_builds: list[int],
+    monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     """Every method returns a SolveResult whose ``solver`` block is the plan's, with the
     status and termination as strings; the plan passes the checker; and the scenario's graph
     is built once for the whole solve (warm start, spacing, check and metrics included)."""
-    built: list[int] = []
-    init = EnvironmentGraph.__init__
-
-    def counting(self: EnvironmentGraph, *args: object, **kw: object) -> None:
-        built.append(1)
-        init(self, *args, **kw)  # type: ignore[arg-type]
-
-    monkeypatch.setattr(EnvironmentGraph, "__init__", counting)
     sc = load_scenario("fig-2-13")
     res = plan(sc, method, **options)
-    assert len(built) == 1
+    assert len(graph_builds) == 1
     assert isinstance(res, SolveResult) and res.method == method
     assert res.status in (Status.OPTIMAL, Status.FEASIBLE) and res.exit_code == 0
     assert isinstance(res.termination, Termination)

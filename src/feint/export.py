@@ -93,7 +93,7 @@ def mission_items(
     hold time, NAV_LOITER_TIME where the node is an area of interest with a wait; NAV_LAND at
     the target."""
     ag = plan.agents[agent]
-    speed = scenario.agents[min(agent, len(scenario.agents) - 1)].speed
+    speed = _speed(scenario, agent)
     alt = altitude + agent * stack
     areas = {a.node for a in scenario.areas_of_interest}
     wps = ag.waypoints
@@ -102,15 +102,13 @@ def mission_items(
     lons, lats = frame.to_lonlat([w.x for w in wps], [w.y for w in wps])
     first = wps[0]
     items = [
-        MissionItem(MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL, (0, 0, 0, 0), lats[0], lons[0], 0.0),
-        MissionItem(MAV_CMD_DO_CHANGE_SPEED, MAV_FRAME_MISSION, (1, speed, -1, 0), 0, 0, 0),
+        _item(MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL, (0, 0, 0, 0), lats[0], lons[0]),
+        _item(MAV_CMD_DO_CHANGE_SPEED, MAV_FRAME_MISSION, (1, speed, -1, 0)),
     ]
     if first.depart > 1e-9:
-        items.append(
-            MissionItem(MAV_CMD_NAV_DELAY, MAV_FRAME_MISSION, (first.depart, -1, -1, -1), 0, 0, 0)
-        )
+        items.append(_item(MAV_CMD_NAV_DELAY, MAV_FRAME_MISSION, (first.depart, -1, -1, -1)))
     items.append(
-        MissionItem(
+        _item(
             MAV_CMD_NAV_TAKEOFF, MAV_FRAME_GLOBAL_RELATIVE_ALT, (0, 0, 0, 0), lats[0], lons[0], alt
         )
     )
@@ -124,19 +122,28 @@ def mission_items(
             cmd, hold = MAV_CMD_NAV_WAYPOINT, w.wait
         z = 0.0 if cmd == MAV_CMD_NAV_LAND else alt
         items.append(
-            MissionItem(cmd, MAV_FRAME_GLOBAL_RELATIVE_ALT, (hold, 0, 0, 0), lats[k], lons[k], z)
+            _item(cmd, MAV_FRAME_GLOBAL_RELATIVE_ALT, (hold, 0, 0, 0), lats[k], lons[k], z)
         )
-    return [
-        MissionItem(
-            i.command,
-            i.frame,
-            (float(i.params[0]), float(i.params[1]), float(i.params[2]), float(i.params[3])),
-            float(i.lat),
-            float(i.lon),
-            float(i.alt),
-        )
-        for i in items
-    ]
+    return items
+
+
+def _speed(scenario: Scenario, agent: int) -> float:
+    """The speed of the plan's agent ``agent``: the fleet's agent at that position, as the
+    checker matches them."""
+    return scenario.agents[min(agent, len(scenario.agents) - 1)].speed
+
+
+def _item(
+    command: int,
+    frame: int,
+    params: tuple[float, float, float, float],
+    lat: float = 0.0,
+    lon: float = 0.0,
+    alt: float = 0.0,
+) -> MissionItem:
+    """A mission item with every number a Python float (NumPy scalars would not serialise)."""
+    p1, p2, p3, p4 = (float(v) for v in params)
+    return MissionItem(command, frame, (p1, p2, p3, p4), float(lat), float(lon), float(alt))
 
 
 def to_qgc(
@@ -152,7 +159,7 @@ def to_qgc(
     firmware type, the ``vehicle`` type (:data:`VEHICLES`), the agent's speed as cruise speed."""
     frame = frame_of(scenario, "autopilot missions")
     items = mission_items(scenario, plan, agent, frame, altitude, stack)
-    speed = scenario.agents[min(agent, len(scenario.agents) - 1)].speed
+    speed = _speed(scenario, agent)
     home = items[0]
     simple = [
         {

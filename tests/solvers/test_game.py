@@ -11,7 +11,6 @@ import math
 import numpy as np
 import pytest
 
-from feint.cli import main
 from feint.errors import FeintError
 from feint.game import mixture_by_route, responses_of, to_markdown
 from feint.graph import build_graph
@@ -24,6 +23,7 @@ from feint.solvers.game import (
     route_set,
     solve_game,
 )
+from tests.conftest import run_cli
 
 
 @pytest.fixture(scope="module")
@@ -186,11 +186,7 @@ def test_the_hexagon_game() -> None:
     ] == pytest.approx(0.5, abs=1e-9)
 
 
-def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    with pytest.raises(SystemExit) as info:
-        main(argv)
-    out, err = capsys.readouterr()
-    return int(info.value.code or 0), out, err
+run = run_cli
 
 
 def test_cli_game_json_and_markdown(capsys: pytest.CaptureFixture[str]) -> None:
@@ -285,25 +281,16 @@ def test_the_uniform_prior() -> None:
         solve_game(sc, prior="skewed")  # type: ignore[arg-type]
 
 
-def test_the_game_method_builds_the_graph_once(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_the_game_method_builds_the_graph_once(graph_builds: list[int]) -> None:
     """The game method, like every method, builds the scenario's graph once for the whole solve
     (walks, Problem 1's flights, spacing, check and metrics)."""
-    from feint.graph import EnvironmentGraph
     from feint.methods import plan
 
-    built: list[int] = []
-    init = EnvironmentGraph.__init__
-
-    def counting(self: EnvironmentGraph, *args: object, **kw: object) -> None:
-        built.append(1)
-        init(self, *args, **kw)  # type: ignore[arg-type]
-
-    monkeypatch.setattr(EnvironmentGraph, "__init__", counting)
     sc = load_scenario("toy-hexagon")
     for observe in ("passes", "set"):
-        built.clear()
+        graph_builds.clear()
         res = plan(sc, "game", q=0.5, observe=observe)
-        assert len(built) == 1, observe
+        assert len(graph_builds) == 1, observe
         assert res.plan is not None and res.exit_code == 0
 
 
