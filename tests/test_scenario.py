@@ -19,12 +19,20 @@ from feint.scenario import (
     write_scenario,
 )
 
-BUNDLED = ["charles-river", "fig-2-13", "flight-field", "toy-game", "toy-hexagon", "urban-sample"]
+BUNDLED = [
+    "charles-river",
+    "fig-2-13",
+    "flight-field",
+    "helsinki",
+    "toy-game",
+    "toy-hexagon",
+    "urban-sample",
+]
 MALFORMED = sorted((Path(__file__).parent / "malformed").glob("*.yaml"))
 
 
 def test_bundled_names_are_listed() -> None:
-    """The five thesis scenarios are bundled, each with a description."""
+    """The bundled scenarios are listed, each with a description."""
     listed = bundled_scenarios()
     assert sorted(listed) == BUNDLED
     assert all(listed[n] for n in BUNDLED)

@@ -110,14 +110,15 @@ def _seg_intersection(p: Point, q: Point, r: Point, s: Point) -> tuple[float, fl
     return None
 
 
-def _arc(points: Sequence[Point]) -> list[float]:
+def arc_lengths(points: Sequence[Point]) -> list[float]:
+    """The arc length at each point of a polyline, from 0 at its first."""
     acc = [0.0]
     for a, b in itertools.pairwise(points):
         acc.append(acc[-1] + math.hypot(b[0] - a[0], b[1] - a[1]))
     return acc
 
 
-def _at(points: Sequence[Point], arc: list[float], s: float) -> Point:
+def point_at(points: Sequence[Point], arc: list[float], s: float) -> Point:
     """The point at arc length s along a polyline."""
     for k in range(len(points) - 1):
         if s <= arc[k + 1] or k == len(points) - 2:
@@ -167,7 +168,7 @@ def build_environment(
     for i, pts in enumerate(polys):
         if len(pts) < 2:
             raise FeintError(f"streets[{i}].points", "a street needs at least two points")
-        arcs.append(_arc(pts))
+        arcs.append(arc_lengths(pts))
         if arcs[-1][-1] <= 0:
             raise FeintError(f"streets[{i}].points", "a street needs a positive length")
 
@@ -203,7 +204,7 @@ def build_environment(
         for lo, hi in itertools.pairwise(kept):
             k = max(1, round((hi - lo) / edge_length))
             along.extend(lo + (hi - lo) * q / k for q in range(1, k + 1))
-        placed.append([_at(pts, arcs[i], s) for s in along])
+        placed.append([point_at(pts, arcs[i], s) for s in along])
 
     # merge points closer than the tolerance into nodes (first come names the node)
     nodes: dict[str, Point] = {}
