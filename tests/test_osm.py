@@ -94,7 +94,7 @@ def test_xml_import_places_e1_and_routes(tmp_path: Path) -> None:
     sc = imp.scenario
     assert sc.name == "town" and sc.source == "n21" and sc.target == "n26"
     lengths = [d["length"] for *_, d in street_graph(sc).edges(data=True)]
-    assert 0.5 * 100 <= min(lengths) and max(lengths) <= 1.5 * 100
+    assert min(lengths) >= 0.5 * 100 and max(lengths) <= 1.5 * 100
     south = {f"n{n}" for n in (11, 13, 16)}
     north = {f"n{n}" for n in (1, 3, 6)}
     assert south <= set(sc.reference_route) and not north & set(sc.reference_route)
