@@ -235,3 +235,27 @@ def test_qgc_plan_has_what_qgroundcontrol_requires(
     assert mission["vehicleType"] == 2 and mission["cruiseSpeed"] == 3.5
     second = json.loads(files[1].read_text())["mission"]["items"]
     assert next(i for i in second if i["command"] == 22)["params"][6] == 60.0  # stacked
+
+
+def test_the_scenario_altitude_block_sets_each_agents_cruise(
+    field: tuple[Scenario, Plan], tmp_path: Path
+) -> None:
+    """`altitude: {cruise: [30, 45], stack: 5}` in the scenario puts agent 1 at 30 m and agent
+    2 at 45 + 5 m; --altitude and --stack override it, each on its own."""
+    import dataclasses
+
+    from feint.export import cruise_altitude
+    from feint.scenario import Altitude, dump_scenario, parse_scenario
+
+    sc, p = field
+    high = dataclasses.replace(sc, altitude=Altitude((30.0, 45.0), 5.0))
+    assert parse_scenario(dump_scenario(high)) == high
+    assert [cruise_altitude(high, k) for k in range(3)] == [30.0, 50.0, 55.0]
+    assert cruise_altitude(high, 1, altitude=20.0) == 25.0
+    assert cruise_altitude(high, 1, stack=0.0) == 45.0
+    files = export_plan(high, p, "qgc", tmp_path, stem="m")
+    took = [
+        next(i for i in json.loads(f.read_text())["mission"]["items"] if i["command"] == 22)
+        for f in files
+    ]
+    assert [t["params"][6] for t in took] == [30.0, 50.0]

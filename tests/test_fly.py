@@ -94,6 +94,10 @@ def test_cli_fly(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     d = json.loads(out)
     assert d["holds"] is True and len(d["agents"]) == 2
     assert all(a["max_cross_track_m"] > 0 for a in d["agents"])
+    (gap,) = d["track_gaps"]
+    assert gap["agents"] == ["uav1", "uav2"] and gap["gap_s"] >= sc.spacing
+    code, out, _ = run(["fly", "flight-field", str(f)])
+    assert code == 0 and f"at least {gap['gap_s']:.2f} s apart (spacing 5 s)" in out
     code, out, _ = run(["fly", "flight-field", str(f), "--turn-rate", "20"])
     assert code == 1 and "not reached" in out
     code, _, err = run(["fly", "flight-field", str(f), "--wind", "north"])
@@ -105,3 +109,50 @@ def test_cli_fly(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert png.exists() and png.stat().st_size > 10_000
     code, _, err = run(["fly", "flight-field", str(f), "--plot", str(tmp_path / "x.gif")])
     assert code == 2 and "--plot" in err
+
+
+def test_the_fleet_vehicle_block_is_the_default_vehicle() -> None:
+    """`agents.vehicle` in the scenario sets the model, the turn rate (or a lateral
+    acceleration, turned into a rate at the fleet's speed) and the acceptance radius that
+    `feint fly` uses; what is given on the command line wins."""
+    import dataclasses
+
+    from feint.fly import vehicle_for
+    from feint.scenario import Airframe
+
+    sc = load_scenario("flight-field")
+    assert vehicle_for(sc) == Vehicle()
+    own = dataclasses.replace(sc, airframe=Airframe("dubins", lateral_acceleration=3.5, accept=0.5))
+    v = vehicle_for(own)
+    assert v.model == "dubins" and v.accept == 0.5
+    assert v.turn_rate == pytest.approx(3.5 / 3.5)  # a / speed, rad/s
+    assert vehicle_for(own, "point-mass", 45.0, 2.0) == Vehicle(
+        "point-mass", math.radians(45.0), 2.0
+    )
+
+
+def test_spacing_is_checked_on_the_flown_tracks() -> None:
+    """Two agents whose tracks cross 3 s apart: within 0.5 m of the crossing their passes
+    come as close as 3 − 0.5·√2 s; the launch and recovery legs are left out."""
+    import numpy as np
+
+    from feint.fly import FlownAgent, track_spacing
+
+    def agent(
+        name: str, pts: list[tuple[float, float, float]], arrive: tuple[float, ...]
+    ) -> FlownAgent:
+        return FlownAgent(name, np.array(pts), arrive, arrive, 0.0, 0.0, 0.0, True)
+
+    # uav1 flies east along y = 0 from t = 10 to 20 (at x = 5 at t = 15), uav2 north along
+    # x = 5 from t = 13 to 23 (at y = 0 at t = 18)
+    east = [(10 + k / 10, k / 10, 0.0) for k in range(101)]
+    north = [(13 + k / 10, 5.0, -5 + k / 10) for k in range(101)]
+    a = agent("uav1", [(0, -20, 0), *east, (30, 30, 0)], (0, 10, 20, 30))
+    b = agent("uav2", [(0, 5, -20), *north, (30, 5, 20)], (0, 13, 23, 30))
+    (gap,) = track_spacing([a, b], separation=0.5)
+    assert gap.agents == ("uav1", "uav2")
+    assert 3 - 0.5 * math.sqrt(2) - 1e-9 <= gap.gap < 3 - 0.5
+    assert gap.at is not None and math.dist(gap.at, (5.0, 0.0)) < 0.5
+    # the same crossing on uav2's launch leg is exempt
+    launch = agent("uav2", [(0, 5, -20), *north, (30, 5, 20)], (0, 30))
+    assert track_spacing([a, launch], separation=0.5)[0].gap == math.inf

@@ -560,9 +560,11 @@ def game_cmd(
     help="QGroundControl .plan or MAVLink WPL 110 (one per agent), GeoJSON, KML (these four "
     "need the scenario's origin), or CSV.",
 )
-@click.option("--altitude", type=float, default=50.0, show_default=True, help="Cruise, m.")
 @click.option(
-    "--stack", type=float, default=10.0, show_default=True, help="Added per agent index, m."
+    "--altitude", type=float, default=None, help="Cruise, m (the scenario's altitude, else 50)."
+)
+@click.option(
+    "--stack", type=float, default=None, help="Added per agent index, m (the scenario's, else 10)."
 )
 @click.option(
     "--vehicle",
@@ -573,7 +575,13 @@ def game_cmd(
 )
 @click.option("-o", "--output", "out", type=click.Path(file_okay=False), default=".")
 def export_cmd(
-    scenario: str, plan_file: str, fmt: str, altitude: float, stack: float, vehicle: str, out: str
+    scenario: str,
+    plan_file: str,
+    fmt: str,
+    altitude: float | None,
+    stack: float | None,
+    vehicle: str,
+    out: str,
 ) -> None:
     """Write PLAN of SCENARIO as autopilot missions (qgc, wpl: one file per agent) or as
     GeoJSON, KML or CSV in the folder -o (default: here). The plan is checked first: an invalid
@@ -702,10 +710,17 @@ def import_osm_cmd(
 @click.argument("scenario")
 @click.argument("plan_file", metavar="PLAN", type=click.Path(dir_okay=False))
 @click.option(
-    "--model", type=click.Choice(["point-mass", "dubins"]), default="point-mass", show_default=True
+    "--model",
+    type=click.Choice(["point-mass", "dubins"]),
+    default=None,
+    help="The scenario's agents.vehicle.model, else point-mass.",
 )
-@click.option("--turn-rate", type=float, default=90.0, show_default=True, help="Limit, deg/s.")
-@click.option("--accept", type=float, default=1.0, show_default=True, help="Waypoint radius, m.")
+@click.option(
+    "--turn-rate", type=float, default=None, help="Limit, deg/s (the scenario's, else 90)."
+)
+@click.option(
+    "--accept", type=float, default=None, help="Waypoint radius, m (the scenario's, else 1)."
+)
 @click.option("--wind", default="0,0", show_default=True, help="Wind east,north in m/s.")
 @click.option("--json", "as_json", is_flag=True)
 @click.option(
@@ -721,9 +736,9 @@ def fly_cmd(
     /,
     scenario: str,
     plan_file: str,
-    model: str,
-    turn_rate: float,
-    accept: float,
+    model: str | None,
+    turn_rate: float | None,
+    accept: float | None,
     wind: str,
     as_json: bool,
     plot_file: str | None,
@@ -733,14 +748,14 @@ def fly_cmd(
     import json
     import math
 
-    from feint.fly import Vehicle, fly_plan
+    from feint.fly import fly_plan, vehicle_for
 
     try:
         we, wn = (float(v) for v in wind.split(","))
     except ValueError:
         raise FeintError("--wind", f"expected EAST,NORTH in m/s, got {wind!r}") from None
-    vehicle = Vehicle(model, math.radians(turn_rate), accept, (we, wn))  # type: ignore[arg-type]
     sc = load_scenario(scenario)
+    vehicle = vehicle_for(sc, model, turn_rate, accept, (we, wn))  # type: ignore[arg-type]
     plan = read_plan(plan_file)
     kind = None
     if plot_file is not None:
@@ -767,6 +782,12 @@ def fly_cmd(
                 f"{a.mean_cross_track:.2f} m; arrival slip max {a.max_slip:.2f} s"
                 + ("" if a.reached else "; waypoints not reached")
             )
+        for g in report.track_gaps:
+            if math.isfinite(g.gap):
+                click.echo(
+                    f"{g.agents[0]}, {g.agents[1]}: flown tracks within {vehicle.accept:g} m "
+                    f"at least {g.gap:.2f} s apart (spacing {sc.spacing:g} s)"
+                )
         for v in report.violations:
             click.echo(v)
         click.echo("flown plan holds" if report.holds else "flown plan breaks the mission")

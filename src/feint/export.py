@@ -79,22 +79,45 @@ class MissionItem:
     alt: float
 
 
+def cruise_altitude(
+    scenario: Scenario, agent: int, altitude: float | None = None, stack: float | None = None
+) -> float:
+    """Agent ``agent``'s cruise altitude above home (m): ``altitude`` (else the scenario's
+    ``altitude.cruise`` for the agent, else :data:`ALTITUDE_M`) plus ``agent`` × ``stack``
+    (else the scenario's ``altitude.stack``, else :data:`STACK_M`).
+
+    Examples
+    --------
+    >>> from feint.scenario import load_scenario
+    >>> cruise_altitude(load_scenario("toy-game"), 2)
+    70.0
+    >>> cruise_altitude(load_scenario("toy-game"), 2, altitude=30.0, stack=0.0)
+    30.0
+    """
+    own = scenario.altitude
+    if altitude is None:
+        altitude = own.cruise[min(agent, len(own.cruise) - 1)] if own else ALTITUDE_M
+    if stack is None:
+        stack = own.stack if own else STACK_M
+    return altitude + agent * stack
+
+
 def mission_items(
     scenario: Scenario,
     plan: Plan,
     agent: int,
     frame: LocalFrame,
-    altitude: float = ALTITUDE_M,
-    stack: float = STACK_M,
+    altitude: float | None = None,
+    stack: float | None = None,
 ) -> list[MissionItem]:
     """Agent ``agent``'s mission, home first: home at the source; DO_CHANGE_SPEED to the
     agent's speed; NAV_DELAY by the launch delay (if any); NAV_TAKEOFF to its altitude
-    (``altitude`` + ``agent`` × ``stack``); per later node NAV_WAYPOINT with the plan's wait as
+    (:func:`cruise_altitude`); per later node NAV_WAYPOINT with the plan's wait as
     hold time, NAV_LOITER_TIME where the node is an area of interest with a wait; NAV_LAND at
     the target."""
     ag = plan.agents[agent]
     speed = _speed(scenario, agent)
-    alt = altitude + agent * stack
+    alt = cruise_altitude(scenario, agent, altitude, stack)
     areas = {a.node for a in scenario.areas_of_interest}
     wps = ag.waypoints
     if not wps:
@@ -150,8 +173,8 @@ def to_qgc(
     scenario: Scenario,
     plan: Plan,
     agent: int,
-    altitude: float = ALTITUDE_M,
-    stack: float = STACK_M,
+    altitude: float | None = None,
+    stack: float | None = None,
     vehicle: str = "multirotor",
 ) -> dict[str, Any]:
     """Agent ``agent``'s QGroundControl ``.plan`` (JSON, mission version 2): the items of
@@ -197,8 +220,8 @@ def to_wpl(
     scenario: Scenario,
     plan: Plan,
     agent: int,
-    altitude: float = ALTITUDE_M,
-    stack: float = STACK_M,
+    altitude: float | None = None,
+    stack: float | None = None,
 ) -> str:
     """Agent ``agent``'s mission as MAVLink WPL 110 text, written by pymavlink's loader."""
     from pymavlink import mavutil, mavwp
@@ -414,8 +437,8 @@ def export_plan(
     fmt: str,
     out_dir: str | Path,
     stem: str | None = None,
-    altitude: float = ALTITUDE_M,
-    stack: float = STACK_M,
+    altitude: float | None = None,
+    stack: float | None = None,
     vehicle: str = "multirotor",
 ) -> list[Path]:
     """Write the checked plan in ``fmt`` (:data:`FORMATS`) to ``out_dir`` as ``stem`` + suffix,
@@ -426,9 +449,9 @@ def export_plan(
 
     if fmt not in FORMATS:
         raise FeintError("--format", f"must be one of {', '.join(FORMATS)}, got {fmt!r}")
-    if not (math.isfinite(altitude) and altitude > 0):
+    if altitude is not None and not (math.isfinite(altitude) and altitude > 0):
         raise FeintError("--altitude", f"must be a finite number > 0, got {altitude!r}")
-    if not (math.isfinite(stack) and stack >= 0):
+    if stack is not None and not (math.isfinite(stack) and stack >= 0):
         raise FeintError("--stack", f"must be a finite number >= 0, got {stack!r}")
     if vehicle not in VEHICLES:
         raise FeintError("--vehicle", f"must be one of {', '.join(VEHICLES)}, got {vehicle!r}")

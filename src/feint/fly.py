@@ -10,8 +10,9 @@ cannot stop and circles at its turn rate. A wait is flown as the exported missio
 (:mod:`feint.export`): a hold of the planned duration from the flown arrival, so lateness
 carries on. The flown times at each waypoint then replace the plan's, and the one checker
 (:func:`feint.check.check_plan`) says whether the endurance and the ΔT spacing still hold on
-the flown timing — spacing at the plan's shared points, with the flown times (the tracks'
-cross-track error is reported, not checked against other agents).
+the flown timing at the plan's shared points; and the flown tracks themselves are checked for
+ΔT: wherever two agents' tracks come within the acceptance radius of each other (off the launch
+and recovery legs), their passes must be ΔT apart (:func:`track_spacing`).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -56,6 +58,28 @@ class Vehicle:
             raise FeintError("--accept", f"must be > 0, got {self.accept!r}")
         if not all(math.isfinite(w) for w in self.wind):
             raise FeintError("--wind", f"must be finite, got {self.wind!r}")
+
+
+def vehicle_for(
+    scenario: Scenario,
+    model: Model | None = None,
+    turn_rate: float | None = None,
+    accept: float | None = None,
+    wind: tuple[float, float] = (0.0, 0.0),
+) -> Vehicle:
+    """The vehicle to fly ``scenario`` with: each of ``model``, ``turn_rate`` (degrees per
+    second) and ``accept`` as given, else the scenario's ``agents.vehicle`` (a lateral
+    acceleration turned into a turn rate at the fleet's speed), else :class:`Vehicle`'s."""
+    base = Vehicle()
+    af = scenario.airframe
+    if model is None:
+        model = af.model if af is not None else base.model  # type: ignore[assignment]
+    if turn_rate is None and af is not None:
+        turn_rate = af.turn_rate_at(scenario.agents[0].speed)
+    if accept is None:
+        accept = af.accept if af is not None and af.accept is not None else base.accept
+    rate = base.turn_rate if turn_rate is None else math.radians(turn_rate)
+    return Vehicle(model or base.model, rate, accept, wind)
 
 
 @dataclass(frozen=True)
@@ -144,13 +168,59 @@ def fly_agent(path: AgentPath, speed: float, vehicle: Vehicle) -> FlownAgent:
 
 
 @dataclass(frozen=True)
+class TrackGap:
+    """Two agents' flown tracks where they come within ``separation`` of each other: the
+    smallest time between their passes there (inf where the tracks never meet) and the place."""
+
+    agents: tuple[str, str]
+    gap: float
+    at: tuple[float, float] | None
+
+
+def track_spacing(agents: Sequence[FlownAgent], separation: float) -> list[TrackGap]:
+    """ΔT on the flown trajectories: for every two agents, the smallest |t_a − t_b| over the
+    samples of their tracks that lie within ``separation`` metres of each other (a KD-tree's
+    pairs, scipy). The launch leg (source to the first waypoint) and the recovery leg (the last
+    waypoint before the target to the target) are left out: two vehicles climb out of and back
+    into the same site, which the plan's rule exempts too (docs/formats.md §2), and the
+    checker's shared-point rule still judges those legs on the flown times."""
+    from scipy.spatial import cKDTree
+
+    def kept(a: FlownAgent) -> np.ndarray:
+        track = a.track
+        if len(a.arrive) < 3 or not len(track):
+            return track[:0]
+        t = track[:, 0]
+        return track[(t >= a.arrive[1]) & (t <= a.depart[-2])]
+
+    tracks = [kept(a) for a in agents]
+    trees = [cKDTree(t[:, 1:3]) if len(t) else None for t in tracks]
+    out = []
+    for i, j in itertools.combinations(range(len(agents)), 2):
+        ti, tj = trees[i], trees[j]
+        gap, at = math.inf, None
+        if ti is not None and tj is not None:
+            pairs = ti.sparse_distance_matrix(tj, separation, output_type="ndarray")
+            if len(pairs):
+                dt = np.abs(tracks[i][pairs["i"], 0] - tracks[j][pairs["j"], 0])
+                k = int(np.argmin(dt))
+                gap = float(dt[k])
+                row = tracks[i][pairs["i"][k]]
+                at = (float(row[1]), float(row[2]))
+        out.append(TrackGap((agents[i].name, agents[j].name), gap, at))
+    return out
+
+
+@dataclass(frozen=True)
 class FlightReport:
-    """The flight check: each agent as flown, the plan with the flown times, and the checker's
-    violations of it (endurance and spacing on the flown timing; empty when they hold)."""
+    """The flight check: each agent as flown, the plan with the flown times, the violations
+    (endurance and spacing on the flown timing, and spacing on the flown tracks; empty when
+    they hold), and the tracks' smallest time gaps per pair of agents."""
 
     agents: tuple[FlownAgent, ...]
     flown: Plan | None
     violations: tuple[str, ...]
+    track_gaps: tuple[TrackGap, ...] = ()
 
     @property
     def holds(self) -> bool:
@@ -171,6 +241,14 @@ class FlightReport:
                     "flown_end_s": a.depart[-1] if a.depart else None,
                 }
                 for a in self.agents
+            ],
+            "track_gaps": [
+                {
+                    "agents": list(g.agents),
+                    "gap_s": g.gap if math.isfinite(g.gap) else None,
+                    "at": None if g.at is None else list(g.at),
+                }
+                for g in self.track_gaps
             ],
         }
 
@@ -212,12 +290,31 @@ def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> 
         paths.append(dataclasses.replace(p, waypoints=wps))
     flown = dataclasses.replace(plan, agents=tuple(paths), feasible=True)
     report = check_plan(scenario, flown)
-    kept = tuple(
+    kept = [
         f"{v.kind}: {v.agent + ' ' if v.agent else ''}{v.message}"
         for v in report.violations
         if v.kind in ("endurance", "spacing")
-    )
-    return FlightReport(flown_agents, flown, kept)
+    ]
+    gaps = tuple(track_spacing(flown_agents, vehicle.accept))
+    for g in gaps:
+        if g.gap < scenario.spacing - 1e-6 and g.at is not None:
+            kept.append(
+                f"spacing: {g.agents[0]} and {g.agents[1]} fly within {vehicle.accept:g} m of "
+                f"each other at ({g.at[0]:.2f}, {g.at[1]:.2f}) only {g.gap:.3f} s apart < "
+                f"spacing {scenario.spacing:g} s (flown tracks)"
+            )
+    return FlightReport(flown_agents, flown, tuple(kept), gaps)
 
 
-__all__ = ["DT", "MODELS", "FlightReport", "FlownAgent", "Vehicle", "fly_agent", "fly_plan"]
+__all__ = [
+    "DT",
+    "MODELS",
+    "FlightReport",
+    "FlownAgent",
+    "TrackGap",
+    "Vehicle",
+    "fly_agent",
+    "fly_plan",
+    "track_spacing",
+    "vehicle_for",
+]

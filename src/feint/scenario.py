@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import io
 import itertools
+import math
 import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -78,6 +79,39 @@ class Agent:
     name: str
     speed: float
     endurance: float
+
+
+@dataclass(frozen=True)
+class Airframe:
+    """The fleet's kinematic vehicle for the flight check of thesis §4.2 (:mod:`feint.fly`):
+    ``point-mass`` (holds at waits, like a multirotor) or ``dubins`` (circles, like a fixed
+    wing), a turn-rate limit in degrees per second or a lateral-acceleration limit in m/s²
+    (turn rate = a / speed), and the acceptance radius of a waypoint in metres."""
+
+    model: str = "point-mass"
+    turn_rate: float | None = None
+    lateral_acceleration: float | None = None
+    accept: float | None = None
+
+    def turn_rate_at(self, speed: float) -> float | None:
+        """The turn-rate limit in degrees per second at ``speed`` (None when unset)."""
+        if self.lateral_acceleration is not None:
+            return math.degrees(self.lateral_acceleration / speed)
+        return self.turn_rate
+
+
+@dataclass(frozen=True)
+class Altitude:
+    """Cruise altitudes above the launch site (m): agent i flies ``cruise`` (one for all, or
+    one per agent, the last for agents beyond the list) plus i × ``stack``, so that agents
+    stacked apart in height are separated vertically as well as by ΔT."""
+
+    cruise: tuple[float, ...]
+    stack: float = 0.0
+
+    def of(self, agent: int) -> float:
+        """The cruise altitude of the agent at index ``agent`` (from 0)."""
+        return self.cruise[min(agent, len(self.cruise) - 1)] + agent * self.stack
 
 
 @dataclass(frozen=True)
@@ -140,6 +174,8 @@ class Scenario:
     stages: tuple[tuple[str, ...], ...] | None = None
     randomized: RandomizedParams = field(default_factory=RandomizedParams)
     edge_costs: Mapping[frozenset[str], float] = field(default_factory=lambda: MappingProxyType({}))
+    altitude: Altitude | None = None
+    airframe: Airframe | None = None
 
     # --- derived views (cheap; computed on demand) ---
     @property
@@ -218,10 +254,23 @@ class _RawArea(StrictModel):
     loiter: float
 
 
+class _RawVehicle(StrictModel):
+    model: Literal["point-mass", "dubins"] = "point-mass"
+    turn_rate: float | None = None
+    lateral_acceleration: float | None = None
+    accept: float | None = None
+
+
 class _RawAgents(StrictModel):
     count: int
     speed: float
     endurance: float
+    vehicle: _RawVehicle | None = None
+
+
+class _RawAltitude(StrictModel):
+    cruise: float | list[float]
+    stack: float = 0.0
 
 
 class _RawCosts(StrictModel):
@@ -256,6 +305,7 @@ class _RawScenario(StrictModel):
     name: str
     description: str | None = None
     origin: _RawOrigin | None = None
+    altitude: _RawAltitude | None = None
     nodes: dict[str, list[float]] = Field(min_length=1)
     streets: list[_RawStreet] = Field(default_factory=list)
     reference: list[str] | None = None
@@ -433,6 +483,43 @@ def _agents(raw: _RawScenario) -> tuple[Agent, ...]:
     )
 
 
+def _positive(value: float | None, where: str) -> None:
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise FeintError(where, f"must be > 0, got {value!r}")
+
+
+def _airframe(raw: _RawScenario) -> Airframe | None:
+    v = raw.agents.vehicle
+    if v is None:
+        return None
+    if v.turn_rate is not None and v.lateral_acceleration is not None:
+        raise FeintError("agents.vehicle", "give turn_rate or lateral_acceleration, not both")
+    _positive(v.turn_rate, "agents.vehicle.turn_rate")
+    _positive(v.lateral_acceleration, "agents.vehicle.lateral_acceleration")
+    _positive(v.accept, "agents.vehicle.accept")
+    return Airframe(
+        v.model,
+        None if v.turn_rate is None else float(v.turn_rate),
+        None if v.lateral_acceleration is None else float(v.lateral_acceleration),
+        None if v.accept is None else float(v.accept),
+    )
+
+
+def _altitude(raw: _RawScenario) -> Altitude | None:
+    a = raw.altitude
+    if a is None:
+        return None
+    cruise = [a.cruise] if isinstance(a.cruise, (int, float)) else list(a.cruise)
+    if not cruise:
+        raise FeintError("altitude.cruise", "needs at least one altitude")
+    for i, c in enumerate(cruise):
+        where = "altitude.cruise" if isinstance(a.cruise, (int, float)) else f"altitude.cruise[{i}]"
+        _positive(c, where)
+    if not (math.isfinite(a.stack) and a.stack >= 0):
+        raise FeintError("altitude.stack", f"must be >= 0, got {a.stack!r}")
+    return Altitude(tuple(float(c) for c in cruise), float(a.stack))
+
+
 def _check_scalars(raw: _RawScenario) -> None:
     """ΔT >= 0, a_r >= 1 and a_d <= 0 (Problem 2), r_min > 0 or null."""
     if raw.spacing < 0:
@@ -543,6 +630,8 @@ def _build(raw: _RawScenario) -> Scenario:
     areas = _areas_of_interest(raw, nodes)
     source, target = _source_and_target(raw, nodes, reference, areas)
     agents = _agents(raw)
+    airframe = _airframe(raw)
+    altitude = _altitude(raw)
     _check_scalars(raw)
     stages = _stages(raw, nodes)
     randomized = _randomized(raw)
@@ -566,6 +655,8 @@ def _build(raw: _RawScenario) -> Scenario:
         stages=stages,
         randomized=randomized,
         edge_costs=MappingProxyType(edge_costs),
+        altitude=altitude,
+        airframe=airframe,
     )
 
 
@@ -649,6 +740,11 @@ def scenario_to_dict(sc: Scenario) -> dict[str, Any]:
         d["description"] = sc.description
     if sc.origin is not None:
         d["origin"] = {"lat": sc.origin[0], "lon": sc.origin[1]}
+    if sc.altitude is not None:
+        cruise = [_number(c) for c in sc.altitude.cruise]
+        d["altitude"] = {"cruise": cruise[0] if len(cruise) == 1 else cruise}
+        if sc.altitude.stack:
+            d["altitude"]["stack"] = _number(sc.altitude.stack)
     d["nodes"] = {k: [_number(x), _number(y)] for k, (x, y) in sc.nodes.items()}
     if sc.streets:
         d["streets"] = []
@@ -675,6 +771,14 @@ def scenario_to_dict(sc: Scenario) -> dict[str, Any]:
         "speed": _number(a0.speed),
         "endurance": _number(a0.endurance),
     }
+    if sc.airframe is not None:
+        af = sc.airframe
+        v: dict[str, Any] = {"model": af.model}
+        for key in ("turn_rate", "lateral_acceleration", "accept"):
+            value = getattr(af, key)
+            if value is not None:
+                v[key] = _number(value)
+        d["agents"]["vehicle"] = v
     d["spacing"] = _number(sc.spacing)
     d["costs"] = {"reference": _number(sc.cost_reference), "deception": _number(sc.cost_deception)}
     d["adjacency_radius"] = None if sc.adjacency_radius is None else _number(sc.adjacency_radius)
