@@ -276,10 +276,23 @@ def check_cmd(scenario: str, plan_file: str, agents: int | None) -> None:
     show_default=True,
     help="A panel of the static adversaries' posterior per route (q = 1).",
 )
+@click.option(
+    "--flown",
+    is_flag=True,
+    help="Draw planned against flown instead: the flight check with the scenario's vehicle "
+    "(feint fly gives the options).",
+)
 def plot_cmd(
-    scenario: str, plan_file: str, output: str, windows: int, fmt: str | None, posteriors: bool
+    scenario: str,
+    plan_file: str,
+    output: str,
+    windows: int,
+    fmt: str | None,
+    posteriors: bool,
+    flown: bool,
 ) -> None:
-    """Draw PLAN on SCENARIO as thesis Figs 3-11 to 3-13 (and 2-19 for subtours)."""
+    """Draw PLAN on SCENARIO as thesis Figs 3-11 to 3-13 (and 2-19 for subtours), or with
+    --flown each agent's planned legs against its flown track (§4.2)."""
     from pathlib import Path
 
     from feint._io import write_atomic
@@ -292,14 +305,42 @@ def plot_cmd(
     report = check_plan(sc, p)
     if any(v.kind == "node" for v in report.violations):
         raise FeintError("plan", "names nodes the scenario does not have; nothing to draw")
-    cycles = [c for per in p.solver.get("subtours_found", []) for c in per]
-    fig = plot_plan(sc, p, windows=windows, cycles=cycles or None, posteriors=posteriors)
+    if flown:
+        from feint.fly import fly_plan, vehicle_for
+        from feint.plots import plot_flight
+
+        fig = plot_flight(sc, p, fly_plan(sc, p, vehicle_for(sc)))
+    else:
+        cycles = [c for per in p.solver.get("subtours_found", []) for c in per]
+        fig = plot_plan(sc, p, windows=windows, cycles=cycles or None, posteriors=posteriors)
     out = Path(output)
     kind = fmt or (out.suffix.lstrip(".").lower() if out.suffix else "png")
     if kind not in ("png", "svg", "pdf"):
         raise FeintError("--format", f"unknown image format {kind!r}")
     write_atomic(out, lambda tmp: fig.savefig(tmp, format=kind, dpi=90))
     _err.print(f"figure written to {out}")
+
+
+@cli.command("map")
+@click.argument("scenario")
+@click.argument("plan_file", metavar="[PLAN]", required=False, type=click.Path(dir_okay=False))
+@click.option("-o", "--output", "out", required=True, type=click.Path(dir_okay=False))
+def map_cmd(scenario: str, plan_file: str | None, out: str) -> None:
+    """An HTML map (folium, OpenStreetMap tiles) of SCENARIO and PLAN's flights, for a scenario
+    with an origin."""
+    from feint.maps import write_map
+
+    sc = load_scenario(scenario)
+    p = None
+    if plan_file is not None:
+        p = read_plan(plan_file)
+        if any(v.kind in ("scenario", "node") for v in check_plan(sc, p).violations):
+            raise FeintError("plan", f"is not a plan of {sc.name}; nothing to draw")
+    try:
+        write_map(sc, out, p)
+    except OSError as exc:
+        raise FeintError("--output", f"cannot write {out}: {exc.strerror}") from None
+    _err.print(f"map written to {out}")
 
 
 @cli.command("compare")

@@ -293,7 +293,11 @@ def plot_flight(scenario: Scenario, plan: Plan, report: Any) -> Figure:
             ax.plot(
                 f.track[:, 1], f.track[:, 2], color=c, lw=1.6, zorder=5, label=f"{p.name} flown"
             )
-    verdict = "flown timing holds" if report.holds else "; ".join(report.violations)[:120]
+    if report.holds:
+        verdict = "the flown plan holds"
+    else:
+        kinds = sorted({v.split(":", 1)[0] for v in report.violations})
+        verdict = f"{len(report.violations)} broken on the flown timing ({', '.join(kinds)})"
     ax.set_title(f"{scenario.name}: planned against flown — {verdict}", fontsize=9)
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(fontsize=7, loc="best")
