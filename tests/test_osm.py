@@ -139,7 +139,7 @@ def test_bad_input_is_one_line_naming_the_argument(
         ([str(xml), "--reference", ends[0], "x"], "--reference TO: expected LAT,LON"),
         ([str(xml), "--reference", *ends, "--deception", "2"], "--deception: only 1 route(s)"),
         ([str(xml), "--reference", ends[0], ends[0]], "--reference: both ends snap"),
-        ([str(xml), "--reference", "23", ends[1]], "--reference FROM: node 23 is not on"),
+        ([str(xml), "--reference", "23", ends[1]], "--reference FROM: node 23 is not on the convoy"),
         (
             [
                 str(xml),

@@ -533,7 +533,8 @@ def import_osm(
     for p, n, w in zip(ends, (src_osm, dst_osm), ("--reference FROM", "--reference TO")):
         if n not in core:
             raise FeintError(
-                w, f"node {p.text} is not on the military streets a convoy can drive both ways"
+                w,
+                f"node {p.text} is not on the convoy's network (military streets it can drive to and from)",
             )
     area_osm = [_snap(a.point, f"--area {a.name}", ids, xy, frame, snap, index) for a in area_specs]
 
