@@ -12,7 +12,9 @@
 #     --area library:60.1765,24.9420:60
 #     --endurance 600 --spacing 20 -o helsinki.yaml
 # Tertiary streets count as military here: the extract's primary and secondary roads alone
-# admit no second alternative route between the ends. Two agents at 13.5 m/s (§3.4).
+# admit no second alternative route between the ends. Two agents at 13.5 m/s (§3.4). Added to
+# the import: cruise at 60 m, stacked 10 m per agent, and a multirotor turning 180 deg/s that
+# reaches a waypoint within 3 m (for feint export and feint fly).
 format: feint-scenario/1
 name: helsinki
 description: 'OpenStreetMap streets of Helsinki.osm.pbf: 219 nodes, reference 1415 m, 2 deception routes,
@@ -20,6 +22,9 @@ description: 'OpenStreetMap streets of Helsinki.osm.pbf: 219 nodes, reference 14
 origin:
   lat: 60.171633
   lon: 24.944309
+altitude:
+  cruise: 60
+  stack: 10
 nodes:
   n25291537: [-404.458, -814.211]
   n25291550: [-222.239, -816.243]
@@ -744,6 +749,10 @@ agents:
   count: 2
   speed: 13.5
   endurance: 600
+  vehicle:
+    model: point-mass
+    turn_rate: 180
+    accept: 3
 spacing: 20
 costs:
   reference: 1

@@ -3,6 +3,7 @@ small hand-written OSM XML file read by osmnx)."""
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from pathlib import Path
@@ -139,7 +140,10 @@ def test_bad_input_is_one_line_naming_the_argument(
         ([str(xml), "--reference", ends[0], "x"], "--reference TO: expected LAT,LON"),
         ([str(xml), "--reference", *ends, "--deception", "2"], "--deception: only 1 route(s)"),
         ([str(xml), "--reference", ends[0], ends[0]], "--reference: both ends snap"),
-        ([str(xml), "--reference", "23", ends[1]], "--reference FROM: node 23 is not on the convoy"),
+        (
+            [str(xml), "--reference", "23", ends[1]],
+            "--reference FROM: node 23 is not on the convoy",
+        ),
         (
             [
                 str(xml),
@@ -207,7 +211,9 @@ def test_cli_import_reproduces_the_bundled_scenario(
     code, _, err = run_cli(argv, capsys)
     assert code == 0, err
     assert "-> 219 nodes" in err and f"wrote {out}" in err
-    assert load_scenario(out) == helsinki
+    # the bundled file adds an altitude and a vehicle block by hand
+    assert load_scenario(out) == dataclasses.replace(helsinki, altitude=None, airframe=None)
+    assert helsinki.airframe is not None and helsinki.altitude is not None
     text = out.read_text(encoding="utf-8")
     assert ATTRIBUTION in text and ATTRIBUTION in (
         Path(__file__).parents[1] / "scenarios" / "helsinki.yaml"

@@ -534,7 +534,8 @@ def import_osm(
         if n not in core:
             raise FeintError(
                 w,
-                f"node {p.text} is not on the convoy's network (military streets it can drive to and from)",
+                f"node {p.text} is not on the convoy's network (the military streets it can "
+                "drive to and from)",
             )
     area_osm = [_snap(a.point, f"--area {a.name}", ids, xy, frame, snap, index) for a in area_specs]
 
