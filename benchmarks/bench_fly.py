@@ -13,7 +13,7 @@ import math
 import time
 from pathlib import Path
 
-from feint.fly import Vehicle, fly_plan
+from feint.fly import Vehicle, fly_plan, vehicle_for
 from feint.methods import plan
 from feint.scenario import bundled_scenarios, load_scenario
 
@@ -40,8 +40,13 @@ def main() -> None:
         ]
         accept = min(1.0, min(legs) / 4)  # under half the shortest leg (toy edges are 1 m)
         for model in ("point-mass", "dubins"):
+            # the scenario's own vehicle where it has one, else 90°/s
+            vehicle = (
+                vehicle_for(sc, model) if sc.airframe is not None else Vehicle(model, accept=accept)
+            )
+            accept = vehicle.accept
             t0 = time.perf_counter()
-            rep = fly_plan(sc, res.plan, Vehicle(model, accept=accept))
+            rep = fly_plan(sc, res.plan, vehicle)
             rows.append(
                 {
                     "part": "time",

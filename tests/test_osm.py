@@ -158,6 +158,10 @@ def test_bad_input_is_one_line_naming_the_argument(
         ),
         ([str(xml), "--reference", *ends, "--area", "a:60.0011:5"], "--area a: expected"),
         ([str(xml), "--reference", *ends, "--military", "footway"], "--military: not drivable"),
+        ([str(xml), "--reference", *ends, "--area", "n5:60.0011,25.004:5"], "--area n5: names"),
+        ([str(xml), "--reference", *ends, "--agents", "0"], "--agents: must be an integer"),
+        ([str(xml), "--reference", *ends, "--corridor", "-1"], "--corridor: must be >= 0"),
+        ([str(xml), "--reference", *ends, "--endurance", "0"], "--endurance: must be > 0"),
         ([str(tmp_path / "none.osm.pbf"), "--reference", *ends], "FILE: no such file"),
     ]
     for argv, message in cases:

@@ -81,6 +81,8 @@ ATTRIBUTION = (
 )
 
 _SAFE = re.compile(r"[^a-z0-9-]+")
+#: The ids the import gives nodes: n<OSM id> for crossings, s<k>-<j> along stretch k.
+_GENERATED = re.compile(r"^(n\d+|s\d+-\d+)$")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -423,7 +425,7 @@ def import_osm(
         ``.osm.pbf`` or ``.osm`` XML.
     reference : (str, str)
         The convoy's start and end: ``LAT,LON`` or an OSM node id each, snapped to the nearest
-        node on a military street.
+        node of the convoy's network (the military streets it can drive to and from).
     deception : int
         K, the deception routes to generate.
     areas : iterable of ``NAME:LAT,LON:LOITER`` or :class:`AreaSpec`
@@ -468,6 +470,21 @@ def import_osm(
         raise FeintError("--detour", f"must be >= 1, got {detour!r}")
     if not 0 <= overlap <= 1:
         raise FeintError("--overlap", f"must be in [0, 1], got {overlap!r}")
+    for value, flag, low in (
+        (corridor, "--corridor", 0.0),
+        (snap, "--snap", None),
+        (speed, "--speed", None),
+        (endurance, "--endurance", None),
+        (spacing, "--spacing", 0.0),
+        (adjacency_radius, "--adjacency-radius", None),
+    ):
+        if value is None:
+            continue
+        ok = math.isfinite(value) and (value >= low if low is not None else value > 0)
+        if not ok:
+            raise FeintError(flag, f"must be {'>= 0' if low is not None else '> 0'}, got {value!r}")
+    if isinstance(agents, bool) or not isinstance(agents, int) or agents < 1:
+        raise FeintError("--agents", f"must be an integer >= 1, got {agents!r}")
     mil = frozenset(military)
     unknown = sorted(mil - DRIVABLE)
     if unknown:
@@ -476,6 +493,11 @@ def import_osm(
     names = [a.name for a in area_specs]
     if len(set(names)) != len(names):
         raise FeintError("--area", "area names must be distinct")
+    generated = next((n for n in names if _GENERATED.match(n)), None)
+    if generated is not None:
+        raise FeintError(
+            f"--area {generated}", "names of the form n<digits> or s<k>-<j> are the import's own"
+        )
     ends = (
         parse_point(reference[0], "--reference FROM"),
         parse_point(reference[1], "--reference TO"),
