@@ -465,6 +465,7 @@ streets:
   name: Eteläinen Makasiinikatu
 - nodes: [n246630386, n246630384]
   military: true
+  name: Mannerheimintie
 - nodes: [n246630386, n1372470119]
   military: true
   name: Mannerheimintie

@@ -153,6 +153,10 @@ def test_spacing_is_checked_on_the_flown_tracks() -> None:
     assert gap.agents == ("uav1", "uav2")
     assert 3 - 0.5 * math.sqrt(2) - 1e-9 <= gap.gap < 3 - 0.5
     assert gap.at is not None and math.dist(gap.at, (5.0, 0.0)) < 0.5
-    # the same crossing on uav2's launch leg is exempt
-    launch = agent("uav2", [(0, 5, -20), *north, (30, 5, 20)], (0, 30))
+    # the same crossing on uav2's launch leg (first waypoint reached at 30 s), or on its
+    # recovery leg (last waypoint before the target left at 10 s), is exempt
+    track = [(0, 5, -20), *north, (30, 5, 20)]
+    launch = agent("uav2", track, (0, 30, 35, 40))
+    recovery = agent("uav2", track, (0, 5, 10, 40))
     assert track_spacing([a, launch], separation=0.5)[0].gap == math.inf
+    assert track_spacing([a, recovery], separation=0.5)[0].gap == math.inf

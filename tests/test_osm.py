@@ -40,6 +40,29 @@ def route_length(sc: Scenario, route: tuple[str, ...]) -> float:
 # --- a small OSM XML file: two primary roads joined by secondary ones, a side street, a path
 
 
+Way = tuple[int, list[int], str, str | None, bool]
+
+
+def write_osm(path: Path, nodes: dict[int, tuple[float, float]], ways: list[Way]) -> Path:
+    """An OSM XML file of nodes (id -> lat, lon) and ways (id, node ids, highway, name,
+    one-way)."""
+    out = ['<?xml version="1.0" encoding="UTF-8"?>', '<osm version="0.6" generator="test">']
+    for nid, (lat, lon) in nodes.items():
+        out.append(f'<node id="{nid}" version="1" lat="{lat}" lon="{lon}"/>')
+    for wid, ns, hw, name, oneway in ways:
+        out.append(f'<way id="{wid}" version="1">')
+        out.extend(f'<nd ref="{n}"/>' for n in ns)
+        out.append(f'<tag k="highway" v="{hw}"/>')
+        if name:
+            out.append(f'<tag k="name" v="{name}"/>')
+        if oneway:
+            out.append('<tag k="oneway" v="yes"/>')
+        out.append("</way>")
+    out.append("</osm>")
+    path.write_text("\n".join(out), encoding="utf-8")
+    return path
+
+
 def osm_xml(path: Path, south_oneway: bool = False, footways_only: bool = False) -> Path:
     """South Road (lat 60.000) and North Road (lat 60.0022), primary, five segments of about
     111 m each from lon 25.000 to 25.010; West and East Lanes (secondary) join their ends
@@ -60,21 +83,7 @@ def osm_xml(path: Path, south_oneway: bool = False, footways_only: bool = False)
     ]
     if footways_only:
         ways = [(w, ns, "footway", n, o) for w, ns, _, n, o in ways]
-    out = ['<?xml version="1.0" encoding="UTF-8"?>', '<osm version="0.6" generator="test">']
-    for nid, (lat, lon) in nodes.items():
-        out.append(f'<node id="{nid}" version="1" lat="{lat}" lon="{lon}"/>')
-    for wid, ns, hw, name, oneway in ways:
-        out.append(f'<way id="{wid}" version="1">')
-        out.extend(f'<nd ref="{n}"/>' for n in ns)
-        out.append(f'<tag k="highway" v="{hw}"/>')
-        if name:
-            out.append(f'<tag k="name" v="{name}"/>')
-        if oneway:
-            out.append('<tag k="oneway" v="yes"/>')
-        out.append("</way>")
-    out.append("</osm>")
-    path.write_text("\n".join(out), encoding="utf-8")
-    return path
+    return write_osm(path, nodes, ways)
 
 
 def test_xml_import_places_e1_and_routes(tmp_path: Path) -> None:
@@ -124,12 +133,47 @@ def test_oneway_streets_bind_the_convoy_only_when_asked(tmp_path: Path) -> None:
     assert "n13" not in bound.reference_route
 
 
+def test_a_short_second_link_of_two_crossings_is_one_edge(tmp_path: Path) -> None:
+    """Crossings 2 and 3 are joined by two short links, a residential street and a one-way
+    secondary pair's carriageways: each pair becomes one edge, military if either link is, and
+    driveable in both links' directions, so a convoy crosses there either way."""
+    nodes = {1: (60.0, 25.0), 2: (60.0, 25.002), 3: (60.0, 25.003), 4: (60.0, 25.005)}
+    nodes |= {10: (60.00005, 25.0025), 11: (59.99995, 25.0025)}
+    ends = ["60.0,25.0", "60.0,25.005"]
+    mixed = write_osm(
+        tmp_path / "mixed.osm",
+        nodes,
+        [
+            (1, [1, 2], "primary", "A", False),
+            (2, [2, 10, 3], "residential", None, False),
+            (3, [2, 11, 3], "secondary", None, False),
+            (4, [3, 4], "primary", "A", False),
+        ],
+    )
+    sc = import_osm(mixed, (ends[0], ends[1]), deception=0).scenario
+    assert sc.reference_route == ("n1", "n2", "n3", "n4")
+    assert sum(1 for st in sc.streets if set(st.nodes) == {"n2", "n3"}) == 1
+    pair = [
+        (1, [1, 2], "primary", "A", False),
+        (2, [2, 10, 3], "secondary", "B", True),
+        (3, [3, 11, 2], "secondary", "B", True),
+        (4, [3, 4], "primary", "A", False),
+    ]
+    oneway = write_osm(tmp_path / "pair.osm", nodes, pair)
+    west = import_osm(oneway, (ends[1], ends[0]), deception=0, oneway=True).scenario
+    assert west.reference_route == ("n4", "n3", "n2", "n1")
+    east = import_osm(oneway, (ends[0], ends[1]), deception=0, oneway=True).scenario
+    assert east.reference_route == ("n1", "n2", "n3", "n4")
+
+
 def test_bad_input_is_one_line_naming_the_argument(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     xml = osm_xml(tmp_path / "town.osm")
     ends = ["60.0008,25.0", "60.0008,25.01"]
     out = tmp_path / "out.yaml"
+    bad_pbf = tmp_path / "bad.osm.pbf"
+    bad_pbf.write_bytes(b"not a protobuf file" * 10)
     cases = [
         (
             [str(osm_xml(tmp_path / "paths.osm", footways_only=True)), "--reference", *ends],
@@ -163,6 +207,8 @@ def test_bad_input_is_one_line_naming_the_argument(
         ([str(xml), "--reference", *ends, "--corridor", "-1"], "--corridor: must be >= 0"),
         ([str(xml), "--reference", *ends, "--endurance", "0"], "--endurance: must be > 0"),
         ([str(tmp_path / "none.osm.pbf"), "--reference", *ends], "FILE: no such file"),
+        ([str(bad_pbf), "--reference", *ends], "FILE: cannot read bad.osm.pbf as OSM PBF"),
+        ([str(xml), "--reference", *ends, "--name", "Town"], "--name: must match"),
     ]
     for argv, message in cases:
         code, _, err = run_cli(["import", "osm", *argv, "-o", str(out)], capsys)

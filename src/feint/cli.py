@@ -826,7 +826,7 @@ def fly_cmd(
         for g in report.track_gaps:
             if math.isfinite(g.gap):
                 click.echo(
-                    f"{g.agents[0]}, {g.agents[1]}: flown tracks within {vehicle.accept:g} m "
+                    f"{g.agents[0]}, {g.agents[1]}: flown tracks within {report.separation:g} m "
                     f"at least {g.gap:.2f} s apart (spacing {sc.spacing:g} s)"
                 )
         for v in report.violations:

@@ -96,7 +96,7 @@ def cruise_altitude(
     """
     own = scenario.altitude
     if altitude is None:
-        altitude = own.cruise[min(agent, len(own.cruise) - 1)] if own else ALTITUDE_M
+        altitude = own.base(agent) if own else ALTITUDE_M
     if stack is None:
         stack = own.stack if own else STACK_M
     return altitude + agent * stack

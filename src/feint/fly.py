@@ -11,8 +11,9 @@ cannot stop and circles at its turn rate. A wait is flown as the exported missio
 carries on. The flown times at each waypoint then replace the plan's, and the one checker
 (:func:`feint.check.check_plan`) says whether the endurance and the ΔT spacing still hold on
 the flown timing at the plan's shared points; and the flown tracks themselves are checked for
-ΔT: wherever two agents' tracks come within the acceptance radius of each other (off the launch
-and recovery legs), their passes must be ΔT apart (:func:`track_spacing`).
+ΔT: wherever two agents' tracks come within the acceptance radius of each other (or one
+integration step, if that is longer; off the launch and recovery legs), their passes must be ΔT
+apart (:func:`track_spacing`).
 """
 
 from __future__ import annotations
@@ -48,6 +49,8 @@ class Vehicle:
     turn_rate: float = math.radians(90.0)
     accept: float = 1.0
     wind: tuple[float, float] = (0.0, 0.0)
+    #: where ``accept`` was given, for the message that refuses it
+    accept_from: str = dataclasses.field(default="--accept", compare=False)
 
     def __post_init__(self) -> None:
         if self.model not in MODELS:
@@ -76,10 +79,14 @@ def vehicle_for(
         model = af.model if af is not None else base.model  # type: ignore[assignment]
     if turn_rate is None and af is not None:
         turn_rate = af.turn_rate_at(scenario.agents[0].speed)
+    where = "--accept"
     if accept is None:
-        accept = af.accept if af is not None and af.accept is not None else base.accept
+        if af is not None and af.accept is not None:
+            accept, where = af.accept, "agents.vehicle.accept"
+        else:
+            accept = base.accept
     rate = base.turn_rate if turn_rate is None else math.radians(turn_rate)
-    return Vehicle(model or base.model, rate, accept, wind)
+    return Vehicle(model or base.model, rate, accept, wind, accept_from=where)
 
 
 @dataclass(frozen=True)
@@ -221,6 +228,8 @@ class FlightReport:
     flown: Plan | None
     violations: tuple[str, ...]
     track_gaps: tuple[TrackGap, ...] = ()
+    #: the distance within which two tracks meet: the acceptance radius, or one step if longer
+    separation: float = 0.0
 
     @property
     def holds(self) -> bool:
@@ -230,6 +239,7 @@ class FlightReport:
         return {
             "holds": self.holds,
             "violations": list(self.violations),
+            "separation_m": self.separation,
             "agents": [
                 {
                     "agent": a.name,
@@ -269,7 +279,7 @@ def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> 
     ]
     if legs and vehicle.accept >= 0.5 * min(legs):
         raise FeintError(
-            "--accept",
+            vehicle.accept_from,
             f"{vehicle.accept:g} m is half the shortest leg ({min(legs):.3g} m) or more: "
             "waypoints would count as reached before they are flown",
         )
@@ -295,15 +305,18 @@ def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> 
         for v in report.violations
         if v.kind in ("endurance", "spacing")
     ]
-    gaps = tuple(track_spacing(flown_agents, vehicle.accept))
+    # samples lie a step apart: two tracks crossing are always found within a step of each other
+    step = max(a.speed for a in scenario.agents) * DT
+    separation = max(vehicle.accept, step)
+    gaps = tuple(track_spacing(flown_agents, separation))
     for g in gaps:
         if g.gap < scenario.spacing - 1e-6 and g.at is not None:
             kept.append(
-                f"spacing: {g.agents[0]} and {g.agents[1]} fly within {vehicle.accept:g} m of "
+                f"spacing: {g.agents[0]} and {g.agents[1]} fly within {separation:g} m of "
                 f"each other at ({g.at[0]:.2f}, {g.at[1]:.2f}) only {g.gap:.3f} s apart < "
                 f"spacing {scenario.spacing:g} s (flown tracks)"
             )
-    return FlightReport(flown_agents, flown, tuple(kept), gaps)
+    return FlightReport(flown_agents, flown, tuple(kept), gaps, separation)
 
 
 __all__ = [

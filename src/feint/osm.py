@@ -15,9 +15,10 @@ anchors becomes max(1, round(L / ``edge_length``)) equal edges along its polylin
 primary and secondary roads and their links, the roads built for heavy traffic) are military.
 
 **The mission.** The reference p_r is the convoy's shortest route over Em between two points.
-The deception routes are the successive shortest routes over Em between the same ends, each
-sharing no edge with the reference or an earlier deception route (edge-disjoint alternatives),
-each at most ``detour`` times the reference's length. An area of interest is the street node
+The deception routes are the shortest routes over Em between the same ends that share no edge
+with the reference (Yen's k shortest paths), each at most ``detour`` times the reference's length
+and running at most ``overlap`` of its length within ``corridor`` metres of the reference or of
+an earlier deception route. An area of interest is the street node
 nearest its point, renamed to the area's name.
 """
 
@@ -81,8 +82,9 @@ ATTRIBUTION = (
 )
 
 _SAFE = re.compile(r"[^a-z0-9-]+")
+_NAME = re.compile(r"^[a-z0-9-]+$")
 #: The ids the import gives nodes: n<OSM id> for crossings, s<k>-<j> along stretch k.
-_GENERATED = re.compile(r"^(n\d+|s\d+-\d+)$")
+_GENERATED = re.compile(r"^(n-?\d+|s\d+-\d+)$")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -110,7 +112,7 @@ def parse_point(text: str, where: str) -> Point:
     292727220
     """
     s = text.strip()
-    if re.fullmatch(r"\d+", s):
+    if re.fullmatch(r"-?\d+", s):
         return Point(s, osm_id=int(s))
     parts = s.split(",")
     try:
@@ -182,8 +184,11 @@ def _read_pbf(path: Path, bbox: Sequence[float] | None) -> StreetTable:
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        osm = pyrosm.OSM(str(path), bounding_box=list(bbox) if bbox is not None else None)
-        got = osm.get_network(network_type="driving", nodes=True)
+        try:
+            osm = pyrosm.OSM(str(path), bounding_box=list(bbox) if bbox is not None else None)
+            got = osm.get_network(network_type="driving", nodes=True)
+        except Exception as exc:  # pyrosm raises its own and protobuf decoding errors alike
+            raise FeintError("FILE", f"cannot read {path.name} as OSM PBF: {exc}") from None
     table = StreetTable()
     if got is None:
         return table
@@ -193,15 +198,17 @@ def _read_pbf(path: Path, bbox: Sequence[float] | None) -> StreetTable:
     n = len(edges)
     names = edges["name"] if "name" in edges else [None] * n
     oneway = edges["oneway"] if "oneway" in edges else [None] * n
-    tags = edges["tags"] if "tags" in edges else [None] * n
-    for u, v, hw, nm, ow, tg in zip(edges["u"], edges["v"], edges["highway"], names, oneway, tags):
+    junction = edges["junction"] if "junction" in edges else [None] * n
+    for u, v, hw, nm, ow, jn in zip(
+        edges["u"], edges["v"], edges["highway"], names, oneway, junction
+    ):
         hw = str(_first(hw))
         ow = str(_first(ow) or "").lower()
-        roundabout = isinstance(tg, str) and '"junction":"roundabout"' in tg.replace(" ", "")
         a, b = int(u), int(v)
         if ow == "-1":
             a, b = b, a
-        one = ow in ("yes", "true", "1", "-1") or roundabout or hw == "motorway"
+        # as osmnx decides for XML: the oneway tag, or a roundabout
+        one = ow in ("yes", "true", "1", "-1") or _first(jn) == "roundabout"
         table.segments.append((a, b, hw, _first(nm), int(one)))
     return table
 
@@ -353,15 +360,16 @@ def _deception_routes(
     longest: float,
     overlap: float,
     corridor: float,
-) -> list[list[str]]:
+) -> tuple[list[list[str]], bool]:
     """Up to ``k`` routes between the reference's ends, from the shortest up (Yen's k shortest
     simple paths, networkx), each at most ``longest`` long and running at most ``overlap`` of
-    its length within ``corridor`` of the reference or a route kept before it (shapely)."""
+    its length within ``corridor`` of the reference or a route kept before it (shapely); and
+    whether the search stopped at :data:`MAX_CANDIDATES`."""
     from shapely import LineString
 
     source, target = reference[0], reference[-1]
     if k == 0 or source not in g or target not in g:
-        return []
+        return [], False
 
     def line(route: list[str]) -> LineString:
         return LineString([nodes[n] for n in route])
@@ -372,7 +380,9 @@ def _deception_routes(
         paths = nx.shortest_simple_paths(g, source, target, "length")
         for count, route in enumerate(paths):
             path = line(route)
-            if path.length > longest or count >= MAX_CANDIDATES:
+            if count >= MAX_CANDIDATES:
+                return kept, True
+            if path.length > longest:
                 break
             if all(path.intersection(zone).length <= overlap * path.length for zone in near):
                 kept.append(route)
@@ -381,7 +391,7 @@ def _deception_routes(
                     break
     except nx.NetworkXNoPath:
         pass
-    return kept
+    return kept, False
 
 
 @dataclass(frozen=True)
@@ -483,6 +493,8 @@ def import_osm(
         ok = math.isfinite(value) and (value >= low if low is not None else value > 0)
         if not ok:
             raise FeintError(flag, f"must be {'>= 0' if low is not None else '> 0'}, got {value!r}")
+    if name is not None and not _NAME.match(name):
+        raise FeintError("--name", f"must match [a-z0-9-]+, got {name!r}")
     if isinstance(agents, bool) or not isinstance(agents, int) or agents < 1:
         raise FeintError("--agents", f"must be an integer >= 1, got {agents!r}")
     mil = frozenset(military)
@@ -520,6 +532,8 @@ def import_osm(
                 g.edges[u, v]["only"] = None  # one way each way: a two-way street
             continue
         g.add_edge(u, v, military=hw in mil, name=nm, only=only)
+    if g.number_of_edges() == 0:
+        raise FeintError("FILE", f"no drivable streets in {src.name}")
     part = max(nx.connected_components(g), key=lambda c: (len(c), -min(c)))
     g = g.subgraph(part).copy()
 
@@ -545,7 +559,9 @@ def import_osm(
                 if not oneway or d["only"] in (None, (a, b)):
                     drivable.add_edge(a, b)
     if drivable.number_of_nodes() == 0:
-        raise FeintError("--military", f"no street of these classes in {src.name}")
+        raise FeintError(
+            "--military", f"no street of these classes in the kept network of {src.name}"
+        )
     core = max(nx.strongly_connected_components(drivable), key=lambda c: (len(c), -min(c)))
     in_core = np.array([int(n) in core for n in ids])
     src_osm, dst_osm = (
@@ -604,14 +620,35 @@ def import_osm(
     streets: list[Street] = []
     drive: list[tuple[bool, bool]] = []  # per street: may the convoy drive it forward, back
     edges: set[frozenset[str]] = set()
+    direct: dict[frozenset[str], int] = {}  # crossings joined by one edge -> its street
     for ch in chains:
         ga, gb = groups.find(ch[0]), groups.find(ch[-1])
         pts = [centre[ga], *(pos[n] for n in ch[1:-1]), centre[gb]]
         arc = arc_lengths(pts)
         k = max(1, round(arc[-1] / edge_length))
-        twin = ga != gb and frozenset((node_id[ga], node_id[gb])) in edges
-        if (ga == gb or twin) and arc[-1] < edge_length:
-            continue  # a loop inside a crossing, or a short second link of two crossings
+        data = g.edges[ch[0], ch[1]]
+        ways = [g.edges[a, b]["only"] for a, b in itertools.pairwise(ch)]
+        fwd = all(o in (None, (a, b)) for o, a, b in zip(ways, ch, ch[1:]))
+        back = all(o in (None, (b, a)) for o, a, b in zip(ways, ch, ch[1:]))
+        pair = frozenset((node_id[ga], node_id[gb]))
+        twin = ga != gb and pair in edges
+        if ga == gb and arc[-1] < edge_length:
+            continue  # a loop inside a crossing
+        if twin and arc[-1] < edge_length and pair in direct:
+            # a short second link of two crossings (the other carriageway, a slip road) is the
+            # same edge: it keeps the military one's class and both links' directions
+            i = direct[pair]
+            old, (of, ob) = streets[i], drive[i]
+            if old.nodes[0] != node_id[ga]:
+                fwd, back = back, fwd
+            mil_new = bool(data["military"])
+            if old.military == mil_new:
+                of, ob = of or fwd, ob or back
+            elif mil_new:
+                of, ob = fwd, back
+            streets[i] = Street(old.nodes, old.military or mil_new, old.name or data["name"])
+            drive[i] = (of, ob)
+            continue
         if ga == gb:
             k = max(k, 3)  # a loop back to its own crossing needs two nodes of its own
         elif twin:
@@ -622,16 +659,11 @@ def import_osm(
             nodes[nid] = point_at(pts, arc, arc[-1] * q / k)
             seq.append(nid)
         seq.append(node_id[gb])
-        data = g.edges[ch[0], ch[1]]
+        if len(seq) == 2:
+            direct[pair] = len(streets)
         edges.update(frozenset(e) for e in itertools.pairwise(seq))
         streets.append(Street(tuple(seq), bool(data["military"]), data["name"]))
-        ways = [g.edges[a, b]["only"] for a, b in itertools.pairwise(ch)]
-        drive.append(
-            (
-                all(o in (None, (a, b)) for o, a, b in zip(ways, ch, ch[1:])),
-                all(o in (None, (b, a)) for o, a, b in zip(ways, ch, ch[1:])),
-            )
-        )
+        drive.append((fwd, back))
 
     env = Environment(nodes=nodes, streets=streets)
     source, target = node_id[s_group], node_id[t_group]
@@ -657,14 +689,17 @@ def import_osm(
     rest = m.copy()
     rest.remove_edges_from([*itertools.pairwise(ref), *zip(ref[1:], ref)])
     corridor = 0.5 * edge_length if corridor is None else corridor
-    decoys = _deception_routes(rest, nodes, ref, deception, detour * ref_len, overlap, corridor)
+    decoys, capped = _deception_routes(
+        rest, nodes, ref, deception, detour * ref_len, overlap, corridor
+    )
     if len(decoys) < deception:
         raise FeintError(
             "--deception",
             f"only {len(decoys)} route(s) over military streets between the ends share no edge "
             f"with the reference, run at most --overlap {overlap:g} of their length within "
             f"--corridor {corridor:g} m of the reference or an earlier one, and keep within "
-            f"--detour {detour:g} (× {ref_len:.0f} m)",
+            f"--detour {detour:g} (× {ref_len:.0f} m)"
+            + (f", among the first {MAX_CANDIDATES} candidates" if capped else ""),
         )
 
     stem = src.name.lower().removesuffix(".pbf").removesuffix(".osm").removesuffix(".xml")

@@ -109,9 +109,10 @@ class Altitude:
     cruise: tuple[float, ...]
     stack: float = 0.0
 
-    def of(self, agent: int) -> float:
-        """The cruise altitude of the agent at index ``agent`` (from 0)."""
-        return self.cruise[min(agent, len(self.cruise) - 1)] + agent * self.stack
+    def base(self, agent: int) -> float:
+        """The cruise altitude given for the agent at index ``agent`` (from 0), before stacking."""
+        return self.cruise[min(agent, len(self.cruise) - 1)]
+
 
 
 @dataclass(frozen=True)
