@@ -94,6 +94,9 @@ def test_cli_fly(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     d = json.loads(out)
     assert d["holds"] is True and len(d["agents"]) == 2
     assert all(a["max_cross_track_m"] > 0 for a in d["agents"])
+    for a, path in zip(d["agents"], p.agents, strict=True):
+        assert len(a["slips_s"]) == len(path.waypoints) - 1
+        assert max(a["slips_s"]) == pytest.approx(a["max_slip_s"])
     (gap,) = d["track_gaps"]
     assert gap["agents"] == ["uav1", "uav2"] and gap["gap_s"] >= sc.spacing
     code, out, _ = run(["fly", "flight-field", str(f)])

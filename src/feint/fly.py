@@ -104,6 +104,8 @@ class FlownAgent:
     max_slip: float
     reached: bool
     min_slip: float = 0.0
+    #: flown − planned arrival at each waypoint after the source (s), as far as it was flown
+    slips: tuple[float, ...] = ()
 
 
 def _cross_track(px: float, py: float, a: Waypoint, b: Waypoint) -> float:
@@ -171,6 +173,7 @@ def fly_agent(path: AgentPath, speed: float, vehicle: Vehicle) -> FlownAgent:
         max(slips, default=0.0),
         reached,
         min(slips, default=0.0),
+        tuple(slips),
     )
 
 
@@ -248,6 +251,7 @@ class FlightReport:
                     "mean_cross_track_m": a.mean_cross_track,
                     "max_slip_s": a.max_slip,
                     "min_slip_s": a.min_slip,
+                    "slips_s": list(a.slips),
                     "flown_end_s": a.depart[-1] if a.depart else None,
                 }
                 for a in self.agents
