@@ -114,7 +114,6 @@ class Altitude:
         return self.cruise[min(agent, len(self.cruise) - 1)]
 
 
-
 @dataclass(frozen=True)
 class FragmentLengths:
     """A distribution over fragment edge counts (P_r or P_d of thesis §3.3.2)."""
