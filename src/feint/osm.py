@@ -348,6 +348,147 @@ def _snap(
     return int(ids[k])
 
 
+def _street_graph(table: StreetTable, military: frozenset[str], file: str) -> nx.Graph:
+    """The undirected street graph of the segments, its largest connected part: per edge
+    whether it is ``military``, its ``name``, and ``only`` = (u, v) where it may be driven only
+    from u to v (None both ways)."""
+    g = nx.Graph()
+    for u, v, hw, nm, one in table.segments:
+        if u == v:
+            continue
+        only = (u, v) if one else None
+        if g.has_edge(u, v):
+            if g.edges[u, v]["only"] not in (None, only):
+                g.edges[u, v]["only"] = None  # one way each way: a two-way street
+            continue
+        g.add_edge(u, v, military=hw in military, name=nm, only=only)
+    if g.number_of_edges() == 0:
+        raise FeintError("FILE", f"no drivable streets in {file}")
+    part = max(nx.connected_components(g), key=lambda c: (len(c), -min(c)))
+    return g.subgraph(part).copy()
+
+
+def _convoy_core(g: nx.Graph, oneway: bool, file: str) -> set[int]:
+    """The convoy's network: the largest part of Em in which every node can be driven to from
+    every other (one-way streets one way only with ``oneway``)."""
+    drivable = nx.DiGraph()
+    for u, v, d in g.edges(data=True):
+        if d["military"]:
+            for a, b in ((u, v), (v, u)):
+                if not oneway or d["only"] in (None, (a, b)):
+                    drivable.add_edge(a, b)
+    if drivable.number_of_nodes() == 0:
+        raise FeintError("--military", f"no street of these classes in the kept network of {file}")
+    parts: list[set[int]] = list(nx.strongly_connected_components(drivable))
+    return max(parts, key=lambda c: (len(c), -min(c)))
+
+
+def _merge_crossings(
+    g: nx.Graph, anchors: set[int], pos: dict[int, tuple[float, float]], tol: float
+) -> tuple[list[list[int]], _Groups, dict[int, tuple[float, float]]]:
+    """The stretches between anchors, the anchors merged where a stretch shorter than ``tol``
+    joins two, and each merged crossing's centroid (by its representative)."""
+    chains = _chains(g, anchors)
+    groups = _Groups()
+    for a in anchors:
+        groups.find(a)
+    for ch in chains:
+        if ch[0] != ch[-1] and arc_lengths([pos[n] for n in ch])[-1] < tol:
+            groups.union(ch[0], ch[-1])
+    members: dict[int, list[int]] = {}
+    for a in anchors:
+        members.setdefault(groups.find(a), []).append(a)
+    centre = {
+        r: (sum(pos[m][0] for m in ms) / len(ms), sum(pos[m][1] for m in ms) / len(ms))
+        for r, ms in sorted(members.items())
+    }
+    return chains, groups, centre
+
+
+def _lay_e1(
+    g: nx.Graph,
+    chains: list[list[int]],
+    groups: _Groups,
+    centre: dict[int, tuple[float, float]],
+    pos: dict[int, tuple[float, float]],
+    node_id: dict[int, str],
+    edge_length: float,
+) -> tuple[dict[str, tuple[float, float]], list[Street], list[tuple[bool, bool]]]:
+    """E1 of similar length (thesis §2.2): the nodes, the streets, and per street whether the
+    convoy may drive it forward and back (module description)."""
+    nodes: dict[str, tuple[float, float]] = {node_id[r]: c for r, c in centre.items()}
+    streets: list[Street] = []
+    drive: list[tuple[bool, bool]] = []
+    edges: set[frozenset[str]] = set()
+    direct: dict[frozenset[str], int] = {}  # crossings joined by one edge -> its street
+    for ch in chains:
+        ga, gb = groups.find(ch[0]), groups.find(ch[-1])
+        pts = [centre[ga], *(pos[n] for n in ch[1:-1]), centre[gb]]
+        arc = arc_lengths(pts)
+        k = max(1, round(arc[-1] / edge_length))
+        data = g.edges[ch[0], ch[1]]
+        ways = [g.edges[a, b]["only"] for a, b in itertools.pairwise(ch)]
+        fwd = all(o in (None, (a, b)) for o, a, b in zip(ways, ch, ch[1:]))
+        back = all(o in (None, (b, a)) for o, a, b in zip(ways, ch, ch[1:]))
+        pair = frozenset((node_id[ga], node_id[gb]))
+        twin = ga != gb and pair in edges
+        if ga == gb and arc[-1] < edge_length:
+            continue  # a loop inside a crossing
+        if twin and arc[-1] < edge_length and pair in direct:
+            # a short second link of two crossings (the other carriageway, a slip road) is the
+            # same edge: it keeps the military one's class and both links' directions
+            i = direct[pair]
+            old, (of, ob) = streets[i], drive[i]
+            if old.nodes[0] != node_id[ga]:
+                fwd, back = back, fwd
+            mil_new = bool(data["military"])
+            if old.military == mil_new:
+                of, ob = of or fwd, ob or back
+            elif mil_new:
+                of, ob = fwd, back
+            streets[i] = Street(old.nodes, old.military or mil_new, old.name or data["name"])
+            drive[i] = (of, ob)
+            continue
+        if ga == gb:
+            k = max(k, 3)  # a loop back to its own crossing needs two nodes of its own
+        elif twin:
+            k = max(k, 2)
+        seq = [node_id[ga]]
+        for q in range(1, k):
+            nid = f"s{len(streets)}-{q}"
+            nodes[nid] = point_at(pts, arc, arc[-1] * q / k)
+            seq.append(nid)
+        seq.append(node_id[gb])
+        if len(seq) == 2:
+            direct[pair] = len(streets)
+        edges.update(frozenset(e) for e in itertools.pairwise(seq))
+        streets.append(Street(tuple(seq), bool(data["military"]), data["name"]))
+        drive.append((fwd, back))
+
+    return nodes, streets, drive
+
+
+def _convoy_graph(
+    nodes: dict[str, tuple[float, float]],
+    streets: list[Street],
+    drive: list[tuple[bool, bool]],
+    oneway: bool,
+) -> nx.DiGraph:
+    """The convoy's network on the scenario's nodes: military streets in the directions they
+    may be driven (both, unless ``oneway``), weighted by length."""
+    m = nx.DiGraph()
+    for st, (fwd, back) in zip(streets, drive, strict=True):
+        if not st.military:
+            continue
+        for a, b in itertools.pairwise(st.nodes):
+            length = math.dist(nodes[a], nodes[b])
+            if fwd or not oneway:
+                m.add_edge(a, b, length=length)
+            if back or not oneway:
+                m.add_edge(b, a, length=length)
+    return m
+
+
 #: Candidate routes examined for the deception routes before giving up.
 MAX_CANDIDATES = 5000
 
@@ -522,20 +663,7 @@ def import_osm(
             where, f"no drivable streets in {src.name}" + (" inside the box" if bbox else "")
         )
 
-    g = nx.Graph()
-    for u, v, hw, nm, one in table.segments:
-        if u == v:
-            continue
-        only = (u, v) if one else None
-        if g.has_edge(u, v):
-            if g.edges[u, v]["only"] not in (None, only):
-                g.edges[u, v]["only"] = None  # one way each way: a two-way street
-            continue
-        g.add_edge(u, v, military=hw in mil, name=nm, only=only)
-    if g.number_of_edges() == 0:
-        raise FeintError("FILE", f"no drivable streets in {src.name}")
-    part = max(nx.connected_components(g), key=lambda c: (len(c), -min(c)))
-    g = g.subgraph(part).copy()
+    g = _street_graph(table, mil, src.name)
 
     # the local frame at the centre of the kept network
     ids = np.array(sorted(g.nodes), dtype=np.int64)
@@ -551,18 +679,7 @@ def import_osm(
     index = {int(n): k for k, n in enumerate(ids)}
     pos = {int(n): (float(xy[k, 0]), float(xy[k, 1])) for k, n in enumerate(ids)}
 
-    # the convoy's network: the largest part of Em where it can drive from anywhere to anywhere
-    drivable = nx.DiGraph()
-    for u, v, d in g.edges(data=True):
-        if d["military"]:
-            for a, b in ((u, v), (v, u)):
-                if not oneway or d["only"] in (None, (a, b)):
-                    drivable.add_edge(a, b)
-    if drivable.number_of_nodes() == 0:
-        raise FeintError(
-            "--military", f"no street of these classes in the kept network of {src.name}"
-        )
-    core = max(nx.strongly_connected_components(drivable), key=lambda c: (len(c), -min(c)))
+    core = _convoy_core(g, oneway, src.name)
     in_core = np.array([int(n) in core for n in ids])
     src_osm, dst_osm = (
         _snap(p, w, ids[in_core], xy[in_core], frame, snap, index, "node of the convoy's streets")
@@ -577,32 +694,14 @@ def import_osm(
             )
     area_osm = [_snap(a.point, f"--area {a.name}", ids, xy, frame, snap, index) for a in area_specs]
 
-    # anchors, stretches between them, and merged anchors
+    # anchors, stretches between them, and merged crossings
     anchors = {src_osm, dst_osm, *area_osm}
     for n in g.nodes:
         incident = [(d["military"], d["name"]) for d in g[n].values()]
         if len(incident) != 2 or incident[0] != incident[1]:
             anchors.add(n)
-    chains = _chains(g, anchors)
-    groups = _Groups()
-    for a in anchors:
-        groups.find(a)
-    for ch in chains:
-        length = arc_lengths([pos[n] for n in ch])[-1]
-        if ch[0] != ch[-1] and length < tol:
-            groups.union(ch[0], ch[-1])
-    members: dict[int, list[int]] = {}
-    for a in anchors:
-        members.setdefault(groups.find(a), []).append(a)
-    centre = {
-        r: (
-            sum(pos[m][0] for m in ms) / len(ms),
-            sum(pos[m][1] for m in ms) / len(ms),
-        )
-        for r, ms in members.items()
-    }
-
-    node_id = {r: f"n{r}" for r in members}
+    chains, groups, centre = _merge_crossings(g, anchors, pos, tol)
+    node_id = {r: f"n{r}" for r in centre}
     for a, n in zip(area_specs, area_osm):
         r = groups.find(n)
         clash = next(
@@ -616,68 +715,11 @@ def import_osm(
     if s_group == t_group:
         raise FeintError("--reference", "both ends snap to the same street node")
 
-    nodes: dict[str, tuple[float, float]] = {node_id[r]: centre[r] for r in sorted(members)}
-    streets: list[Street] = []
-    drive: list[tuple[bool, bool]] = []  # per street: may the convoy drive it forward, back
-    edges: set[frozenset[str]] = set()
-    direct: dict[frozenset[str], int] = {}  # crossings joined by one edge -> its street
-    for ch in chains:
-        ga, gb = groups.find(ch[0]), groups.find(ch[-1])
-        pts = [centre[ga], *(pos[n] for n in ch[1:-1]), centre[gb]]
-        arc = arc_lengths(pts)
-        k = max(1, round(arc[-1] / edge_length))
-        data = g.edges[ch[0], ch[1]]
-        ways = [g.edges[a, b]["only"] for a, b in itertools.pairwise(ch)]
-        fwd = all(o in (None, (a, b)) for o, a, b in zip(ways, ch, ch[1:]))
-        back = all(o in (None, (b, a)) for o, a, b in zip(ways, ch, ch[1:]))
-        pair = frozenset((node_id[ga], node_id[gb]))
-        twin = ga != gb and pair in edges
-        if ga == gb and arc[-1] < edge_length:
-            continue  # a loop inside a crossing
-        if twin and arc[-1] < edge_length and pair in direct:
-            # a short second link of two crossings (the other carriageway, a slip road) is the
-            # same edge: it keeps the military one's class and both links' directions
-            i = direct[pair]
-            old, (of, ob) = streets[i], drive[i]
-            if old.nodes[0] != node_id[ga]:
-                fwd, back = back, fwd
-            mil_new = bool(data["military"])
-            if old.military == mil_new:
-                of, ob = of or fwd, ob or back
-            elif mil_new:
-                of, ob = fwd, back
-            streets[i] = Street(old.nodes, old.military or mil_new, old.name or data["name"])
-            drive[i] = (of, ob)
-            continue
-        if ga == gb:
-            k = max(k, 3)  # a loop back to its own crossing needs two nodes of its own
-        elif twin:
-            k = max(k, 2)
-        seq = [node_id[ga]]
-        for q in range(1, k):
-            nid = f"s{len(streets)}-{q}"
-            nodes[nid] = point_at(pts, arc, arc[-1] * q / k)
-            seq.append(nid)
-        seq.append(node_id[gb])
-        if len(seq) == 2:
-            direct[pair] = len(streets)
-        edges.update(frozenset(e) for e in itertools.pairwise(seq))
-        streets.append(Street(tuple(seq), bool(data["military"]), data["name"]))
-        drive.append((fwd, back))
+    nodes, streets, drive = _lay_e1(g, chains, groups, centre, pos, node_id, edge_length)
 
     env = Environment(nodes=nodes, streets=streets)
     source, target = node_id[s_group], node_id[t_group]
-    # the convoy's network: military streets in the directions they may be driven
-    m = nx.DiGraph()
-    for st, (fwd, back) in zip(streets, drive):
-        if not st.military:
-            continue
-        for a, b in zip(st.nodes, st.nodes[1:]):
-            length = math.dist(nodes[a], nodes[b])
-            if fwd or not oneway:
-                m.add_edge(a, b, length=length)
-            if back or not oneway:
-                m.add_edge(b, a, length=length)
+    m = _convoy_graph(nodes, streets, drive, oneway)
     try:
         ref = nx.shortest_path(m, source, target, weight="length")
     except (nx.NetworkXNoPath, nx.NodeNotFound):
@@ -740,7 +782,7 @@ def import_osm(
         scenario=scenario,
         header=header,
         osm_nodes=g.number_of_nodes(),
-        merged=sum(len(ms) - 1 for ms in members.values()),
+        merged=len(anchors) - len(centre),
         edge_lengths=(lengths[0], lengths[len(lengths) // 2], lengths[-1]),
     )
 
