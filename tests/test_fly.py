@@ -129,6 +129,14 @@ def test_the_fleet_vehicle_block_is_the_default_vehicle() -> None:
     v = vehicle_for(own)
     assert v.model == "dubins" and v.accept == 0.5
     assert v.turn_rate == pytest.approx(3.5 / 3.5)  # a / speed, rad/s
+    # a radius from the scenario is refused under its own name
+    p = run_plan(sc, "randomized", iterations=20_000, seed=3, workers=1).plan
+    assert p is not None
+    wide = dataclasses.replace(sc, airframe=Airframe(accept=5.0))
+    with pytest.raises(FeintError, match=r"^agents\.vehicle\.accept: 5 m is half"):
+        fly_plan(wide, p, vehicle_for(wide))
+    with pytest.raises(FeintError, match=r"^--accept: 5 m is half"):
+        fly_plan(sc, p, vehicle_for(sc, accept=5.0))
     assert vehicle_for(own, "point-mass", 45.0, 2.0) == Vehicle(
         "point-mass", math.radians(45.0), 2.0
     )

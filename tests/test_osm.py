@@ -166,6 +166,59 @@ def test_a_short_second_link_of_two_crossings_is_one_edge(tmp_path: Path) -> Non
     assert east.reference_route == ("n1", "n2", "n3", "n4")
 
 
+def test_a_second_link_keeps_its_own_direction_whichever_end_it_starts_from(
+    tmp_path: Path,
+) -> None:
+    """Crossing A is nodes 2 and 5, 11 m apart (merged); the eastbound carriageway leaves A
+    from 2, the westbound one reaches it at 5, so the second link is met from the other end:
+    with --oneway the convoy still drives A–3 both ways, each on its own carriageway."""
+    nodes = {1: (60.0, 25.0), 2: (60.0, 25.002), 5: (60.0001, 25.002), 3: (60.00005, 25.003)}
+    nodes |= {4: (60.00005, 25.005), 10: (60.00003, 25.0025), 11: (60.00008, 25.0025)}
+    xml = write_osm(
+        tmp_path / "pair.osm",
+        nodes,
+        [
+            (1, [1, 2], "primary", "A", False),
+            (2, [2, 5], "secondary", "C", False),
+            (3, [2, 10, 3], "secondary", "B", True),
+            (4, [3, 11, 5], "secondary", "B", True),
+            (5, [3, 4], "primary", "A", False),
+        ],
+    )
+    east = import_osm(xml, ("60.0,25.0", "60.00005,25.005"), deception=0, oneway=True)
+    west = import_osm(xml, ("60.00005,25.005", "60.0,25.0"), deception=0, oneway=True)
+    assert east.merged == 1
+    assert east.scenario.reference_route == ("n1", "n2", "n3", "n4")
+    assert west.scenario.reference_route == ("n4", "n3", "n2", "n1")
+
+
+def test_a_civil_second_link_adds_no_direction_to_a_military_one(tmp_path: Path) -> None:
+    """Crossings 2 and 3 are joined by a one-way eastbound secondary street and a residential
+    one the other way: the edge is military, but with --oneway only eastwards, so a westbound
+    convoy takes the long two-way bypass (through OSM nodes 20 and 21)."""
+    nodes = {1: (60.0, 25.0), 2: (60.0, 25.002), 3: (60.0, 25.003), 4: (60.0, 25.005)}
+    nodes |= {10: (60.00005, 25.0025), 11: (59.99995, 25.0025)}
+    nodes |= {20: (60.002, 25.002), 21: (60.002, 25.003)}
+    xml = write_osm(
+        tmp_path / "bypass.osm",
+        nodes,
+        [
+            (1, [1, 2], "primary", "A", False),
+            (2, [3, 10, 2], "residential", None, True),
+            (3, [2, 11, 3], "secondary", None, True),
+            (4, [3, 4], "primary", "A", False),
+            (5, [2, 20, 21, 3], "secondary", "Bypass", False),
+        ],
+    )
+    east = import_osm(xml, ("60.0,25.0", "60.0,25.005"), deception=0, oneway=True).scenario
+    west = import_osm(xml, ("60.0,25.005", "60.0,25.0"), deception=0, oneway=True).scenario
+    assert east.reference_route == ("n1", "n2", "n3", "n4")
+    hops = set(itertools.pairwise(west.reference_route))
+    assert ("n3", "n2") not in hops and len(west.reference_route) > 4  # along the bypass
+    (link,) = [st for st in east.streets if set(st.nodes) == {"n2", "n3"}]
+    assert link.military
+
+
 def test_bad_input_is_one_line_naming_the_argument(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -310,7 +310,7 @@ def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> 
         if v.kind in ("endurance", "spacing")
     ]
     # samples lie a step apart: two tracks crossing are always found within a step of each other
-    step = max(a.speed for a in scenario.agents) * DT
+    step = (max(a.speed for a in scenario.agents) + math.hypot(*vehicle.wind)) * DT
     separation = max(vehicle.accept, step)
     gaps = tuple(track_spacing(flown_agents, separation))
     for g in gaps:

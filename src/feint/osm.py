@@ -357,11 +357,18 @@ def _street_graph(table: StreetTable, military: frozenset[str], file: str) -> nx
         if u == v:
             continue
         only = (u, v) if one else None
+        mil = hw in military
         if g.has_edge(u, v):
-            if g.edges[u, v]["only"] not in (None, only):
-                g.edges[u, v]["only"] = None  # one way each way: a two-way street
+            # two ways over one node pair: as two links of two crossings in _lay_e1, the
+            # military one's class and name, and the directions of both (or the military one's)
+            e = g.edges[u, v]
+            if e["military"] == mil:
+                if e["only"] != only:
+                    e["only"] = None  # one way each way, or one of them both ways
+            elif mil:
+                e.update(military=True, name=nm, only=only)
             continue
-        g.add_edge(u, v, military=hw in military, name=nm, only=only)
+        g.add_edge(u, v, military=mil, name=nm, only=only)
     if g.number_of_edges() == 0:
         raise FeintError("FILE", f"no drivable streets in {file}")
     part = max(nx.connected_components(g), key=lambda c: (len(c), -min(c)))
@@ -446,7 +453,8 @@ def _lay_e1(
                 of, ob = of or fwd, ob or back
             elif mil_new:
                 of, ob = fwd, back
-            streets[i] = Street(old.nodes, old.military or mil_new, old.name or data["name"])
+            name = data["name"] if mil_new and not old.military else old.name or data["name"]
+            streets[i] = Street(old.nodes, old.military or mil_new, name)
             drive[i] = (of, ob)
             continue
         if ga == gb:
@@ -521,10 +529,10 @@ def _deception_routes(
         paths = nx.shortest_simple_paths(g, source, target, "length")
         for count, route in enumerate(paths):
             path = line(route)
-            if count >= MAX_CANDIDATES:
-                return kept, True
             if path.length > longest:
                 break
+            if count >= MAX_CANDIDATES:
+                return kept, True
             if all(path.intersection(zone).length <= overlap * path.length for zone in near):
                 kept.append(route)
                 near.append(path.buffer(corridor))
