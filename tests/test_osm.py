@@ -133,12 +133,23 @@ def test_oneway_streets_bind_the_convoy_only_when_asked(tmp_path: Path) -> None:
     assert "n13" not in bound.reference_route
 
 
+#: Crossings 2 and 3, 56 m apart, with the mid-points 10 (north) and 11 (south) of two links
+#: between them, and the roads' ends 1 (west) and 4 (east).
+TWO_CROSSINGS = {
+    1: (60.0, 25.0),
+    2: (60.0, 25.002),
+    3: (60.0, 25.003),
+    4: (60.0, 25.005),
+    10: (60.00005, 25.0025),
+    11: (59.99995, 25.0025),
+}
+
+
 def test_a_short_second_link_of_two_crossings_is_one_edge(tmp_path: Path) -> None:
     """Crossings 2 and 3 are joined by two short links, a residential street and a one-way
     secondary pair's carriageways: each pair becomes one edge, military if either link is, and
     driveable in both links' directions, so a convoy crosses there either way."""
-    nodes = {1: (60.0, 25.0), 2: (60.0, 25.002), 3: (60.0, 25.003), 4: (60.0, 25.005)}
-    nodes |= {10: (60.00005, 25.0025), 11: (59.99995, 25.0025)}
+    nodes = dict(TWO_CROSSINGS)
     ends = ["60.0,25.0", "60.0,25.005"]
     mixed = write_osm(
         tmp_path / "mixed.osm",
@@ -196,9 +207,7 @@ def test_a_civil_second_link_adds_no_direction_to_a_military_one(tmp_path: Path)
     """Crossings 2 and 3 are joined by a one-way eastbound secondary street and a residential
     one the other way: the edge is military, but with --oneway only eastwards, so a westbound
     convoy takes the long two-way bypass (through OSM nodes 20 and 21)."""
-    nodes = {1: (60.0, 25.0), 2: (60.0, 25.002), 3: (60.0, 25.003), 4: (60.0, 25.005)}
-    nodes |= {10: (60.00005, 25.0025), 11: (59.99995, 25.0025)}
-    nodes |= {20: (60.002, 25.002), 21: (60.002, 25.003)}
+    nodes = TWO_CROSSINGS | {20: (60.002, 25.002), 21: (60.002, 25.003)}
     xml = write_osm(
         tmp_path / "bypass.osm",
         nodes,

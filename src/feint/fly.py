@@ -23,7 +23,7 @@ import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 
@@ -76,7 +76,7 @@ def vehicle_for(
     base = Vehicle()
     af = scenario.airframe
     if model is None:
-        model = af.model if af is not None else base.model  # type: ignore[assignment]
+        model = cast(Model, af.model) if af is not None else base.model
     if turn_rate is None and af is not None:
         turn_rate = af.turn_rate_at(scenario.agents[0].speed)
     where = "--accept"
@@ -86,7 +86,7 @@ def vehicle_for(
         else:
             accept = base.accept
     rate = base.turn_rate if turn_rate is None else math.radians(turn_rate)
-    return Vehicle(model or base.model, rate, accept, wind, accept_from=where)
+    return Vehicle(model, rate, accept, wind, accept_from=where)
 
 
 @dataclass(frozen=True)

@@ -39,7 +39,7 @@ import numpy as np
 from feint.environment import Environment, arc_lengths, point_at
 from feint.errors import FeintError
 from feint.geo import LocalFrame
-from feint.scenario import Scenario, Street
+from feint.scenario import NAME_RE, Scenario, Street
 
 #: Highway classes a convoy's vehicles may drive (OSM ``highway=*``).
 DRIVABLE = frozenset(
@@ -82,7 +82,6 @@ ATTRIBUTION = (
 )
 
 _SAFE = re.compile(r"[^a-z0-9-]+")
-_NAME = re.compile(r"^[a-z0-9-]+$")
 #: The ids the import gives nodes: n<OSM id> for crossings, s<k>-<j> along stretch k.
 _GENERATED = re.compile(r"^(n-?\d+|s\d+-\d+)$")
 
@@ -642,7 +641,7 @@ def import_osm(
         ok = math.isfinite(value) and (value >= low if low is not None else value > 0)
         if not ok:
             raise FeintError(flag, f"must be {'>= 0' if low is not None else '> 0'}, got {value!r}")
-    if name is not None and not _NAME.match(name):
+    if name is not None and not NAME_RE.match(name):
         raise FeintError("--name", f"must match [a-z0-9-]+, got {name!r}")
     if isinstance(agents, bool) or not isinstance(agents, int) or agents < 1:
         raise FeintError("--agents", f"must be an integer >= 1, got {agents!r}")

@@ -41,7 +41,8 @@ from feint._io import StrictModel, load_yaml, read_text, schema_error, write_tex
 from feint.errors import FeintError
 
 FORMAT = "feint-scenario/1"
-_NAME_RE = re.compile(r"^[a-z0-9-]+$")
+#: What a scenario ``name`` may be.
+NAME_RE = re.compile(r"^[a-z0-9-]+$")
 
 Edge = tuple[str, str]
 
@@ -359,7 +360,7 @@ def _check_simple_path(
 
 
 def _check_name(raw: _RawScenario) -> None:
-    if not _NAME_RE.match(raw.name):
+    if not NAME_RE.match(raw.name):
         raise FeintError("name", f"must match [a-z0-9-]+, got {raw.name!r}")
 
 
@@ -717,7 +718,7 @@ def load_scenario(source: str | Path) -> Scenario:
     ('s', 'y', 't')
     """
     path = Path(source)
-    if not path.exists() and isinstance(source, str) and _NAME_RE.match(source):
+    if not path.exists() and isinstance(source, str) and NAME_RE.match(source):
         candidate = bundled_dir() / f"{source}.yaml"
         if candidate.exists():
             path = candidate
