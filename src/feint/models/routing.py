@@ -233,15 +233,28 @@ def per_agent_value(objective: Objective) -> Any:
 
 
 def define_endurance_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
-    """Airborne time within endurance: T_k ≤ T_max,k."""
-    m.endurance = pyo.Constraint(m.K, rule=lambda m, k: airborne_time(m, d, k) <= d.endurance[k])
+    """Airborne time within endurance: T_k ≤ T_max,k, for each agent whose arcs and loiters
+    together could exceed it (a row that cannot bind is left out: it is dense over every arc)."""
+
+    def rule(m: pyo.ConcreteModel, k: int) -> object:
+        most = sum(d.time[i, j, k] for i, j in d.arcs) + sum(d.airborne_loiter.values())
+        if most <= d.endurance[k]:
+            return pyo.Constraint.Skip
+        return airborne_time(m, d, k) <= d.endurance[k]
+
+    m.endurance = pyo.Constraint(m.K, rule=rule)
 
 
 def define_objective(m: pyo.ConcreteModel, d: RoutingData, objective: Objective) -> None:
     """min–max: minimise w with w ≥ T_k (Problem 1, ``time``) or w ≥ C_k (Problem 2,
-    ``cost``) for every agent."""
-    m.w = pyo.Var(domain=pyo.Reals)
+    ``cost``) for every agent. One agent's value is the objective itself, with no w: the row
+    w ≥ T_k is dense over every arc, and HiGHS does not substitute it out of each LP
+    (benchmarks/README.md, Exact methods at scale)."""
     value = per_agent_value(objective)
+    if len(d.agents) == 1:
+        m.objective = pyo.Objective(expr=value(m, d, d.agents[0]), sense=pyo.minimize)
+        return
+    m.w = pyo.Var(domain=pyo.Reals)
     m.minmax = pyo.Constraint(m.K, rule=lambda m, k: m.w >= value(m, d, k))
     m.objective = pyo.Objective(expr=m.w, sense=pyo.minimize)
 

@@ -120,8 +120,11 @@ def define_degree_constraints(m: pyo.ConcreteModel, e: EdgeData, caps: list[int]
     d = e.d
     ends = (d.source, d.target)
 
+    position = {a: q for q, a in enumerate(e.edges)}
+
     def parity(m: pyo.ConcreteModel, i: int, k: int) -> object:
-        return sum(m.x[a, k] for a in e.at[i]) == 2 * m.p[i, k] + e.odd(i)
+        xs = x_vars(m, e, k)
+        return pyo.quicksum(xs[position[a]] for a in e.at[i]) == 2 * m.p[i, k] + e.odd(i)
 
     def visits(m: pyo.ConcreteModel, i: int, k: int) -> object:
         cap = caps[i] - 1 if e.path and i in ends else caps[i]
@@ -140,10 +143,14 @@ def define_degree_constraints(m: pyo.ConcreteModel, e: EdgeData, caps: list[int]
     # a node every agent must visit (one agent: an area of interest, a path's ends) needs no
     # linking row: y_ik = 1 in every solution
     fixed = set(ends if e.path else ()) | ({v for v, _ in d.areas} if len(d.agents) == 1 else set())
-    pairs = [(a, i, k) for a in e.edges for i in a if i not in fixed for k in d.agents]
+    pairs = [
+        (q, i, k) for q, a in enumerate(e.edges) for i in a if i not in fixed for k in d.agents
+    ]
     m.link = pyo.Constraint(
         range(len(pairs)),
-        rule=lambda m, q: m.x[pairs[q][0], pairs[q][2]] <= 2 * m.y[pairs[q][1], pairs[q][2]],
+        rule=lambda m, r: (
+            x_vars(m, e, pairs[r][2])[pairs[r][0]] <= 2 * m.y[pairs[r][1], pairs[r][2]]
+        ),
     )
     if not e.path:
         m.visit_source = pyo.Constraint(
@@ -168,14 +175,15 @@ def define_area_constraints(m: pyo.ConcreteModel, e: EdgeData) -> None:
 def airborne_time(m: pyo.ConcreteModel, e: EdgeData, k: int) -> Any:
     """T_k = Σ_e t_e x_ek + Σ_v t_v z_vk (airborne loiter only, as the directed model)."""
     loiter = e.d.airborne_loiter
-    return sum(e.time(a, k) * m.x[a, k] for a in e.edges) + sum(
-        loiter[v] * m.z[v, k] for v in loiter if loiter[v]
-    )
+    xs = x_vars(m, e, k)
+    flown = pyo.quicksum(e.time(a, k) * x for a, x in zip(e.edges, xs, strict=True))
+    return flown + sum(loiter[v] * m.z[v, k] for v in loiter if loiter[v])
 
 
 def route_cost(m: pyo.ConcreteModel, e: EdgeData, k: int) -> Any:
     """C_k = Σ_e c_e x_ek (Problem 2)."""
-    return sum(e.cost(a, k) * m.x[a, k] for a in e.edges)
+    xs = x_vars(m, e, k)
+    return pyo.quicksum(e.cost(a, k) * x for a, x in zip(e.edges, xs, strict=True))
 
 
 def per_agent_value(objective: Objective) -> Any:
@@ -185,11 +193,24 @@ def per_agent_value(objective: Objective) -> Any:
 def define_endurance_and_objective(
     m: pyo.ConcreteModel, e: EdgeData, objective: Objective, floor: float | None
 ) -> None:
-    """T_k ≤ T_max,k; min w with w ≥ T_k (``time``) or w ≥ C_k (``cost``), and w ≥ the
-    farthest-element bound ``floor`` when one is given."""
+    """T_k ≤ T_max,k where it can bind (every edge at its most flights and every loiter
+    together exceed T_max,k); min w with w ≥ T_k (``time``) or w ≥ C_k (``cost``), and
+    w ≥ the farthest-element bound ``floor`` when one is given. One agent's value is the
+    objective itself, with no w (:func:`feint.models.routing.define_objective`)."""
     d = e.d
     value = per_agent_value(objective)
-    m.endurance = pyo.Constraint(m.K, rule=lambda m, k: airborne_time(m, e, k) <= d.endurance[k])
+
+    def endurance(m: pyo.ConcreteModel, k: int) -> object:
+        xs = x_vars(m, e, k)
+        most = sum(e.time(a, k) * x.ub for a, x in zip(e.edges, xs, strict=True))
+        if most + sum(d.airborne_loiter.values()) <= d.endurance[k]:
+            return pyo.Constraint.Skip
+        return airborne_time(m, e, k) <= d.endurance[k]
+
+    m.endurance = pyo.Constraint(m.K, rule=endurance)
+    if len(d.agents) == 1:
+        m.objective = pyo.Objective(expr=value(m, e, d.agents[0]), sense=pyo.minimize)
+        return
     m.w = pyo.Var(domain=pyo.Reals, bounds=(floor, None))
     m.minmax = pyo.Constraint(m.K, rule=lambda m, k: m.w >= value(m, e, k))
     m.objective = pyo.Objective(expr=m.w, sense=pyo.minimize)
@@ -213,8 +234,11 @@ def x_vars(m: pyo.ConcreteModel, e: EdgeData, k: int) -> list[Any]:
     """Agent k's x_ek in ``e.edges`` order, looked up once per model (indexing a Pyomo
     variable is slow, and every cut reads hundreds of them)."""
     cache: dict[int, list[Any]] = m.__dict__.setdefault("_x_of_agent", {})
-    if k not in cache:
-        cache[k] = [m.x[a, k] for a in e.edges]
+    if not cache:
+        # one pass over the component's own items: no index validation per lookup
+        by_index = dict(m.x.items())
+        for kk in e.d.agents:
+            cache[kk] = [by_index[(*a, kk)] for a in e.edges]
     return cache[k]
 
 

@@ -3,6 +3,8 @@ formulation (`feint.models.undirected`) and the options that choose them."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from feint.check import check_plan
@@ -106,7 +108,6 @@ def test_only_a_start_that_holds_is_kept() -> None:
     """A start is kept only when it breaks no rule but spacing: the routing start holds, a
     start that skips the reference does not; and with an endurance no plan meets there is no
     start, and the model proves infeasibility (exit 4)."""
-    from dataclasses import replace
 
     from feint.solvers.exact.warm_start import start_holds
 
@@ -185,3 +186,45 @@ def test_a_solver_plan_that_breaks_a_rule_gives_way_to_the_start(
     res = solve(sc, objective="cost", time_limit=20)
     assert res.solver["incumbent"] == "warm_start"
     assert res.status == "feasible" and res.plan is not None and check_plan(sc, res.plan).valid
+
+
+def test_one_agent_minimises_its_own_value() -> None:
+    """With one agent each model's objective is that agent's value itself (no w and no dense
+    row w ≥ T), and an endurance no walk of the model can reach writes no row; two agents
+    keep the min–max w."""
+    from feint.models.routing import build_routing_model
+    from feint.models.undirected import EdgeData, build_undirected_model
+
+    for agents in (1, 2):
+        sc = euclidean_instance(8, agents=agents, seed=2)
+        d = routing_data(sc, build_graph(sc))
+        for m in (build_routing_model(d, "time", "cuts"), build_undirected_model(EdgeData.of(d))):
+            assert (m.component("w") is None) == (agents == 1)
+            assert len(m.endurance) == 0
+    sc = euclidean_instance(8, seed=2)
+    bounded = replace(sc, agents=tuple(replace(a, endurance=5000.0) for a in sc.agents))
+    m = build_undirected_model(EdgeData.of(routing_data(bounded, build_graph(bounded))), "time")
+    assert len(m.endurance) == 1
+
+
+def test_two_detached_cycles_also_cut_the_walks_far_side() -> None:
+    """As the textbook loop cuts every component, the depot's too: with two detached cycles
+    holding required nodes the rest beyond the walk gets its own row; with one it would be a
+    copy of the cycle's and is not added."""
+    from feint.models.undirected import EdgeData, build_undirected_model
+    from feint.solvers.exact.separation import separate_integer_undirected
+
+    sc = euclidean_instance(9, seed=2)
+    d = routing_data(sc, build_graph(sc))
+    e = EdgeData.of(d)
+    a, b, *c = (i for i in range(d.n) if i != d.source)
+    walk = (d.source, a, b, d.source)
+    rest = frozenset(c)
+    m = build_undirected_model(e, "time")
+    two = Routes((walk,), (((*c[:3], c[0]), (*c[3:], c[3])),), (frozenset(),))
+    assert separate_integer_undirected(m, e, two) == 3
+    assert (None, rest, None) in m.cut_log
+    m = build_undirected_model(e, "time")
+    one = Routes((walk,), (((*c, c[0]),),), (frozenset(),))
+    assert separate_integer_undirected(m, e, one) == 1
+    assert [s for _, s, _ in m.cut_log] == [rest]

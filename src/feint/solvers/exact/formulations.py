@@ -49,9 +49,11 @@ class Formulation(Protocol):
 def _loiter_values(
     m: Any, d: RoutingData, walks: list[list[int]], loiters: list[set[int]], objective: Objective
 ) -> list[tuple[Any, float]]:
-    """z_vk of the start, and w at the largest agent's value."""
-    w = max(start_values_of(d, (walks, loiters), objective))
-    return [(m.z[v, k], float(v in loiters[k])) for k in d.agents for v, _ in d.areas] + [(m.w, w)]
+    """z_vk of the start, and w at the largest agent's value (where the model has w)."""
+    values = [(m.z[v, k], float(v in loiters[k])) for k in d.agents for v, _ in d.areas]
+    if m.component("w") is None:
+        return values
+    return [*values, (m.w, max(start_values_of(d, (walks, loiters), objective)))]
 
 
 def _visits_ok(d: RoutingData, walk: list[int], objective: Objective) -> bool:
@@ -72,13 +74,14 @@ class Directed:
 
     def build(self, objective: Objective, subtours: Subtours, floor: float | None) -> Any:
         m = routing.build_routing_model(self.d, objective, subtours)
-        if floor is not None:
+        if floor is not None and m.component("w") is not None:
             m.w.setlb(floor)
         return m
 
     def routes(self, m: Any) -> Routes:
         d = self.d
-        chosen = [[(i, j) for i, j in d.arcs if (m.x[i, j, k].value or 0) > 0.5] for k in d.agents]
+        x = dict(m.x.items())  # no index validation per lookup
+        chosen = [[(i, j) for i, j in d.arcs if (x[i, j, k].value or 0) > 0.5] for k in d.agents]
         loiters = [{v for v, _ in d.areas if (m.z[v, k].value or 0) > 0.5} for k in d.agents]
         return walks_from_arcs(d.source, d.target, chosen, loiters)
 
@@ -138,7 +141,12 @@ class Undirected:
     def routes(self, m: Any) -> Routes:
         d = self.d
         chosen = [
-            [a for a in self.e.edges for _ in range(round(m.x[a, k].value or 0))] for k in d.agents
+            [
+                a
+                for a, x in zip(self.e.edges, undirected.x_vars(m, self.e, k), strict=True)
+                for _ in range(round(x.value or 0))
+            ]
+            for k in d.agents
         ]
         loiters = [{v for v, _ in d.areas if (m.z[v, k].value or 0) > 0.5} for k in d.agents]
         return walks_from_arcs(d.source, d.target, chosen, loiters, directed=False)
@@ -169,7 +177,8 @@ class Undirected:
             for (a, b), c in mult.items():
                 degree[a] += c
                 degree[b] += c
-            values += [(m.x[a, k], float(mult.get(a, 0))) for a in e.edges]
+            xs = undirected.x_vars(m, e, k)
+            values += [(x, float(mult.get(a, 0))) for a, x in zip(e.edges, xs, strict=True)]
             values += [
                 (m.y[i, k], float(i in walk and (degree[i] > 0 or i in (d.source, d.target))))
                 for i in range(d.n)

@@ -51,6 +51,9 @@ SEARCH_MAX_S = 3.0
 #: Seconds the local descent after the first solution may take (it stops at a local optimum
 #: sooner on small instances).
 DESCENT_S = 1.0
+#: The same for one agent: its MILP is the textbook tour loop, strong from its first LP, so
+#: the start has only to exist (benchmarks/README.md, Exact methods at scale).
+DESCENT_ONE_S = 0.2
 #: Global span coefficient: the min–max term's weight against the sum of arc costs.
 SPAN_WEIGHT = 100
 
@@ -258,7 +261,8 @@ def route_elements(
         )
         params.time_limit.FromMilliseconds(max(1, int(1000 * time_limit)))
     else:
-        budget = DESCENT_S if time_limit is None else min(DESCENT_S, time_limit)
+        descent = DESCENT_ONE_S if n_agents == 1 else DESCENT_S
+        budget = descent if time_limit is None else min(descent, time_limit)
         params.time_limit.FromMilliseconds(max(1, int(1000 * budget)))
     if search:
         routing.AddAtSolutionCallback(

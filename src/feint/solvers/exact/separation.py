@@ -190,7 +190,9 @@ def separate_integer_undirected(m: pyo.ConcreteModel, e: EdgeData, routes: Route
     the textbook subtour row, and it holds whatever agent serves C — and, with several agents,
     x_k(δ(C)) ≥ 2 y_ik for the agent k flying it. A component with no required node (a
     deception loop flown for its negative cost) gets x_k(δ(C)) ≥ 2 y_ik for every agent and
-    every node of C: another agent may fly it next round. Returns how many rows were added."""
+    every node of C: another agent may fly it next round. With two such components or more,
+    the rest of the graph beyond the walks gets its row as well (the textbook loop's cut of
+    the depot's component). Returns how many rows were added."""
     required = e.required_nodes()
     added = 0
     seen: set[frozenset[int]] = set()
@@ -210,6 +212,14 @@ def separate_integer_undirected(m: pyo.ConcreteModel, e: EdgeData, routes: Route
                         add_agent_cut(m, e, kk, comp, node)
                         added += 1
             seen.add(comp)
+    # the far side of the walks, as the textbook loop cuts every component, the depot's too:
+    # with two detached components or more, δ(V ∖ walks) is a row none of theirs is
+    flown = frozenset().union(*(frozenset(w) for w in routes.walks))
+    rest = frozenset(range(e.d.n)) - flown
+    detached = [c for c in seen if c & required]
+    if len(detached) > 1 and rest & required and rest not in seen:
+        add_required_cut(m, e, rest)
+        added += 1
     return added
 
 
