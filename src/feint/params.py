@@ -75,7 +75,7 @@ def _gap() -> Any:
 
 
 WarmStart = Literal["routing", "randomized", "none"]
-Formulation = Literal["undirected", "directed"]
+Formulation = Literal["auto", "undirected", "directed"]
 
 
 def _warm_start() -> Any:
@@ -177,11 +177,13 @@ class MilpParams(Params):
         choices=("cuts", "flow", "none"),
     )
     formulation: Formulation = option(
-        "directed",
+        "auto",
         "Model 2.2 over directed arcs with flow conservation (directed, the stronger LP on "
         "street graphs) or over undirected edges with per-agent multiplicities and parity "
-        "(undirected: half the variables, faster on complete graphs).",
-        choices=("undirected", "directed"),
+        "(undirected: half the variables, faster for one agent on a complete graph); auto "
+        "picks undirected for one agent when every pair of nodes is adjacent, directed "
+        "otherwise.",
+        choices=("auto", "undirected", "directed"),
     )
     warm_start: WarmStart = _warm_start()
     sum_bound: bool = option(

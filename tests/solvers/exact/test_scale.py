@@ -228,3 +228,33 @@ def test_two_detached_cycles_also_cut_the_walks_far_side() -> None:
     one = Routes((walk,), (((*c, c[0]),),), (frozenset(),))
     assert separate_integer_undirected(m, e, one) == 1
     assert [s for _, s, _ in m.cut_log] == [rest]
+
+
+@pytest.mark.parametrize(
+    "case, subtours, expected",
+    [
+        ("tour", "cuts", "undirected"),
+        ("tour", "flow", "directed"),
+        ("two-agent tour", "cuts", "directed"),
+        ("streets", "cuts", "directed"),
+    ],
+)
+def test_auto_formulation_is_undirected_only_for_one_agents_tour(
+    case: str, subtours: str, expected: str
+) -> None:
+    """``--formulation auto`` (the default) runs the undirected model for one agent over a
+    complete arc set with lazy cuts, the directed model otherwise, and records which."""
+    from feint.solvers.exact.formulations import resolve
+
+    sc = {
+        "tour": euclidean_instance(8, seed=3),
+        "two-agent tour": euclidean_instance(8, agents=2, seed=3),
+        "streets": load("charles-river").with_agent_count(1),
+    }[case]
+    d = routing_data(sc, build_graph(sc))
+    assert resolve("auto", d, subtours) == expected  # type: ignore[arg-type]
+    assert resolve("directed", d, subtours) == "directed"  # type: ignore[arg-type]
+    if case == "tour":
+        res = solve_milp(sc, objective="time", subtours=subtours, time_limit=30)  # type: ignore[arg-type]
+        assert res.solver["formulation"] == expected
+        assert res.status == "optimal" and res.plan is not None and check_plan(sc, res.plan).valid

@@ -201,5 +201,17 @@ class Undirected:
         undirected.add_sum_bound(m, self.e, objective, bound)
 
 
+def resolve(name: str, d: RoutingData, subtours: Subtours) -> str:
+    """``--formulation auto``: ``undirected`` for one agent over a complete arc set with lazy
+    cuts, where it proves tours within 2× a textbook DFJ loop and the directed model does not
+    (benchmarks/README.md, Exact methods at scale); ``directed`` otherwise, whose LP is the
+    stronger on street graphs and, with several agents, at least as strong on complete ones.
+    Any other name is kept."""
+    if name != "auto":
+        return name
+    complete = len(d.arcs) == d.n * (d.n - 1)
+    return "undirected" if len(d.agents) == 1 and complete and subtours == "cuts" else "directed"
+
+
 def formulation(name: str, d: RoutingData) -> Formulation:
     return Undirected(d) if name == "undirected" else Directed(d)

@@ -43,6 +43,7 @@ from feint.scenario import Scenario
 from feint.solvers.exact.budget import LP_SHARE, remaining
 from feint.solvers.exact.formulations import Directed, Formulation
 from feint.solvers.exact.formulations import formulation as make_formulation
+from feint.solvers.exact.formulations import resolve as resolve_formulation
 from feint.solvers.exact.model_files import MILP_FORMATS, check_model_file
 from feint.solvers.exact.prepare import prepare
 from feint.solvers.exact.walks import Routes, routes_to_plan
@@ -342,7 +343,7 @@ def solve_milp(
     scenario: Scenario,
     *,
     objective: Objective = "cost",
-    formulation: Formulation_ = "directed",
+    formulation: Formulation_ = "auto",
     subtours: Subtours = "cuts",
     time_limit: float | None = None,
     gap: float = 1e-4,
@@ -356,8 +357,9 @@ def solve_milp(
     """Problems 1/2 by Model 2.2 with Pyomo + HiGHS, then the spacing step (Fig 2-18).
 
     ``formulation`` picks the model (:mod:`.formulations`): ``directed`` (the thesis's arcs,
-    :mod:`feint.models.routing`; the only one with ``subtours`` ``flow`` and ``none``) or
-    ``undirected`` (edge multiplicities with parity, :mod:`feint.models.undirected`).
+    :mod:`feint.models.routing`; the only one with ``subtours`` ``flow`` and ``none``),
+    ``undirected`` (edge multiplicities with parity, :mod:`feint.models.undirected`) or
+    ``auto`` (:func:`.formulations.resolve`; ``stats.formulation`` says which ran).
     ``warm_start`` (:mod:`.prepare`) gives the MIP start; with the farthest-element bound it
     may prove the start optimal before HiGHS runs (``stats.incumbent`` ``warm_start``).
 
@@ -390,10 +392,11 @@ def solve_milp(
         write_model=write_model,
     )
     t0, deadline, end, g, start, d = su.started, su.deadline, su.end, su.graph, su.start, su.data
-    form = make_formulation(formulation, d)
+    chosen = resolve_formulation(formulation, d, subtours)
+    form = make_formulation(chosen, d)
     stats = MilpStats(
         objective_kind=objective,
-        formulation=formulation,
+        formulation=chosen,
         subtours=subtours,
         arcs=len(d.arcs),
         floor=su.floor,
