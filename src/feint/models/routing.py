@@ -49,6 +49,12 @@ class RoutingData:
     identical_agents: bool
     max_visits: int = 2
 
+    @property
+    def complete(self) -> bool:
+        """Whether every ordered pair of nodes is an arc (a complete graph, as in the routing
+        benchmarks' instances, rather than streets)."""
+        return len(self.arcs) == self.n * (self.n - 1)
+
     def out_arcs(self, i: int) -> list[tuple[int, int]]:
         return [a for a in self.arcs if a[0] == i]
 
@@ -106,11 +112,10 @@ def visit_caps(d: RoutingData, objective: Objective) -> list[int]:
     visit (and its loiter). Nodes at a reference edge (whose hops must stay), the source and
     the target keep U."""
     n = d.n
-    complete = len(d.arcs) == n * (n - 1)
     metric = objective == "time" or all(
         abs(d.cost[key] - d.time[key]) <= 1e-9 * max(1.0, d.time[key]) for key in d.cost
     )
-    if not (complete and metric) or d.max_visits < 2:
+    if not (d.complete and metric) or d.max_visits < 2:
         return [d.max_visits] * n
     keep = {d.source, d.target} | {i for e in d.reference_edges for i in e}
     return [d.max_visits if i in keep else 1 for i in range(n)]

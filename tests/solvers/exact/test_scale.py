@@ -3,6 +3,7 @@ formulation (`feint.models.undirected`) and the options that choose them."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import pytest
@@ -258,3 +259,29 @@ def test_auto_formulation_is_undirected_only_for_one_agents_tour(
         res = solve_milp(sc, objective="time", subtours=subtours, time_limit=30)  # type: ignore[arg-type]
         assert res.solver["formulation"] == expected
         assert res.status == "optimal" and res.plan is not None and check_plan(sc, res.plan).valid
+
+
+@pytest.mark.parametrize(
+    "case, expected", [("points", 6.0), ("streets", 3.0), ("short", 2.5), ("unbounded", None)]
+)
+def test_routing_search_budget_by_graph(
+    case: str, expected: float | None, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The start's guided local search gets a quarter of the routing time, at most 6 s over
+    a complete arc set (where its plan is the answer) and 3 s over streets (where the MILP
+    proves it); no limit, no search."""
+    from feint.solvers.exact import incumbent
+
+    seen: list[float | None] = []
+
+    def record(sc, d, sp, objective, time_limit, floor=None, stall=math.inf):  # type: ignore[no-untyped-def]
+        seen.append(time_limit)
+        return None
+
+    monkeypatch.setattr(incumbent, "route_elements", record)
+    sc = load("charles-river") if case == "streets" else euclidean_instance(10, agents=3, seed=1)
+    g = build_graph(sc)
+    d = routing_data(sc, g)
+    budget = {"points": 40.0, "streets": 40.0, "short": 10.0, "unbounded": None}[case]
+    assert incumbent.routing_start(sc, g, d, "time", budget) is None
+    assert seen == [expected]

@@ -209,8 +209,8 @@ def resolve(name: str, d: RoutingData, subtours: Subtours) -> str:
     Any other name is kept."""
     if name != "auto":
         return name
-    complete = len(d.arcs) == d.n * (d.n - 1)
-    return "undirected" if len(d.agents) == 1 and complete and subtours == "cuts" else "directed"
+    one_tour = len(d.agents) == 1 and d.complete and subtours == "cuts"
+    return "undirected" if one_tour else "directed"
 
 
 def formulation(name: str, d: RoutingData) -> Formulation:

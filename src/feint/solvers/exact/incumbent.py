@@ -18,8 +18,9 @@ walks' nodes while the endurance allows, best price per second first.
 
 The first solution (cheapest arc, then local descent to a local optimum) takes well under a
 second at the sizes feint plans; with more agents than one and a time budget, guided local
-search continues for :data:`SEARCH_SHARE` of it (at most :data:`SEARCH_MAX_S`), or until it
-meets the farthest-element bound. Areas of
+search continues for :data:`SEARCH_SHARE` of it (at most :data:`SEARCH_MAX_S`, or
+:data:`SEARCH_MAX_COMPLETE_S` over a complete arc set), or until it meets the farthest-element
+bound. Areas of
 interest at the source or the target are loitered outside airborne time
 (:attr:`~feint.graph.EnvironmentGraph.airborne_loiter`) by the first agent.
 """
@@ -48,6 +49,12 @@ SCALE = 1000
 #: and the most seconds it takes whatever the budget (the solver has the rest).
 SEARCH_SHARE = 0.25
 SEARCH_MAX_S = 3.0
+#: The most over a complete arc set (every pair of nodes adjacent). There, with several
+#: agents, the MILP's LP stays at the farthest element's bound and neither solver improves the
+#: start, so the plan is the search's, and 3 s leave it short of its value at 4.5 s and more;
+#: on street graphs the MILP proves what the search found (benchmarks/README.md, Exact
+#: methods at scale).
+SEARCH_MAX_COMPLETE_S = 6.0
 #: Seconds the local descent after the first solution may take (it stops at a local optimum
 #: sooner on small instances).
 DESCENT_S = 1.0
@@ -370,7 +377,8 @@ def routing_start(
     needed = [e.entry for grp in elements(d) for e in grp] + [d.target]
     if not np.isfinite(sp.length[d.source, needed]).all():
         return None  # some element cannot be reached over the model's arcs
-    search = None if time_limit is None else min(SEARCH_MAX_S, SEARCH_SHARE * time_limit)
+    most = SEARCH_MAX_COMPLETE_S if d.complete else SEARCH_MAX_S
+    search = None if time_limit is None else min(most, SEARCH_SHARE * time_limit)
     seqs = route_elements(scenario, d, sp, objective, search, floor)
     if seqs is None:
         return None
