@@ -181,8 +181,8 @@ class MilpParams(Params):
         "Model 2.2 over directed arcs with flow conservation (directed, the stronger LP on "
         "street graphs) or over undirected edges with per-agent multiplicities and parity "
         "(undirected: half the variables, faster for one agent on a complete graph); auto "
-        "picks undirected for one agent when every pair of nodes is adjacent, directed "
-        "otherwise.",
+        "picks undirected for one agent when every pair of nodes is adjacent and subtours "
+        "are cuts, directed otherwise.",
         choices=("auto", "undirected", "directed"),
     )
     warm_start: WarmStart = _warm_start()

@@ -285,7 +285,10 @@ def define_sum_objective(
     multipliers 1/N, solved as an integer programme rather than relaxed. Symmetry breaking
     by value order is dropped (the area fixings stay): the aggregate problem over more
     solutions has the same optimum. ``value(m, k)``: agent k's quantity (default this model's;
-    the undirected model passes its own)."""
+    the undirected model passes its own). With one agent the model's objective already is
+    that sum (:func:`define_objective`), and it is kept."""
+    if m.component("minmax") is None:
+        return
     value = _agent_value(d, objective, value)
     m.objective.deactivate()
     m.minmax.deactivate()
@@ -305,10 +308,12 @@ def add_sum_bound(
 ) -> None:
     """A lower bound S ≤ S* of the aggregate problem (:func:`define_sum_objective`) as two
     valid inequalities of the min–max model: Σ_k v_k ≥ S (every feasible solution is one of
-    the aggregate problem's) and w ≥ S / N (w ≥ v_k for every k)."""
+    the aggregate problem's) and w ≥ S / N (w ≥ v_k for every k; the first alone where one
+    agent's model has no w)."""
     value = _agent_value(d, objective, value)
     m.sum_bound = pyo.Constraint(expr=sum(value(m, k) for k in d.agents) >= bound)
-    m.sum_bound_w = pyo.Constraint(expr=m.w >= bound / len(d.agents))
+    if m.component("w") is not None:
+        m.sum_bound_w = pyo.Constraint(expr=m.w >= bound / len(d.agents))
 
 
 def symmetry_scheme(d: RoutingData) -> tuple[list[tuple[int, int]], list[tuple[int, int]]]:

@@ -22,8 +22,9 @@ trail. Notation of :mod:`feint.models.routing`; edges e = {i, j} ∈ E (the pair
   of interest, or both ends of a reference edge);
 * coverage, loiter assignment, endurance and the min–max objective as in the directed model,
   with t_e x_ek and c_e x_ek in place of the arcs' terms;
-* bounds: w ≥ the farthest-element round trip (:mod:`feint.solvers.exact.incumbent`, valid
-  for every plan) and, with ``--sum-bound``, the aggregate problem's Σ_k v_k ≥ S.
+* bounds (several agents): w ≥ the farthest-element round trip
+  (:mod:`feint.solvers.exact.incumbent`, valid for every plan) and, with ``--sum-bound``, the
+  aggregate problem's Σ_k v_k ≥ S.
 
 Symmetry of identical agents is handled in the formulation by the area fixings of
 :func:`feint.models.routing.symmetry_scheme` (the j-th area of interest goes to an agent of
@@ -196,7 +197,8 @@ def define_endurance_and_objective(
     """T_k ≤ T_max,k where it can bind (every edge at its most flights and every loiter
     together exceed T_max,k); min w with w ≥ T_k (``time``) or w ≥ C_k (``cost``), and
     w ≥ the farthest-element bound ``floor`` when one is given. One agent's value is the
-    objective itself, with no w (:func:`feint.models.routing.define_objective`)."""
+    objective itself, with no w and no floor in the model (the driver still reports the
+    floor as a bound: :func:`feint.models.routing.define_objective`)."""
     d = e.d
     value = per_agent_value(objective)
 

@@ -148,7 +148,10 @@ def test_undirected_formulation_on_a_tour() -> None:
     the routing start is handed over as a MIP start the model accepts."""
     sc = euclidean_instance(25, seed=4)
     res = solve_milp(sc, objective="time", formulation="undirected", time_limit=60)
-    directed = solve_milp(sc, objective="time", warm_start="none", time_limit=60)
+    directed = solve_milp(
+        sc, objective="time", formulation="directed", warm_start="none", time_limit=60
+    )
+    assert directed.solver["formulation"] == "directed"
     assert res.status == directed.status == "optimal"
     assert res.objective == pytest.approx(directed.objective, rel=2e-4)
     assert res.solver["warm_start"] == "accepted"
@@ -285,3 +288,28 @@ def test_routing_search_budget_by_graph(
     budget = {"points": 40.0, "streets": 40.0, "short": 10.0, "unbounded": None}[case]
     assert incumbent.routing_start(sc, g, d, "time", budget) is None
     assert seen == [expected]
+
+
+def test_one_agents_short_descent_falls_back_when_it_finds_nothing(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """One agent over a complete arc set descends for DESCENT_ONE_S; when that limit passes
+    before a first solution (a large tour), the descent runs once more with DESCENT_S."""
+    from ortools.constraint_solver import pywrapcp
+
+    from feint.solvers.exact import incumbent
+
+    limits: list[float] = []
+    solve = pywrapcp.RoutingModel.SolveWithParameters
+
+    def first_fails(self, params):  # type: ignore[no-untyped-def]
+        limits.append(params.time_limit.ToMilliseconds() / 1000)
+        return None if len(limits) == 1 else solve(self, params)
+
+    monkeypatch.setattr(pywrapcp.RoutingModel, "SolveWithParameters", first_fails)
+    sc = euclidean_instance(12, seed=5)
+    g = build_graph(sc)
+    d = routing_data(sc, g)
+    seqs = incumbent.route_elements(sc, d, incumbent.ShortestPaths.of(d, g), "time", 60.0)
+    assert seqs is not None and len(seqs[0]) == 11
+    assert limits == [incumbent.DESCENT_ONE_S, incumbent.DESCENT_S]

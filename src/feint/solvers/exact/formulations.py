@@ -203,9 +203,10 @@ class Undirected:
 
 def resolve(name: str, d: RoutingData, subtours: Subtours) -> str:
     """``--formulation auto``: ``undirected`` for one agent over a complete arc set with lazy
-    cuts, where it proves tours within 2× a textbook DFJ loop and the directed model does not
+    cuts, where it proves tours as fast as a textbook DFJ loop and the directed model does not
     (benchmarks/README.md, Exact methods at scale); ``directed`` otherwise, whose LP is the
-    stronger on street graphs and, with several agents, at least as strong on complete ones.
+    stronger on most street graphs and, with several agents, at least as strong on complete
+    ones.
     Any other name is kept."""
     if name != "auto":
         return name

@@ -50,16 +50,17 @@ SCALE = 1000
 SEARCH_SHARE = 0.25
 SEARCH_MAX_S = 3.0
 #: The most over a complete arc set (every pair of nodes adjacent). There, with several
-#: agents, the MILP's LP stays at the farthest element's bound and neither solver improves the
-#: start, so the plan is the search's, and 3 s leave it short of its value at 4.5 s and more;
-#: on street graphs the MILP proves what the search found (benchmarks/README.md, Exact
-#: methods at scale).
+#: agents, the MILP's bound stays near the farthest element's and neither solver improves the
+#: start, so the plan is the search's, and SEARCH_MAX_S leaves it short of where longer
+#: searches end; on street graphs the MILP proves what the search found (benchmarks/README.md,
+#: Exact methods at scale).
 SEARCH_MAX_COMPLETE_S = 6.0
 #: Seconds the local descent after the first solution may take (it stops at a local optimum
 #: sooner on small instances).
 DESCENT_S = 1.0
-#: The same for one agent: its MILP is the textbook tour loop, strong from its first LP, so
-#: the start has only to exist (benchmarks/README.md, Exact methods at scale).
+#: The same for one agent over a complete arc set: its MILP is the textbook tour loop, strong
+#: from its first LP, so the start has only to exist (benchmarks/README.md, Exact methods at
+#: scale). When no first solution comes within it, the descent runs again with DESCENT_S.
 DESCENT_ONE_S = 0.2
 #: Global span coefficient: the min–max term's weight against the sum of arc costs.
 SPAN_WEIGHT = 100
@@ -268,14 +269,22 @@ def route_elements(
         )
         params.time_limit.FromMilliseconds(max(1, int(1000 * time_limit)))
     else:
-        descent = DESCENT_ONE_S if n_agents == 1 else DESCENT_S
-        budget = descent if time_limit is None else min(descent, time_limit)
+        short = n_agents == 1 and d.complete
+        budget = DESCENT_ONE_S if short else DESCENT_S
+        if time_limit is not None:
+            budget = min(budget, time_limit)
         params.time_limit.FromMilliseconds(max(1, int(1000 * budget)))
     if search:
         routing.AddAtSolutionCallback(
             _StopWhenDone(routing, span, n_agents, floor, stall, time.perf_counter())
         )
     solution = routing.SolveWithParameters(params)
+    if solution is None and not search and budget < DESCENT_S and short:
+        # the limit covers the first solution too, which a large tour may not reach in the
+        # short descent: the usual budget once more
+        full = DESCENT_S if time_limit is None else min(DESCENT_S, time_limit)
+        params.time_limit.FromMilliseconds(max(1, int(1000 * full)))
+        solution = routing.SolveWithParameters(params)
     if solution is None:
         return None
     out = []

@@ -190,9 +190,9 @@ def separate_integer_undirected(m: pyo.ConcreteModel, e: EdgeData, routes: Route
     the textbook subtour row, and it holds whatever agent serves C — and, with several agents,
     x_k(δ(C)) ≥ 2 y_ik for the agent k flying it. A component with no required node (a
     deception loop flown for its negative cost) gets x_k(δ(C)) ≥ 2 y_ik for every agent and
-    every node of C: another agent may fly it next round. With two such components or more,
-    the rest of the graph beyond the walks gets its row as well (the textbook loop's cut of
-    the depot's component). Returns how many rows were added."""
+    every node of C: another agent may fly it next round. With two components or more holding
+    required nodes, the rest of the graph beyond the walks gets its row as well (the textbook
+    loop's cut of the depot's component). Returns how many rows were added."""
     required = e.required_nodes()
     added = 0
     seen: set[frozenset[int]] = set()
