@@ -313,3 +313,17 @@ def test_one_agents_short_descent_falls_back_when_it_finds_nothing(
     seqs = incumbent.route_elements(sc, d, incumbent.ShortestPaths.of(d, g), "time", 60.0)
     assert seqs is not None and len(seqs[0]) == 11
     assert limits == [incumbent.DESCENT_ONE_S, incumbent.DESCENT_S]
+
+
+def test_sum_bound_helpers_accept_one_agents_model() -> None:
+    """One agent's model already minimises its own value: the aggregate objective keeps it,
+    and the aggregate bound adds its sum row alone (there is no w to bound)."""
+    from feint.models import routing
+
+    sc = euclidean_instance(8, seed=2)
+    d = routing_data(sc, build_graph(sc))
+    m = routing.build_routing_model(d, "time", "cuts")
+    routing.define_sum_objective(m, d, "time")
+    assert m.objective.active and m.component("sum_objective") is None
+    routing.add_sum_bound(m, d, "time", 100.0)
+    assert m.component("sum_bound") is not None and m.component("sum_bound_w") is None
