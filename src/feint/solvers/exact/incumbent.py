@@ -263,27 +263,26 @@ def route_elements(
     params = pywrapcp.DefaultRoutingSearchParameters()
     params.first_solution_strategy = routing_enums_pb2.FirstSolutionStrategy.PATH_CHEAPEST_ARC
     search = time_limit is not None and n_agents > 1 and time_limit > DESCENT_S
+    retry = None  # the descent's usual budget, when a shorter one is tried first
     if search and time_limit is not None:
         params.local_search_metaheuristic = (
             routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
         )
         params.time_limit.FromMilliseconds(max(1, int(1000 * time_limit)))
     else:
-        short = n_agents == 1 and d.complete
-        budget = DESCENT_ONE_S if short else DESCENT_S
-        if time_limit is not None:
-            budget = min(budget, time_limit)
+        full = DESCENT_S if time_limit is None else min(DESCENT_S, time_limit)
+        budget = min(DESCENT_ONE_S, full) if n_agents == 1 and d.complete else full
+        retry = full if budget < full else None
         params.time_limit.FromMilliseconds(max(1, int(1000 * budget)))
     if search:
         routing.AddAtSolutionCallback(
             _StopWhenDone(routing, span, n_agents, floor, stall, time.perf_counter())
         )
     solution = routing.SolveWithParameters(params)
-    if solution is None and not search and budget < DESCENT_S and short:
+    if solution is None and retry is not None:
         # the limit covers the first solution too, which a large tour may not reach in the
         # short descent: the usual budget once more
-        full = DESCENT_S if time_limit is None else min(DESCENT_S, time_limit)
-        params.time_limit.FromMilliseconds(max(1, int(1000 * full)))
+        params.time_limit.FromMilliseconds(max(1, int(1000 * retry)))
         solution = routing.SolveWithParameters(params)
     if solution is None:
         return None
