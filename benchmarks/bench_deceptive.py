@@ -25,11 +25,11 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-import feint.solvers.deceptive as deceptive
-from feint.check import check_plan
-from feint.graph import build_graph
-from feint.methods import plan
-from feint.scenario import Scenario, load_scenario
+import feint.planning.randomized.anneal as deceptive
+from feint.core.graph import build_graph
+from feint.core.scenario import Scenario, load_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.methods import plan
 
 OUT = Path(__file__).resolve().parent / "results" / "deceptive.json"
 

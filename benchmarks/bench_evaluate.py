@@ -22,10 +22,10 @@ import statistics
 import time
 from pathlib import Path
 
-from feint.evaluate import evaluate, to_markdown
-from feint.plan import plan_from_dict
-from feint.scenario import load_scenario
-from feint.solvers.deceptive import unflown_routes
+from feint.core.plan import plan_from_dict
+from feint.core.scenario import load_scenario
+from feint.planning.randomized.anneal import unflown_routes
+from feint.study.ambush import evaluate, to_markdown
 
 HERE = Path(__file__).resolve().parent
 

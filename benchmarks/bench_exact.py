@@ -22,10 +22,10 @@ import time
 from pathlib import Path
 from typing import Any
 
-from feint.result import SolveResult
-from feint.scenario import load_scenario
-from feint.solvers.exact.cpsat import solve_cpsat
-from feint.solvers.exact.milp import solve_milp
+from feint.core.result import SolveResult
+from feint.core.scenario import load_scenario
+from feint.planning.exact.cpsat import solve_cpsat
+from feint.planning.exact.milp import solve_milp
 
 OUT = Path(__file__).parent / "results" / "exact.json"
 

@@ -27,8 +27,8 @@ from typing import Any
 import highspy
 import numpy as np
 
-from feint.scenario import load_scenario
-from feint.solvers.exact.milp import solve_milp
+from feint.core.scenario import load_scenario
+from feint.planning.exact.milp import solve_milp
 
 OUT = Path(__file__).parent / "results" / "exact-floor.json"
 SETTINGS = (

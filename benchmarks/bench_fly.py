@@ -13,9 +13,9 @@ import math
 import time
 from pathlib import Path
 
-from feint.fly import Vehicle, fly_plan, vehicle_for
-from feint.methods import plan
-from feint.scenario import bundled_scenarios, load_scenario
+from feint.core.scenario import bundled_scenarios, load_scenario
+from feint.evaluation.fly import Vehicle, fly_plan, vehicle_for
+from feint.planning.methods import plan
 
 OUT = Path(__file__).parent / "results" / "fly.json"
 RATES = (120, 90, 60, 45, 40, 35, 30, 25, 20)

@@ -14,7 +14,7 @@ Rows, each written to the output as it finishes (``--resume`` skips those alread
   flights (Problem 1) and the game with travel disregarded (``--tmax``, toy-game only, where
   endurance counts edges) — target: the learned adversary within 0.05 of the game's value.
   Success is reported on the test plans (the scenario's reference) and ``balanced`` (over every
-  hypothesis, cross-validated on the training plans: :func:`feint.evaluate.balanced_success`),
+  hypothesis, cross-validated on the training plans: :func:`feint.study.ambush.balanced_success`),
   which is what the game's value measures.
 
 Usage: ``python benchmarks/bench_game.py [--plans K] [--train T] [--time-limit S] [--resume]
@@ -29,10 +29,10 @@ import time
 from pathlib import Path
 from typing import Any
 
-from feint.evaluate import evaluate
-from feint.game import solve_game
-from feint.observers import STATIC
-from feint.scenario import load_scenario
+from feint.core.scenario import load_scenario
+from feint.evaluation.observers import STATIC
+from feint.planning.game.report import solve_game
+from feint.study.ambush import evaluate
 
 OUT = Path(__file__).parent / "results" / "game.json"
 CASES = [("toy-game", e) for e in (2.0, 3.0, 4.0)] + [("toy-hexagon", e) for e in (5.0, 8.0)]

@@ -22,11 +22,11 @@ from typing import Any
 
 import pyrosm
 
-from feint.check import check_plan
-from feint.errors import FeintError
-from feint.methods import plan
-from feint.osm import import_osm
-from feint.scenario import Scenario, load_scenario
+from feint.core.errors import FeintError
+from feint.core.scenario import Scenario, load_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.methods import plan
+from feint.readwrite.osm import import_osm
 
 OUT = Path(__file__).parent / "results" / "import.json"
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scenarios"))

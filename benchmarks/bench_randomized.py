@@ -36,9 +36,10 @@ from typing import Any
 
 import numpy as np
 
-from feint.graph import build_graph
-from feint.scenario import Scenario, load_scenario
-from feint.solvers.randomized import (
+from feint.core.graph import build_graph
+from feint.core.scenario import Scenario, load_scenario
+from feint.planning.randomized.oracle import solve_randomized_oracle
+from feint.planning.randomized.paths import (
     CHUNK_SIZE,
     _Best,
     _cdf,
@@ -47,7 +48,6 @@ from feint.solvers.randomized import (
     randomized_problem,
     solve_randomized,
 )
-from feint.solvers.randomized_oracle import solve_randomized_oracle
 
 THESIS = {"candidates": 665_811, "met_endurance": 13_725, "met_spacing": 6_279, "correlation": 0.19}
 #: The kernel the A/B compares against: the last one before the kernel was split into steps.

@@ -22,9 +22,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from feint.graph import build_graph
-from feint.scenario import Scenario, scenario_from_dict
-from feint.solvers.recursive import solve_band
+from feint.core.graph import build_graph
+from feint.core.scenario import Scenario, scenario_from_dict
+from feint.planning.recursive import solve_band
 
 OUT = Path(__file__).parent / "results"
 STAGES = 8

@@ -4,7 +4,7 @@ One process, one machine, the rows in this order (each written to the output as 
 ``--resume`` skips the rows already there):
 
 1. ``tsp``: one agent, random uniform Euclidean instances posed as Problem 1
-   (:func:`feint.instances.euclidean_instance`) with 50, 100 and 150 points: the textbook DFJ
+   (:func:`feint.core.instances.euclidean_instance`) with 50, 100 and 150 points: the textbook DFJ
    loop on highspy (``dfj.py``) beside ``feint plan --method milp`` with each formulation,
    :data:`TSP_LIMIT` s (target: proven, wall ≤ 2× DFJ);
 2. ``minmax``: 50 points, N = 2, 3, 5, 7, min–max time, 20 s: OR-Tools routing alone (global
@@ -35,16 +35,16 @@ sys.path.insert(0, str(Path(__file__).parent))
 
 from dfj import dfj_tour
 
-from feint.check import check_plan
-from feint.graph import build_graph
-from feint.instances import euclidean_instance
-from feint.models.routing import routing_data
-from feint.scenario import Scenario, load_scenario
-from feint.solvers.exact import incumbent
-from feint.solvers.exact.cpsat import solve_cpsat
-from feint.solvers.exact.milp import solve_milp
-from feint.solvers.exact.walks import Routes, routes_to_plan
-from feint.solvers.finish import plan_value
+from feint.core.graph import build_graph
+from feint.core.instances import euclidean_instance
+from feint.core.scenario import Scenario, load_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.exact import incumbent
+from feint.planning.exact.cpsat import solve_cpsat
+from feint.planning.exact.milp import solve_milp
+from feint.planning.exact.models.routing import routing_data
+from feint.planning.exact.walks import Routes, routes_to_plan
+from feint.planning.finish import plan_value
 
 OUT = Path(__file__).parent / "results" / "scale.json"
 #: Seconds for feint on a ``tsp`` row (the DFJ loop runs to the end).
@@ -74,7 +74,7 @@ def feint_row(method: str, sc: Scenario, objective: str, limit: float | None, **
 
 
 def ortools_row(sc: Scenario, limit: float) -> dict:
-    """OR-Tools routing alone: the model of :mod:`feint.solvers.exact.incumbent`, guided local
+    """OR-Tools routing alone: the model of :mod:`feint.planning.exact.incumbent`, guided local
     search for the whole limit (no floor, no stall rule)."""
     t0 = time.perf_counter()
     g = build_graph(sc)

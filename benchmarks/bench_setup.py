@@ -75,9 +75,9 @@ STAGE = textwrap.dedent(
     """
     import json, resource, sys, time
     t0 = time.perf_counter()
-    from feint.graph import build_graph
-    from feint.scenario import load_scenario
-    from feint.solvers.randomized import randomized_problem
+    from feint.core.graph import build_graph
+    from feint.core.scenario import load_scenario
+    from feint.planning.randomized.paths import randomized_problem
     t1 = time.perf_counter()
     sc = load_scenario(sys.argv[1])
     out = {"nodes": len(sc.nodes), "import_s": t1 - t0, "load_s": time.perf_counter() - t1}

@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from feint.sweep import executions, load_sweep, run_batch
+from feint.study.sweep import executions, load_sweep, run_batch
 
 SPEC = Path(__file__).parent.parent / "experiments" / "factor-study.yaml"
 

@@ -32,13 +32,13 @@ import numpy as np
 import pyomo.environ as pyo
 from pyomo.contrib.solver.common.results import SolutionStatus
 
-from feint.graph import build_graph
-from feint.models import undirected as und
-from feint.models.routing import routing_data
-from feint.scenario import load_scenario
-from feint.solvers.exact import incumbent, separation
-from feint.solvers.exact.formulations import Undirected
-from feint.solvers.exact.milp import make_solver
+from feint.core.graph import build_graph
+from feint.core.scenario import load_scenario
+from feint.planning.exact import incumbent, separation
+from feint.planning.exact.formulations import Undirected
+from feint.planning.exact.milp import make_solver
+from feint.planning.exact.models import undirected as und
+from feint.planning.exact.models.routing import routing_data
 
 OUT = Path(__file__).parent / "results" / "columns.json"
 

@@ -19,8 +19,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-from feint.evaluate import evaluate
-from feint.scenario import load_scenario
+from feint.core.scenario import load_scenario
+from feint.study.ambush import evaluate
 
 OUT = Path(__file__).resolve().parent / "results" / "who-is-fooled"
 

@@ -6,8 +6,8 @@ from collections.abc import Sequence
 
 import pytest
 
-from feint.plan import AgentPath, Plan, Waypoint
-from feint.scenario import Scenario, load_scenario, parse_scenario
+from feint.core.plan import AgentPath, Plan, Waypoint
+from feint.core.scenario import Scenario, load_scenario, parse_scenario
 
 # A plus-shaped street cross: W(-100,0) - C(0,0) - E(100,0) and S(0,-100) - C - N(0,100),
 # launch/recovery site H at (-100, -100). Unit speed 10 m/s: every arm takes 10 s.
@@ -81,7 +81,7 @@ def run_cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, s
 def graph_builds(monkeypatch: pytest.MonkeyPatch) -> list[int]:
     """A list that grows by one each time an EnvironmentGraph is built (to prove a solve builds
     the scenario's graph once); ``monkeypatch.undo()`` stops counting."""
-    from feint.graph import EnvironmentGraph
+    from feint.core.graph import EnvironmentGraph
 
     built: list[int] = []
     init = EnvironmentGraph.__init__

@@ -14,12 +14,12 @@ from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
 from feint._kernels.kernels import spacing_conflicts, spacing_ok
-from feint.arrays import plan_arrays
-from feint.check import check_plan
-from feint.graph import build_graph
-from feint.plan import Fleet, Waypoint, plan_from_dict, shift_agent
-from feint.scenario import Scenario, parse_scenario
-from feint.solvers.finish import finalize_plan
+from feint.core.arrays import plan_arrays
+from feint.core.graph import build_graph
+from feint.core.plan import Fleet, Waypoint, plan_from_dict, shift_agent
+from feint.core.scenario import Scenario, parse_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.finish import finalize_plan
 from tests.conftest import make_plan
 
 D = math.hypot(200, 100) / 10  # E -> H or N -> H: 22.36 s

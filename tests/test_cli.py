@@ -134,8 +134,8 @@ def test_malformed_plan_file(tmp_path: Path, capsys: pytest.CaptureFixture[str])
 def test_plan_of_another_format(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A plan file of another format is refused naming the plan's format (not the
     scenario's), by the library and by feint check."""
-    from feint.errors import FeintError
-    from feint.plan import plan_from_dict, read_plan
+    from feint.core.errors import FeintError
+    from feint.core.plan import plan_from_dict, read_plan
 
     plan = tmp_path / "plan.json"
     run(["plan", "toy-game", "--iterations", "100", "-o", str(plan)], capsys)

@@ -7,8 +7,8 @@ import math
 
 import pytest
 
-from feint.environment import StreetSpec, build_environment
-from feint.errors import FeintError
+from feint.core.environment import StreetSpec, build_environment
+from feint.core.errors import FeintError
 
 
 def test_intersection_becomes_a_node() -> None:

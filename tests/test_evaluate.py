@@ -1,4 +1,4 @@
-"""feint.evaluate: the ambush game over many plans (thesis §3.2, Problem 3), its interval and
+"""feint.study.ambush: the ambush game over many plans (thesis §3.2, Problem 3), its interval and
 its resumable store, and the ``feint evaluate`` command."""
 
 from __future__ import annotations
@@ -11,11 +11,11 @@ from typing import Any
 import numpy as np
 import pytest
 
-from feint.evaluate import evaluate, to_csv, to_markdown, wilson_interval
-from feint.graph import build_graph
-from feint.observers import LearnedAdversary, plan_passes, swap_reference
-from feint.plan import Plan
-from feint.scenario import Scenario, load_scenario
+from feint.core.graph import build_graph
+from feint.core.plan import Plan
+from feint.core.scenario import Scenario, load_scenario
+from feint.evaluation.observers import LearnedAdversary, plan_passes, swap_reference
+from feint.study.ambush import evaluate, to_csv, to_markdown, wilson_interval
 from tests.conftest import make_plan, run_cli
 
 
@@ -191,7 +191,7 @@ def test_no_test_plan_found() -> None:
     report = evaluate(load_scenario("toy-game"), plans=2, train=1, planner=no_plan)
     assert report["found"] == 0 and report["feasible_share"] == 0.0
     assert all(math.isnan(r["success"]) for r in report["adversaries"])
-    from feint.evaluate import to_json
+    from feint.study.ambush import to_json
 
     assert json.loads(to_json(report))["adversaries"][0]["success"] is None
 
@@ -263,7 +263,7 @@ def test_bayes_reads_a_leak_off_the_seen_edges() -> None:
 def test_bayes_ties_whatever_the_counts() -> None:
     """Two hypotheses that always show the same observation tie, even when one found fewer
     training plans: the bayes adversary compares shares, not smoothed counts."""
-    from feint.observers import BayesAdversary, see
+    from feint.evaluation.observers import BayesAdversary, see
 
     sc = load_scenario("toy-game")
     passes = plan_passes(sc, _fly(sc, [tuple(sc.reference_route)]))

@@ -1,5 +1,5 @@
-"""feint.geo and feint.export: the geodetic frame and the GeoJSON, KML and CSV exports, each
-read back to the plan's timed waypoints (0.1 m, 1 ms)."""
+"""feint.core.geo and feint.readwrite.export: the geodetic frame and the GeoJSON, KML and CSV
+exports, each read back to the plan's timed waypoints (0.1 m, 1 ms)."""
 
 from __future__ import annotations
 
@@ -10,12 +10,19 @@ from pathlib import Path
 
 import pytest
 
-from feint.errors import FeintError
-from feint.export import export_plan, read_geojson, read_kml_points, to_csv, to_geojson, to_kml
-from feint.geo import LocalFrame
-from feint.methods import plan as run_plan
-from feint.plan import Plan, write_plan
-from feint.scenario import Scenario, load_scenario
+from feint.core.errors import FeintError
+from feint.core.geo import LocalFrame
+from feint.core.plan import Plan, write_plan
+from feint.core.scenario import Scenario, load_scenario
+from feint.planning.methods import plan as run_plan
+from feint.readwrite.export import (
+    export_plan,
+    read_geojson,
+    read_kml_points,
+    to_csv,
+    to_geojson,
+    to_kml,
+)
 from tests.conftest import run_cli
 
 
@@ -162,7 +169,7 @@ def test_wpl_reads_back_with_pymavlink(field: tuple[Scenario, Plan], tmp_path: P
     """One WPL 110 file per agent; pymavlink reads each back: home at the source, the speed,
     take-off, a waypoint per later node with the plan's wait as hold (a loiter-time item at an
     area of interest) and a landing at the target, at the plan's positions within 0.1 m."""
-    from feint.export import (
+    from feint.readwrite.export import (
         MAV_CMD_DO_CHANGE_SPEED,
         MAV_CMD_NAV_LAND,
         MAV_CMD_NAV_LOITER_TIME,
@@ -204,7 +211,7 @@ def test_qgc_plan_has_what_qgroundcontrol_requires(
     version 2 with firmware and vehicle types, speeds, planned home, items; geoFence and
     rallyPoints), SimpleItems with 7 params and consecutive doJumpIds, the same commands as the
     WPL after home."""
-    from feint.export import mission_items
+    from feint.readwrite.export import mission_items
 
     sc, p = field
     files = export_plan(sc, p, "qgc", tmp_path, stem="m")
@@ -244,8 +251,8 @@ def test_the_scenario_altitude_block_sets_each_agents_cruise(
     2 at 45 + 5 m; --altitude and --stack override it, each on its own."""
     import dataclasses
 
-    from feint.export import cruise_altitude
-    from feint.scenario import Altitude, dump_scenario, parse_scenario
+    from feint.core.scenario import Altitude, dump_scenario, parse_scenario
+    from feint.readwrite.export import cruise_altitude
 
     sc, p = field
     high = dataclasses.replace(sc, altitude=Altitude((30.0, 45.0), 5.0))

@@ -1,4 +1,5 @@
-"""feint.fly: the flight check of thesis §4.2 on hand-checkable plans and on flight-field."""
+"""feint.evaluation.fly: the flight check of thesis §4.2 on hand-checkable plans and on
+flight-field."""
 
 from __future__ import annotations
 
@@ -8,11 +9,11 @@ from pathlib import Path
 
 import pytest
 
-from feint.errors import FeintError
-from feint.fly import Vehicle, fly_agent, fly_plan
-from feint.methods import plan as run_plan
-from feint.plan import write_plan
-from feint.scenario import load_scenario
+from feint.core.errors import FeintError
+from feint.core.plan import write_plan
+from feint.core.scenario import load_scenario
+from feint.evaluation.fly import Vehicle, fly_agent, fly_plan
+from feint.planning.methods import plan as run_plan
 from tests.conftest import run_cli
 
 
@@ -120,8 +121,8 @@ def test_the_fleet_vehicle_block_is_the_default_vehicle() -> None:
     `feint fly` uses; what is given on the command line wins."""
     import dataclasses
 
-    from feint.fly import vehicle_for
-    from feint.scenario import Airframe
+    from feint.core.scenario import Airframe
+    from feint.evaluation.fly import vehicle_for
 
     sc = load_scenario("flight-field")
     assert vehicle_for(sc) == Vehicle()
@@ -147,7 +148,7 @@ def test_spacing_is_checked_on_the_flown_tracks() -> None:
     come as close as 3 − 0.5·√2 s; the launch and recovery legs are left out."""
     import numpy as np
 
-    from feint.fly import FlownAgent, track_spacing
+    from feint.evaluation.fly import FlownAgent, track_spacing
 
     def agent(
         name: str, pts: list[tuple[float, float, float]], arrive: tuple[float, ...]

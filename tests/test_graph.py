@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from feint.graph import build_graph
-from feint.scenario import Scenario, load_scenario
+from feint.core.graph import build_graph
+from feint.core.scenario import Scenario, load_scenario
 
 
 def test_distance_matrix_is_the_complete_graph(cross: Scenario) -> None:
@@ -25,7 +25,7 @@ def test_distances_are_the_dense_matrix_bit_for_bit() -> None:
     rnd = np.random.default_rng(3)
     xy = rnd.uniform(-5000, 5000, size=(40, 2))
     dense = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2))
-    from feint.graph import Distances
+    from feint.core.graph import Distances
 
     d = Distances(xy)
     i, j = rnd.integers(0, 40, size=(2, 200))

@@ -46,7 +46,7 @@ print(len(spacing_conflicts(x, y, arrive, depart, start, 60.0, ex)[1]))
 
 @pytest.mark.slow
 def test_a_change_of_the_tolerances_reaches_the_cached_kernels(tmp_path: Path) -> None:
-    """In a copy of the package: compile and cache a kernel, change EPS_S in feint.tolerances
+    """In a copy of the package: compile and cache a kernel, change EPS_S in feint.core.tolerances
     alone, and the kernel (loaded in a new process) uses the new value."""
     src = Path(kernels.__file__).parents[2]
     shutil.copytree(src / "feint", tmp_path / "feint", ignore=shutil.ignore_patterns("__pycache__"))

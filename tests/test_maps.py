@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from feint.geo import LocalFrame
-from feint.methods import plan as run_plan
-from feint.plan import write_plan
-from feint.scenario import load_scenario
+from feint.core.geo import LocalFrame
+from feint.core.plan import write_plan
+from feint.core.scenario import load_scenario
+from feint.planning.methods import plan as run_plan
 from tests.conftest import run_cli
 
 

@@ -12,13 +12,13 @@ from pathlib import Path
 
 import pytest
 
-from feint.check import check_plan
 from feint.cli import main
-from feint.errors import FeintError
-from feint.methods import METHODS, Method, get_method, plan
-from feint.params import PARAMS, MilpParams, cli_fields, flag_of
-from feint.result import SolveResult, Status, Termination
-from feint.scenario import load_scenario
+from feint.core.errors import FeintError
+from feint.core.params import PARAMS, MilpParams, cli_fields, flag_of
+from feint.core.result import SolveResult, Status, Termination
+from feint.core.scenario import load_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.methods import METHODS, Method, get_method, plan
 
 
 def test_every_method_has_a_params_class_and_every_field_a_flag(

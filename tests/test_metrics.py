@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from feint.metrics import correlations, plan_metrics
-from feint.scenario import Scenario
+from feint.core.scenario import Scenario
+from feint.evaluation.metrics import correlations, plan_metrics
 from tests.conftest import make_plan
 
 
@@ -77,9 +77,9 @@ def test_plan_metrics(cross: Scenario) -> None:
 def test_observation_list_matches_the_score() -> None:
     """The plot's observation list and the score's sums are the same rule: Pearson's r of the
     listed observations equals rho_r on random randomized plans."""
-    from feint.metrics import observations
-    from feint.scenario import load_scenario
-    from feint.solvers.randomized import solve_randomized
+    from feint.core.scenario import load_scenario
+    from feint.evaluation.metrics import observations
+    from feint.planning.randomized.paths import solve_randomized
 
     sc = load_scenario("urban-sample")
     for seed in range(3):

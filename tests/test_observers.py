@@ -7,10 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from feint.errors import FeintError
-from feint.graph import build_graph
-from feint.metrics import correlations, observations, plan_metrics
-from feint.observers import (
+from feint.core.errors import FeintError
+from feint.core.graph import build_graph
+from feint.core.scenario import load_scenario
+from feint.drawing.plots import plot_plan
+from feint.evaluation.metrics import correlations, observations, plan_metrics
+from feint.evaluation.observers import (
     STATIC,
     LearnedAdversary,
     ambush_success,
@@ -23,8 +25,6 @@ from feint.observers import (
     static_posteriors,
     swap_reference,
 )
-from feint.plots import plot_plan
-from feint.scenario import load_scenario
 from tests.conftest import make_plan
 
 

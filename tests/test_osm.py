@@ -11,12 +11,12 @@ from pathlib import Path
 import networkx as nx
 import pytest
 
-from feint.check import check_plan
-from feint.errors import FeintError
-from feint.geo import LocalFrame
-from feint.methods import plan
-from feint.osm import ATTRIBUTION, import_osm, read_osm
-from feint.scenario import Scenario, load_scenario
+from feint.core.errors import FeintError
+from feint.core.geo import LocalFrame
+from feint.core.scenario import Scenario, load_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.methods import plan
+from feint.readwrite.osm import ATTRIBUTION, import_osm, read_osm
 from tests.conftest import run_cli
 
 pyrosm = pytest.importorskip("pyrosm")

@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 
 from feint.cli import main
-from feint.compare import compare_plans, to_csv, to_markdown
-from feint.methods import plan
-from feint.plots import legend_labels, plot_observations, plot_plan, plot_subtours
-from feint.scenario import load_scenario
-from feint.solvers.exact.milp import solve_milp
+from feint.core.scenario import load_scenario
+from feint.drawing.plots import legend_labels, plot_observations, plot_plan, plot_subtours
+from feint.evaluation.compare import compare_plans, to_csv, to_markdown
+from feint.planning.exact.milp import solve_milp
+from feint.planning.methods import plan
 
 SECOND_METHOD = {
     "toy-game": "milp",

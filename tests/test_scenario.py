@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from feint.errors import FeintError
-from feint.graph import build_graph
-from feint.scenario import (
+from feint.core.errors import FeintError
+from feint.core.graph import build_graph
+from feint.core.scenario import (
     bundled_dir,
     bundled_scenarios,
     dump_scenario,
@@ -53,7 +53,7 @@ def test_atomic_writes(tmp_path: Path) -> None:
     temporary's), and a writer that fails leaves the old file as it was and no temporary."""
     import os
 
-    from feint._io import write_atomic
+    from feint.core._io import write_atomic
 
     out = tmp_path / "toy.yaml"
     write_scenario(load_scenario("toy-game"), out)
@@ -202,7 +202,7 @@ def alias_bomb(levels: int = 9) -> str:
 def test_alias_bomb_is_refused_before_it_is_built(monkeypatch: pytest.MonkeyPatch) -> None:
     """The first anchor stops the reader at its event: no later event is read (reading one
     would fail the test), and the error names the anchor's place."""
-    from feint import _io
+    from feint.core import _io
 
     make_parser = _io._new_parser
 
@@ -258,10 +258,10 @@ def test_strict_yaml(text: str, message: str) -> None:
 def test_bundled_listing_reads_strictly(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """The bundled-scenario list is read with the scenarios' own loader: an alias is refused
     there too, naming the file."""
-    import feint.scenario
+    import feint.core.scenario
 
     (tmp_path / "aliased.yaml").write_text("description: &d x\nname: *d\n")
-    monkeypatch.setattr(feint.scenario, "bundled_dir", lambda: tmp_path)
+    monkeypatch.setattr(feint.core.scenario, "bundled_dir", lambda: tmp_path)
     with pytest.raises(FeintError, match=r"^aliased\.yaml: YAML aliases and anchors"):
         bundled_scenarios()
 
@@ -328,7 +328,7 @@ def test_reader_gives_what_safe_load_gives(parser: str, monkeypatch: pytest.Monk
     the pure-Python parser's) gives exactly the data of ``yaml.safe_load``."""
     import yaml
 
-    from feint import _io
+    from feint.core import _io
 
     if parser == "python":
         monkeypatch.setattr(_io, "_new_parser", _io._PythonParser)

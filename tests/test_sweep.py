@@ -16,10 +16,10 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from feint.analysis import analyze, correlation_table
-from feint.errors import FeintError
-from feint.scenario import load_scenario
-from feint.sweep import (
+from feint.core.errors import FeintError
+from feint.core.scenario import load_scenario
+from feint.study.analysis import analyze, correlation_table
+from feint.study.sweep import (
     ResultStore,
     execution_seed,
     executions,
@@ -347,7 +347,7 @@ def test_interrupted_sweep_stops_at_once(tmp_path: Path) -> None:
 def test_base_scenario_is_parsed_once_per_process_and_again_when_its_file_changes(
     tmp_path: Path,
 ) -> None:
-    from feint.sweep import base_scenario
+    from feint.study.sweep import base_scenario
 
     path = tmp_path / "mission.yaml"
     text = (Path(__file__).parent.parent / "scenarios" / "fig-2-13.yaml").read_text()
@@ -370,8 +370,8 @@ def test_resume_refuses_rows_of_another_stream_or_spec(
     import pyarrow.parquet as pq
 
     from feint.cli import main
-    from feint.solvers.randomized import STREAM
-    from feint.sweep import provenance
+    from feint.planning.randomized.paths import STREAM
+    from feint.study.sweep import provenance
 
     spec = load_sweep(QUICK)
     out = tmp_path / "res"

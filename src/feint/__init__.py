@@ -14,23 +14,23 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-from feint.check import CheckReport, Violation, check_plan
-from feint.environment import StreetSpec, build_environment
-from feint.errors import FeintError
-from feint.graph import EnvironmentGraph, build_graph
-from feint.methods import METHODS, Method, methods, plan, solve
-from feint.metrics import correlations, plan_metrics
-from feint.params import (
+from feint.core.environment import StreetSpec, build_environment
+from feint.core.errors import FeintError
+from feint.core.graph import EnvironmentGraph, build_graph
+from feint.core.params import (
     CpsatParams,
     ExhaustiveParams,
     MilpParams,
     RandomizedSearchParams,
     RecursiveParams,
 )
-from feint.plan import AgentPath, Plan, Waypoint, read_plan, write_plan
-from feint.result import SolveResult, Status, Termination
-from feint.scenario import Scenario, load_scenario, parse_scenario, write_scenario
-from feint.solvers.finish import finalize_plan
+from feint.core.plan import AgentPath, Plan, Waypoint, read_plan, write_plan
+from feint.core.result import SolveResult, Status, Termination
+from feint.core.scenario import Scenario, load_scenario, parse_scenario, write_scenario
+from feint.evaluation.check import CheckReport, Violation, check_plan
+from feint.evaluation.metrics import correlations, plan_metrics
+from feint.planning.finish import finalize_plan
+from feint.planning.methods import METHODS, Method, methods, plan, solve
 
 __all__ = [
     "METHODS",

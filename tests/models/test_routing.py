@@ -1,5 +1,5 @@
-"""Model 2.2 as declared (thesis §2.4.2, `feint.models.routing`): the symmetry scheme for
-identical agents, and the LP bound of the model with the arc form of the cutsets."""
+"""Model 2.2 as declared (thesis §2.4.2, `feint.planning.exact.models.routing`): the symmetry scheme
+for identical agents, and the LP bound of the model with the arc form of the cutsets."""
 
 from __future__ import annotations
 
@@ -9,14 +9,14 @@ from dataclasses import replace
 import networkx as nx
 import pytest
 
-from feint.check import check_plan
-from feint.graph import build_graph
-from feint.models import routing
-from feint.models.routing import build_routing_model, routing_data, symmetry_scheme
-from feint.scenario import load_scenario
-from feint.solvers.exact.formulations import Directed
-from feint.solvers.exact.milp import MilpStats, lp_cut_rounds, make_solver, solve_milp
-from feint.solvers.exact.separation import seed_component_cuts
+from feint.core.graph import build_graph
+from feint.core.scenario import load_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.exact.formulations import Directed
+from feint.planning.exact.milp import MilpStats, lp_cut_rounds, make_solver, solve_milp
+from feint.planning.exact.models import routing
+from feint.planning.exact.models.routing import build_routing_model, routing_data, symmetry_scheme
+from feint.planning.exact.separation import seed_component_cuts
 from tests.conftest import cross_scenario as cross
 from tests.conftest import load
 

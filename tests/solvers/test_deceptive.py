@@ -6,12 +6,12 @@ import dataclasses
 
 import pytest
 
-from feint.check import check_plan
-from feint.graph import build_graph
-from feint.methods import plan
-from feint.scenario import load_scenario
-from feint.solvers.deceptive import DeceptiveStats, solve_deceptive, unflown_routes
-from feint.solvers.randomized import solve_randomized
+from feint.core.graph import build_graph
+from feint.core.scenario import load_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.methods import plan
+from feint.planning.randomized.anneal import DeceptiveStats, solve_deceptive, unflown_routes
+from feint.planning.randomized.paths import solve_randomized
 
 
 @pytest.fixture(scope="module")

@@ -1,5 +1,5 @@
-"""The games of thesis §3.2 solved exactly (feint.solvers.game): the values that follow from the
-thesis's own reasoning on the toy environment, Assumption 4's threshold, the ordered
+"""The games of thesis §3.2 solved exactly (feint.planning.game.solve): the values that follow from
+the thesis's own reasoning on the toy environment, Assumption 4's threshold, the ordered
 observations of Games Four and Five, flights decided by Problem 1, and the command line."""
 
 from __future__ import annotations
@@ -11,11 +11,11 @@ import math
 import numpy as np
 import pytest
 
-from feint.errors import FeintError
-from feint.game import mixture_by_route, responses_of, to_markdown
-from feint.graph import build_graph
-from feint.scenario import Scenario, load_scenario
-from feint.solvers.game import (
+from feint.core.errors import FeintError
+from feint.core.graph import build_graph
+from feint.core.scenario import Scenario, load_scenario
+from feint.planning.game.report import mixture_by_route, responses_of, to_markdown
+from feint.planning.game.solve import (
     InfeasibleGame,
     flight_feasible,
     game_size,
@@ -131,7 +131,7 @@ def test_ordered_observations(toy: Scenario, tmax: int, q: float) -> None:
 def test_likelihood_columns_are_distributions(toy: Scenario) -> None:
     """Each pure strategy's observations have probabilities summing to one, for the set and
     the ordered observations."""
-    from feint.solvers.game import enumerate_strategies
+    from feint.planning.game.solve import enumerate_strategies
 
     rs = route_set(toy)
     for observe in ("set", "ordered"):
@@ -217,8 +217,8 @@ def test_the_game_method_plays_the_equilibrium(toy: Scenario) -> None:
     reference: on toy-game at q = 1/2 (Game Three's strategies) the reference and one edge of
     Z, s-z or z-t, each half the time; every plan passes the checker; the seed decides the
     draw."""
-    from feint.check import check_plan
-    from feint.methods import plan
+    from feint.evaluation.check import check_plan
+    from feint.planning.methods import plan
 
     drawn = []
     for seed in range(40):
@@ -243,8 +243,8 @@ def test_the_game_of_passes(toy: Scenario) -> None:
     endurance 4 seeing passes and times is worth more to player two than seeing edge sets
     (11/16): the walks that fly a Z edge fly it twice, out and back, and times tell which route
     came last. The game method plays it by default with one agent, flying the drawn walk."""
-    from feint.check import check_plan
-    from feint.methods import plan
+    from feint.evaluation.check import check_plan
+    from feint.planning.methods import plan
 
     assert solve_game(toy.with_endurance(2.0), q=0.5, observe="passes").value == pytest.approx(
         0.875, abs=1e-9
@@ -284,7 +284,7 @@ def test_the_uniform_prior() -> None:
 def test_the_game_method_builds_the_graph_once(graph_builds: list[int]) -> None:
     """The game method, like every method, builds the scenario's graph once for the whole solve
     (walks, Problem 1's flights, spacing, check and metrics)."""
-    from feint.methods import plan
+    from feint.planning.methods import plan
 
     sc = load_scenario("toy-hexagon")
     for observe in ("passes", "set"):
@@ -299,7 +299,7 @@ def test_a_strategy_is_what_its_walk_flies() -> None:
     8, a walk for three edges of Z and one of Y can cross s-y1 too): a strategy's edges are
     those its walk flies, so nothing flown goes unobservable, and flights flown alike are one
     strategy."""
-    from feint.solvers.game import enumerate_strategies
+    from feint.planning.game.solve import enumerate_strategies
 
     sc = load_scenario("toy-hexagon").with_endurance(8.0)
     rs = route_set(sc)
@@ -315,8 +315,8 @@ def test_a_strategy_is_what_its_walk_flies() -> None:
 def test_a_time_limit_that_runs_out_is_no_answer(capsys: pytest.CaptureFixture[str]) -> None:
     """The game method with too little time returns no plan (exit 3), as a planner out of
     budget does; `feint game` likewise exits 3."""
-    from feint.methods import plan
-    from feint.result import Status
+    from feint.core.result import Status
+    from feint.planning.methods import plan
 
     sc = load_scenario("toy-hexagon").with_endurance(8.0)
     res = plan(sc, "game", q=0.5, time_limit=1e-3)

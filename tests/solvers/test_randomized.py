@@ -13,13 +13,13 @@ import numpy as np
 import pytest
 
 from feint._kernels.kernels import spacing_conflicts, spacing_ok
-from feint.arrays import plan_arrays
-from feint.check import check_plan
-from feint.graph import build_graph
-from feint.metrics import correlations
-from feint.scenario import FragmentLengths, load_scenario
-from feint.solvers.randomized import STREAM, merge_counters, solve_randomized
-from feint.solvers.randomized_oracle import draw_candidate, lay_out, solve_randomized_oracle
+from feint.core.arrays import plan_arrays
+from feint.core.graph import build_graph
+from feint.core.scenario import FragmentLengths, load_scenario
+from feint.evaluation.check import check_plan
+from feint.evaluation.metrics import correlations
+from feint.planning.randomized.oracle import draw_candidate, lay_out, solve_randomized_oracle
+from feint.planning.randomized.paths import STREAM, merge_counters, solve_randomized
 
 
 @pytest.mark.parametrize(
@@ -60,7 +60,7 @@ def test_counters_are_consistent() -> None:
 
 
 def test_merge_counts_improvements_in_chunk_order() -> None:
-    from feint.solvers.randomized import ChunkStats
+    from feint.planning.randomized.paths import ChunkStats
 
     stats = [
         ChunkStats(0, 10, 5, 2, 7, (0.9, 0.5)),
@@ -164,7 +164,7 @@ def test_time_ordered_and_whole_layouts_agree(agents: int, spacing: float) -> No
     whole candidates tested once — give the same verdicts, the same first feasible candidate
     and the same best plan; the kernel switches between them on the pass rate, so any mix of
     the two must agree too."""
-    from feint.solvers.randomized import _Best, _run_one, randomized_problem
+    from feint.planning.randomized.paths import _Best, _run_one, randomized_problem
 
     sc = load_scenario("urban-sample").with_agent_count(agents)
     sc = replace(sc, spacing=spacing, agents=tuple(replace(a, endurance=6000.0) for a in sc.agents))
@@ -265,7 +265,7 @@ def test_the_kernel_works_on_the_local_nodes() -> None:
     """The kernel's problem covers only the nodes a candidate can visit — the routes', the
     areas of interest, the source and the target — with the graph's distances between them,
     and its best plan comes back in the graph's node ids."""
-    from feint.solvers.randomized import randomized_problem
+    from feint.planning.randomized.paths import randomized_problem
 
     sc = load_scenario("urban-sample")
     g = build_graph(sc)

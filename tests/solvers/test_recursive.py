@@ -7,12 +7,12 @@ from dataclasses import replace
 
 import pytest
 
-from feint.check import check_plan
-from feint.errors import FeintError
-from feint.graph import build_graph
-from feint.methods import plan
-from feint.scenario import load_scenario, parse_scenario
-from feint.solvers.recursive import solve_band, solve_exhaustive, solve_wave
+from feint.core.errors import FeintError
+from feint.core.graph import build_graph
+from feint.core.scenario import load_scenario, parse_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.methods import plan
+from feint.planning.recursive import solve_band, solve_exhaustive, solve_wave
 
 
 def edges(walk: list[str]) -> set[str]:

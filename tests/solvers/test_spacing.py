@@ -7,10 +7,10 @@ from dataclasses import replace
 
 import pytest
 
-from feint.check import check_plan
-from feint.graph import build_graph
-from feint.scenario import Scenario
-from feint.solvers.spacing import space_plan
+from feint.core.graph import build_graph
+from feint.core.scenario import Scenario
+from feint.evaluation.check import check_plan
+from feint.planning.spacing.solve import space_plan
 from tests.conftest import make_plan
 
 

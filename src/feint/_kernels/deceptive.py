@@ -49,12 +49,12 @@ import math
 import numpy as np
 from numba import njit
 
-from feint import tolerances
 from feint._kernels import kernels
 from feint._kernels import randomized as _randomized
 from feint._kernels._cache import drop_stale_cache, source_fingerprint
 from feint._kernels.kernels import below32, correlate, seed_state, spacing_ok, step, unit
 from feint._kernels.randomized import Problem, Rng
+from feint.core import tolerances
 
 
 @njit(cache=True, nogil=True, inline="always")

@@ -5,7 +5,7 @@ inlines the functions of this module. numba's on-disk cache is keyed on each fun
 source file, so a cached kernel is not recompiled when a module it inlines or reads constants
 from changes: each kernel module therefore fingerprints the sources it depends on and drops its
 own cache when they differ from those it was compiled with (:mod:`feint._kernels._cache`). This
-module depends on :mod:`feint.tolerances`, whose values numba freezes into the compiled code.
+module depends on :mod:`feint.core.tolerances`, whose values numba freezes into the compiled code.
 
 Random numbers
 --------------
@@ -19,10 +19,10 @@ Plan evaluation
 Numba kernels for plan evaluation: temporal spacing (docs/formats.md §2) and eq. 3.1
 (docs/formats.md §3).
 
-These are the *only* implementations of the spacing geometry and of the correlation score in
-feint. :mod:`feint.check` and :mod:`feint.metrics` call them on a plan converted to arrays, and
-the randomized planner calls them on every candidate inside its hot loop, so a plan the planner
-accepts is exactly a plan the checker accepts.
+These are the *only* implementations of the spacing geometry and of the correlation score in feint.
+:mod:`feint.evaluation.check` and :mod:`feint.evaluation.metrics` call them on a plan converted to
+arrays, and the randomized planner calls them on every candidate inside its hot loop, so a plan the
+planner accepts is exactly a plan the checker accepts.
 
 A plan on arrays
 ----------------
@@ -43,9 +43,9 @@ import math
 import numpy as np
 from numba import njit
 
-from feint import tolerances
 from feint._kernels._cache import drop_stale_cache, source_fingerprint
-from feint.tolerances import EPS_M, EPS_S
+from feint.core import tolerances
+from feint.core.tolerances import EPS_M, EPS_S
 
 _U64 = np.uint64
 
@@ -717,7 +717,7 @@ def route_rho(
 @njit(cache=True, nogil=True)
 def observed_rho(obs_s: np.ndarray, obs_t: np.ndarray, cnt: np.ndarray) -> np.ndarray:
     """ρ_r of :func:`route_rho` for observations the caller sorted into routes (a subset of a
-    plan's, as the observers of :mod:`feint.observers` see them)."""
+    plan's, as the observers of :mod:`feint.evaluation.observers` see them)."""
     rho = np.empty(cnt.shape[0])
     route_rho(obs_s, obs_t, cnt, np.ones(cnt.shape[0]), rho)
     return rho

@@ -2,7 +2,7 @@
 
 It inlines the random generator, the spacing test and the eq. 3.1 score of
 :mod:`feint._kernels.kernels` — the one implementation of each, which the checker uses too —
-and drops its own numba cache when that module's or :mod:`feint.tolerances`' source differs
+and drops its own numba cache when that module's or :mod:`feint.core.tolerances`' source differs
 from the one it was compiled with (:mod:`feint._kernels._cache`).
 
 :func:`build_problem` lays a scenario out once per search as a :class:`Problem` (a named tuple
@@ -62,7 +62,6 @@ import numpy as np
 from numba import njit, types
 from numba.extending import intrinsic
 
-from feint import tolerances
 from feint._kernels import kernels
 from feint._kernels._cache import drop_stale_cache, source_fingerprint
 from feint._kernels.kernels import (
@@ -93,7 +92,8 @@ from feint._kernels.kernels import (
     step,
     unit,
 )
-from feint.tolerances import EPS_M, EPS_S
+from feint.core import tolerances
+from feint.core.tolerances import EPS_M, EPS_S
 
 #: Share of the candidates meeting T_max that also meet ΔT below which :func:`run_chunk` lays
 #: a candidate out in time order, testing spacing piece by piece (cheaper when most fail ΔT).

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from feint.result import SolveResult
-from feint.scenario import Scenario
-from feint.solvers.exact.cpsat import solve_cpsat
-from feint.solvers.exact.milp import solve_milp
+from feint.core.result import SolveResult
+from feint.core.scenario import Scenario
+from feint.planning.exact.cpsat import solve_cpsat
+from feint.planning.exact.milp import solve_milp
 
 BACKENDS = ["milp-cuts", "milp-flow", "cpsat"]
 

@@ -12,12 +12,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from feint.check import check_plan
-from feint.metrics import route_costs
-from feint.scenario import Scenario, load_scenario, parse_scenario
-from feint.solvers.exact.cpsat import solve_cpsat
-from feint.solvers.exact.milp import solve_milp
-from feint.solvers.randomized import solve_randomized
+from feint.core.scenario import Scenario, load_scenario, parse_scenario
+from feint.evaluation.check import check_plan
+from feint.evaluation.metrics import route_costs
+from feint.planning.exact.cpsat import solve_cpsat
+from feint.planning.exact.milp import solve_milp
+from feint.planning.randomized.paths import solve_randomized
 from tests.conftest import cross_scenario as cross
 from tests.conftest import load
 from tests.solvers.exact.conftest import BACKENDS, solve
@@ -111,7 +111,7 @@ def test_write_model_checked_before_solving(
     solve_exact: object, suffix: str, tmp_path: Path
 ) -> None:
     """The Python API checks ``write_model`` as the CLI does, before any solving."""
-    from feint.errors import FeintError
+    from feint.core.errors import FeintError
 
     sc = load_scenario("toy-game")
     for bad, what in ((tmp_path / "m.txt", "writes"), (tmp_path / "no" / f"m{suffix}", "folder")):
@@ -183,7 +183,7 @@ def test_written_model_is_the_one_solved_last(tmp_path: Path) -> None:
     from ortools.sat import cp_model_pb2
     from ortools.sat.python import cp_model
 
-    from feint.models.cpsat import SCALE
+    from feint.planning.exact.models.sat import SCALE
 
     def resolve(path: Path) -> tuple[float, int]:
         h = highspy.Highs()

@@ -1,5 +1,5 @@
 """``--time-limit`` split between the routing solve and the spacing step
-(`feint.solvers.exact.budget`)."""
+(`feint.planning.exact.budget`)."""
 
 from __future__ import annotations
 
@@ -7,16 +7,16 @@ import math
 
 import pytest
 
-from feint.check import check_plan
-from feint.scenario import load_scenario
-from feint.solvers.exact.cpsat import solve_cpsat
-from feint.solvers.exact.milp import solve_milp
+from feint.core.scenario import load_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.exact.cpsat import solve_cpsat
+from feint.planning.exact.milp import solve_milp
 
 
 def test_time_limit_is_shared_between_routing_and_spacing() -> None:
     """``--time-limit`` bounds the whole run: the routing solve ends at 90 % of it and the
     spacing step gets what is left of the whole, at least a floor of 0.05 s."""
-    from feint.solvers.exact import budget
+    from feint.planning.exact import budget
 
     routing, end = budget.deadlines(100.0, 6.0)
     assert routing == pytest.approx(100.0 + (1 - budget.SPACING_SHARE) * 6.0) and end == 106.0
@@ -31,7 +31,7 @@ def test_time_limit_keeps_a_share_for_spacing(method: str, monkeypatch: pytest.M
     warm start gives it a plan) hands the spacing step a budget within the limit, once, and
     the plan passes the checker. (That the limit holds in wall time is measured in
     ``benchmarks/bench_exact.py``, not asserted here.)"""
-    import feint.solvers.finish as finish_mod
+    import feint.planning.finish as finish_mod
 
     calls: list[float | None] = []  # the spacing budget
     real = finish_mod.space_plan

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from feint.scenario import load_scenario
-from feint.solvers.exact.cpsat import solve_cpsat
-from feint.solvers.exact.milp import solve_milp
+from feint.core.scenario import load_scenario
+from feint.planning.exact.cpsat import solve_cpsat
+from feint.planning.exact.milp import solve_milp
 
 
 @pytest.mark.slow

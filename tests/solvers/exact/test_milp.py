@@ -8,10 +8,10 @@ from dataclasses import replace
 
 import pytest
 
-from feint.check import check_plan
-from feint.graph import build_graph
-from feint.scenario import Scenario, load_scenario
-from feint.solvers.exact.milp import solve_milp, solve_shortest_path_baseline
+from feint.core.graph import build_graph
+from feint.core.scenario import Scenario, load_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.exact.milp import solve_milp, solve_shortest_path_baseline
 from tests.conftest import cross_scenario as cross
 from tests.conftest import load
 

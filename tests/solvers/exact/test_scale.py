@@ -1,5 +1,5 @@
-"""The exact methods' primal side and bounds (`feint.solvers.exact.incumbent`), the undirected
-formulation (`feint.models.undirected`) and the options that choose them."""
+"""The exact methods' primal side and bounds (`feint.planning.exact.incumbent`), the undirected
+formulation (`feint.planning.exact.models.undirected`) and the options that choose them."""
 
 from __future__ import annotations
 
@@ -8,17 +8,17 @@ from dataclasses import replace
 
 import pytest
 
-from feint.check import check_plan
-from feint.errors import FeintError
-from feint.graph import build_graph
-from feint.instances import euclidean_instance
-from feint.models.routing import routing_data
-from feint.params import MilpParams
-from feint.solvers.exact.cpsat import solve_cpsat
-from feint.solvers.exact.incumbent import ShortestPaths, farthest_element_bound, routing_start
-from feint.solvers.exact.milp import solve_milp
-from feint.solvers.exact.walks import Routes, routes_to_plan
-from feint.solvers.finish import finalize_plan, plan_value
+from feint.core.errors import FeintError
+from feint.core.graph import build_graph
+from feint.core.instances import euclidean_instance
+from feint.core.params import MilpParams
+from feint.evaluation.check import check_plan
+from feint.planning.exact.cpsat import solve_cpsat
+from feint.planning.exact.incumbent import ShortestPaths, farthest_element_bound, routing_start
+from feint.planning.exact.milp import solve_milp
+from feint.planning.exact.models.routing import routing_data
+from feint.planning.exact.walks import Routes, routes_to_plan
+from feint.planning.finish import finalize_plan, plan_value
 from tests.conftest import load
 
 
@@ -52,7 +52,7 @@ def test_farthest_element_bound_is_below_the_optimum(
     name: str, objective: str, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """The farthest-element round trip bounds from below the optimum proved without it."""
-    import feint.solvers.exact.prepare as prepare_mod
+    import feint.planning.exact.prepare as prepare_mod
 
     sc = load(name)
     g = build_graph(sc)
@@ -110,7 +110,7 @@ def test_only_a_start_that_holds_is_kept() -> None:
     start that skips the reference does not; and with an endurance no plan meets there is no
     start, and the model proves infeasibility (exit 4)."""
 
-    from feint.solvers.exact.warm_start import start_holds
+    from feint.planning.exact.warm_start import start_holds
 
     sc = load("cross")
     g = build_graph(sc)
@@ -175,9 +175,9 @@ def test_a_solver_plan_that_breaks_a_rule_gives_way_to_the_start(
 ) -> None:
     """When the solver's plan, cheaper than the start, fails the checker once spaced, the
     run returns the start's plan, checked, not the failure (exit 3 only when both fail)."""
-    import feint.solvers.exact.cpsat as cpsat_mod
-    import feint.solvers.exact.milp as milp_mod
-    from feint.result import SolveResult, Status
+    import feint.planning.exact.cpsat as cpsat_mod
+    import feint.planning.exact.milp as milp_mod
+    from feint.core.result import SolveResult, Status
 
     mod = milp_mod if method == "milp" else cpsat_mod
 
@@ -196,8 +196,8 @@ def test_one_agent_minimises_its_own_value() -> None:
     """With one agent each model's objective is that agent's value itself (no w and no dense
     row w ≥ T), and an endurance no walk of the model can reach writes no row; two agents
     keep the min–max w."""
-    from feint.models.routing import build_routing_model
-    from feint.models.undirected import EdgeData, build_undirected_model
+    from feint.planning.exact.models.routing import build_routing_model
+    from feint.planning.exact.models.undirected import EdgeData, build_undirected_model
 
     for agents in (1, 2):
         sc = euclidean_instance(8, agents=agents, seed=2)
@@ -215,8 +215,8 @@ def test_two_detached_cycles_also_cut_the_walks_far_side() -> None:
     """As the textbook loop cuts every component, the depot's too: with two detached cycles
     holding required nodes the rest beyond the walk gets its own row; with one it would be a
     copy of the cycle's and is not added."""
-    from feint.models.undirected import EdgeData, build_undirected_model
-    from feint.solvers.exact.separation import separate_integer_undirected
+    from feint.planning.exact.models.undirected import EdgeData, build_undirected_model
+    from feint.planning.exact.separation import separate_integer_undirected
 
     sc = euclidean_instance(9, seed=2)
     d = routing_data(sc, build_graph(sc))
@@ -248,7 +248,7 @@ def test_auto_formulation_is_undirected_only_for_one_agents_tour(
 ) -> None:
     """``--formulation auto`` (the default) runs the undirected model for one agent over a
     complete arc set with lazy cuts, the directed model otherwise, and records which."""
-    from feint.solvers.exact.formulations import resolve
+    from feint.planning.exact.formulations import resolve
 
     sc = {
         "tour": euclidean_instance(8, seed=3),
@@ -273,7 +273,7 @@ def test_routing_search_budget_by_graph(
     """The start's guided local search gets a quarter of the routing time, at most 6 s over
     a complete arc set (where its plan is the answer) and 3 s over streets (where the MILP
     proves it); no limit, no search."""
-    from feint.solvers.exact import incumbent
+    from feint.planning.exact import incumbent
 
     seen: list[float | None] = []
 
@@ -297,7 +297,7 @@ def test_one_agents_short_descent_falls_back_when_it_finds_nothing(
     before a first solution (a large tour), the descent runs once more with DESCENT_S."""
     from ortools.constraint_solver import pywrapcp
 
-    from feint.solvers.exact import incumbent
+    from feint.planning.exact import incumbent
 
     limits: list[float] = []
     solve = pywrapcp.RoutingModel.SolveWithParameters
@@ -318,7 +318,7 @@ def test_one_agents_short_descent_falls_back_when_it_finds_nothing(
 def test_sum_bound_helpers_accept_one_agents_model() -> None:
     """One agent's model already minimises its own value: the aggregate objective keeps it,
     and the aggregate bound adds its sum row alone (there is no w to bound)."""
-    from feint.models import routing
+    from feint.planning.exact.models import routing
 
     sc = euclidean_instance(8, seed=2)
     d = routing_data(sc, build_graph(sc))

@@ -1,4 +1,4 @@
-"""Subtour separation (`feint.solvers.exact.separation`): the min cuts behind the cutsets."""
+"""Subtour separation (`feint.planning.exact.separation`): the min cuts behind the cutsets."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ def test_min_cuts_match_networkx() -> None:
     side, for every sink."""
     import random
 
-    from feint.solvers.exact.separation import MinCuts
+    from feint.planning.exact.separation import MinCuts
 
     rnd = random.Random(4)
     for _ in range(40):

@@ -1,4 +1,4 @@
-"""From arcs to walks: detached cycles spliced into the routes (`feint.solvers.exact.walks`)."""
+"""From arcs to walks: detached cycles spliced into the routes (`feint.planning.exact.walks`)."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ from dataclasses import replace
 
 import pytest
 
-from feint.graph import build_graph
-from feint.scenario import Scenario
-from feint.solvers.exact.walks import splice
+from feint.core.graph import build_graph
+from feint.core.scenario import Scenario
+from feint.planning.exact.walks import splice
 
 
 def test_splicing_a_subtour_keeps_the_reference_edges() -> None:
@@ -44,7 +44,7 @@ def test_patching_splices_required_cycles_and_weighs_optional_ones(
     """A time-limited incumbent's walk H-W-C-H with detached cycles C-E-C (reference edge C-E:
     required) and C-N-C (deception edge at a_d = -0.5, area N): the required cycle is always
     spliced, the other by the objective, the endurance and whether the agent loiters at N."""
-    from feint.solvers.exact.walks import patch_walk
+    from feint.planning.exact.walks import patch_walk
 
     sc = replace(cross, cost_deception=-0.5)
     g = build_graph(sc)

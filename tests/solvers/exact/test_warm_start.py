@@ -1,5 +1,5 @@
 """``--warm-start``: the randomized plan handed to HiGHS and CP-SAT, and standing in when the
-solver has no incumbent (`feint.solvers.exact.warm_start`)."""
+solver has no incumbent (`feint.planning.exact.warm_start`)."""
 
 from __future__ import annotations
 
@@ -7,11 +7,11 @@ import math
 
 import pytest
 
-from feint.check import check_plan
-from feint.result import Termination
-from feint.scenario import Scenario, load_scenario
-from feint.solvers.exact.cpsat import solve_cpsat
-from feint.solvers.exact.milp import solve_milp
+from feint.core.result import Termination
+from feint.core.scenario import Scenario, load_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.exact.cpsat import solve_cpsat
+from feint.planning.exact.milp import solve_milp
 
 
 def test_warm_start_plan_stands_in_when_the_solver_has_none(
@@ -20,7 +20,7 @@ def test_warm_start_plan_stands_in_when_the_solver_has_none(
     """A MILP run whose MIP ends with no incumbent and no bound (here: stubbed to end at the
     time limit) returns the warm start's plan, checked and not proven, with the cut loop's LP
     bound and the plan's gap; with ``--warm-start none`` it finds none (exit 3)."""
-    import feint.solvers.exact.milp as milp_mod
+    import feint.planning.exact.milp as milp_mod
 
     monkeypatch.setattr(
         milp_mod, "mip_cut_rounds", lambda *a, **kw: (Termination.TIME_LIMIT, None, None, None)

@@ -1,0 +1,2 @@
+"""Figures and maps of scenarios and plans (matplotlib, folium). Imports core and evaluation.
+"""

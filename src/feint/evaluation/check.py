@@ -1,0 +1,243 @@
+"""The plan checker: every rule of ``docs/formats.md`` §2, the one checker of feint.
+
+:func:`check_plan` applies every rule and lists each violation with the agent, the place and
+the numbers. Every method's plan goes through it in
+:func:`feint.planning.finish.finalize_plan`, which sets ``feasible`` from its verdict, so no
+method can mark an invalid plan feasible.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from feint._kernels.kernels import spacing_conflicts
+from feint.core.arrays import plan_arrays
+from feint.core.graph import EnvironmentGraph, build_graph
+from feint.core.plan import Plan
+from feint.core.scenario import Scenario
+from feint.core.tolerances import EPS_S, POSITION_TOL_M
+
+
+@dataclass(frozen=True)
+class Violation:
+    """One broken rule: ``kind`` is one of ``scenario``, ``fleet`` (more agents than the
+    scenario's), ``node``, ``position``, ``source``, ``target``, ``order``, ``speed``,
+    ``endurance``, ``reference``, ``area``, ``spacing``, ``flag``."""
+
+    kind: str
+    agent: str | None
+    message: str
+
+    def __str__(self) -> str:
+        who = f"{self.agent}: " if self.agent else ""
+        return f"{self.kind}: {who}{self.message}"
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """What :func:`check_plan` found."""
+
+    violations: tuple[Violation, ...]
+    #: smallest time gap at any shared non-exempt point between two agents (inf if none)
+    spacing_margin: float
+    airborne: tuple[float, ...]
+
+    @property
+    def rules_hold(self) -> bool:
+        """All rules of docs/formats.md §2 hold (the ``feasible`` flag aside)."""
+        return not any(v.kind != "flag" for v in self.violations)
+
+    @property
+    def valid(self) -> bool:
+        """No violation at all, the ``feasible`` flag included: ``feint check`` exits 0."""
+        return not self.violations
+
+
+def _piece_name(plan: Plan, agent: int, piece: int) -> str:
+    wps = plan.agents[agent].waypoints
+    j = piece // 2
+    if piece % 2 == 0:
+        return f"wait at {wps[j].node}"
+    return f"leg {wps[j].node}->{wps[j + 1].node}"
+
+
+def check_plan(
+    scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
+) -> CheckReport:
+    """Validate a plan against every rule of docs/formats.md §2.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The mission the plan claims to fly.
+    plan : Plan
+        The plan; its ``feasible`` flag is checked too (``flag`` violation).
+    graph : EnvironmentGraph, optional
+        The scenario's graph, when the caller has it already.
+
+    Returns
+    -------
+    CheckReport
+        Every violation, the spacing margin and each agent's airborne time.
+
+    Examples
+    --------
+    >>> from feint.core.scenario import load_scenario
+    >>> from feint.core.plan import Plan
+    >>> sc = load_scenario("toy-game")
+    >>> report = check_plan(sc, Plan(sc.name, "manual", agents=()))
+    >>> sorted({v.kind for v in report.violations})
+    ['reference']
+    """
+    g = graph if graph is not None else build_graph(scenario)
+    out: list[Violation] = []
+    if plan.scenario != scenario.name:
+        out.append(
+            Violation("scenario", None, f"plan is for {plan.scenario!r}, not {scenario.name!r}")
+        )
+    fleet = scenario.agents
+    if len(plan.agents) > len(fleet):
+        # fewer agents may fly (the others stay on the ground), but more have no limits to
+        # check them against; the extra ones are still checked with the first one's
+        n = len(plan.agents)
+        out.append(
+            Violation(
+                "fleet",
+                None,
+                f"plan flies {n} agents, the scenario's fleet has {len(fleet)} "
+                f"(check with --agents {n})",
+            )
+        )
+    airborne: list[float] = []
+    geometry_ok = True
+    for k, ap in enumerate(plan.agents):
+        agent = fleet[k] if k < len(fleet) else fleet[0]
+        wps = ap.waypoints
+        if not wps:
+            out.append(Violation("source", ap.name, "has no waypoints"))
+            airborne.append(0.0)
+            continue
+        known = True
+        for j, w in enumerate(wps):
+            if w.node not in g.index:
+                out.append(Violation("node", ap.name, f"waypoint {j}: unknown node {w.node!r}"))
+                known = False
+                continue
+            nx_, ny_ = scenario.nodes[w.node]
+            off = math.hypot(w.x - nx_, w.y - ny_)
+            if off > POSITION_TOL_M:
+                out.append(
+                    Violation(
+                        "position",
+                        ap.name,
+                        f"waypoint {j} at ({w.x:.3f}, {w.y:.3f}) is {off:.3f} m from node "
+                        f"{w.node} ({nx_:.3f}, {ny_:.3f})",
+                    )
+                )
+            if w.depart < w.arrive - EPS_S:
+                out.append(
+                    Violation(
+                        "order",
+                        ap.name,
+                        f"waypoint {j} ({w.node}) departs at {w.depart:.3f} s before it "
+                        f"arrives at {w.arrive:.3f} s",
+                    )
+                )
+        geometry_ok &= known
+        if wps[0].node != scenario.source:
+            out.append(
+                Violation("source", ap.name, f"starts at {wps[0].node}, not at {scenario.source}")
+            )
+        if wps[-1].node != scenario.target:
+            out.append(
+                Violation("target", ap.name, f"ends at {wps[-1].node}, not at {scenario.target}")
+            )
+        for j in range(len(wps) - 1):
+            a, b = wps[j], wps[j + 1]
+            d = math.hypot(b.x - a.x, b.y - a.y)
+            dt = b.arrive - a.depart
+            # allowed: d <= speed * dt, with round-off slack on both sides
+            if d > agent.speed * dt + 1e-6 * (1.0 + d) + agent.speed * EPS_S:
+                v = math.inf if dt <= 0 else d / dt
+                out.append(
+                    Violation(
+                        "speed",
+                        ap.name,
+                        f"leg {a.node}->{b.node}: {d:.3f} m from {a.depart:.3f} s to "
+                        f"{b.arrive:.3f} s needs {v:.3f} m/s > speed {agent.speed:g} m/s",
+                    )
+                )
+        t_air = ap.airborne
+        airborne.append(t_air)
+        if t_air > agent.endurance + EPS_S:
+            out.append(
+                Violation(
+                    "endurance",
+                    ap.name,
+                    f"airborne {t_air:.3f} s > endurance {agent.endurance:g} s",
+                )
+            )
+
+    flown: set[frozenset[str]] = set()
+    loitered: dict[str, float] = {}
+    for ap in plan.agents:
+        for a, b in zip(ap.waypoints, ap.waypoints[1:]):
+            flown.add(frozenset((a.node, b.node)))
+        for w in ap.waypoints:
+            loitered[w.node] = max(loitered.get(w.node, -math.inf), w.depart - w.arrive)
+    for eu, ev in scenario.reference_edges:
+        if frozenset((eu, ev)) not in flown:
+            out.append(Violation("reference", None, f"reference edge {eu}-{ev} is not flown"))
+    for area in scenario.areas_of_interest:
+        got = loitered.get(area.node)
+        if got is None:
+            out.append(Violation("area", None, f"area of interest {area.node} is not visited"))
+        elif got < area.loiter - EPS_S:
+            out.append(
+                Violation(
+                    "area",
+                    None,
+                    f"area of interest {area.node}: longest wait {got:.3f} s < loiter "
+                    f"{area.loiter:g} s",
+                )
+            )
+
+    margin = math.inf
+    if geometry_ok and len(plan.agents) > 1:
+        arr = plan_arrays(g, plan)
+        margin, conflicts = spacing_conflicts(
+            arr.x,
+            arr.y,
+            arr.arrive,
+            arr.depart,
+            arr.start,
+            scenario.spacing,
+            g.exempt_points(),
+        )
+        for ka, pa, kb, pb, gap, px, py in conflicts:
+            out.append(
+                Violation(
+                    "spacing",
+                    plan.agents[ka].name,
+                    f"and {plan.agents[kb].name} share ({px:.2f}, {py:.2f}) only {gap:.3f} s "
+                    f"apart < spacing {scenario.spacing:g} s ({_piece_name(plan, ka, pa)}; "
+                    f"{_piece_name(plan, kb, pb)})",
+                )
+            )
+
+    rules_hold = not out
+    if plan.feasible != rules_hold:
+        out.append(
+            Violation(
+                "flag",
+                None,
+                "feasible is true but rules are broken"
+                if plan.feasible
+                else "feasible is false but every rule holds",
+            )
+        )
+    return CheckReport(tuple(out), float(margin), tuple(airborne))
+
+
+__all__ = ["CheckReport", "Violation", "check_plan"]

@@ -1,0 +1,336 @@
+"""The flight check of thesis §4.2: can a real vehicle fly the plan's waypoints on time?
+
+The thesis flew its plans with two vehicles on a 9-m grid at 3.5 m/s (§4.2, Fig 4-2) and found the
+spacing dynamically realisable. :func:`fly_plan` simulates each agent following its waypoints with a
+kinematic vehicle: a unicycle at the agent's speed whose heading turns toward the next waypoint at
+most at ``turn_rate`` (pure-pursuit guidance on the waypoint), pushed by an optional constant wind,
+reaching a waypoint within ``accept`` metres. At a wait a ``point-mass`` vehicle (a multirotor)
+holds its position; a ``dubins`` vehicle (a fixed wing) cannot stop and circles at its turn rate. A
+wait is flown as the exported mission flies it (:mod:`feint.readwrite.export`): a hold of the
+planned duration from the flown arrival, so lateness carries on. The flown times at each waypoint
+then replace the plan's, and the one checker (:func:`feint.evaluation.check.check_plan`) says
+whether the endurance and the ΔT spacing still hold on the flown timing at the plan's shared points;
+and the flown tracks themselves are checked for ΔT: wherever two agents' tracks come within the
+acceptance radius of each other (or one integration step, if that is longer; off the launch and
+recovery legs), their passes must be ΔT apart (:func:`track_spacing`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Literal, cast
+
+import numpy as np
+
+from feint.core.errors import FeintError
+from feint.core.plan import AgentPath, Plan, Waypoint
+from feint.core.scenario import Scenario
+from feint.evaluation.check import check_plan
+
+Model = Literal["point-mass", "dubins"]
+MODELS: tuple[Model, ...] = ("point-mass", "dubins")
+#: Integration step, s.
+DT = 0.05
+#: A waypoint not reached within this many times its planned leg (plus a minute) is missed.
+PATIENCE = 20.0
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """The kinematic vehicle: ``model``, turn-rate limit (rad/s), acceptance radius (m), wind
+    (east, north, m/s)."""
+
+    model: Model = "point-mass"
+    turn_rate: float = math.radians(90.0)
+    accept: float = 1.0
+    wind: tuple[float, float] = (0.0, 0.0)
+    #: where ``accept`` was given, for the message that refuses it
+    accept_from: str = dataclasses.field(default="--accept", compare=False)
+
+    def __post_init__(self) -> None:
+        if self.model not in MODELS:
+            raise FeintError("--model", f"must be one of {', '.join(MODELS)}, got {self.model!r}")
+        if not (math.isfinite(self.turn_rate) and self.turn_rate > 0):
+            raise FeintError("--turn-rate", f"must be > 0, got {self.turn_rate!r}")
+        if not (math.isfinite(self.accept) and self.accept > 0):
+            raise FeintError("--accept", f"must be > 0, got {self.accept!r}")
+        if not all(math.isfinite(w) for w in self.wind):
+            raise FeintError("--wind", f"must be finite, got {self.wind!r}")
+
+
+def vehicle_for(
+    scenario: Scenario,
+    model: Model | None = None,
+    turn_rate: float | None = None,
+    accept: float | None = None,
+    wind: tuple[float, float] = (0.0, 0.0),
+) -> Vehicle:
+    """The vehicle to fly ``scenario`` with: each of ``model``, ``turn_rate`` (degrees per
+    second) and ``accept`` as given, else the scenario's ``agents.vehicle`` (a lateral
+    acceleration turned into a turn rate at the fleet's speed), else :class:`Vehicle`'s."""
+    base = Vehicle()
+    af = scenario.airframe
+    if model is None:
+        model = cast(Model, af.model) if af is not None else base.model
+    if turn_rate is None and af is not None:
+        turn_rate = af.turn_rate_at(scenario.agents[0].speed)
+    where = "--accept"
+    if accept is None:
+        if af is not None and af.accept is not None:
+            accept, where = af.accept, "agents.vehicle.accept"
+        else:
+            accept = base.accept
+    rate = base.turn_rate if turn_rate is None else math.radians(turn_rate)
+    return Vehicle(model, rate, accept, wind, accept_from=where)
+
+
+@dataclass(frozen=True)
+class FlownAgent:
+    """One agent as flown: its track (t, x, y), the flown arrival and departure at each
+    waypoint, the largest and mean cross-track error (m, from the planned leg) and the
+    largest arrival slip (s, flown − planned)."""
+
+    name: str
+    track: np.ndarray
+    arrive: tuple[float, ...]
+    depart: tuple[float, ...]
+    max_cross_track: float
+    mean_cross_track: float
+    max_slip: float
+    reached: bool
+    min_slip: float = 0.0
+    #: flown − planned arrival at each waypoint after the source (s), as far as it was flown
+    slips: tuple[float, ...] = ()
+
+
+def _cross_track(px: float, py: float, a: Waypoint, b: Waypoint) -> float:
+    dx, dy = b.x - a.x, b.y - a.y
+    n = math.hypot(dx, dy)
+    if n < 1e-12:
+        return math.hypot(px - a.x, py - a.y)
+    return abs((px - a.x) * dy - (py - a.y) * dx) / n
+
+
+def fly_agent(path: AgentPath, speed: float, vehicle: Vehicle) -> FlownAgent:
+    """Simulate one agent's waypoints (module docstring)."""
+    wps = path.waypoints
+    if not wps:
+        return FlownAgent(path.name, np.zeros((0, 3)), (), (), 0.0, 0.0, 0.0, True)
+    x, y, t = wps[0].x, wps[0].y, wps[0].arrive
+    rows = [(t, x, y)]
+    arrive = [wps[0].arrive]
+    depart = [wps[0].depart]
+    t = wps[0].depart  # the launch, as planned
+    heading = math.atan2(wps[1].y - y, wps[1].x - x) if len(wps) > 1 else 0.0
+    wx, wy = vehicle.wind
+    errs: list[float] = []
+    reached = True
+    for k in range(1, len(wps)):
+        a, b = wps[k - 1], wps[k]
+        leg = math.hypot(b.x - a.x, b.y - a.y) / speed
+        give_up = t + PATIENCE * leg + 60.0
+        while math.hypot(b.x - x, b.y - y) > vehicle.accept:
+            want = math.atan2(b.y - y, b.x - x)
+            turn = (want - heading + math.pi) % (2 * math.pi) - math.pi
+            step = vehicle.turn_rate * DT
+            heading += max(-step, min(step, turn))
+            x += (speed * math.cos(heading) + wx) * DT
+            y += (speed * math.sin(heading) + wy) * DT
+            t += DT
+            rows.append((t, x, y))
+            errs.append(_cross_track(x, y, a, b))
+            if t > give_up:
+                reached = False
+                break
+        if not reached:
+            break
+        arrive.append(t)
+        wait = b.depart - b.arrive
+        if wait > 0:
+            end = t + wait
+            while t < end - 1e-12:
+                dt = min(DT, end - t)
+                if vehicle.model == "dubins":  # cannot stop: circle at the turn rate
+                    heading += vehicle.turn_rate * dt
+                    x += (speed * math.cos(heading) + wx) * dt
+                    y += (speed * math.sin(heading) + wy) * dt
+                t += dt
+                rows.append((t, x, y))
+        depart.append(t)
+    slips = [fa - w.arrive for fa, w in zip(arrive[1:], wps[1:], strict=False)]
+    return FlownAgent(
+        path.name,
+        np.array(rows),
+        tuple(arrive),
+        tuple(depart),
+        max(errs, default=0.0),
+        float(np.mean(errs)) if errs else 0.0,
+        max(slips, default=0.0),
+        reached,
+        min(slips, default=0.0),
+        tuple(slips),
+    )
+
+
+@dataclass(frozen=True)
+class TrackGap:
+    """Two agents' flown tracks where they come within ``separation`` of each other: the
+    smallest time between their passes there (inf where the tracks never meet) and the place."""
+
+    agents: tuple[str, str]
+    gap: float
+    at: tuple[float, float] | None
+
+
+def track_spacing(agents: Sequence[FlownAgent], separation: float) -> list[TrackGap]:
+    """ΔT on the flown trajectories: for every two agents, the smallest |t_a − t_b| over the
+    samples of their tracks that lie within ``separation`` metres of each other (a KD-tree's
+    pairs, scipy). The launch leg (source to the first waypoint) and the recovery leg (the last
+    waypoint before the target to the target) are left out: two vehicles climb out of and back
+    into the same site, which the plan's rule exempts too (docs/formats.md §2), and the
+    checker's shared-point rule still judges those legs on the flown times."""
+    from scipy.spatial import cKDTree
+
+    def kept(a: FlownAgent) -> np.ndarray:
+        track = a.track
+        if len(a.arrive) < 3 or not len(track):
+            return track[:0]
+        t = track[:, 0]
+        return track[(t >= a.arrive[1]) & (t <= a.depart[-2])]
+
+    tracks = [kept(a) for a in agents]
+    trees = [cKDTree(t[:, 1:3]) if len(t) else None for t in tracks]
+    out = []
+    for i, j in itertools.combinations(range(len(agents)), 2):
+        ti, tj = trees[i], trees[j]
+        gap, at = math.inf, None
+        if ti is not None and tj is not None:
+            pairs = ti.sparse_distance_matrix(tj, separation, output_type="ndarray")
+            if len(pairs):
+                dt = np.abs(tracks[i][pairs["i"], 0] - tracks[j][pairs["j"], 0])
+                k = int(np.argmin(dt))
+                gap = float(dt[k])
+                row = tracks[i][pairs["i"][k]]
+                at = (float(row[1]), float(row[2]))
+        out.append(TrackGap((agents[i].name, agents[j].name), gap, at))
+    return out
+
+
+@dataclass(frozen=True)
+class FlightReport:
+    """The flight check: each agent as flown, the plan with the flown times, the violations
+    (endurance and spacing on the flown timing, and spacing on the flown tracks; empty when
+    they hold), and the tracks' smallest time gaps per pair of agents."""
+
+    agents: tuple[FlownAgent, ...]
+    flown: Plan | None
+    violations: tuple[str, ...]
+    track_gaps: tuple[TrackGap, ...] = ()
+    #: the distance within which two tracks meet: the acceptance radius, or one step if longer
+    separation: float = 0.0
+
+    @property
+    def holds(self) -> bool:
+        return self.flown is not None and not self.violations
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "holds": self.holds,
+            "violations": list(self.violations),
+            "separation_m": self.separation,
+            "agents": [
+                {
+                    "agent": a.name,
+                    "reached": a.reached,
+                    "max_cross_track_m": a.max_cross_track,
+                    "mean_cross_track_m": a.mean_cross_track,
+                    "max_slip_s": a.max_slip,
+                    "min_slip_s": a.min_slip,
+                    "slips_s": list(a.slips),
+                    "flown_end_s": a.depart[-1] if a.depart else None,
+                }
+                for a in self.agents
+            ],
+            "track_gaps": [
+                {
+                    "agents": list(g.agents),
+                    "gap_s": g.gap if math.isfinite(g.gap) else None,
+                    "at": None if g.at is None else list(g.at),
+                }
+                for g in self.track_gaps
+            ],
+        }
+
+
+def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> FlightReport:
+    """The flight check of ``plan`` (module docstring)."""
+    vehicle = vehicle or Vehicle()
+    given = check_plan(scenario, plan)
+    if not given.valid:
+        raise FeintError(
+            "plan", f"breaks {len(given.violations)} rule(s) of the scenario (feint check)"
+        )
+    legs = [
+        math.hypot(b.x - a.x, b.y - a.y)
+        for p in plan.agents
+        for a, b in itertools.pairwise(p.waypoints)
+        if (a.x, a.y) != (b.x, b.y)
+    ]
+    if legs and vehicle.accept >= 0.5 * min(legs):
+        raise FeintError(
+            vehicle.accept_from,
+            f"{vehicle.accept:g} m is half the shortest leg ({min(legs):.3g} m) or more: "
+            "waypoints would count as reached before they are flown",
+        )
+    # the checker matches agents by position; so does the fleet's speed
+    flown_agents = tuple(
+        fly_agent(p, scenario.agents[min(k, len(scenario.agents) - 1)].speed, vehicle)
+        for k, p in enumerate(plan.agents)
+    )
+    if not all(a.reached for a in flown_agents):
+        missed = [a.name for a in flown_agents if not a.reached]
+        return FlightReport(flown_agents, None, (f"waypoints not reached by {', '.join(missed)}",))
+    paths = []
+    for p, f in zip(plan.agents, flown_agents, strict=True):
+        wps = tuple(
+            dataclasses.replace(w, arrive=a, depart=d)
+            for w, a, d in zip(p.waypoints, f.arrive, f.depart, strict=True)
+        )
+        paths.append(dataclasses.replace(p, waypoints=wps))
+    flown = dataclasses.replace(plan, agents=tuple(paths), feasible=True)
+    report = check_plan(scenario, flown)
+    kept = [
+        f"{v.kind}: {v.agent + ' ' if v.agent else ''}{v.message}"
+        for v in report.violations
+        if v.kind in ("endurance", "spacing")
+    ]
+    # samples lie a step apart: two tracks crossing are always found within a step of each other
+    step = (max(a.speed for a in scenario.agents) + math.hypot(*vehicle.wind)) * DT
+    separation = max(vehicle.accept, step)
+    gaps = tuple(track_spacing(flown_agents, separation))
+    for g in gaps:
+        if g.gap < scenario.spacing - 1e-6 and g.at is not None:
+            kept.append(
+                f"spacing: {g.agents[0]} and {g.agents[1]} fly within {separation:g} m of "
+                f"each other at ({g.at[0]:.2f}, {g.at[1]:.2f}) only {g.gap:.3f} s apart < "
+                f"spacing {scenario.spacing:g} s (flown tracks)"
+            )
+    return FlightReport(flown_agents, flown, tuple(kept), gaps, separation)
+
+
+__all__ = [
+    "DT",
+    "MODELS",
+    "FlightReport",
+    "FlownAgent",
+    "TrackGap",
+    "Vehicle",
+    "fly_agent",
+    "fly_plan",
+    "track_spacing",
+    "vehicle_for",
+]

@@ -1,0 +1,157 @@
+"""The finishing steps every method shares (thesis Fig 2-18, right-hand side).
+
+* :func:`finalize_plan` — the one checker (:func:`feint.evaluation.check.check_plan`) and the one
+  metric (:func:`feint.evaluation.metrics.plan_metrics`) on a method's plan; ``feasible`` and
+  ``metrics`` are set from their results, never by a method. Every plan any method returns passes
+  through here.
+* :func:`finish` — for methods that plan walks launched together (the exact and the staged methods):
+  space them in time (Model 2.3, :func:`feint.planning.spacing.solve.space_plan`), finalize, then
+  derive the status and the gap from the checked plan.
+
+This module sits above both :mod:`feint.evaluation.check` and :mod:`feint.evaluation.metrics`, which
+do not import each other.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass, replace
+from typing import Any
+
+from feint.core.graph import EnvironmentGraph, build_graph
+from feint.core.params import Objective
+from feint.core.plan import Fleet, Plan
+from feint.core.result import SolveResult, Stats, Status, Termination, kept
+from feint.core.scenario import Scenario
+from feint.evaluation.check import CheckReport, check_plan
+from feint.evaluation.metrics import plan_metrics, route_costs
+from feint.planning.spacing.solve import space_plan
+
+log = logging.getLogger(__name__)
+
+
+def finalize_plan(
+    scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
+) -> tuple[Plan, CheckReport]:
+    """Check a method's plan, score it, and set ``feasible``, ``metrics`` and ``fleet`` from the
+    results. Methods pass the graph they built; it is built here only when none is given.
+
+    Returns the plan and the checker's report (without the ``flag`` violation: the flag now
+    matches the rules).
+    """
+    graph = graph if graph is not None else build_graph(scenario)
+    report = check_plan(scenario, replace(plan, feasible=True), graph)
+    feasible = report.rules_hold
+    metrics = {**plan.metrics, **plan_metrics(scenario, plan, graph)}
+    if math.isfinite(report.spacing_margin):
+        metrics["spacing_margin"] = report.spacing_margin
+    final = replace(plan, feasible=feasible, metrics=metrics, fleet=Fleet.of(scenario))
+    kept = tuple(v for v in report.violations if v.kind != "flag")
+    return final, replace(report, violations=kept)
+
+
+def plan_value(scenario: Scenario, g: EnvironmentGraph, plan: Plan, objective: Objective) -> float:
+    """The objective of a plan, recomputed in floats: the max over the agents of the airborne
+    time (``time``, Problem 1) or the route cost (``cost``, Problem 2); spacing changes
+    neither."""
+    per_agent = (
+        [ap.airborne for ap in plan.agents]
+        if objective == "time"
+        else route_costs(scenario, plan, g)
+    )
+    return max(per_agent) if per_agent else 0.0
+
+
+@dataclass
+class SpacedStats(Stats):
+    """What :func:`finish` adds to a method's record: the model's own objective value beside
+    the plan's, the gap asked for, the spacing step's report and the launch delays."""
+
+    objective_kind: str | None = None
+    model_objective: float | None = kept()
+    gap_limit: float | None = kept()
+    spacing: dict[str, Any] | None = None
+    launch_delays: list[float] | None = None
+    violations: list[str] | None = None
+
+
+def finish(
+    scenario: Scenario,
+    g: EnvironmentGraph,
+    plan: Plan,
+    *,
+    method: str,
+    termination: Termination,
+    stats: SpacedStats,
+    objective: Objective,
+    model_objective: float | None,
+    bound: float | None,
+    gap_limit: float,
+    proven: bool,
+    time_limit: float | None,
+    started: float,
+) -> SolveResult:
+    """Space → check → status and gap.
+
+    Parameters
+    ----------
+    plan : Plan
+        The method's walks, every agent launched at t = 0.
+    termination : Termination
+        Why the method stopped.
+    stats : SpacedStats
+        The method's record; its shared fields are filled here.
+    model_objective, bound : float or None
+        The model's objective value of the solution and the best proven bound.
+    proven : bool
+        Whether the method proved the solution optimal; the status is ``optimal`` only then,
+        and only when the checked plan is feasible.
+    time_limit : float or None
+        Seconds left for the spacing step.
+    started : float
+        ``time.perf_counter()`` at the start of the solve, for the wall time.
+
+    Returns
+    -------
+    SolveResult
+        ``optimal``/``feasible`` with the checked plan, or ``not_found`` with the checker's
+        first violations in ``stats.violations`` and the plan kept as ``draft``.
+    """
+    spaced = space_plan(plan, g, scenario.spacing, time_limit)
+    final, report = finalize_plan(scenario, spaced.plan, g)
+    value = plan_value(scenario, g, final, objective)
+    status = Status.NOT_FOUND
+    if final.feasible:
+        status = Status.OPTIMAL if proven else Status.FEASIBLE
+    rel_gap = None
+    if bound is not None:
+        # the gap of the plan returned: a plan patched from a solution with subtours is worth
+        # more than the model's objective of that solution
+        ref = value if final.agents else model_objective
+        if ref is not None:
+            rel_gap = abs(ref - bound) / max(1e-9, abs(ref))
+    stats.objective_kind = objective
+    stats.model_objective = model_objective
+    stats.gap_limit = gap_limit
+    stats.spacing = spaced.info
+    stats.launch_delays = list(spaced.delays)
+    if not report.rules_hold:
+        stats.violations = [str(v) for v in report.violations[:5]]
+        log.info("%s plan infeasible: %s", method, "; ".join(stats.violations))
+    result = SolveResult(
+        method=method,
+        status=status,
+        termination=termination,
+        objective=value,
+        bound=bound,
+        gap=rel_gap,
+        wall_s=time.perf_counter() - started,
+        stats=stats,
+        message="" if status.has_plan else "the plan breaks a rule of docs/formats.md §2",
+    )
+    return result.with_plan(final)
+
+
+__all__ = ["SpacedStats", "finalize_plan", "finish", "plan_value"]

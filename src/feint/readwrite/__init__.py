@@ -1,0 +1,3 @@
+"""Files in and out: OpenStreetMap extracts in; ground-station missions (QGroundControl, MAVLink
+WPL), GeoJSON, KML and CSV out. Imports core and evaluation.
+"""
