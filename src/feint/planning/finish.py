@@ -16,10 +16,10 @@ from __future__ import annotations
 
 import logging
 import math
-import time
 from dataclasses import dataclass, replace
 from typing import Any
 
+from feint.core import clock
 from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.params import Objective
 from feint.core.plan import Fleet, Plan
@@ -111,7 +111,7 @@ def finish(
     time_limit : float or None
         Seconds left for the spacing step.
     started : float
-        ``time.perf_counter()`` at the start of the solve, for the wall time.
+        ``clock.now()`` at the start of the solve, for the wall time.
 
     Returns
     -------
@@ -147,7 +147,7 @@ def finish(
         objective=value,
         bound=bound,
         gap=rel_gap,
-        wall_s=time.perf_counter() - started,
+        wall_s=clock.now() - started,
         stats=stats,
         message="" if status.has_plan else "the plan breaks a rule of docs/formats.md §2",
     )

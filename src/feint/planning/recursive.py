@@ -33,13 +33,13 @@ from __future__ import annotations
 
 import itertools
 import math
-import time
 from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
 
+from feint.core import clock
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.params import ExhaustiveParams, Objective, RecursiveParams
@@ -455,7 +455,7 @@ def _result(
             method,
             Status.INFEASIBLE,
             Termination.COMPLETED,
-            wall_s=time.perf_counter() - t0,
+            wall_s=clock.now() - t0,
             stats=stats,
             message="no staged walk set meets the constraints",
         )
@@ -500,7 +500,7 @@ def solve_recursive(
 ) -> SolveResult:
     """The ``recursive`` method of :data:`feint.planning.methods.METHODS`: Algorithm 2.2 (``band``)
     or 2.1 (``wave``), then the spacing step."""
-    t0 = time.perf_counter()
+    t0 = clock.now()
     if params.variant == "wave":
         out = solve_wave(scenario, graph=graph)
     else:
@@ -515,7 +515,7 @@ def solve_enumeration(
     scenario: Scenario, params: ExhaustiveParams, graph: EnvironmentGraph
 ) -> SolveResult:
     """The ``exhaustive`` method of :data:`feint.planning.methods.METHODS`."""
-    t0 = time.perf_counter()
+    t0 = clock.now()
     out = solve_exhaustive(scenario, objective=params.objective, graph=graph)
     return _result(
         scenario, graph, out, "exhaustive", params.objective, params.time_limit, t0, StagedStats()

@@ -36,7 +36,6 @@ import json
 import logging
 import math
 import tempfile
-import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -44,6 +43,7 @@ from typing import Any
 
 import numpy as np
 
+from feint.core import clock
 from feint.core.errors import FeintError
 from feint.core.plan import Plan, plan_from_dict
 from feint.core.scenario import Scenario, scenario_from_dict, scenario_to_dict
@@ -193,7 +193,7 @@ def run_jobs(setup: _Setup, batch: Sequence[Job]) -> list[dict[str, Any]]:
         sc = swap_reference(base, job.hypothesis)
         graph = build_graph(sc)
         seed = plan_seed(setup.seed, job.kind, job.hypothesis, job.number)
-        t0 = time.perf_counter()
+        t0 = clock.now()
         if setup.planner is not None:
             found = setup.planner(sc, seed)
             status = "feasible" if found is not None else "not_found"
@@ -211,7 +211,7 @@ def run_jobs(setup: _Setup, batch: Sequence[Job]) -> list[dict[str, Any]]:
             if res is not None:
                 status = str(res.status)
             found = res.plan if res is not None and res.status.has_plan else None
-        wall = time.perf_counter() - t0
+        wall = clock.now() - t0
         valid = feasible = False
         if found is not None:
             report = check_plan(sc, found, graph)
@@ -365,7 +365,7 @@ def evaluate(
     wanted = [Job(TEST, 0, k) for k in range(plans)] + [
         Job(TRAIN, h, k) for h in range(n_routes) for k in range(train)
     ]
-    t_start = time.perf_counter()
+    t_start = clock.now()
     from feint.study.sweep import open_store, run_batches
 
     with tempfile.TemporaryDirectory(prefix="feint-evaluate-") as scratch:
@@ -389,7 +389,7 @@ def evaluate(
     report["game"] = yardstick
     report["cost"]["ran"] = len(todo)
     report["cost"]["skipped"] = len(wanted) - len(todo)
-    report["cost"]["elapsed_s"] = time.perf_counter() - t_start
+    report["cost"]["elapsed_s"] = clock.now() - t_start
     return report
 
 
@@ -479,12 +479,12 @@ def _report(
     rows = sorted(rows, key=lambda r: int(r["index"]))
     tests = [r for r in rows if int(r["kind"]) == TEST]
     trains = [r for r in rows if int(r["kind"]) == TRAIN]
-    t0 = time.perf_counter()
+    t0 = clock.now()
     training = [(seen_of(r)[1], int(r["hypothesis"])) for r in trains if r["found"]]
     learned = LearnedAdversary.fit(training, seed=seed)
     bayes = BayesAdversary.fit(training, n_routes)
     balanced = balanced_success(training, n_routes, q, seed)
-    fit_s = time.perf_counter() - t0
+    fit_s = clock.now() - t0
     found = [r for r in tests if r["found"]]
     scores: dict[str, list[float]] = {a: [] for a in ADVERSARIES}
     ent: dict[str, list[float]] = {a: [] for a in ADVERSARIES}

@@ -31,7 +31,6 @@ import logging
 import math
 import os
 import signal
-import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, replace
@@ -41,6 +40,7 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import ValidationError
 
+from feint.core import clock
 from feint.core._io import StrictModel, load_yaml, read_text, schema_error, write_atomic
 from feint.core.errors import FeintError
 from feint.core.scenario import Scenario, load_scenario, scenario_from_dict, scenario_to_dict
@@ -243,9 +243,9 @@ def run_batch(spec: SweepSpec, batch: Sequence[Execution]) -> list[dict[str, Any
         else:
             kw = {"time_limit": t_c or 10.0}
         seed = execution_seed(spec, ex.index)
-        t0 = time.perf_counter()
+        t0 = clock.now()
         res = solve_randomized(sc, seed=seed, workers=1, graph=graph, **kw)
-        wall = time.perf_counter() - t0
+        wall = clock.now() - t0
         assert isinstance(res.stats, RandomizedStats)
         c = res.stats.counters
         rows.append(
@@ -471,7 +471,7 @@ def run_sweep(
     store, done = open_store(out, origin, resume=resume)
     todo = [ex for ex in executions(spec) if ex.index not in done]
     batches = [todo[i : i + spec.batch] for i in range(0, len(todo), spec.batch)]
-    t0 = time.perf_counter()
+    t0 = clock.now()
     run_batches(
         functools.partial(run_batch, spec),
         batches,
@@ -487,5 +487,5 @@ def run_sweep(
         "executions": spec.total,
         "ran": len(todo),
         "skipped": len(done),
-        "wall_s": time.perf_counter() - t0,
+        "wall_s": clock.now() - t0,
     }

@@ -5,7 +5,8 @@
 from __future__ import annotations
 
 import math
-import time
+
+from feint.core import clock
 
 #: Share of a method's ``time_limit`` kept for the spacing step after the routing.
 SPACING_SHARE = 0.1
@@ -23,4 +24,4 @@ def deadlines(t0: float, time_limit: float | None) -> tuple[float, float]:
 
 def remaining(deadline: float) -> float | None:
     """Seconds left until ``deadline`` (at least 0.05), or None without a deadline."""
-    return None if math.isinf(deadline) else max(0.05, deadline - time.perf_counter())
+    return None if math.isinf(deadline) else max(0.05, deadline - clock.now())

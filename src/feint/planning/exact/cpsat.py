@@ -6,13 +6,13 @@ from __future__ import annotations
 
 import itertools
 import math
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from ortools.sat.python import cp_model
 
+from feint.core import clock
 from feint.core._io import write_atomic
 from feint.core.graph import EnvironmentGraph
 from feint.core.params import CpsatParams, Objective, WarmStart
@@ -170,7 +170,7 @@ def solve_cpsat(
     solver.parameters.random_seed = seed % (2**31 - 1)
     solver.parameters.relative_gap_limit = gap
     if time_limit is not None:
-        solver.parameters.max_time_in_seconds = max(0.1, deadline - time.perf_counter())
+        solver.parameters.max_time_in_seconds = max(0.1, deadline - clock.now())
     code = solver.solve(cm.model)
     termination = _TERMINATION.get(code, Termination.UNKNOWN)
     stats.branches = solver.num_branches
@@ -191,7 +191,7 @@ def solve_cpsat(
             "cpsat",
             Status.INFEASIBLE if infeasible else Status.NOT_FOUND,
             termination,
-            wall_s=time.perf_counter() - t0,
+            wall_s=clock.now() - t0,
             stats=stats,
             message="proven infeasible" if infeasible else "no feasible plan within the budget",
         )

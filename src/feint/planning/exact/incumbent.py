@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import time
 from collections import Counter
 from dataclasses import dataclass
 from typing import Any
@@ -38,6 +37,7 @@ import numpy as np
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import shortest_path
 
+from feint.core import clock
 from feint.core.graph import EnvironmentGraph
 from feint.core.params import Objective
 from feint.core.scenario import Scenario
@@ -276,7 +276,7 @@ def route_elements(
         params.time_limit.FromMilliseconds(max(1, int(1000 * budget)))
     if search:
         routing.AddAtSolutionCallback(
-            _StopWhenDone(routing, span, n_agents, floor, stall, time.perf_counter())
+            _StopWhenDone(routing, span, n_agents, floor, stall, clock.now())
         )
     solution = routing.SolveWithParameters(params)
     if solution is None and retry is not None:
@@ -314,7 +314,7 @@ class _StopWhenDone:
 
     def __call__(self) -> None:
         value = max(self.span.CumulVar(self.routing.End(k)).Value() for k in range(self.n))
-        now = time.perf_counter()
+        now = clock.now()
         if value < self.best:
             self.best, self.since = value, now
         if (self.target is not None and value <= self.target) or now - self.since > self.stall:

@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import logging
 import math
-import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal
@@ -32,6 +31,7 @@ import pyomo.environ as pyo
 from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
 from pyomo.contrib.solver.solvers.highs import Highs
 
+from feint.core import clock
 from feint.core._io import write_atomic
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
@@ -204,7 +204,7 @@ def lp_cut_rounds(
     inequalities, repeat until none is violated (or 100 rounds, or the deadline)."""
     with Relaxed(solver, m):
         for _ in range(100):
-            if time.perf_counter() > deadline:
+            if clock.now() > deadline:
                 break
             res = solver.solve(
                 m,
@@ -271,7 +271,7 @@ def mip_cut_rounds(
         res.solution_loader.load_vars()
         objective_value = float(res.incumbent_objective)
         routes = form.routes(m)
-        if subtours != "cuts" or time.perf_counter() >= deadline:
+        if subtours != "cuts" or clock.now() >= deadline:
             break
         n_cuts = form.separate_integer(m, routes)
         stats.cuts_added += n_cuts
@@ -298,7 +298,7 @@ def aggregate_bound(
     every agent) — S less a relative 1e-6 for the solver's tolerances — or ``"infeasible"``
     (the constraints are the min–max model's, so it is infeasible too), or None when no bound
     above -inf was proved."""
-    t0 = time.perf_counter()
+    t0 = clock.now()
     ms = form.sum_model(objective, subtours)
     solver = make_solver()
     sub = CutLoopStats()
@@ -314,7 +314,7 @@ def aggregate_bound(
         lp_bound=sub.lp_bound,
         cut_rounds=sub.cut_rounds,
         cuts_added=sub.cuts_added,
-        wall_s=time.perf_counter() - t0,
+        wall_s=clock.now() - t0,
     )
     if termination == Termination.INFEASIBLE:
         return "infeasible"
@@ -406,7 +406,7 @@ def solve_milp(
 
     def result(status: Status, termination: Termination, **kw: Any) -> SolveResult:
         return SolveResult(
-            "milp", status, termination, wall_s=time.perf_counter() - t0, stats=stats, **kw
+            "milp", status, termination, wall_s=clock.now() - t0, stats=stats, **kw
         )
 
     # --write-model wants the solver's model: the run solves even when the bound proves the start
@@ -445,7 +445,7 @@ def solve_milp(
             form.add_sum_bound(m, objective, lb, ms)
 
     if subtours == "cuts" and form.lp_rounds:
-        lp_deadline = time.perf_counter() + LP_SHARE * (deadline - time.perf_counter())
+        lp_deadline = clock.now() + LP_SHARE * (deadline - clock.now())
         lp_cut_rounds(m, form, solver, threads, lp_deadline, stats)
         stats.seed_cuts = form.seed_cuts(m)
         stats.cuts_added += stats.seed_cuts
@@ -532,7 +532,7 @@ def solve_shortest_path_baseline(
     """Model 2.1 (thesis §2.4), the baseline: min–max shortest paths with no coverage, so the
     plan it yields skips the costly reference edges and is infeasible for the mission (the
     result's ``draft``)."""
-    t0 = time.perf_counter()
+    t0 = clock.now()
     g = graph if graph is not None else build_graph(scenario)
     d = routing_data(scenario, g)
     m = build_shortest_path_model(d)
@@ -549,6 +549,6 @@ def solve_shortest_path_baseline(
         Status.FEASIBLE if final.feasible else Status.NOT_FOUND,
         termination,
         objective=float(res.incumbent_objective),
-        wall_s=time.perf_counter() - t0,
+        wall_s=clock.now() - t0,
     )
     return out.with_plan(final)

@@ -4,10 +4,10 @@ and the farthest-element bound."""
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from feint.core import clock
 from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.params import Objective, WarmStart
 from feint.core.scenario import Scenario
@@ -57,7 +57,7 @@ def prepare(
     """The shared set-up; ``write_model`` is checked first, before any work. The routing
     warm start searches for a share of the routing time (:data:`~.incumbent.SEARCH_SHARE`);
     the randomized one widens the arc set to hold its walks."""
-    t0 = time.perf_counter()
+    t0 = clock.now()
     if write_model is not None:
         check_model_file(write_model, formats, method)
     deadline, end = deadlines(t0, time_limit)
@@ -72,11 +72,11 @@ def prepare(
         farthest_element_bound(scenario, d, ShortestPaths.of(d, g), objective) if d.arcs else None
     )
     if warm_start_kind == "routing" and d.arcs:
-        budget = None if time_limit is None else deadline - time.perf_counter()
+        budget = None if time_limit is None else deadline - clock.now()
         start = routing_start(scenario, g, d, objective, budget, floor)
     if start is not None and not start_holds(scenario, g, start):
         start = None
     if start is not None:
         start = canonical_start(d, start, objective)
-    start_s = time.perf_counter() - t0
+    start_s = clock.now() - t0
     return ExactSetup(t0, deadline, end, g, start, d, floor, start_s)

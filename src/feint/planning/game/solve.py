@@ -34,7 +34,6 @@ import dataclasses
 import itertools
 import logging
 import math
-import time
 import warnings
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -43,6 +42,7 @@ from typing import Any, Literal
 import numpy as np
 import scipy.sparse as sp
 
+from feint.core import clock
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.params import GameParams, check_q
@@ -601,7 +601,7 @@ def _solve_model(model: GameModel, deadline: float = math.inf) -> str:
     from pyomo.common.tee import capture_output
 
     limit = (
-        {} if math.isinf(deadline) else {"time_limit": max(0.05, deadline - time.perf_counter())}
+        {} if math.isinf(deadline) else {"time_limit": max(0.05, deadline - clock.now())}
     )
     # HiGHS prints its banner on the process's stdout, where `feint game --json` writes: the
     # file descriptor is captured. Tolerances sit well below the threshold's slack, so that
@@ -739,7 +739,7 @@ def solve_game(
             except GameTooLarge as exc:
                 log.info("the game of passes is too large (%s): the game of edge sets", exc)
         return solve_game(scenario, observe="set", **kw)
-    t0 = time.perf_counter()
+    t0 = clock.now()
     q = check_game_options(q, tmax, threshold, observe, order)
     if prior not in PRIOR:
         raise FeintError("--prior", f"must be one of {', '.join(PRIOR)}, got {prior!r}")
@@ -836,7 +836,7 @@ def solve_game(
         mixture=mixture,
         responses=tuple(responses),
         solver=solver,
-        wall_s=time.perf_counter() - t0,
+        wall_s=clock.now() - t0,
     )
 
 
@@ -870,7 +870,7 @@ def solve(scenario: Scenario, params: GameParams, graph: EnvironmentGraph) -> So
     method's is.
 
     Refused (``scenario``, exit 2) where the game cannot be enumerated, as ``exhaustive`` is."""
-    t0 = time.perf_counter()
+    t0 = clock.now()
     kw: dict[str, Any] = {
         "q": params.q,
         "prior": "uniform",
@@ -884,7 +884,7 @@ def solve(scenario: Scenario, params: GameParams, graph: EnvironmentGraph) -> So
             "game",
             Status.NOT_FOUND,
             Termination.TIME_LIMIT,
-            wall_s=time.perf_counter() - t0,
+            wall_s=clock.now() - t0,
             stats=GameStats(objective_kind="time", q=params.q),
             message=f"the game was not solved within the time limit ({exc.detail})",
         )
@@ -911,7 +911,7 @@ def solve(scenario: Scenario, params: GameParams, graph: EnvironmentGraph) -> So
     left = (
         None
         if params.time_limit is None
-        else max(0.05, params.time_limit - (time.perf_counter() - t0))
+        else max(0.05, params.time_limit - (clock.now() - t0))
     )
     return finish(
         scenario,

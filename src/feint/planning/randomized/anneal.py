@@ -34,7 +34,6 @@ import dataclasses
 import logging
 import math
 import os
-import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
@@ -42,6 +41,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from feint._kernels.deceptive import anneal
+from feint.core import clock
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.params import RandomizedSearchParams
@@ -209,7 +209,7 @@ def solve_deceptive(
         moves = min(moves, max(1, iterations // 2))
         total_runs = math.ceil(iterations / moves)
         patience = min(PATIENCE, max(1, total_runs // 2))
-    t0 = time.perf_counter()
+    t0 = clock.now()
     deadline = t0 + time_limit if time_limit is not None else math.inf
     runs: list[_Run] = []
     best: _Run | None = None
@@ -226,7 +226,7 @@ def solve_deceptive(
                 if not strict:
                     size = min(size, patience - fruitless)
             else:
-                size = n_workers if time.perf_counter() < deadline else 0
+                size = n_workers if clock.now() < deadline else 0
             if size <= 0:
                 break
             batch = list(
@@ -248,7 +248,7 @@ def solve_deceptive(
             if best is None and not strict:
                 fruitless += size
                 # a time budget also turns strict after a quarter of it
-                late = time.perf_counter() - t0 >= (time_limit or math.inf) / 4
+                late = clock.now() - t0 >= (time_limit or math.inf) / 4
                 if fruitless >= patience or (total_runs is None and late):
                     strict = True
                     log.info("deceptive: no plan flies every route; the reference only must")
@@ -256,10 +256,10 @@ def solve_deceptive(
                 frac = (
                     next_run / total_runs
                     if total_runs is not None
-                    else min(1.0, (time.perf_counter() - t0) / (time_limit or 1.0))
+                    else min(1.0, (clock.now() - t0) / (time_limit or 1.0))
                 )
                 progress(frac)
-    wall = time.perf_counter() - t0
+    wall = clock.now() - t0
 
     stats = DeceptiveStats(
         candidates=sum(r.moves for r in runs),

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import math
 import random
-import time
 from dataclasses import replace
 from typing import Any
 
+from feint.core import clock
 from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.plan import AgentPath, Plan, Waypoint
 from feint.core.result import SolveResult, Status, Termination
@@ -123,7 +123,7 @@ def solve_randomized_oracle(
     }
     best: Plan | None = None
     best_score = math.inf
-    t0 = time.perf_counter()
+    t0 = clock.now()
     for it in range(iterations):
         counters["candidates"] += 1
         per_agent = draw_candidate(scenario, rnd)
@@ -150,7 +150,7 @@ def solve_randomized_oracle(
         "randomized-oracle",
         Status.NOT_FOUND,
         Termination.ITERATIONS,
-        wall_s=time.perf_counter() - t0,
+        wall_s=clock.now() - t0,
         stats=stats,
     )
     if best is None:

@@ -21,7 +21,6 @@ import logging
 import math
 import os
 import threading
-import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
@@ -30,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from feint._kernels.randomized import Problem, build_problem, run_chunk
+from feint.core import clock
 from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.params import RandomizedSearchParams
 from feint.core.plan import AgentPath, Plan, Waypoint
@@ -287,7 +287,7 @@ def solve_randomized(
     lock = threading.Lock()
     next_chunk = [0]
     stats: list[ChunkStats] = []
-    t0 = time.perf_counter()
+    t0 = clock.now()
     deadline = t0 + time_limit if time_limit is not None else math.inf
 
     def take() -> int | None:
@@ -295,7 +295,7 @@ def solve_randomized(
             c = next_chunk[0]
             if n_chunks is not None and c >= n_chunks:
                 return None
-            if time.perf_counter() >= deadline:
+            if clock.now() >= deadline:
                 return None
             next_chunk[0] += 1
             return c
@@ -314,14 +314,14 @@ def solve_randomized(
                 frac = (
                     done / n_chunks
                     if n_chunks is not None
-                    else min(1.0, (time.perf_counter() - t0) / (time_limit or 1.0))
+                    else min(1.0, (clock.now() - t0) / (time_limit or 1.0))
                 )
                 progress(frac)
         return best
 
     with ThreadPoolExecutor(max_workers=n_workers) as pool:
         bests = list(pool.map(lambda _: worker(), range(n_workers)))
-    wall = time.perf_counter() - t0
+    wall = clock.now() - t0
 
     stats.sort(key=lambda s: s.chunk)
     counters = merge_counters(stats, chunk_size)

@@ -9,11 +9,11 @@ delays and the violated ones are added, until none is left.
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 from feint._kernels.kernels import shared_offsets
+from feint.core import clock
 from feint.core.arrays import plan_arrays
 from feint.core.graph import EnvironmentGraph
 from feint.core.plan import Plan, shift_agent
@@ -56,7 +56,7 @@ def space_plan(
 
     Returns the shifted plan, the delays and ``info`` (rounds, conflicts modelled, max delay).
     """
-    t0 = time.perf_counter()
+    t0 = clock.now()
     n = len(plan.agents)
     info: dict[str, Any] = {"rounds": 0, "conflicts": 0, "max_delay": 0.0}
     if spacing <= 0 or n < 2:
@@ -72,7 +72,7 @@ def space_plan(
     pending = _violated(conflicts, delays, spacing)
     info["shared_pairs"] = len(conflicts)
     if not pending:
-        return SpacingResult(plan, tuple(delays), info | {"wall_s": time.perf_counter() - t0})
+        return SpacingResult(plan, tuple(delays), info | {"wall_s": clock.now() - t0})
     # Pyomo and HiGHS are needed only when there is a conflict to model: the randomized
     # planner's plans never get here, so it runs without them
     from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
@@ -93,7 +93,7 @@ def space_plan(
             if q not in added:
                 add_conflict(model, conflicts[q])
                 added.add(q)
-        remaining = max(MIN_ROUND_S, budget - (time.perf_counter() - t0))
+        remaining = max(MIN_ROUND_S, budget - (clock.now() - t0))
         res = solver.solve(
             model,
             time_limit=remaining,
@@ -123,7 +123,7 @@ def space_plan(
             raise RuntimeError("spacing model returned delays that break a modelled conflict")
     info["conflicts"] = len(added)
     info["max_delay"] = max(delays)
-    info["wall_s"] = time.perf_counter() - t0
+    info["wall_s"] = clock.now() - t0
     shifted = replace(
         plan, agents=tuple(shift_agent(a, d) for a, d in zip(plan.agents, delays, strict=True))
     )
