@@ -131,4 +131,4 @@ def test_plot_refuses_foreign_plan(tmp_path: Path, capsys: pytest.CaptureFixture
     with pytest.raises(SystemExit) as e:
         main(["plot", "flight-field", str(f), "-o", str(tmp_path / "x.png")])
     assert e.value.code == 2
-    assert "plan: names nodes the scenario does not have" in capsys.readouterr().err
+    assert "plan: is not a plan of flight-field; nothing to draw" in capsys.readouterr().err

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 from feint._kernels.kernels import spacing_conflicts
 from feint.core.arrays import plan_arrays
+from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.plan import Plan
 from feint.core.scenario import Scenario
@@ -52,6 +53,32 @@ class CheckReport:
     def valid(self) -> bool:
         """No violation at all, the ``feasible`` flag included: ``feint check`` exits 0."""
         return not self.violations
+
+
+def require_plan_of(
+    scenario: Scenario, plan: Plan, *, valid: bool = False, doing: str = "nothing to draw"
+) -> CheckReport:
+    """The check of ``plan``, refusing a plan that is not one of ``scenario``: made for another
+    scenario, or naming nodes it does not have; with ``valid``, also one that breaks any rule.
+
+    The one place where "this plan belongs to this scenario" is decided, for every command
+    that draws, flies or exports a plan.
+
+    Raises
+    ------
+    FeintError
+        At ``plan``, saying what is wrong and ``doing`` (what is therefore not done).
+    """
+    report = check_plan(scenario, plan)
+    if valid and not report.valid:
+        raise FeintError(
+            "plan", f"breaks {len(report.violations)} rule(s) of the scenario (feint check)"
+        )
+    if any(v.kind == "scenario" for v in report.violations):
+        raise FeintError("plan", f"is not a plan of {scenario.name}; {doing}")
+    if any(v.kind == "node" for v in report.violations):
+        raise FeintError("plan", f"names nodes the scenario does not have; {doing}")
+    return report
 
 
 def _piece_name(plan: Plan, agent: int, piece: int) -> str:

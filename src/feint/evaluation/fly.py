@@ -29,7 +29,7 @@ import numpy as np
 from feint.core.errors import FeintError
 from feint.core.plan import AgentPath, Plan, Waypoint
 from feint.core.scenario import Scenario
-from feint.evaluation.check import check_plan
+from feint.evaluation.check import check_plan, require_plan_of
 
 Model = Literal["point-mass", "dubins"]
 MODELS: tuple[Model, ...] = ("point-mass", "dubins")
@@ -269,11 +269,7 @@ class FlightReport:
 def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> FlightReport:
     """The flight check of ``plan`` (module docstring)."""
     vehicle = vehicle or Vehicle()
-    given = check_plan(scenario, plan)
-    if not given.valid:
-        raise FeintError(
-            "plan", f"breaks {len(given.violations)} rule(s) of the scenario (feint check)"
-        )
+    require_plan_of(scenario, plan, valid=True, doing="nothing flown")
     legs = [
         math.hypot(b.x - a.x, b.y - a.y)
         for p in plan.agents

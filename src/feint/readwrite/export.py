@@ -445,7 +445,7 @@ def export_plan(
     or ``stem-<agent>`` + suffix for the per-agent missions (default stem: the scenario's name
     and the method); returns the files written. Every file is made before any is written, so a
     refusal (an invalid plan, no origin, a bad option or agent name) writes nothing."""
-    from feint.evaluation.check import check_plan
+    from feint.evaluation.check import require_plan_of
 
     if fmt not in FORMATS:
         raise FeintError("--format", f"must be one of {', '.join(FORMATS)}, got {fmt!r}")
@@ -455,11 +455,7 @@ def export_plan(
         raise FeintError("--stack", f"must be a finite number >= 0, got {stack!r}")
     if vehicle not in VEHICLES:
         raise FeintError("--vehicle", f"must be one of {', '.join(VEHICLES)}, got {vehicle!r}")
-    report = check_plan(scenario, plan)
-    if not report.valid:
-        raise FeintError(
-            "plan", f"breaks {len(report.violations)} rule(s) of the scenario (feint check)"
-        )
+    require_plan_of(scenario, plan, valid=True, doing="nothing exported")
     names = [a.name for a in plan.agents]
     if fmt in PER_AGENT:
         bad = [n for n in names if not _SAFE_NAME.match(n)]

@@ -1,0 +1,204 @@
+"""``feint sweep``, ``feint evaluate`` and ``feint analyze``: work over many plans."""
+
+from __future__ import annotations
+
+import functools
+import sys
+from typing import Any
+
+import click
+from click.core import ParameterSource
+
+from feint.cli._common import count_progress, err, method_options
+from feint.core.errors import EXIT_NOT_FOUND, FeintError
+
+
+@click.command("sweep")
+@click.argument("spec")
+@click.option(
+    "-o",
+    "--output",
+    "out",
+    required=True,
+    type=click.Path(file_okay=False),
+    help="Results folder (a Parquet dataset).",
+)
+@click.option("--workers", type=int, default=None, help="Local processes (default: all cores).")
+@click.option("--scheduler", default=None, help="Dask scheduler address, tcp://HOST:PORT.")
+@click.option("--resume", is_flag=True, help="Skip executions already in the results.")
+@click.option("--progress/--no-progress", default=None)
+def sweep_cmd(
+    spec: str,
+    out: str,
+    workers: int | None,
+    scheduler: str | None,
+    resume: bool,
+    progress: bool | None,
+) -> None:
+    """Run the factor study SPEC (thesis §4.1), resumably, on local cores or a Dask cluster."""
+
+    from feint.study.sweep import load_sweep, run_sweep
+
+    sp = load_sweep(spec)
+    if workers is not None and workers < 1:
+        raise FeintError("--workers", f"must be >= 1, got {workers!r}")
+    show = sys.stderr.isatty() if progress is None else progress
+    err.print(f"{sp.name}: {sp.total:,} executions on {sp.scenario}")
+    with count_progress("sweep", show) as cb:
+        summary = run_sweep(
+            sp, out, workers=workers, scheduler=scheduler, resume=resume, progress=cb
+        )
+    err.print(
+        f"  ran {summary['ran']:,}, skipped {summary['skipped']:,} already done, "
+        f"{summary['wall_s']:.1f} s"
+    )
+
+
+#: ``feint evaluate``'s own options of the same names as method options.
+EVALUATE_OWN = ("seed", "time_limit", "workers", "write_model", "q")
+
+
+@click.command("evaluate")
+@click.argument("scenario")
+@click.option("--method", default="randomized", show_default=True, help="Planning method.")
+@click.option("--plans", type=int, default=None, help="K test plans (default 100).")
+@click.option("--train", type=int, default=None, help="T training plans per hypothesis (30).")
+@click.option("--time-limit", type=float, default=None, help="Each plan's time limit, s.")
+@click.option("--q", type=float, default=1.0, show_default=True, help="Detection probability.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Master seed.")
+@click.option("--workers", type=int, default=None, help="Local processes (default: all cores).")
+@click.option("--scheduler", default=None, help="Dask scheduler address, tcp://HOST:PORT.")
+@click.option(
+    "--work", type=click.Path(file_okay=False), default=None, help="Folder of finished plans."
+)
+@click.option("--resume", is_flag=True, help="Skip the plans already in --work.")
+@click.option("-o", "--output", "out", type=click.Path(dir_okay=False), default=None)
+@click.option("--markdown", "as_md", is_flag=True, help="Markdown (the default).")
+@click.option("--csv", "as_csv", is_flag=True, help="CSV.")
+@click.option("--json", "as_json", is_flag=True, help="JSON.")
+@click.option("--progress/--no-progress", default=None)
+@click.option(
+    "--game/--no-game",
+    default=None,
+    help="Report the exact game's value beside (default: when the game can be enumerated).",
+)
+@functools.partial(method_options, exclude=EVALUATE_OWN)
+@click.pass_context
+def evaluate_cmd(
+    ctx: click.Context,
+    /,
+    scenario: str,
+    method: str,
+    plans: int | None,
+    train: int | None,
+    time_limit: float | None,
+    q: float,
+    seed: int,
+    workers: int | None,
+    scheduler: str | None,
+    work: str | None,
+    resume: bool,
+    out: str | None,
+    as_md: bool,
+    as_csv: bool,
+    as_json: bool,
+    progress: bool | None,
+    game: bool | None,
+    **given: Any,
+) -> None:
+    """Play the ambush game of thesis §3.2 against METHOD's plans of SCENARIO: each
+    adversary's success at naming the reference, with a 95 % interval, against chance.
+
+    The method's own options (as ``feint plan`` takes them, e.g. ``--score thesis`` or
+    ``--objective time``) apply to every plan; ``--seed`` is the master seed and ``--workers``
+    the processes."""
+    from feint.core._io import write_text_atomic
+    from feint.core.scenario import load_scenario
+    from feint.study.ambush import (
+        DEFAULT_PLANS,
+        DEFAULT_TRAIN,
+        evaluate,
+        to_csv,
+        to_json,
+        to_markdown,
+    )
+
+    if sum((as_md, as_csv, as_json)) > 1:
+        raise FeintError("--markdown/--csv/--json", "choose one output format")
+    if workers is not None and scheduler is not None:
+        raise FeintError("--workers", "give --workers or --scheduler, not both")
+    if resume and work is None:
+        raise FeintError("--resume", "needs --work DIR")
+    sc = load_scenario(scenario)
+    kwargs: dict[str, Any] = {
+        "method": method,
+        "plans": DEFAULT_PLANS if plans is None else plans,
+        "train": DEFAULT_TRAIN if train is None else train,
+        "time_limit": time_limit,
+        "q": q,
+        "seed": seed,
+        "workers": workers,
+        "scheduler": scheduler,
+        "work": work,
+        "resume": resume,
+        "game": game,
+        "options": {
+            name: value
+            for name, value in given.items()
+            if ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE
+        },
+    }
+    show = sys.stderr.isatty() if progress is None else progress
+    with count_progress("evaluate", show) as cb:
+        report = evaluate(sc, **kwargs, progress=cb)
+    text = to_csv(report) if as_csv else to_json(report) if as_json else to_markdown(report)
+    if out is not None:
+        write_text_atomic(out, text)
+        err.print(f"report written to {out}")
+    else:
+        click.echo(text, nl=False)
+    if report["found"] == 0:
+        ctx.exit(EXIT_NOT_FOUND)
+
+
+@click.command("analyze")
+@click.argument("results", type=click.Path(file_okay=False))
+@click.option("-o", "--output", "out", required=True, type=click.Path(file_okay=False))
+@click.option(
+    "--exact-time-limit",
+    type=float,
+    default=None,
+    help="Also solve Problem 1 (milp, time) on the sweep's scenario for the findings.",
+)
+@click.option(
+    "--scenario",
+    default=None,
+    help="The sweep's scenario: one-agent bounds per t_v, and the exact minimum.",
+)
+def analyze_cmd(
+    results: str, out: str, exact_time_limit: float | None, scenario: str | None
+) -> None:
+    """Write Tables 4.2–4.7, convergence plots and the findings T1, T2 of a sweep."""
+    from feint.core.scenario import load_scenario
+    from feint.planning.methods import plan as run_plan
+    from feint.study.analysis import analyze
+    from feint.study.sweep import ResultStore
+
+    df = ResultStore(results).read()
+    exact = None
+    sc = load_scenario(scenario) if scenario is not None else None
+    if exact_time_limit is not None:
+        if sc is None:
+            raise FeintError("--scenario", "needed with --exact-time-limit")
+        res = run_plan(sc, "milp", objective="time", time_limit=exact_time_limit)
+        exact = {
+            "status": str(res.status),
+            "objective": res.objective,
+            "bound": res.bound,
+            "agents": len(sc.agents),
+        }
+    found = analyze(df, out, exact, sc)
+    err.print(
+        f"{len(df):,} executions analysed; T1 = {found.get('T1')}, T2 = "
+        f"{found.get('T2')}; tables in {out}"
+    )
