@@ -5,17 +5,21 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
+from feint.core.errors import FeintError
 from feint.core.graph import build_graph
 from feint.core.plan import Plan
+from feint.core.report import Report
 from feint.core.scenario import Scenario, load_scenario
 from feint.evaluation.observers import LearnedAdversary, plan_passes, swap_reference
-from feint.study.ambush import evaluate, to_csv, to_markdown, wilson_interval
+from feint.study.ambush import evaluate, wilson_interval
+from feint.study.ambush_report import EvaluationReport, GameSkipped, GameValue
 from tests.conftest import make_plan, run_cli
 
 
@@ -60,9 +64,9 @@ def fair_planner(scenario: Scenario, seed: int) -> Plan:
     )
 
 
-def numbers(report: dict[str, Any]) -> dict[str, Any]:
+def numbers(report: EvaluationReport) -> dict[str, Any]:
     """The report without its wall times."""
-    return {k: v for k, v in report.items() if k != "cost"}
+    return {k: v for k, v in report.to_dict().items() if k != "cost"}
 
 
 def test_wilson_interval_on_small_counts() -> None:
@@ -81,11 +85,11 @@ def test_learned_adversary_detects_a_planted_leak() -> None:
     leaky planner (always flown first) on nearly every test plan."""
     sc = load_scenario("flight-field")
     report = evaluate(sc, plans=10, train=6, planner=leaky_planner, seed=3)
-    learned = next(r for r in report["adversaries"] if r["adversary"] == "learned")
-    assert report["found"] == 10 and report["routes"] == 3
-    assert learned["success"] >= 0.9
-    assert learned["chance"] == pytest.approx(1 / 3)
-    assert learned["max_entropy_bits"] == pytest.approx(math.log2(3))
+    learned = report.score_of("learned")
+    assert report.found == 10 and report.routes == 3
+    assert learned.success >= 0.9
+    assert learned.chance == pytest.approx(1 / 3)
+    assert learned.max_entropy_bits == pytest.approx(math.log2(3))
 
 
 def test_no_leak_stays_at_chance() -> None:
@@ -94,19 +98,19 @@ def test_no_leak_stays_at_chance() -> None:
     keying on what a route is, which would make it name one route always."""
     sc = load_scenario("flight-field")
     report = evaluate(sc, plans=12, train=5, planner=fair_planner, seed=0)
-    rows = {r["adversary"]: r for r in report["adversaries"]}
-    assert rows["coverage"]["success"] == pytest.approx(1 / 3)
-    assert rows["order"]["success"] == pytest.approx(1 / 3)
-    assert rows["learned"]["low"] <= 1 / 3 <= rows["learned"]["high"]
-    assert rows["learned"]["entropy_bits"] > 0.5
-    g = build_graph(sc)
+    learned = report.score_of("learned")
+    assert report.score_of("coverage").success == pytest.approx(1 / 3)
+    assert report.score_of("order").success == pytest.approx(1 / 3)
+    assert learned.low <= 1 / 3 <= learned.high
+    assert learned.entropy_bits > 0.5
+    graph = build_graph(sc)
     training = [
-        (plan_passes(sc, fair_planner(swap_reference(sc, h), 100 * h + k), g), h)
+        (plan_passes(sc, fair_planner(swap_reference(sc, h), 100 * h + k), graph), h)
         for h in range(3)
         for k in range(5)
     ]
     model = LearnedAdversary.fit(training)
-    tests = [plan_passes(sc, fair_planner(sc, 1000 + k), g) for k in range(12)]
+    tests = [plan_passes(sc, fair_planner(sc, 1000 + k), graph) for k in range(12)]
     assert len({int(np.argmax(model.posterior(p))) for p in tests}) > 1
 
 
@@ -118,14 +122,15 @@ def test_rows_reproducible_by_seed_and_resume_skips(tmp_path: Path) -> None:
     a, b = evaluate(sc, **kw), evaluate(sc, **kw)
     assert numbers(a) == numbers(b)
     # flight-field's 36 route edges: the game is not enumerated, and the report says why
-    assert "up to" in a["game"]["skipped"] and "game value: not computed" in to_markdown(a)
+    assert isinstance(a.game, GameSkipped) and "up to" in a.game.skipped
+    assert "game value: not computed" in a.to_markdown()
     work = tmp_path / "work"
     first = evaluate(sc, **kw, work=work)
-    assert first["cost"]["ran"] == 3 + 3 * 2 and numbers(first) == numbers(a)
+    assert first.cost.ran == 3 + 3 * 2 and numbers(first) == numbers(a)
     more = evaluate(sc, **{**kw, "plans": 4}, work=work, resume=True)
-    assert more["cost"]["ran"] == 1 and more["cost"]["skipped"] == 9
+    assert more.cost.ran == 1 and more.cost.skipped == 9
     assert numbers(more) == numbers(evaluate(sc, **{**kw, "plans": 4}))
-    assert "| learned |" in to_markdown(more) and to_csv(more).count("\n") == 7
+    assert "| learned |" in more.to_markdown() and more.to_csv().count("\n") == 7
     # the same plans made in a process pool (the planner pickled by reference)
     assert numbers(evaluate(sc, **kw, workers=2)) == numbers(a)
 
@@ -134,19 +139,44 @@ run = run_cli
 
 
 def test_cli_bad_q_is_one_line_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    """Bad input is one line naming the option (the library names the parameter, ``q``; the
+    command line may show it as its flag)."""
     code, _, err = run(["evaluate", "toy-game", "--q", "2"], capsys)
-    assert code == 2 and err.count("\n") == 1 and "--q" in err
+    assert code == 2 and err.count("\n") == 1
+    assert re.search(r"error: (--)?q: detection probability must be in \(0, 1\]", err)
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"plans": 0}, "plans"),
+        ({"train": -1}, "train"),
+        ({"q": 0.0}, "q"),
+        ({"seed": -1}, "seed"),
+        ({"workers": 0}, "workers"),
+        ({"scheduler": "localhost:8786"}, "scheduler"),
+        ({"time_limit": 0.0}, "time_limit"),
+        ({"resume": True}, "resume"),
+    ],
+)
+def test_bad_input_names_the_parameter(kwargs: dict[str, Any], field: str) -> None:
+    """Each bad argument is refused before any plan, naming the Python parameter."""
+    with pytest.raises(FeintError) as info:
+        evaluate(load_scenario("toy-game"), planner=no_plan, **kwargs)
+    assert info.value.field == field
 
 
 def test_cli_tiny_evaluation_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """The randomized method on toy-game: every plan passes check_plan, and the report names
-    every adversary; milp, deterministic, plays a pure strategy and the report says so, and
-    the adversary that knows it names the reference on every plan."""
-    argv = ["evaluate", "toy-game", "--plans", "4", "--train", "2", "--time-limit", "0.2"]
+    """The randomized method on toy-game, with an iteration budget (its plans a function of
+    the seed alone): every plan passes check_plan, and the report names every adversary; milp,
+    deterministic, plays a pure strategy and the report says so, and the adversary that knows
+    it names the reference on every plan."""
+    argv = ["evaluate", "toy-game", "--plans", "4", "--train", "2", "--iterations", "2000"]
     code, out, err = run([*argv, "--json", "--workers", "1"], capsys)
     assert code == 0, err
     report = json.loads(out)
     assert report["method"] == "randomized" and report["found"] == 4
+    assert report["options"] == {"iterations": 2000} and report["time_limit"] is None
     assert report["valid_share"] == 1.0 and report["training_valid_share"] == 1.0
     # the yardstick beside: the exact game of passes on toy-game's one agent (q = 1: every walk
     # flies a route and at most one more edge, which names the route)
@@ -156,8 +186,7 @@ def test_cli_tiny_evaluation_end_to_end(tmp_path: Path, capsys: pytest.CaptureFi
     code, out, err = run(
         [
             *("evaluate", "toy-game", "--method", "milp", "--plans", "2", "--train", "1"),
-            "--json",
-            *("--time-limit", "5", "--workers", "1", "--objective", "time"),
+            *("--json", "--workers", "1", "--objective", "time"),
         ],
         capsys,
     )
@@ -177,8 +206,20 @@ def test_cli_tiny_evaluation_end_to_end(tmp_path: Path, capsys: pytest.CaptureFi
     out_file = tmp_path / "report.md"
     code, _, err = run([*argv, "--workers", "1", "-o", str(out_file)], capsys)
     assert code == 0, err
-    assert "| coverage |" in out_file.read_text()
-    assert "game value (thesis §3.2, exact): 1 at q = 1" in out_file.read_text()
+    text = out_file.read_text()
+    assert "| coverage |" in text and text.endswith(" |\n")
+    assert "game value (thesis §3.2, exact): 1 at q = 1" in text
+    code, out, err = run([*argv, "--workers", "1", "--csv"], capsys)
+    assert code == 0, err
+    assert out.splitlines()[0].startswith("scenario,method,plans,found,") and out.count("\n") == 7
+
+
+def test_cli_refuses_two_formats_and_workers_with_a_scheduler(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    for extra in (["--csv", "--json"], ["--workers", "1", "--scheduler", "tcp://127.0.0.1:1"]):
+        code, _, err = run(["evaluate", "toy-game", *extra], capsys)
+        assert code == 2 and err.count("\n") == 1, err
 
 
 def no_plan(scenario: Scenario, seed: int) -> Plan | None:
@@ -189,11 +230,39 @@ def no_plan(scenario: Scenario, seed: int) -> Plan | None:
 def test_no_test_plan_found() -> None:
     """Nothing found: the counts say so, the rates are undefined (null in JSON)."""
     report = evaluate(load_scenario("toy-game"), plans=2, train=1, planner=no_plan)
-    assert report["found"] == 0 and report["feasible_share"] == 0.0
-    assert all(math.isnan(r["success"]) for r in report["adversaries"])
-    from feint.study.ambush import to_json
+    assert report.found == 0 and report.feasible_share == 0.0
+    assert all(math.isnan(r.success) for r in report.adversaries)
+    assert json.loads(report.to_json())["adversaries"][0]["success"] is None
 
-    assert json.loads(to_json(report))["adversaries"][0]["success"] is None
+
+def test_the_report_is_typed_and_keeps_its_json_fields() -> None:
+    """A frozen :class:`Report`: its JSON has the fields of docs/formats.md §5, in order, and
+    its Markdown a heading, the summary and the table of adversaries."""
+    import dataclasses
+
+    report = evaluate(load_scenario("toy-game"), plans=2, train=1, planner=route_only_planner)
+    assert isinstance(report, Report) and isinstance(report.game, GameValue)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        report.found = 0  # type: ignore[misc]
+    data = json.loads(report.to_json())
+    assert list(data) == [
+        *("scenario", "method", "options", "time_limit", "plans", "found", "train"),
+        *("training_found", "training_found_by_hypothesis", "routes", "q", "seed"),
+        *("feasible_share", "valid_share", "training_valid_share", "deterministic"),
+        *("strategy", "cost", "adversaries", "game"),
+    ]
+    assert list(data["cost"]) == [
+        *("test_wall_s", "train_wall_s", "fit_wall_s", "plans_made", "ran", "skipped"),
+        "elapsed_s",
+    ]
+    assert data["cost"]["ran"] == 2 + 2 * 1 and data["routes"] == 2
+    assert data["method"] == "planner" and data["deterministic"] is True
+    text = report.to_markdown()
+    assert text.startswith("# toy-game: planner, 2 test plans\n\n- found: 2 of 2")
+    assert "| adversary | success | low | high | balanced |" in text
+    assert report.score_of("coverage").success == 1.0
+    with pytest.raises(KeyError):
+        report.score_of("nobody")
 
 
 def test_a_dask_cluster_gives_the_same_report(tmp_path: Path) -> None:
@@ -208,10 +277,12 @@ def test_a_dask_cluster_gives_the_same_report(tmp_path: Path) -> None:
     with LocalCluster(
         n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=None
     ) as cluster:
-        remote = evaluate(sc, **kw, scheduler=cluster.scheduler_address, work=tmp_path / "w")
+        remote = evaluate(
+            sc, **kw, workers=None, scheduler=cluster.scheduler_address, work=tmp_path / "w"
+        )
     assert numbers(remote) == numbers(local)
-    assert local["valid_share"] == 1.0 and local["training_valid_share"] == 1.0
-    assert local["strategy"] == "mixed"
+    assert local.valid_share == 1.0 and local.training_valid_share == 1.0
+    assert local.strategy == "mixed"
 
 
 def test_a_hypothesis_the_method_refuses_leaves_no_training_plan() -> None:
@@ -220,9 +291,9 @@ def test_a_hypothesis_the_method_refuses_leaves_no_training_plan() -> None:
     and the evaluation goes on; fewer than two test plans say nothing about the strategy."""
     sc = load_scenario("urban-sample")
     report = evaluate(sc, "recursive", plans=1, train=1, workers=1)
-    assert report["found"] == 1 and report["valid_share"] == 1.0
-    assert report["training_found_by_hypothesis"] == [1, 0, 0, 0, 0, 0, 0]
-    assert report["strategy"].startswith("unknown")
+    assert report.found == 1 and report.valid_share == 1.0
+    assert report.training_found_by_hypothesis == (1, 0, 0, 0, 0, 0, 0)
+    assert report.strategy.startswith("unknown")
 
 
 def route_only_planner(scenario: Scenario, seed: int) -> Plan:
@@ -241,12 +312,12 @@ def test_bayes_and_balanced_on_the_game_of_one_route() -> None:
     nothing there: why ``balanced`` exists.)"""
     sc = load_scenario("toy-game")
     report = evaluate(sc, plans=40, train=80, planner=route_only_planner, q=0.5, seed=1)
-    rows = {r["adversary"]: r for r in report["adversaries"]}
     # toy-game's own walks, each pass seen: 55/64 (docs/modelling.md)
-    assert report["game"]["value"] == pytest.approx(55 / 64, abs=1e-9)
+    assert isinstance(report.game, GameValue)
+    assert report.game.value == pytest.approx(55 / 64, abs=1e-9)
     for name in ("coverage", "bayes"):
-        assert rows[name]["balanced"] == pytest.approx(0.875, abs=0.08), name
-    assert "| balanced |" in to_markdown(report)
+        assert report.score_of(name).balanced == pytest.approx(0.875, abs=0.08), name
+    assert "| balanced |" in report.to_markdown()
 
 
 def test_bayes_reads_a_leak_off_the_seen_edges() -> None:
@@ -255,9 +326,8 @@ def test_bayes_reads_a_leak_off_the_seen_edges() -> None:
     sees order and time, names the reference."""
     sc = load_scenario("flight-field")
     report = evaluate(sc, plans=10, train=6, planner=leaky_planner, seed=3)
-    rows = {r["adversary"]: r for r in report["adversaries"]}
-    assert rows["bayes"]["success"] == pytest.approx(1 / 3, abs=1e-9)
-    assert rows["learned"]["balanced"] >= 0.8
+    assert report.score_of("bayes").success == pytest.approx(1 / 3, abs=1e-9)
+    assert report.score_of("learned").balanced >= 0.8
 
 
 def test_bayes_ties_whatever_the_counts() -> None:

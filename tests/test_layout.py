@@ -53,9 +53,6 @@ OVERSIZE: set[str] = {
     "feint.planning.recursive:solve_wave",
     "feint.readwrite.osm",
     "feint.readwrite.osm:import_osm",
-    "feint.study.ambush",
-    "feint.study.ambush:_report",
-    "feint.study.ambush:evaluate",
 }
 #: import rings still to be broken (the same rule: the list only shrinks)
 KNOWN_CYCLES: list[set[str]] = [

@@ -3,6 +3,7 @@ resume after a real SIGKILL, and the analysis tables."""
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import re
@@ -17,10 +18,19 @@ import pandas as pd
 import pytest
 
 from feint.core.errors import FeintError
+from feint.core.report import Report
 from feint.core.scenario import load_scenario
-from feint.study.analysis import analyze, correlation_table
+from feint.study.analysis import (
+    AnalysisReport,
+    ExactReference,
+    analyze,
+    correlation_table,
+    exact_reference,
+    findings,
+)
 from feint.study.sweep import (
     ResultStore,
+    SweepReport,
     execution_seed,
     executions,
     load_sweep,
@@ -154,11 +164,15 @@ def test_parts_are_written_through_a_temporary(
     assert store.finished() == {7} and store.provenances() == {final: {"stream": 1}}
 
 
-def test_local_sweep_and_analysis(tmp_path: Path) -> None:
+def test_local_sweep_and_analysis(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     spec = load_sweep(QUICK)
     out = tmp_path / "res"
     summary = run_sweep(spec, out, workers=2)
-    assert summary["ran"] == spec.total
+    assert isinstance(summary, SweepReport) and isinstance(summary, Report)
+    assert (summary.executions, summary.ran, summary.skipped) == (spec.total, spec.total, 0)
+    assert (
+        summary.to_dict()["out"] == str(out) and "ran 16, skipped 0" in summary.summary_lines()[0]
+    )
     df = ResultStore(out).read()
     assert list(df["index"]) == list(range(spec.total))
     assert set(df["candidates"]) == {round(0.05 * 66581), round(0.1 * 66581)}
@@ -166,23 +180,90 @@ def test_local_sweep_and_analysis(tmp_path: Path) -> None:
     assert ((df["converged"] == 1) == (df["met_spacing"] > 0)).all()
     with pytest.raises(FeintError, match="already holds results"):
         run_sweep(spec, out, workers=2)
-    assert run_sweep(spec, out, workers=2, resume=True)["ran"] == 0
+    again = run_sweep(spec, out, workers=2, resume=True)
+    assert (again.ran, again.skipped) == (0, spec.total)
     sc = load_scenario(spec.scenario)
-    found = analyze(df, tmp_path / "tables", scenario=sc)
+    report = analyze(df, tmp_path / "tables", scenario=sc)
+    assert isinstance(report, AnalysisReport) and report.executions == spec.total
+    assert [t.stem for t in report.tables] == ["table-4-2", "table-4-3"][: len(report.tables)]
     assert (tmp_path / "tables" / "table-4-2.md").exists()
+    found = report.findings
     # per t_v: T1/T2 and one agent's L(p_r)/v + |V_A| t_v, by hand from the scenario
-    assert set(found["by_loiter"]) == {"120"}
+    assert [v.loiter for v in found.by_loiter] == [120.0]
     ref = (
         sum(math.dist(sc.nodes[u], sc.nodes[v]) for u, v in sc.reference_edges) / sc.agents[0].speed
     )
-    for tv, v in found["by_loiter"].items():
-        bound = ref + len(sc.areas_of_interest) * float(tv)
-        assert v["one_agent_bound"] == pytest.approx(bound)
-    assert "one agent's L(p_r)/v" in (tmp_path / "tables" / "README.md").read_text()
+    for v in found.by_loiter:
+        bound = ref + len(sc.areas_of_interest) * v.loiter
+        assert v.one_agent_bound == pytest.approx(bound)
+    readme = (tmp_path / "tables" / "README.md").read_text()
+    assert "one agent's L(p_r)/v" in readme and readme == report.to_markdown()
+    assert readme.startswith("## Findings\n\n- T1 (largest T_max that never converges): ")
     assert (tmp_path / "tables" / "convergence-pn.png").exists()
-    assert set(found["convergence_by_T_max"]) == {3000.0, 4800.0}
+    assert set(found.convergence_by_T_max) == {3000.0, 4800.0}
+    stored = json.loads((tmp_path / "tables" / "findings.json").read_text())
+    assert stored == json.loads(json.dumps(found.findings_json()))
+    assert set(stored["by_loiter"]) == {"120"}
+    assert list(stored) == ["convergence_by_T_max", "T1", "T2", "by_loiter"]
     table = correlation_table(df)
     assert table.loc["budget_seconds", "candidates"] == pytest.approx(1.0)
+    # the same analysis from the results folder, by the command line; the exact minimum needs
+    # the scenario, named as the parameter
+    from feint.cli import main
+
+    with pytest.raises(SystemExit) as info:
+        main(["analyze", str(out), "-o", str(tmp_path / "cli")])
+    assert info.value.code == 0
+    assert f"{spec.total} executions analysed" in capsys.readouterr().err
+    plain = analyze(out, tmp_path / "lib")  # without the scenario: no one-agent bound
+    assert (tmp_path / "cli" / "README.md").read_text() == plain.to_markdown()
+    assert "one agent's" not in plain.to_markdown()
+    with pytest.raises(FeintError) as err:
+        analyze(out, tmp_path / "x", exact_time_limit=5.0)
+    assert err.value.field == "scenario"
+
+
+def test_findings_beside_the_exact_minimum() -> None:
+    """N × T1 is read against Problem 1's minimum: both in the findings, JSON and Markdown."""
+    df = pd.DataFrame(
+        {
+            "endurance": [1000.0, 1000.0, 2000.0, 2000.0, 3000.0],
+            "loiter": [60.0, 60.0, 60.0, 60.0, 60.0],
+            "converged": [0, 0, 1, 0, 1],
+        }
+    )
+    exact = ExactReference("optimal", 1500.0, 1500.0, 2)
+    found = findings(df, exact=exact)
+    assert (found.T1, found.T2, found.N_times_T1) == (1000.0, 3000.0, 2000.0)
+    assert found.convergence_by_T_max == {1000.0: 0.0, 2000.0: 0.5, 3000.0: 1.0}
+    data = found.findings_json()
+    assert data["exact"] == {"status": "optimal", "objective": 1500.0, "bound": 1500.0, "agents": 2}
+    assert data["N_times_T1"] == 2000.0 and data["by_loiter"] == {
+        "60": {"T1": 1000.0, "T2": 3000.0}
+    }
+    text = found.to_markdown()
+    assert "- Problem 1 (min–max airborne time, optimal): 1500.0 s (bound 1500.0)" in text
+    assert "N × T1 = 2000.0" in text and "t_v = 60 s: T1 = 1000.0, T2 = 3000.0" in text
+    assert findings(df.drop(columns=["endurance"])).findings_json() == {}
+
+
+def test_exact_reference_solves_problem_1() -> None:
+    """Problem 1 by MILP on toy-game (solved in well under a second; the limit is a hang
+    guard): its minimum, bound and fleet, as the findings show them."""
+    from feint.core.result import Status
+
+    sc = load_scenario("toy-game")
+    exact = exact_reference(sc, time_limit=600.0)
+    assert exact.agents == len(sc.agents) and exact.status in {str(s) for s in Status}
+    with pytest.raises(FeintError) as err:
+        exact_reference(sc, time_limit=0.0)
+    assert err.value.field == "exact_time_limit"
+
+
+def test_bad_workers_name_the_parameter(tmp_path: Path) -> None:
+    with pytest.raises(FeintError) as err:
+        run_sweep(load_sweep(QUICK), tmp_path / "res", workers=0)
+    assert err.value.field == "workers" and not (tmp_path / "res").exists()
 
 
 def test_dask_local_cluster_gives_the_same_results(tmp_path: Path) -> None:
@@ -226,7 +307,7 @@ def test_dask_scheduler_and_worker_processes(tmp_path: Path) -> None:
     try:
         spec = load_sweep(QUICK)
         summary = run_sweep(spec, tmp_path / "res", scheduler=address)
-        assert summary["ran"] == spec.total
+        assert summary.ran == spec.total
         assert len(ResultStore(tmp_path / "res").read()) == spec.total
     finally:
         for proc in (worker, sched):
@@ -279,7 +360,7 @@ def test_killed_sweep_resumes_without_loss(tmp_path: Path) -> None:
     assert 3 <= len(stored) < spec.total
     store.read()  # every part is a whole Parquet file
     summary = run_sweep(spec, out, workers=2, resume=True)
-    assert summary["skipped"] == len(stored)
+    assert summary.skipped == len(stored)
     df = store.read()
     assert sorted(df["index"]) == list(range(spec.total))
 
@@ -300,16 +381,20 @@ def test_errors_cross_process_boundaries() -> None:
 def test_interrupted_sweep_stops_at_once(tmp_path: Path) -> None:
     """Ctrl-C (SIGINT to the sweep's whole process group) stops a real `feint sweep` with exit
     130 and no process of it left, without running the batches still queued (fewer than half
-    the executions are stored, although ~a minute of batches remains); the stored parts stay
-    readable (resuming them is the SIGKILL test's). The wait's timeout is a guard against a
-    hung test, not a timing assertion."""
+    the executions are stored); the stored parts stay readable (resuming them is the SIGKILL
+    test's). The executions run on a wall-clock budget of 1-2 s each, so that half of them take
+    16 s or more on two cores however fast the kernel is (with an iteration budget a fast kernel
+    could finish them before the interrupt lands). The waits' timeouts are guards against a
+    hung test, not timing assertions."""
     spec_file = tmp_path / "spec.yaml"
     spec_file.write_text(
         QUICK.read_text()
-        .replace("budget_seconds: [0.05, 0.1]", "budget_seconds: [30.0, 60.0]")
+        .replace("budget_seconds: [0.05, 0.1]", "budget_seconds: [1.0, 2.0]")
+        .replace("budget: iterations", "budget: wall")
         .replace("repetitions: 2", "repetitions: 8")
         .replace("batch: 2", "batch: 1")
-    )  # 64 executions of 2-4 M candidates: a minute or more on two cores
+    )
+    assert "budget: wall" in spec_file.read_text()
     out = tmp_path / "res"
     cmd = [sys.executable, "-m", "feint.cli", "sweep", str(spec_file), "-o", str(out)]
     cmd += ["--workers", "2", "--no-progress"]
@@ -379,13 +464,13 @@ def test_resume_refuses_rows_of_another_stream_or_spec(
     store = ResultStore(out)
     assert set(map(str, store.provenances().values())) == {str(provenance(spec))}
     assert provenance(spec)["stream"] == STREAM
-    assert run_sweep(spec, out, workers=1, resume=True)["ran"] == 0
+    assert run_sweep(spec, out, workers=1, resume=True).ran == 0
     other = dataclasses.replace(spec, seed=spec.seed + 1)
     assert provenance(other)["spec"] != provenance(spec)["spec"]
     assert provenance(dataclasses.replace(spec, batch=spec.batch + 1)) == provenance(spec)
-    with pytest.raises(FeintError, match=r"--resume.*for spec") as err:
+    with pytest.raises(FeintError, match=r"resume.*for spec") as err:
         run_sweep(other, out, workers=1, resume=True)
-    assert err.value.field == "--resume"
+    assert err.value.field == "resume"
     # a part from an older feint (no provenance): refused, named, nothing written
     first = store.parts()[0]
     pq.write_table(pq.read_table(first).replace_schema_metadata({}), first)
@@ -395,6 +480,6 @@ def test_resume_refuses_rows_of_another_stream_or_spec(
     err_text = capsys.readouterr().err
     lines = err_text.strip().splitlines()  # the sweep's header line, then the error
     assert info.value.code == 2 and len(lines) == 2
-    assert lines[-1].startswith("feint: error: --resume: ")
+    assert re.match(r"feint: error: (--)?resume: ", lines[-1])  # the parameter, or its flag
     assert "without provenance" in lines[-1]
     assert sorted(p.name for p in out.iterdir()) == before

@@ -10,7 +10,7 @@ import click
 from click.core import ParameterSource
 
 from feint.cli._common import count_progress, err, method_options
-from feint.core.errors import EXIT_NOT_FOUND, FeintError
+from feint.core.errors import EXIT_NOT_FOUND
 
 
 @click.command("sweep")
@@ -23,7 +23,9 @@ from feint.core.errors import EXIT_NOT_FOUND, FeintError
     type=click.Path(file_okay=False),
     help="Results folder (a Parquet dataset).",
 )
-@click.option("--workers", type=int, default=None, help="Local processes (default: all cores).")
+@click.option(
+    "--workers", type=int, default=None, help="CPU cores, one process each (default: all)."
+)
 @click.option("--scheduler", default=None, help="Dask scheduler address, tcp://HOST:PORT.")
 @click.option("--resume", is_flag=True, help="Skip executions already in the results.")
 @click.option("--progress/--no-progress", default=None)
@@ -40,18 +42,14 @@ def sweep_cmd(
     from feint.study.sweep import load_sweep, run_sweep
 
     sp = load_sweep(spec)
-    if workers is not None and workers < 1:
-        raise FeintError("--workers", f"must be >= 1, got {workers!r}")
     show = sys.stderr.isatty() if progress is None else progress
-    err.print(f"{sp.name}: {sp.total:,} executions on {sp.scenario}")
+    err.print(sp.heading())
     with count_progress("sweep", show) as cb:
-        summary = run_sweep(
+        report = run_sweep(
             sp, out, workers=workers, scheduler=scheduler, resume=resume, progress=cb
         )
-    err.print(
-        f"  ran {summary['ran']:,}, skipped {summary['skipped']:,} already done, "
-        f"{summary['wall_s']:.1f} s"
-    )
+    for line in report.summary_lines():
+        err.print(line)
 
 
 #: ``feint evaluate``'s own options of the same names as method options.
@@ -66,7 +64,9 @@ EVALUATE_OWN = ("seed", "time_limit", "workers", "write_model", "q")
 @click.option("--time-limit", type=float, default=None, help="Each plan's time limit, s.")
 @click.option("--q", type=float, default=1.0, show_default=True, help="Detection probability.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Master seed.")
-@click.option("--workers", type=int, default=None, help="Local processes (default: all cores).")
+@click.option(
+    "--workers", type=int, default=None, help="CPU cores, one process each (default: all)."
+)
 @click.option("--scheduler", default=None, help="Dask scheduler address, tcp://HOST:PORT.")
 @click.option(
     "--work", type=click.Path(file_okay=False), default=None, help="Folder of finished plans."
@@ -114,50 +114,44 @@ def evaluate_cmd(
     the processes."""
     from feint.core._io import write_text_atomic
     from feint.core.scenario import load_scenario
-    from feint.study.ambush import (
-        DEFAULT_PLANS,
-        DEFAULT_TRAIN,
-        evaluate,
-        to_csv,
-        to_json,
-        to_markdown,
-    )
+    from feint.study.ambush import DEFAULT_PLANS, DEFAULT_TRAIN, evaluate
 
     if sum((as_md, as_csv, as_json)) > 1:
-        raise FeintError("--markdown/--csv/--json", "choose one output format")
+        raise click.UsageError("choose one output format: --markdown, --csv or --json")
     if workers is not None and scheduler is not None:
-        raise FeintError("--workers", "give --workers or --scheduler, not both")
-    if resume and work is None:
-        raise FeintError("--resume", "needs --work DIR")
+        raise click.UsageError("give --workers or --scheduler, not both")
     sc = load_scenario(scenario)
-    kwargs: dict[str, Any] = {
-        "method": method,
-        "plans": DEFAULT_PLANS if plans is None else plans,
-        "train": DEFAULT_TRAIN if train is None else train,
-        "time_limit": time_limit,
-        "q": q,
-        "seed": seed,
-        "workers": workers,
-        "scheduler": scheduler,
-        "work": work,
-        "resume": resume,
-        "game": game,
-        "options": {
-            name: value
-            for name, value in given.items()
-            if ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE
-        },
+    options = {
+        name: value
+        for name, value in given.items()
+        if ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE
     }
     show = sys.stderr.isatty() if progress is None else progress
     with count_progress("evaluate", show) as cb:
-        report = evaluate(sc, **kwargs, progress=cb)
-    text = to_csv(report) if as_csv else to_json(report) if as_json else to_markdown(report)
+        report = evaluate(
+            sc,
+            method,
+            plans=DEFAULT_PLANS if plans is None else plans,
+            train=DEFAULT_TRAIN if train is None else train,
+            time_limit=time_limit,
+            q=q,
+            seed=seed,
+            workers=workers,
+            scheduler=scheduler,
+            work=work,
+            resume=resume,
+            options=options,
+            progress=cb,
+            game=game,
+        )
+    text = report.to_csv() if as_csv else report.to_json() if as_json else report.to_markdown()
+    text = text if text.endswith("\n") else text + "\n"
     if out is not None:
         write_text_atomic(out, text)
         err.print(f"report written to {out}")
     else:
         click.echo(text, nl=False)
-    if report["found"] == 0:
+    if report.found == 0:
         ctx.exit(EXIT_NOT_FOUND)
 
 
@@ -180,25 +174,9 @@ def analyze_cmd(
 ) -> None:
     """Write Tables 4.2–4.7, convergence plots and the findings T1, T2 of a sweep."""
     from feint.core.scenario import load_scenario
-    from feint.planning.methods import plan as run_plan
     from feint.study.analysis import analyze
-    from feint.study.sweep import ResultStore
 
-    df = ResultStore(results).read()
-    exact = None
     sc = load_scenario(scenario) if scenario is not None else None
-    if exact_time_limit is not None:
-        if sc is None:
-            raise FeintError("--scenario", "needed with --exact-time-limit")
-        res = run_plan(sc, "milp", objective="time", time_limit=exact_time_limit)
-        exact = {
-            "status": str(res.status),
-            "objective": res.objective,
-            "bound": res.bound,
-            "agents": len(sc.agents),
-        }
-    found = analyze(df, out, exact, sc)
-    err.print(
-        f"{len(df):,} executions analysed; T1 = {found.get('T1')}, T2 = "
-        f"{found.get('T2')}; tables in {out}"
-    )
+    report = analyze(results, out, scenario=sc, exact_time_limit=exact_time_limit)
+    for line in report.summary_lines():
+        err.print(line)

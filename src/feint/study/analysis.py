@@ -1,10 +1,17 @@
 """Analysis of a factor study (thesis §4.1, Tables 4.2–4.7): correlations between factors and
-the data each execution recorded, convergence against T_max, and the findings T1 and T2."""
+the data each execution recorded, convergence against T_max, and the findings T1 and T2, beside
+one agent's bound and, when asked, the exact minimum of Problem 1.
+
+:func:`analyze` writes the tables (Markdown and CSV), the convergence plots, ``findings.json``
+and a ``README.md`` into a folder and returns an :class:`AnalysisReport`.
+"""
 
 from __future__ import annotations
 
 import functools
 import json
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -12,8 +19,10 @@ import numpy as np
 import pandas as pd
 
 from feint.core._io import write_atomic, write_text_atomic
+from feint.core.errors import FeintError
+from feint.core.report import Report
 from feint.core.scenario import Scenario
-from feint.study.sweep import FACTORS
+from feint.study.sweep import FACTORS, ResultStore
 
 DATA = [
     "candidates",
@@ -85,6 +94,96 @@ def subsets(df: pd.DataFrame) -> list[tuple[str, str, pd.DataFrame]]:
     return out
 
 
+@dataclass(frozen=True)
+class ExactReference(Report):
+    """Problem 1 (min–max airborne time, thesis §2.2) solved by MILP on the sweep's scenario:
+    the exact minimum that N × T1 is read against."""
+
+    status: str
+    objective: float | None
+    bound: float | None
+    agents: int
+
+
+def exact_reference(scenario: Scenario, time_limit: float) -> ExactReference:
+    """Solve Problem 1 (``milp``, ``objective="time"``) on ``scenario`` within ``time_limit``
+    seconds; the status says whether the minimum was proven."""
+    from feint.planning.methods import plan
+
+    if isinstance(time_limit, bool) or not isinstance(time_limit, (int, float)) or time_limit <= 0:
+        raise FeintError("exact_time_limit", f"must be > 0, got {time_limit!r}")
+    res = plan(scenario, "milp", objective="time", time_limit=float(time_limit))
+    return ExactReference(str(res.status), res.objective, res.bound, len(scenario.agents))
+
+
+@dataclass(frozen=True)
+class LoiterFindings(Report):
+    """T1 and T2 among the executions of one loiter time t_v, beside one agent's bound."""
+
+    loiter: float
+    T1: float | None
+    T2: float | None
+    one_agent_bound: float | None = None
+
+
+@dataclass(frozen=True)
+class Findings(Report):
+    """T1, the largest T_max that never converges, and T2, the smallest that always does
+    (thesis §4.1), over all executions and per loiter time; the convergence rate per T_max;
+    and, when solved, the exact minimum of Problem 1 beside N × T1."""
+
+    convergence_by_T_max: Mapping[float, float]
+    T1: float | None
+    T2: float | None
+    by_loiter: tuple[LoiterFindings, ...] = ()
+    exact: ExactReference | None = None
+    N_times_T1: float | None = None
+
+    def findings_json(self) -> dict[str, Any]:
+        """The content of ``findings.json``: by loiter time as ``"t_v"`` keys, a field left out
+        where it was not computed."""
+        if not self.convergence_by_T_max:
+            return {}
+        out: dict[str, Any] = {
+            "convergence_by_T_max": dict(self.convergence_by_T_max),
+            "T1": self.T1,
+            "T2": self.T2,
+        }
+        if self.by_loiter:
+            out["by_loiter"] = {
+                f"{v.loiter:g}": {
+                    "T1": v.T1,
+                    "T2": v.T2,
+                    **({} if v.one_agent_bound is None else {"one_agent_bound": v.one_agent_bound}),
+                }
+                for v in self.by_loiter
+            }
+        if self.exact is not None:
+            out["exact"] = self.exact.to_dict()
+            if self.N_times_T1 is not None:
+                out["N_times_T1"] = self.N_times_T1
+        return out
+
+    def markdown_sections(self) -> list[tuple[str, str]]:
+        """The findings as a list under a ``## Findings`` heading."""
+        lines = ["## Findings", ""]
+        lines.append(f"- T1 (largest T_max that never converges): {self.T1}")
+        lines.append(f"- T2 (smallest T_max that always converges): {self.T2}")
+        for v in self.by_loiter:
+            bound = v.one_agent_bound
+            extra = (
+                f"; one agent's L(p_r)/v + |V_A| t_v = {bound:.0f} s" if bound is not None else ""
+            )
+            lines.append(f"- t_v = {v.loiter:g} s: T1 = {v.T1}, T2 = {v.T2}{extra}")
+        if self.exact is not None:
+            e = self.exact
+            lines.append(
+                f"- Problem 1 (min–max airborne time, {e.status}): {e.objective} s (bound "
+                f"{e.bound}); N × T1 = {self.N_times_T1}"
+            )
+        return [("", "\n".join(lines))]
+
+
 def _t1_t2(df: pd.DataFrame) -> tuple[float | None, float | None, dict[float, float]]:
     rate = df.groupby("endurance")["converged"].mean()
     never = [float(t) for t, r in rate.items() if r == 0]
@@ -108,40 +207,67 @@ def one_agent_bound(scenario: Scenario, loiter: float) -> float:
     return length / scenario.agents[0].speed + len(scenario.areas_of_interest) * loiter
 
 
-def findings(df: pd.DataFrame, scenario: Scenario | None = None) -> dict[str, Any]:
+def findings(
+    df: pd.DataFrame,
+    scenario: Scenario | None = None,
+    exact: ExactReference | None = None,
+) -> Findings:
     """T1: the largest T_max that never converges; T2: the smallest that always does — over
     all executions and for each loiter time t_v (observation 3 of §4.1 makes t_v the factor
-    that moves them), beside :func:`one_agent_bound` when the scenario is given."""
+    that moves them), beside :func:`one_agent_bound` when the scenario is given and the exact
+    minimum of Problem 1 (:func:`exact_reference`) when given."""
     if "endurance" not in df.columns:
-        return {}
+        return Findings({}, None, None, exact=exact)
     t1, t2, rate = _t1_t2(df)
-    out: dict[str, Any] = {"convergence_by_T_max": rate, "T1": t1, "T2": t2}
+    by: list[LoiterFindings] = []
     if "loiter" in df.columns:
-        by: dict[str, Any] = {}
         for tv, grp in df.groupby("loiter"):
             a, b, _ = _t1_t2(grp)
-            by[f"{float(tv):g}"] = {"T1": a, "T2": b}
-            if scenario is not None:
-                by[f"{float(tv):g}"]["one_agent_bound"] = one_agent_bound(scenario, float(tv))
-        out["by_loiter"] = by
-    return out
+            bound = None if scenario is None else one_agent_bound(scenario, float(tv))
+            by.append(LoiterFindings(float(tv), a, b, bound))
+    n_t1 = exact.agents * t1 if exact is not None and exact.agents and t1 is not None else None
+    return Findings(rate, t1, t2, tuple(by), exact, n_t1)
 
 
-def analyze(
-    df: pd.DataFrame,
-    out: str | Path,
-    exact: dict[str, Any] | None = None,
-    scenario: Scenario | None = None,
-) -> dict[str, Any]:
-    """Write Tables 4.2–4.7 (Markdown and CSV), convergence plots and the findings."""
-    import matplotlib
+@dataclass(frozen=True)
+class CorrelationTable(Report):
+    """One of Tables 4.2–4.7 as written: its file stem, title and executions (the Markdown
+    itself is in ``markdown``)."""
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    stem: str
+    title: str
+    executions: int
+    markdown: str = field(repr=False)
 
-    d = Path(out)
-    d.mkdir(parents=True, exist_ok=True)
-    md = []
+
+@dataclass(frozen=True)
+class AnalysisReport(Report):
+    """What :func:`analyze` found and wrote: the executions analysed, the folder, the tables
+    and the findings. Its Markdown is the folder's ``README.md``."""
+
+    executions: int
+    out: str
+    tables: tuple[CorrelationTable, ...]
+    findings: Findings
+
+    def markdown_sections(self) -> list[tuple[str, str]]:
+        """The findings, then every table."""
+        return [
+            ("", self.findings.to_markdown() + "\n\n" + "\n".join(t.markdown for t in self.tables))
+        ]
+
+    def summary_lines(self) -> list[str]:
+        """The analysis in one line, for the command line."""
+        f = self.findings
+        return [
+            f"{self.executions:,} executions analysed; T1 = {f.T1}, T2 = {f.T2}; "
+            f"tables in {self.out}"
+        ]
+
+
+def _write_tables(df: pd.DataFrame, d: Path) -> tuple[CorrelationTable, ...]:
+    """Tables 4.2–4.7 of ``df`` (the subsets of at least two executions) as Markdown and CSV."""
+    out = []
     for stem, title, sub in subsets(df):
         if len(sub) < 2:
             continue
@@ -150,7 +276,17 @@ def analyze(
         write_atomic(d / f"{stem}.csv", labelled.to_csv)
         text = _markdown(table, title, len(sub))
         write_text_atomic(d / f"{stem}.md", text)
-        md.append(text)
+        out.append(CorrelationTable(stem, title, len(sub), text))
+    return tuple(out)
+
+
+def _write_plots(df: pd.DataFrame, d: Path) -> None:
+    """The convergence rate against T_max, one line per p_n and per ΔT, as PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
     for factor, stem in (
         ("deception_probability", "convergence-pn"),
         ("spacing", "convergence-spacing"),
@@ -172,24 +308,46 @@ def analyze(
         fig.tight_layout()
         write_atomic(d / f"{stem}.png", functools.partial(fig.savefig, format="png", dpi=90))
         plt.close(fig)
-    found = findings(df, scenario)
-    if exact:
-        found["exact"] = exact
-        if found.get("T1") is not None and exact.get("agents"):
-            found["N_times_T1"] = exact["agents"] * found["T1"]
-    write_text_atomic(d / "findings.json", json.dumps(found, indent=2) + "\n")
-    summary = ["## Findings", ""]
-    summary.append(f"- T1 (largest T_max that never converges): {found.get('T1')}")
-    summary.append(f"- T2 (smallest T_max that always converges): {found.get('T2')}")
-    for tv, v in found.get("by_loiter", {}).items():
-        bound = v.get("one_agent_bound")
-        extra = f"; one agent's L(p_r)/v + |V_A| t_v = {bound:.0f} s" if bound is not None else ""
-        summary.append(f"- t_v = {tv} s: T1 = {v['T1']}, T2 = {v['T2']}{extra}")
-    if exact:
-        summary.append(
-            f"- Problem 1 (min–max airborne time, {exact.get('status')}): "
-            f"{exact.get('objective')} s (bound {exact.get('bound')}); N × T1 = "
-            f"{found.get('N_times_T1')}"
-        )
-    write_text_atomic(d / "README.md", "\n".join(summary) + "\n\n" + "\n".join(md))
-    return found
+
+
+def analyze(
+    results: pd.DataFrame | str | Path,
+    out: str | Path,
+    *,
+    scenario: Scenario | None = None,
+    exact_time_limit: float | None = None,
+) -> AnalysisReport:
+    """Write Tables 4.2–4.7 (Markdown and CSV), convergence plots, the findings
+    (``findings.json``) and a ``README.md`` of a factor study into the folder ``out``.
+
+    Parameters
+    ----------
+    results : DataFrame or path
+        The executions (:meth:`feint.study.sweep.ResultStore.read`), or their results folder.
+    out : path
+        The folder to write; made if missing.
+    scenario : Scenario or None
+        The sweep's scenario: one agent's bound per loiter time beside T1.
+    exact_time_limit : float or None
+        Also solve Problem 1 on ``scenario`` (:func:`exact_reference`) within this many seconds.
+
+    Raises
+    ------
+    FeintError
+        ``exact_time_limit`` without ``scenario``, or a results folder without results.
+    """
+    df = results if isinstance(results, pd.DataFrame) else ResultStore(results).read()
+    exact = None
+    if exact_time_limit is not None:
+        if scenario is None:
+            raise FeintError("scenario", "needed with exact_time_limit (the sweep's scenario)")
+        exact = exact_reference(scenario, exact_time_limit)
+    d = Path(out)
+    d.mkdir(parents=True, exist_ok=True)
+    tables = _write_tables(df, d)
+    _write_plots(df, d)
+    found = findings(df, scenario, exact)
+    write_text_atomic(d / "findings.json", json.dumps(found.findings_json(), indent=2) + "\n")
+    report = AnalysisReport(len(df), str(out), tables, found)
+    write_text_atomic(d / "README.md", report.to_markdown())
+    return report

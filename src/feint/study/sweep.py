@@ -10,7 +10,8 @@ depend on the machine) or as wall-clock seconds (``budget: wall``).
 
 Results are a Parquet dataset: one file per finished batch, written to a temporary name and
 renamed, so an interrupted sweep (SIGINT or SIGKILL) loses only the batches in flight and leaves
-no half-written file; ``--resume`` skips every execution already stored.
+no half-written file; resuming (``resume``, ``feint sweep --resume``) skips every execution
+already stored.
 
 Factors: ``deception_probability`` (p_n), ``endurance`` (T_max, s), ``spacing`` (ΔT, s),
 ``loiter`` (t_v of every area of interest, s), ``budget_seconds`` (T_c), ``budget_iterations``,
@@ -43,6 +44,7 @@ from pydantic import ValidationError
 from feint.core import clock
 from feint.core._io import StrictModel, load_yaml, read_text, schema_error, write_atomic
 from feint.core.errors import FeintError
+from feint.core.report import Report
 from feint.core.scenario import Scenario, load_scenario, scenario_from_dict, scenario_to_dict
 
 log = logging.getLogger(__name__)
@@ -82,6 +84,10 @@ class SweepSpec:
     @property
     def total(self) -> int:
         return self.points * self.repetitions
+
+    def heading(self) -> str:
+        """One line naming the study: its name, executions and scenario."""
+        return f"{self.name}: {self.total:,} executions on {self.scenario}"
 
 
 class _RawSweep(StrictModel):
@@ -359,23 +365,26 @@ def open_store(
     origin: dict[str, Any],
     *,
     resume: bool,
-    option: str = "-o",
+    option: str = "out",
 ) -> tuple[ResultStore, set[int]]:
     """The results folder of a resumable run and the indices it already holds.
 
-    Without ``resume`` the folder must hold no part (else :class:`FeintError` naming
-    ``option``); with it, every part must carry ``origin`` as its provenance. Temporary files
-    of a part in flight when a previous run was killed are deleted."""
+    Without ``resume`` the folder must hold no part (else :class:`FeintError` naming the
+    parameter ``option``, the folder's); with it, every part must carry ``origin`` as its
+    provenance (else :class:`FeintError` naming ``resume``). Temporary files of a part in
+    flight when a previous run was killed are deleted."""
     store = ResultStore(out)
     if store.parts() and not resume:
-        raise FeintError(option, f"{str(store.path)!r} already holds results; use --resume")
+        raise FeintError(
+            option, f"{str(store.path)!r} already holds results; resume it or give another folder"
+        )
     for tmp in store.path.glob(".part-*.tmp") if store.path.exists() else []:
         tmp.unlink()  # a batch that was in flight when a previous run was killed
     if resume:
         for part, found in store.provenances().items():
             if found != origin:
                 raise FeintError(
-                    "--resume",
+                    "resume",
                     f"{part.name} in {str(store.path)!r} was written "
                     + (
                         f"by stream {found.get('stream')} for spec {found.get('spec')}"
@@ -453,6 +462,24 @@ def run_batches(
         pool.shutdown()
 
 
+@dataclass(frozen=True)
+class SweepReport(Report):
+    """What one run of a sweep did: the study's executions, those this run ran and those it
+    skipped as already stored, its wall time and the results folder."""
+
+    name: str
+    scenario: str
+    executions: int
+    ran: int
+    skipped: int
+    wall_s: float
+    out: str
+
+    def summary_lines(self) -> list[str]:
+        """The run in one line, for the command line."""
+        return [f"  ran {self.ran:,}, skipped {self.skipped:,} already done, {self.wall_s:.1f} s"]
+
+
 def run_sweep(
     spec: SweepSpec,
     out: str | Path,
@@ -461,12 +488,38 @@ def run_sweep(
     scheduler: str | None = None,
     resume: bool = False,
     progress: Callable[[int, int], None] | None = None,
-) -> dict[str, Any]:
-    """Run (or resume) a sweep; returns counts and wall time.
+) -> SweepReport:
+    """Run (or resume) a sweep.
 
-    ``scheduler`` (``tcp://host:port``) runs the batches on a Dask distributed cluster; else
-    a local process pool of ``workers`` (default: all cores).
+    Parameters
+    ----------
+    spec : SweepSpec
+        The study (:func:`load_sweep`).
+    out : path
+        The results folder (a Parquet dataset); it must hold no results unless ``resume``.
+    workers : int or None
+        The CPU cores the sweep may use, one process per core (None: all cores).
+    scheduler : str or None
+        A Dask distributed scheduler ``tcp://host:port`` that runs the batches instead.
+    resume : bool
+        Skip the executions already stored in ``out`` (of the same spec and random stream).
+    progress : callable or None
+        ``progress(done, total)`` before the first batch and after each.
+
+    Returns
+    -------
+    SweepReport
+        The counts and the wall time of this run.
+
+    Raises
+    ------
+    FeintError
+        Bad input, naming the parameter (``workers``, ``out``, ``resume``).
     """
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
+    ):
+        raise FeintError("workers", f"must be an integer >= 1, got {workers!r}")
     origin = provenance(spec)
     store, done = open_store(out, origin, resume=resume)
     todo = [ex for ex in executions(spec) if ex.index not in done]
@@ -483,9 +536,12 @@ def run_sweep(
         finished=len(done),
         total=spec.total,
     )
-    return {
-        "executions": spec.total,
-        "ran": len(todo),
-        "skipped": len(done),
-        "wall_s": clock.now() - t0,
-    }
+    return SweepReport(
+        name=spec.name,
+        scenario=spec.scenario,
+        executions=spec.total,
+        ran=len(todo),
+        skipped=len(done),
+        wall_s=clock.now() - t0,
+        out=str(out),
+    )
