@@ -25,7 +25,7 @@ from pathlib import Path
 from feint.core.plan import plan_from_dict
 from feint.core.scenario import load_scenario
 from feint.planning.randomized.anneal import unflown_routes
-from feint.study.ambush import evaluate, to_markdown
+from feint.study.ambush import evaluate
 
 HERE = Path(__file__).resolve().parent
 
@@ -78,12 +78,16 @@ def main() -> None:
             resume=work.exists(),
             progress=lambda done, total: print(f"  {done}/{total}", end="\r", flush=True),
         )
-        report["plans_figures"] = plan_figures(work)
-        report["bench_wall_s"] = time.perf_counter() - t0
+        figures = plan_figures(work)
+        data = {
+            **report.to_dict(),
+            "plans_figures": figures,
+            "bench_wall_s": time.perf_counter() - t0,
+        }
         out = HERE / "results" / f"evaluate-{name}.json"
-        out.write_text(json.dumps(report, indent=1, default=str))
-        print(to_markdown(report))
-        print(report["plans_figures"], flush=True)
+        out.write_text(json.dumps(data, indent=1))
+        print(report.to_markdown())
+        print(figures, flush=True)
 
 
 if __name__ == "__main__":

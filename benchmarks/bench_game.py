@@ -24,6 +24,7 @@ Usage: ``python benchmarks/bench_game.py [--plans K] [--train T] [--time-limit S
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import time
 from pathlib import Path
@@ -81,7 +82,7 @@ def yardstick_row(
         workers=2,
         game=False,
     )
-    rows = {r["adversary"]: r for r in rep["adversaries"]}
+    rows = {r.adversary: dataclasses.asdict(r) for r in rep.adversaries}
     learned = rows["learned"]
     return {
         "part": "yardstick",
@@ -101,8 +102,8 @@ def yardstick_row(
         "bayes_balanced": rows["bayes"]["balanced"],
         "best_static": max(rows[a]["balanced"] for a in STATIC),
         "difference": learned["balanced"] - game.value,
-        "found": rep["found"],
-        "valid_share": rep["valid_share"],
+        "found": rep.found,
+        "valid_share": rep.valid_share,
         "wall_s": time.perf_counter() - t0,
     }
 

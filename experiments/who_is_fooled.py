@@ -60,10 +60,10 @@ def main() -> None:
                 resume=work.exists(),
                 options=options,
             )
-            report["label"] = label
-            report_path(name, label).write_text(json.dumps(report, indent=1, default=str))
-            rows = {r["adversary"]: r["success"] for r in report["adversaries"]}
-            print(name, label, report["found"], report["strategy"], rows, flush=True)
+            data = {**report.to_dict(), "label": label}
+            report_path(name, label).write_text(json.dumps(data, indent=1))
+            rows = {r.adversary: r.success for r in report.adversaries}
+            print(name, label, report.found, report.strategy, rows, flush=True)
 
 
 if __name__ == "__main__":

@@ -1,8 +1,11 @@
-"""The exact-vs-randomized notebook runs end to end (nbclient), with a small budget."""
+"""The exact-vs-randomized notebook runs end to end (nbclient), on small budgets.
+
+Its randomized plans run on an iteration budget (``FEINT_NOTEBOOK_ITERATIONS``), so what they
+show is a function of their seeds alone; its exact solves get one second each
+(``FEINT_NOTEBOOK_BUDGET``), and nothing asserted here depends on what they find in it."""
 
 from __future__ import annotations
 
-import os
 import re
 from pathlib import Path
 
@@ -18,9 +21,11 @@ def test_notebook_is_stored_without_outputs() -> None:
     assert all(not c.get("outputs") for c in nb.cells if c.cell_type == "code")
 
 
-def test_notebook_runs(tmp_path: Path) -> None:
+def test_notebook_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     nb = nbformat.read(NOTEBOOK, as_version=4)
-    os.environ["FEINT_NOTEBOOK_BUDGET"] = os.environ.get("FEINT_NOTEBOOK_BUDGET", "6")
+    monkeypatch.setenv("FEINT_NOTEBOOK_BUDGET", "1")
+    # 50,000 candidates per compared plan and 5,000 per plan of the live game
+    monkeypatch.setenv("FEINT_NOTEBOOK_ITERATIONS", "50000")
     client = NotebookClient(
         nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
     )
@@ -32,8 +37,9 @@ def test_notebook_runs(tmp_path: Path) -> None:
         for o in c.get("outputs", [])
     )
     assert "Pure strategy" in text and "Mixed strategy" in text
-    assert "| milp time | milp |" in text
-    assert (tmp_path / "charles-river-milp.png").exists()
+    assert "| randomized seed 1 | randomized |" in text
+    assert "seeds 1 and 2 give different plans (different waypoints)" in text
+    assert (tmp_path / "charles-river-exact.png").exists()
     assert "score disclosure" in text and "score thesis" in text
     # charles-river: Algorithm 3.1's best plans fly the reference alone, the default planner's
     # every route (coverage at chance 1/7)
