@@ -288,6 +288,18 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
+def _wait_for_port(port: int, proc: subprocess.Popen[bytes], guard_s: float = 120.0) -> None:
+    """Until ``proc`` listens on ``port`` (the guard only keeps a broken start from hanging
+    the test): the sweep's client then connects at once, however slow the start was."""
+    deadline = time.monotonic() + guard_s
+    while time.monotonic() < deadline and proc.poll() is None:
+        with socket.socket() as s:
+            if s.connect_ex(("127.0.0.1", port)) == 0:
+                return
+        time.sleep(0.1)
+    raise AssertionError(f"nothing listens on port {port} (exit code {proc.poll()})")
+
+
 def test_dask_scheduler_and_worker_processes(tmp_path: Path) -> None:
     """`dask scheduler` and `dask worker` started as processes on 127.0.0.1, then stopped."""
     port = _free_port()
@@ -299,18 +311,21 @@ def test_dask_scheduler_and_worker_processes(tmp_path: Path) -> None:
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    worker = subprocess.Popen(
-        [dask, "worker", address, "--nworkers", "1", "--nthreads", "1", "--no-dashboard"],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+    procs = [sched]
     try:
+        _wait_for_port(port, sched)
+        worker = subprocess.Popen(
+            [dask, "worker", address, "--nworkers", "1", "--nthreads", "1", "--no-dashboard"],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        procs.insert(0, worker)
         spec = load_sweep(QUICK)
         summary = run_sweep(spec, tmp_path / "res", scheduler=address)
         assert summary.ran == spec.total
         assert len(ResultStore(tmp_path / "res").read()) == spec.total
     finally:
-        for proc in (worker, sched):
+        for proc in procs:
             proc.terminate()
             try:
                 proc.wait(timeout=20)

@@ -111,7 +111,7 @@ def evaluate_cmd(
 
     The method's own options (as ``feint plan`` takes them, e.g. ``--score thesis`` or
     ``--objective time``) apply to every plan; ``--seed`` is the master seed and ``--workers``
-    the processes."""
+    the CPU cores (one process each, each plan on one core)."""
     from feint.core._io import write_text_atomic
     from feint.core.scenario import load_scenario
     from feint.study.ambush import DEFAULT_PLANS, DEFAULT_TRAIN, evaluate
