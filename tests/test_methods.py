@@ -19,6 +19,7 @@ from feint.core.result import SolveResult, Status, Termination
 from feint.core.scenario import load_scenario
 from feint.evaluation.check import check_plan
 from feint.planning.methods import METHODS, Method, get_method, plan
+from tests.conftest import run_cli
 
 
 def test_every_method_has_a_params_class_and_every_field_a_flag(
@@ -37,14 +38,29 @@ def test_every_method_has_a_params_class_and_every_field_a_flag(
 
 def test_an_option_the_method_does_not_take_is_refused() -> None:
     sc = load_scenario("toy-game")
-    with pytest.raises(FeintError, match=r"^--iterations: method 'milp' does not take it"):
+    with pytest.raises(FeintError, match=r"^iterations: method 'milp' does not take it"):
         plan(sc, "milp", iterations=5)
-    with pytest.raises(FeintError, match=r"^--band: method 'randomized' .*recursive"):
+    with pytest.raises(FeintError, match=r"^band: method 'randomized' .*recursive"):
         plan(sc, "randomized", band=1)
-    with pytest.raises(FeintError, match=r"^--band: must be >= 0"):
+    with pytest.raises(FeintError, match=r"^band: must be >= 0"):
         plan(sc, "recursive", band=-1)
-    with pytest.raises(FeintError, match=r"^--gap: must be in \[0, 1\)"):
+    with pytest.raises(FeintError, match=r"^gap: must be in \[0, 1\)"):
         MilpParams(gap=1.5)
+
+
+def test_errors_name_the_parameter_and_the_command_line_its_flag(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The library names the Python parameter at fault; ``feint plan`` shows the same error
+    with its own flag, and a field that is no option of the command stays as it is."""
+    with pytest.raises(FeintError, match=r"^time_limit: must be > 0"):
+        plan(load_scenario("toy-game"), "randomized", time_limit=-1.0)
+    code, _, err = run_cli(["plan", "toy-game", "--time-limit", "-1"], capsys)
+    assert code == 2 and err.strip() == "feint: error: --time-limit: must be > 0, got -1.0"
+    code, _, err = run_cli(["plan", "toy-game", "--method", "milp", "--iterations", "5"], capsys)
+    assert code == 2 and err.startswith("feint: error: --iterations: method 'milp' does not")
+    code, _, err = run_cli(["plan", "toy-game", "--method", "nope"], capsys)
+    assert code == 2 and err.startswith("feint: error: --method: unknown method 'nope'")
 
 
 def test_unavailable_method_says_what_is_missing() -> None:

@@ -36,7 +36,35 @@ COMMANDS: dict[str, str] = {
 }
 
 
-class LazyGroup(click.Group):
+#: the commands being run, outermost first (for :func:`flag_for`)
+_running: list[click.Command] = []
+
+
+class FlagGroup(click.Group):
+    """A click group that remembers which command it runs, so that an error naming a Python
+    parameter can be shown with the command's flag (:func:`flag_for`)."""
+
+    def resolve_command(
+        self, ctx: click.Context, args: list[str]
+    ) -> tuple[str | None, click.Command | None, list[str]]:
+        name, command, rest = super().resolve_command(ctx, args)
+        if command is not None:
+            _running.append(command)
+        return name, command, rest
+
+
+def flag_for(field: str) -> str:
+    """The command-line flag of the running command whose parameter is ``field``
+    (``time_limit`` → ``--time-limit``), or ``field`` itself when no option takes that name:
+    library errors name Python parameters, the command line shows its own flags."""
+    for command in reversed(_running):
+        for param in command.params:
+            if isinstance(param, click.Option) and param.name == field:
+                return max(param.opts, key=len)
+    return field
+
+
+class LazyGroup(FlagGroup):
     """A click group whose commands are imported when asked for."""
 
     def list_commands(self, ctx: click.Context) -> list[str]:
@@ -62,10 +90,12 @@ def cli(verbose: int) -> None:
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point: every user error is one line on stderr and exit 2."""
+    _running.clear()
     try:
         rv = cli.main(args=argv, prog_name="feint", standalone_mode=False)
     except FeintError as exc:
-        click.echo(f"feint: error: {exc}", err=True)
+        field = flag_for(exc.field) if exc.field else ""
+        click.echo(f"feint: error: {field + ': ' if field else ''}{exc.detail}", err=True)
         sys.exit(EXIT_BAD_INPUT)
     except click.exceptions.UsageError as exc:
         click.echo(f"feint: error: {exc.format_message()}", err=True)

@@ -100,18 +100,16 @@ class Params:
             allowed = f.metadata.get("choices")
             value = getattr(self, f.name)
             if allowed is not None and value not in allowed:
-                raise FeintError(
-                    flag_of(f.name), f"must be one of {', '.join(allowed)}, got {value!r}"
-                )
+                raise FeintError(f.name, f"must be one of {', '.join(allowed)}, got {value!r}")
         time_limit = getattr(self, "time_limit", None)
         if time_limit is not None and not time_limit > 0:
-            raise FeintError("--time-limit", f"must be > 0, got {time_limit!r}")
+            raise FeintError("time_limit", f"must be > 0, got {time_limit!r}")
         workers = getattr(self, "workers", None)
         if workers is not None and (isinstance(workers, bool) or workers < 1):
-            raise FeintError("--workers", f"must be >= 1, got {workers!r}")
+            raise FeintError("workers", f"must be >= 1, got {workers!r}")
         gap = getattr(self, "gap", None)
         if gap is not None and not 0 <= gap < 1:
-            raise FeintError("--gap", f"must be in [0, 1), got {gap!r}")
+            raise FeintError("gap", f"must be in [0, 1), got {gap!r}")
 
     def as_kwargs(self) -> dict[str, Any]:
         """The fields by name: the keyword arguments of the method's solve function."""
@@ -129,7 +127,7 @@ class Params:
             if name not in known:
                 users = [m for m, p in PARAMS.items() if name in p.names()]
                 where = f"methods that take it: {', '.join(users)}" if users else "unknown option"
-                raise FeintError(flag_of(name), f"method {method!r} does not take it ({where})")
+                raise FeintError(name, f"method {method!r} does not take it ({where})")
         return cls(**options)
 
 
@@ -155,12 +153,12 @@ class RandomizedSearchParams(Params):
 
     def __post_init__(self) -> None:
         if self.score not in ("disclosure", "thesis"):
-            raise FeintError("--score", f"must be disclosure or thesis, got {self.score!r}")
+            raise FeintError("score", f"must be disclosure or thesis, got {self.score!r}")
         if self.iterations is not None and self.time_limit is not None:
-            raise FeintError("--iterations", "give a time limit or an iteration budget, not both")
+            raise FeintError("iterations", "give a time limit or an iteration budget, not both")
         n = self.iterations
         if n is not None and (isinstance(n, bool) or n < 1):
-            raise FeintError("--iterations", f"must be >= 1, got {self.iterations!r}")
+            raise FeintError("iterations", f"must be >= 1, got {self.iterations!r}")
         self._check_common()
 
 
@@ -230,7 +228,7 @@ class RecursiveParams(Params):
 
     def __post_init__(self) -> None:
         if isinstance(self.band, bool) or self.band < 0:
-            raise FeintError("--band", f"must be >= 0, got {self.band!r}")
+            raise FeintError("band", f"must be >= 0, got {self.band!r}")
         self._check_common()
 
 
@@ -262,7 +260,7 @@ class GameParams(Params):
     time_limit: float | None = _time_limit()
 
     def __post_init__(self) -> None:
-        check_q(self.q, "--q")
+        check_q(self.q, "q")
         self._check_common()
 
 

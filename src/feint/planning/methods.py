@@ -110,13 +110,13 @@ def methods() -> dict[str, Method]:
 
 
 def get_method(name: str) -> Method:
-    """The method called ``name``; an unknown or unavailable one is bad input (``--method``)."""
+    """The method called ``name``; an unknown or unavailable one is bad input (``method``)."""
     if name not in METHODS:
-        raise FeintError("--method", f"unknown method {name!r} (known: {', '.join(METHODS)})")
+        raise FeintError("method", f"unknown method {name!r} (known: {', '.join(METHODS)})")
     m = METHODS[name]
     if not m.is_available():
         raise FeintError(
-            "--method",
+            "method",
             f"method {name!r} needs {', '.join(r.split('.')[0] for r in m.requires)}, "
             "which is not installed",
         )
@@ -128,7 +128,7 @@ def make_params(method: str, **options: Any) -> Params:
     m = get_method(method)
     if options.get("write_model") is not None and not m.model_formats:
         with_model = ", ".join(n for n, k in METHODS.items() if k.model_formats)
-        raise FeintError("--write-model", f"method {m.name!r} has no solver model ({with_model})")
+        raise FeintError("write_model", f"method {m.name!r} has no solver model ({with_model})")
     params: Params = m.params.from_options(method, options)
     return params
 
