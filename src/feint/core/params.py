@@ -59,7 +59,7 @@ def _time_limit() -> Any:
 
 
 def _workers(what: str) -> Any:
-    return option(None, f"Parallel workers ({what}; default: all cores).")
+    return option(None, f"CPU cores the call may use ({what}; default: all).")
 
 
 def _objective() -> Any:
@@ -141,7 +141,7 @@ class RandomizedSearchParams(Params):
     iterations: int | None = option(
         None, "Candidates to draw (randomized); the plan is then the same on any --workers."
     )
-    workers: int | None = _workers("randomized: threads")
+    workers: int | None = _workers("randomized: one search thread each")
     score: Score = option(
         "disclosure",
         "What the randomized search minimises: disclosure (default: fly every route, "
@@ -189,7 +189,7 @@ class MilpParams(Params):
     )
     write_model: str | None = _write_model("milp: .mps or .lp with its cuts; cpsat: .pb or .pbtxt")
     seed: int = _seed()
-    workers: int | None = _workers("HiGHS threads")
+    workers: int | None = _workers("milp: HiGHS threads")
 
     def __post_init__(self) -> None:
         self._check_common()
@@ -205,7 +205,7 @@ class CpsatParams(Params):
     warm_start: WarmStart = _warm_start()
     write_model: str | None = _write_model("milp: .mps or .lp with its cuts; cpsat: .pb or .pbtxt")
     seed: int = _seed()
-    workers: int | None = _workers("the warm start's threads")
+    workers: int | None = _workers("cpsat: CP-SAT workers and the routing start's threads")
 
     def __post_init__(self) -> None:
         self._check_common()

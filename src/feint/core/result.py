@@ -19,10 +19,13 @@ from __future__ import annotations
 import dataclasses
 import enum
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Generic
+
+from typing_extensions import TypeVar
 
 from feint.core.errors import EXIT_INFEASIBLE, EXIT_NOT_FOUND, EXIT_OK
 from feint.core.plan import Plan
+from feint.core.report import Report, markdown_table
 
 
 class Status(enum.StrEnum):
@@ -84,9 +87,14 @@ def kept(default: Any = None) -> Any:
     return field(default=default, metadata={"keep_none": True})
 
 
+#: the type of a method's own record in :attr:`SolveResult.stats`
+S = TypeVar("S", bound=Stats, default=Stats, covariant=True)
+
+
 @dataclass(frozen=True)
-class SolveResult:
-    """A method's answer.
+class SolveResult(Report, Generic[S]):
+    """A method's answer, generic in the type of the method's own record: ``feint.plan(sc,
+    "milp")`` is typed ``SolveResult[MilpStats]``, so that ``out.stats.cuts`` type-checks.
 
     Attributes
     ----------
@@ -122,7 +130,7 @@ class SolveResult:
     bound: float | None = None
     gap: float | None = None
     wall_s: float = 0.0
-    stats: Stats | None = None
+    stats: S | None = None
     message: str = ""
     draft: Plan | None = field(default=None, repr=False)
 
@@ -145,7 +153,16 @@ class SolveResult:
         body = self.stats.to_dict() if self.stats is not None else {}
         return head | {k: v for k, v in body.items() if k not in head}
 
-    def with_plan(self, plan: Plan) -> SolveResult:
+    def to_dict(self) -> dict[str, Any]:
+        """The method's name, the plan's ``solver`` block and the message (the plan itself is
+        :meth:`feint.core.plan.Plan.to_json`)."""
+        return {"method": self.method, **self.solver, "message": self.message}
+
+    def markdown_sections(self) -> list[tuple[str, str]]:
+        rows = [(k, v) for k, v in self.to_dict().items() if v is not None and v != ""]
+        return [("", markdown_table(["field", "value"], rows))]
+
+    def with_plan(self, plan: Plan) -> SolveResult[S]:
         """This result with ``plan`` as its answer (when the status has a plan) or as its
         draft (otherwise), the plan's ``solver`` block set from the result as it stands: call
         it last, once the result is final."""
@@ -155,4 +172,4 @@ class SolveResult:
         return dataclasses.replace(self, plan=None, draft=planned)
 
 
-__all__ = ["SolveResult", "Stats", "Status", "Termination", "kept"]
+__all__ = ["S", "SolveResult", "Stats", "Status", "Termination", "kept"]
