@@ -1,0 +1,109 @@
+"""Kernel A/B: the randomized generators' rate (candidates per second) in this tree against a
+baseline revision, in one run.
+
+Each round runs every case once per tree, in a fresh process each (``PYTHONPATH`` at the
+tree's ``src``; the baseline is a git worktree under the system's temporary folder), the trees
+in alternating order; within a process a short warm-up run compiles or loads the kernels, then
+one timed run of a fixed candidate budget on one worker. The figure per case is the median over
+rounds of the rate ratio of the round (this tree ÷ baseline).
+
+Target: every ratio at least 0.97.
+
+Usage: ``python benchmarks/bench_kernel_ab.py [--baseline 24c7706] [--rounds 11]``; writes
+``benchmarks/results/kernel-ab.json`` and prints a Markdown table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+
+#: case → (scenario, agents, options, candidates)
+CASES: dict[str, tuple[str, int, dict[str, object], int]] = {
+    "Algorithm 3.1, urban-sample, N = 2": ("urban-sample", 2, {"score": "thesis"}, 500_000),
+    "Algorithm 3.1, urban-sample, N = 3": ("urban-sample", 3, {"score": "thesis"}, 120_000),
+    "annealer, urban-sample, N = 2": ("urban-sample", 2, {"score": "disclosure"}, 20_000),
+}
+
+CHILD = """
+import json, sys, time
+import feint
+name, agents, options, n = json.loads(sys.argv[1])
+sc = feint.load_scenario(name).with_agent_count(agents)
+feint.plan(sc, "randomized", iterations=max(1000, n // 50), seed=1, workers=1, **options)
+t0 = time.perf_counter()
+out = feint.plan(sc, "randomized", iterations=n, seed=2, workers=1, **options)
+wall = time.perf_counter() - t0
+print(json.dumps({"candidates": n, "wall_s": wall, "rate": n / wall,
+                  "file": feint.__file__}))
+"""
+
+
+def worktree(rev: str) -> Path:
+    path = Path(tempfile.gettempdir()) / f"feint-bench-{rev}"
+    if not path.exists():
+        subprocess.run(["git", "worktree", "add", "--detach", str(path), rev], cwd=REPO, check=True)
+    return path / "src"
+
+
+def run(src: Path, case: tuple[str, int, dict[str, object], int]) -> float:
+    env = dict(os.environ, PYTHONPATH=str(src))
+    proc = subprocess.run(
+        [sys.executable, "-c", CHILD, json.dumps(case)],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert Path(out["file"]).resolve().is_relative_to(src.resolve()), out["file"]
+    return float(out["rate"])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--baseline", default="24c7706")
+    ap.add_argument("--rounds", type=int, default=11)
+    args = ap.parse_args()
+    trees = {"baseline": worktree(args.baseline), "new": REPO / "src"}
+    results: dict[str, dict[str, list[float]]] = {c: {"baseline": [], "new": []} for c in CASES}
+    for r in range(args.rounds):
+        order = list(trees) if r % 2 == 0 else list(reversed(trees))
+        for case, spec in CASES.items():
+            for tree in order:
+                results[case][tree].append(run(trees[tree], spec))
+    table = {}
+    for case, per in results.items():
+        ratios = [n / b for n, b in zip(per["new"], per["baseline"], strict=True)]
+        table[case] = {
+            "candidates": CASES[case][3],
+            "baseline_rate": statistics.median(per["baseline"]),
+            "new_rate": statistics.median(per["new"]),
+            "ratio_median": statistics.median(ratios),
+            "ratio_range": [min(ratios), max(ratios)],
+            "rounds": args.rounds,
+            "baseline": args.baseline,
+        }
+    (REPO / "benchmarks" / "results" / "kernel-ab.json").write_text(
+        json.dumps(table, indent=2) + "\n"
+    )
+    print("| case | candidates | baseline /s | new /s | new / baseline, median | range |")
+    print("|---|---|---|---|---|---|")
+    for case, t in table.items():
+        lo, hi = t["ratio_range"]
+        print(
+            f"| {case} | {t['candidates']:,} | {t['baseline_rate']:,.0f} | "
+            f"{t['new_rate']:,.0f} | **{t['ratio_median']:.3f}** | {lo:.2f}–{hi:.2f} |"
+        )
+
+
+if __name__ == "__main__":
+    main()
