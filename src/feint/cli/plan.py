@@ -10,7 +10,7 @@ from click.core import ParameterSource
 
 from feint.cli._common import DEFAULT_SCENARIO, err, method_options, progress_bar
 from feint.core.errors import EXIT_INFEASIBLE, EXIT_NOT_FOUND, EXIT_OK
-from feint.core.params import PARAMS
+from feint.planning.methods import METHODS
 
 if TYPE_CHECKING:
     from feint.core.result import SolveResult
@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     "method",
     default="randomized",
     show_default=True,
-    help=", ".join(PARAMS) + ".",
+    help="; ".join(f"{name}: {m.description}" for name, m in METHODS.items()) + ".",
 )
 @click.option("--agents", "agents", type=int, default=None, help="Override agents.count.")
 @method_options

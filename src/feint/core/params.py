@@ -144,9 +144,10 @@ class RandomizedSearchParams(Params):
     workers: int | None = _workers("randomized: one search thread each")
     score: Score = option(
         "disclosure",
-        "What the randomized search minimises: disclosure (default: fly every route, "
-        "eq. 3.1 over all of them, by annealing) or thesis (Algorithm 3.1 scored by eq. 3.1 "
-        "as the thesis wrote it, p_n as the scenario gives it).",
+        "Which generator the randomized method runs, named by what it minimises: disclosure "
+        "(default) runs the annealer, which flies every route and scores eq. 3.1 over all of "
+        "them; thesis runs Algorithm 3.1 scored by eq. 3.1 as the thesis wrote it, p_n as the "
+        "scenario gives it.",
         choices=("disclosure", "thesis"),
     )
     progress: ProgressFn | None = field(default=None, compare=False, metadata={"cli": False})

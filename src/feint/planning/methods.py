@@ -14,16 +14,20 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from feint.core.errors import FeintError
-from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.params import PARAMS, Params
-from feint.core.result import SolveResult
-from feint.core.scenario import Scenario
 from feint.planning.exact.model_files import CPSAT_FORMATS, MILP_FORMATS
 
-SolveFn = Callable[[Scenario, Any, EnvironmentGraph], SolveResult]
+if TYPE_CHECKING:
+    # the table itself imports neither NumPy nor the scenario schema: `feint plan --help` and
+    # `feint methods` read it
+    from feint.core.graph import EnvironmentGraph
+    from feint.core.result import SolveResult
+    from feint.core.scenario import Scenario
+
+SolveFn = Callable[["Scenario", Any, "EnvironmentGraph"], "SolveResult"]
 
 
 @dataclass(frozen=True)
@@ -63,8 +67,9 @@ METHODS: dict[str, Method] = {
     for m in (
         Method(
             "randomized",
-            "the mixed strategy (thesis §3.3): every route flown in random order by annealing "
-            "(default), or Algorithm 3.1 with --score thesis",
+            "the mixed strategy (thesis §3.3), by one of two generators: the annealer, which "
+            "flies every route in random order (score disclosure, the default), or Algorithm "
+            "3.1 scored by eq. 3.1 as the thesis wrote it (score thesis)",
             "feint.planning.randomized.paths:solve",
         ),
         Method(
@@ -164,5 +169,8 @@ def solve(
     m = get_method(method)
     if not isinstance(params, m.params):
         raise FeintError("params", f"method {method!r} takes {m.params.__name__}")
-    g = graph if graph is not None else build_graph(scenario)
-    return m.solver()(scenario, params, g)
+    if graph is None:
+        from feint.core.graph import build_graph
+
+        graph = build_graph(scenario)
+    return m.solver()(scenario, params, graph)
