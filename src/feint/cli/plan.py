@@ -93,32 +93,12 @@ def plan_cmd(
 
 
 def _summary(scenario: Scenario, result: SolveResult) -> None:
-    from feint.planning.randomized.paths import RandomizedStats
-
-    err.print(f"[bold]{scenario.name}[/]: method {result.method}, {len(scenario.agents)} agents")
-    if result.plan is not None:
-        times = ", ".join(f"{a.name} {a.airborne:.1f} s" for a in result.plan.agents)
-        err.print(f"  airborne: {times} (endurance {scenario.agents[0].endurance:g} s)")
-        err.print(f"  correlation: {result.plan.metrics.get('correlation', float('nan')):.4f}")
-        if result.method != "randomized" and result.objective is not None:
-            bound = f", bound {result.bound:.6g}" if result.bound is not None else ""
-            err.print(
-                f"  status: {result.status} ({result.termination}), "
-                f"objective {result.objective:.6g}{bound}"
-            )
-    counts: list[str] = []
-    if isinstance(result.stats, RandomizedStats):
-        st = result.stats
-        counts = [
-            f"candidates {st.candidates}",
-            f"met_endurance {st.met_endurance}",
-            f"met_spacing {st.met_spacing}",
-            f"first_feasible {st.first_feasible}",
-            f"improvements {st.improvements}",
-        ]
-    err.print("  " + ", ".join([*counts, f"wall_s {result.wall_s:.2f}"]))
-    if result.message:
-        err.print(f"  {result.message}")
+    err.print(
+        f"[bold]{scenario.name}[/]: method {result.method}, {len(scenario.agents)} agents, "
+        f"endurance {scenario.agents[0].endurance:g} s"
+    )
+    for line in result.summary_lines():
+        err.print(f"  {line}")
 
 
 @click.command("scenarios")

@@ -19,7 +19,7 @@ from __future__ import annotations
 import dataclasses
 import enum
 from dataclasses import dataclass, field
-from typing import Any, Generic
+from typing import Any, ClassVar, Generic
 
 from typing_extensions import TypeVar
 
@@ -66,7 +66,16 @@ class Termination(enum.StrEnum):
 class Stats:
     """Base of the per-method records: serialised field by field. A ``None`` field is left out
     unless it is declared with :func:`kept` (a key the plan file always has, null or not);
-    fields marked ``metadata={"serialize": False}`` never go into the plan file."""
+    fields marked ``metadata={"serialize": False}`` never go into the plan file.
+    :data:`HEADLINE` names the counters a one-line summary shows (thesis §4.1's for the
+    randomized search)."""
+
+    #: the fields :meth:`SolveResult.summary_lines` shows, in order
+    HEADLINE: ClassVar[tuple[str, ...]] = ()
+
+    def headline(self) -> list[str]:
+        """``name value`` of each :data:`HEADLINE` field."""
+        return [f"{name} {getattr(self, name)}" for name in self.HEADLINE]
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {}
@@ -152,6 +161,23 @@ class SolveResult(Report, Generic[S]):
         }
         body = self.stats.to_dict() if self.stats is not None else {}
         return head | {k: v for k, v in body.items() if k not in head}
+
+    def summary_lines(self) -> list[str]:
+        """What ``feint plan`` tells on stderr: the status and why, the objective and bound,
+        each agent's airborne time, the correlation, the method's headline counters, the wall
+        time and the message."""
+        bound = f", bound {self.bound:.6g}" if self.bound is not None else ""
+        objective = f", objective {self.objective:.6g}{bound}" if self.objective is not None else ""
+        lines = [f"status: {self.status} ({self.termination}){objective}"]
+        if self.plan is not None:
+            times = ", ".join(f"{a.name} {a.airborne:.1f} s" for a in self.plan.agents)
+            lines.append(f"airborne: {times}")
+            lines.append(f"correlation: {self.plan.metrics.get('correlation', float('nan')):.4f}")
+        counts = self.stats.headline() if self.stats is not None else []
+        lines.append(", ".join([*counts, f"wall_s {self.wall_s:.2f}"]))
+        if self.message:
+            lines.append(self.message)
+        return lines
 
     def to_dict(self) -> dict[str, Any]:
         """The method's name, the plan's ``solver`` block and the message (the plan itself is
