@@ -346,10 +346,11 @@ def test_spacing_matches_brute_force(
     violated = any(v.kind == "spacing" for v in report.violations)
     if abs(exact - spacing) > tol:
         assert violated == (sampled < spacing)
-    g = build_graph(sc)
-    arr = plan_arrays(g, plan)
-    fast = spacing_ok(arr.x, arr.y, arr.arrive, arr.depart, arr.start, spacing, g.exempt_points())
+    graph = build_graph(sc)
+    arr = plan_arrays(plan, graph)
+    exempt = graph.exempt_points()
+    fast = spacing_ok(arr.x, arr.y, arr.arrive, arr.depart, arr.start, spacing, exempt)
     _, conflicts = spacing_conflicts(
-        arr.x, arr.y, arr.arrive, arr.depart, arr.start, spacing, g.exempt_points()
+        arr.x, arr.y, arr.arrive, arr.depart, arr.start, spacing, exempt
     )
     assert fast == (len(conflicts) == 0) == (not violated)

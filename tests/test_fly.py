@@ -67,14 +67,14 @@ def test_a_fixed_wing_circles_through_a_wait() -> None:
     assert float(moving[:, 1].std() + moving[:, 2].std()) > 0.1
 
 
-def test_bad_vehicles_name_the_option() -> None:
-    for kw, flag in (
-        ({"model": "glider"}, "--model"),
-        ({"turn_rate": 0.0}, "--turn-rate"),
-        ({"accept": -1.0}, "--accept"),
-        ({"wind": (math.inf, 0.0)}, "--wind"),
+def test_bad_vehicles_name_the_parameter() -> None:
+    for kw, name in (
+        ({"model": "glider"}, "model"),
+        ({"turn_rate": 0.0}, "turn_rate"),
+        ({"accept": -1.0}, "accept"),
+        ({"wind": (math.inf, 0.0)}, "wind"),
     ):
-        with pytest.raises(FeintError, match=f"^{flag}"):
+        with pytest.raises(FeintError, match=f"^{name}: "):
             Vehicle(**kw)  # type: ignore[arg-type]
 
 
@@ -136,7 +136,7 @@ def test_the_fleet_vehicle_block_is_the_default_vehicle() -> None:
     wide = dataclasses.replace(sc, airframe=Airframe(accept=5.0))
     with pytest.raises(FeintError, match=r"^agents\.vehicle\.accept: 5 m is half"):
         fly_plan(wide, p, vehicle_for(wide))
-    with pytest.raises(FeintError, match=r"^--accept: 5 m is half"):
+    with pytest.raises(FeintError, match=r"^accept: 5 m is half"):
         fly_plan(sc, p, vehicle_for(sc, accept=5.0))
     assert vehicle_for(own, "point-mass", 45.0, 2.0) == Vehicle(
         "point-mass", math.radians(45.0), 2.0

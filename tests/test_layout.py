@@ -39,8 +39,6 @@ OVERSIZE: set[str] = {
     "feint._kernels.randomized",
     "feint._kernels.randomized:build_problem",
     "feint._kernels.randomized:spaced_in_time_order",
-    "feint.core.environment:build_environment",
-    "feint.evaluation.check:check_plan",
     "feint.planning.exact.cpsat:solve_cpsat",
     "feint.planning.exact.incumbent:route_elements",
     "feint.planning.exact.milp:solve_milp",

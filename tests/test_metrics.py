@@ -71,7 +71,19 @@ def test_unobserved_routes_do_not_count(cross: Scenario) -> None:
 def test_plan_metrics(cross: Scenario) -> None:
     p = make_plan(cross, [[("H", 0, 5), ("W", 15, 15), ("H", 25, 25)], [("H", 0, 0), ("H", 0, 0)]])
     m = plan_metrics(cross, p)
-    assert m["max_flight_time"] == 20 and m["flight_times"] == [20, 0]
+    assert m.max_flight_time == 20 and m.flight_times == (20, 0)
+    # the mapping a plan file holds under "metrics", in the order of docs/formats.md §2
+    d = m.to_dict()
+    assert list(d) == [
+        "max_flight_time",
+        "flight_times",
+        "max_route_cost",
+        "correlation",
+        "route_correlation",
+        "route_coverage",
+        "disclosure",
+    ]
+    assert d["flight_times"] == [20, 0] and d["max_route_cost"] == m.max_route_cost
 
 
 def test_observation_list_matches_the_score() -> None:

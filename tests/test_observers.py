@@ -61,7 +61,7 @@ def test_symmetric_plan_scores_chance_for_every_static_adversary() -> None:
         assert p.tolist() == [0.5, 0.5], name
         assert ambush_success(p) == 0.5
         assert entropy_bits(p) == pytest.approx(1.0)
-    assert plan_metrics(sc, plan)["disclosure"] == dict.fromkeys(STATIC, 0.5)
+    assert plan_metrics(sc, plan).disclosure == dict.fromkeys(STATIC, 0.5)
 
 
 def test_passes_are_the_one_observation_model() -> None:
@@ -81,9 +81,9 @@ def test_plan_metrics_gain_route_coverage_and_disclosure() -> None:
     """route_coverage is the share of each route's edges flown; correlation keeps its value."""
     sc, plan = toy_reference_only()
     m = plan_metrics(sc, plan)
-    assert m["route_coverage"] == {"reference": 1.0, "deception-1": 0.0}
-    assert m["disclosure"] == dict.fromkeys(STATIC, 1.0)
-    assert m["correlation"] == correlations(sc, plan)[0]
+    assert m.route_coverage == {"reference": 1.0, "deception-1": 0.0}
+    assert m.disclosure == dict.fromkeys(STATIC, 1.0)
+    assert m.correlation == correlations(sc, plan)[0]
 
 
 def test_partial_sight_is_reproducible_by_seed() -> None:

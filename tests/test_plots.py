@@ -15,7 +15,7 @@ import pytest
 from feint.cli import main
 from feint.core.scenario import load_scenario
 from feint.drawing.plots import legend_labels, plot_observations, plot_plan, plot_subtours
-from feint.evaluation.compare import compare_plans, to_csv, to_markdown
+from feint.evaluation.compare import compare_plans
 from feint.planning.exact.milp import solve_milp
 from feint.planning.methods import plan
 
@@ -103,12 +103,12 @@ def test_plot_command(fmt: str, tmp_path: Path, capsys: pytest.CaptureFixture[st
 
 def test_compare_table(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     sc, plans = _plans("charles-river")
-    rows = compare_plans(sc, plans, ["rand", "rec"])
-    assert [r["method"] for r in rows] == ["randomized", "recursive"]
-    assert all(r["valid"] for r in rows)
-    assert rows[0]["correlation"] == plans[0].metrics["correlation"]
-    assert "| rand | randomized |" in to_markdown(rows)
-    assert to_csv(rows).splitlines()[0].startswith("plan,method,status")
+    report = compare_plans(sc, plans, ["rand", "rec"])
+    assert [r.method for r in report.rows] == ["randomized", "recursive"]
+    assert all(r.valid for r in report.rows)
+    assert report.rows[0].correlation == plans[0].metrics["correlation"]
+    assert "| rand | randomized |" in report.to_markdown()
+    assert report.to_csv().splitlines()[0].startswith("plan,method,status")
     files = []
     for k, p in enumerate(plans):
         f = tmp_path / f"p{k}.json"

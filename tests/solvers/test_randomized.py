@@ -150,7 +150,7 @@ def test_hot_spacing_test_agrees_with_full_test() -> None:
     ex = g.exempt_points()
     verdicts = []
     for _ in range(300):
-        arr = plan_arrays(g, lay_out(sc, g, draw_candidate(sc, rnd)))
+        arr = plan_arrays(lay_out(sc, g, draw_candidate(sc, rnd)), g)
         fast = spacing_ok(arr.x, arr.y, arr.arrive, arr.depart, arr.start, 60.0, ex)
         _, conflicts = spacing_conflicts(arr.x, arr.y, arr.arrive, arr.depart, arr.start, 60.0, ex)
         assert fast == (not conflicts)

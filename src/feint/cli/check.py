@@ -35,22 +35,10 @@ def check_cmd(scenario: str, plan_file: str, agents: int | None) -> None:
     sc = load_scenario(scenario)
     if agents is not None:
         sc = sc.with_agent_count(agents)
-    p = read_plan(plan_file)
-    report = check_plan(sc, p)
-    for v in report.violations:
-        click.echo(str(v))
-    n = len(report.violations)
-    times = ", ".join(f"{t:.1f}" for t in report.airborne)
-    margin = (
-        "none shared"
-        if report.spacing_margin == float("inf")
-        else (f"{report.spacing_margin:.2f} s")
-    )
-    click.echo(
-        f"{'valid' if report.valid else 'INVALID'}: {n} violation{'s' * (n != 1)}; "
-        f"airborne [{times}] s; spacing margin {margin}",
-        err=True,
-    )
+    report = check_plan(sc, read_plan(plan_file))
+    for line in report.lines():
+        click.echo(line)
+    click.echo(report.summary(), err=True)
     sys.exit(EXIT_OK if report.valid else EXIT_VIOLATIONS)
 
 
@@ -62,28 +50,27 @@ def check_cmd(scenario: str, plan_file: str, agents: int | None) -> None:
 def compare_cmd(scenario: str, plans: tuple[str, ...], as_csv: bool, as_md: bool) -> None:
     """Compare plans of SCENARIO: method, status, objective, bound/gap, airborne time, cost,
     correlation, spacing margin, wall time and validity."""
-    from pathlib import Path
-
-    from rich.console import Console
-    from rich.table import Table
-
     from feint.core.plan import read_plan
     from feint.core.scenario import load_scenario
-    from feint.evaluation.compare import COLUMNS, compare_plans, markdown_cell, to_csv, to_markdown
+    from feint.evaluation.compare import compare_plans
 
     sc = load_scenario(scenario)
-    rows = compare_plans(sc, [read_plan(f) for f in plans], [Path(f).name for f in plans])
+    report = compare_plans(sc, [read_plan(f) for f in plans], [Path(f).name for f in plans])
     if as_csv:
-        click.echo(to_csv(rows), nl=False)
+        click.echo(report.to_csv(), nl=False)
     elif as_md:
-        click.echo(to_markdown(rows), nl=False)
+        click.echo(report.to_markdown())
     else:
-        table = Table(title=f"{sc.name}: {len(rows)} plans")
-        for c in COLUMNS:
-            table.add_column(c)
-        for r in rows:
-            table.add_row(*(markdown_cell(r[c]) for c in COLUMNS))
-        Console(width=200).print(table)
+        click.echo(report.to_text())
+
+
+def _wind(ctx: click.Context, param: click.Parameter, value: str) -> tuple[float, float]:
+    """``EAST,NORTH`` in m/s as a pair of numbers."""
+    try:
+        we, wn = (float(v) for v in value.split(","))
+    except ValueError:
+        raise click.BadParameter(f"expected EAST,NORTH in m/s, got {value!r}") from None
+    return we, wn
 
 
 @click.command("fly")
@@ -101,7 +88,9 @@ def compare_cmd(scenario: str, plans: tuple[str, ...], as_csv: bool, as_md: bool
 @click.option(
     "--accept", type=float, default=None, help="Waypoint radius, m (the scenario's, else 1)."
 )
-@click.option("--wind", default="0,0", show_default=True, help="Wind east,north in m/s.")
+@click.option(
+    "--wind", default="0,0", show_default=True, callback=_wind, help="Wind east,north in m/s."
+)
 @click.option("--json", "as_json", is_flag=True)
 @click.option(
     "--plot",
@@ -119,25 +108,18 @@ def fly_cmd(
     model: str | None,
     turn_rate: float | None,
     accept: float | None,
-    wind: str,
+    wind: tuple[float, float],
     as_json: bool,
     plot_file: str | None,
 ) -> None:
     """The flight check of thesis §4.2: fly PLAN's waypoints with a kinematic vehicle and say
     whether the endurance and ΔT spacing hold on the flown timing (exit 0) or not (exit 1)."""
-    import json
-    import math
-
     from feint.core.plan import read_plan
     from feint.core.scenario import load_scenario
     from feint.evaluation.fly import fly_plan, vehicle_for
 
-    try:
-        we, wn = (float(v) for v in wind.split(","))
-    except ValueError:
-        raise FeintError("--wind", f"expected EAST,NORTH in m/s, got {wind!r}") from None
     sc = load_scenario(scenario)
-    vehicle = vehicle_for(sc, model, turn_rate, accept, (we, wn))  # type: ignore[arg-type]
+    vehicle = vehicle_for(sc, model, turn_rate, accept, wind)  # type: ignore[arg-type]
     plan = read_plan(plan_file)
     kind = None
     if plot_file is not None:
@@ -156,21 +138,8 @@ def fly_cmd(
             raise FeintError("--plot", f"cannot write {plot_file}: {exc.strerror}") from None
         err.print(f"figure written to {plot_file}")
     if as_json:
-        click.echo(json.dumps(report.to_dict(), indent=2))
+        click.echo(report.to_json())
     else:
-        for a in report.agents:
-            click.echo(
-                f"{a.name}: cross-track max {a.max_cross_track:.2f} m, mean "
-                f"{a.mean_cross_track:.2f} m; arrival slip max {a.max_slip:.2f} s"
-                + ("" if a.reached else "; waypoints not reached")
-            )
-        for g in report.track_gaps:
-            if math.isfinite(g.gap):
-                click.echo(
-                    f"{g.agents[0]}, {g.agents[1]}: flown tracks within {report.separation:g} m "
-                    f"at least {g.gap:.2f} s apart (spacing {sc.spacing:g} s)"
-                )
-        for v in report.violations:
-            click.echo(v)
-        click.echo("flown plan holds" if report.holds else "flown plan breaks the mission")
+        for line in report.lines():
+            click.echo(line)
     ctx.exit(EXIT_OK if report.holds else EXIT_VIOLATIONS)

@@ -33,7 +33,7 @@ class PlanArrays:
         return not bool((self.node < 0).any())
 
 
-def plan_arrays(graph: EnvironmentGraph, plan: Plan) -> PlanArrays:
+def plan_arrays(plan: Plan, graph: EnvironmentGraph) -> PlanArrays:
     """Flatten a plan; unknown nodes get index -1."""
     wps = [w for a in plan.agents for w in a.waypoints]
     start = np.zeros(len(plan.agents) + 1, dtype=np.int64)

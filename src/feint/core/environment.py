@@ -129,6 +129,89 @@ def point_at(points: Sequence[Point], arc: list[float], s: float) -> Point:
     return points[-1]
 
 
+def _polylines(streets: Sequence[StreetSpec]) -> tuple[list[list[Point]], list[list[float]]]:
+    """Each street's points as floats and their arc lengths; a street needs two points and a
+    positive length."""
+    polys = [[(float(x), float(y)) for x, y in st.points] for st in streets]
+    arcs = []
+    for i, pts in enumerate(polys):
+        if len(pts) < 2:
+            raise FeintError(f"streets[{i}].points", "a street needs at least two points")
+        arcs.append(arc_lengths(pts))
+        if arcs[-1][-1] <= 0:
+            raise FeintError(f"streets[{i}].points", "a street needs a positive length")
+    return polys, arcs
+
+
+def _anchors(polys: Sequence[Sequence[Point]], arcs: Sequence[list[float]]) -> list[list[float]]:
+    """The arc lengths of each street's anchors: its ends and every crossing with another
+    street (or with itself)."""
+    anchors: list[list[float]] = [[0.0, arc[-1]] for arc in arcs]
+    for i, pi in enumerate(polys):
+        for j in range(i, len(polys)):
+            pj = polys[j]
+            for a in range(len(pi) - 1):
+                for b in range(len(pj) - 1):
+                    if i == j and abs(a - b) <= 1:
+                        continue
+                    hit = _seg_intersection(pi[a], pi[a + 1], pj[b], pj[b + 1])
+                    if hit is None:
+                        continue
+                    lam, mu = hit
+                    anchors[i].append(arcs[i][a] + lam * (arcs[i][a + 1] - arcs[i][a]))
+                    anchors[j].append(arcs[j][b] + mu * (arcs[j][b + 1] - arcs[j][b]))
+    return anchors
+
+
+def _points_along(
+    points: Sequence[Point], arc: list[float], anchors: list[float], edge_length: float, tol: float
+) -> list[Point]:
+    """The points of one street: its anchors (those within ``tol`` of the previous kept one
+    dropped), and between each two the stretch of length L cut into max(1, round(L /
+    edge_length)) equal edges."""
+    marks = sorted(anchors)
+    kept: list[float] = [marks[0]]
+    for m in marks[1:]:
+        if m - kept[-1] > tol:
+            kept.append(m)
+    # the street's own end stands for any crossing within the tolerance of it
+    if len(kept) == 1:
+        kept.append(arc[-1])
+    kept[-1] = arc[-1]
+    along: list[float] = [kept[0]]
+    for lo, hi in itertools.pairwise(kept):
+        k = max(1, round((hi - lo) / edge_length))
+        along.extend(lo + (hi - lo) * q / k for q in range(1, k + 1))
+    return [point_at(points, arc, s) for s in along]
+
+
+def _merge_nodes(
+    placed: Sequence[Sequence[Point]], streets: Sequence[StreetSpec], tol: float
+) -> tuple[dict[str, Point], list[list[str]]]:
+    """Nodes from the points of every street, points closer than ``tol`` merged into one (the
+    first point met names the node, ``{key}{k}`` after its street's key), and each street's
+    node sequence."""
+    nodes: dict[str, Point] = {}
+    counters: dict[str, int] = {}
+    seqs: list[list[str]] = []
+    for i, pts in enumerate(placed):
+        seq: list[str] = []
+        for p in pts:
+            nid = next(
+                (n for n, q in nodes.items() if math.hypot(q[0] - p[0], q[1] - p[1]) <= tol),
+                None,
+            )
+            if nid is None:
+                key = streets[i].key
+                nid = f"{key}{counters.get(key, 0)}"
+                counters[key] = counters.get(key, 0) + 1
+                nodes[nid] = (round(p[0], 3), round(p[1], 3))
+            if not seq or seq[-1] != nid:
+                seq.append(nid)
+        seqs.append(seq)
+    return nodes, seqs
+
+
 def build_environment(
     streets: Sequence[StreetSpec],
     *,
@@ -163,68 +246,12 @@ def build_environment(
     if edge_length <= 0:
         raise FeintError("edge_length", f"must be > 0, got {edge_length!r}")
     tol = 0.05 * edge_length if merge_tolerance is None else merge_tolerance
-    polys = [[(float(x), float(y)) for x, y in st.points] for st in streets]
-    arcs = []
-    for i, pts in enumerate(polys):
-        if len(pts) < 2:
-            raise FeintError(f"streets[{i}].points", "a street needs at least two points")
-        arcs.append(arc_lengths(pts))
-        if arcs[-1][-1] <= 0:
-            raise FeintError(f"streets[{i}].points", "a street needs a positive length")
-
-    # anchors: ends and every crossing with another street (or the street itself)
-    anchors: list[list[float]] = [[0.0, arc[-1]] for arc in arcs]
-    for i, pi in enumerate(polys):
-        for j in range(i, len(polys)):
-            pj = polys[j]
-            for a in range(len(pi) - 1):
-                for b in range(len(pj) - 1):
-                    if i == j and abs(a - b) <= 1:
-                        continue
-                    hit = _seg_intersection(pi[a], pi[a + 1], pj[b], pj[b + 1])
-                    if hit is None:
-                        continue
-                    lam, mu = hit
-                    anchors[i].append(arcs[i][a] + lam * (arcs[i][a + 1] - arcs[i][a]))
-                    anchors[j].append(arcs[j][b] + mu * (arcs[j][b + 1] - arcs[j][b]))
-
-    # points along each street: anchors, and equal subdivisions between them
-    placed: list[list[Point]] = []
-    for i, pts in enumerate(polys):
-        marks = sorted(anchors[i])
-        kept: list[float] = [marks[0]]
-        for m in marks[1:]:
-            if m - kept[-1] > tol:
-                kept.append(m)
-        # the street's own end stands for any crossing within the tolerance of it
-        if len(kept) == 1:
-            kept.append(arcs[i][-1])
-        kept[-1] = arcs[i][-1]
-        along: list[float] = [kept[0]]
-        for lo, hi in itertools.pairwise(kept):
-            k = max(1, round((hi - lo) / edge_length))
-            along.extend(lo + (hi - lo) * q / k for q in range(1, k + 1))
-        placed.append([point_at(pts, arcs[i], s) for s in along])
-
-    # merge points closer than the tolerance into nodes (first come names the node)
-    nodes: dict[str, Point] = {}
-    counters: dict[str, int] = {}
-    seqs: list[list[str]] = []
-    for i, pts in enumerate(placed):
-        seq: list[str] = []
-        for p in pts:
-            nid = next(
-                (n for n, q in nodes.items() if math.hypot(q[0] - p[0], q[1] - p[1]) <= tol),
-                None,
-            )
-            if nid is None:
-                key = streets[i].key
-                nid = f"{key}{counters.get(key, 0)}"
-                counters[key] = counters.get(key, 0) + 1
-                nodes[nid] = (round(p[0], 3), round(p[1], 3))
-            if not seq or seq[-1] != nid:
-                seq.append(nid)
-        seqs.append(seq)
+    polys, arcs = _polylines(streets)
+    anchors = _anchors(polys, arcs)
+    placed = [
+        _points_along(pts, arcs[i], anchors[i], edge_length, tol) for i, pts in enumerate(polys)
+    ]
+    nodes, seqs = _merge_nodes(placed, streets, tol)
     env = Environment(
         nodes=nodes,
         streets=[

@@ -268,8 +268,8 @@ def build_graph(scenario: Scenario) -> EnvironmentGraph:
     Examples
     --------
     >>> from feint.core.scenario import load_scenario
-    >>> g = build_graph(load_scenario("toy-game"))
-    >>> round(g.dist("s", "y"), 6)
+    >>> graph = build_graph(load_scenario("toy-game"))
+    >>> round(graph.dist("s", "y"), 6)
     1.0
     """
     ids = scenario.node_ids

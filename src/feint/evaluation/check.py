@@ -8,15 +8,18 @@ method can mark an invalid plan feasible.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from feint._kernels.kernels import spacing_conflicts
 from feint.core.arrays import plan_arrays
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
-from feint.core.plan import Plan
-from feint.core.scenario import Scenario
+from feint.core.plan import AgentPath, Plan
+from feint.core.report import Report, plain
+from feint.core.scenario import Agent, Scenario
 from feint.core.tolerances import EPS_S, POSITION_TOL_M
 
 
@@ -36,8 +39,9 @@ class Violation:
 
 
 @dataclass(frozen=True)
-class CheckReport:
-    """What :func:`check_plan` found."""
+class CheckReport(Report):
+    """What :func:`check_plan` found: every violation, the spacing margin and each agent's
+    airborne time."""
 
     violations: tuple[Violation, ...]
     #: smallest time gap at any shared non-exempt point between two agents (inf if none)
@@ -53,6 +57,40 @@ class CheckReport:
     def valid(self) -> bool:
         """No violation at all, the ``feasible`` flag included: ``feint check`` exits 0."""
         return not self.violations
+
+    def lines(self) -> list[str]:
+        """One line per violation, ``kind: agent: message`` (docs/formats.md §2)."""
+        return [str(v) for v in self.violations]
+
+    def summary(self) -> str:
+        """One line: valid or not, the count of violations, the airborne times and the
+        spacing margin.
+
+        Examples
+        --------
+        >>> CheckReport((), math.inf, (12.0, 9.5)).summary()
+        'valid: 0 violations; airborne [12.0, 9.5] s; spacing margin none shared'
+        """
+        n = len(self.violations)
+        times = ", ".join(f"{t:.1f}" for t in self.airborne)
+        margin = (
+            "none shared" if math.isinf(self.spacing_margin) else f"{self.spacing_margin:.2f} s"
+        )
+        verdict = "valid" if self.valid else "INVALID"
+        return (
+            f"{verdict}: {n} violation{'s' * (n != 1)}; airborne [{times}] s; "
+            f"spacing margin {margin}"
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """``valid``, the ``violations`` (kind, agent, message), ``spacing_margin`` (null when
+        no point is shared) and ``airborne``."""
+        return {
+            "valid": self.valid,
+            "violations": [plain(v) for v in self.violations],
+            "spacing_margin": None if math.isinf(self.spacing_margin) else self.spacing_margin,
+            "airborne": list(self.airborne),
+        }
 
 
 def require_plan_of(
@@ -89,10 +127,183 @@ def _piece_name(plan: Plan, agent: int, piece: int) -> str:
     return f"leg {wps[j].node}->{wps[j + 1].node}"
 
 
+def _plan_rules(scenario: Scenario, plan: Plan) -> list[Violation]:
+    """``scenario``: the plan is for this scenario; ``fleet``: it flies no more agents than the
+    scenario's fleet has."""
+    out: list[Violation] = []
+    if plan.scenario != scenario.name:
+        out.append(
+            Violation("scenario", None, f"plan is for {plan.scenario!r}, not {scenario.name!r}")
+        )
+    fleet = len(scenario.agents)
+    if len(plan.agents) > fleet:
+        # fewer agents may fly (the others stay on the ground), but more have no limits to
+        # check them against; the extra ones are still checked with the first one's
+        n = len(plan.agents)
+        out.append(
+            Violation(
+                "fleet",
+                None,
+                f"plan flies {n} agents, the scenario's fleet has {fleet} "
+                f"(check with --agents {n})",
+            )
+        )
+    return out
+
+
+def _waypoint_rules(
+    scenario: Scenario, graph: EnvironmentGraph, path: AgentPath
+) -> list[Violation]:
+    """``node``: each waypoint names a node of the scenario; ``position``: at that node's
+    coordinates; ``order``: it departs no earlier than it arrives."""
+    out: list[Violation] = []
+    for j, w in enumerate(path.waypoints):
+        if w.node not in graph.index:
+            out.append(Violation("node", path.name, f"waypoint {j}: unknown node {w.node!r}"))
+            continue
+        nx_, ny_ = scenario.nodes[w.node]
+        off = math.hypot(w.x - nx_, w.y - ny_)
+        if off > POSITION_TOL_M:
+            out.append(
+                Violation(
+                    "position",
+                    path.name,
+                    f"waypoint {j} at ({w.x:.3f}, {w.y:.3f}) is {off:.3f} m from node "
+                    f"{w.node} ({nx_:.3f}, {ny_:.3f})",
+                )
+            )
+        if w.depart < w.arrive - EPS_S:
+            out.append(
+                Violation(
+                    "order",
+                    path.name,
+                    f"waypoint {j} ({w.node}) departs at {w.depart:.3f} s before it "
+                    f"arrives at {w.arrive:.3f} s",
+                )
+            )
+    return out
+
+
+def _end_rules(scenario: Scenario, path: AgentPath) -> list[Violation]:
+    """``source``, ``target``: the agent starts at the source and ends at the target."""
+    wps = path.waypoints
+    out: list[Violation] = []
+    if wps[0].node != scenario.source:
+        out.append(
+            Violation("source", path.name, f"starts at {wps[0].node}, not at {scenario.source}")
+        )
+    if wps[-1].node != scenario.target:
+        out.append(
+            Violation("target", path.name, f"ends at {wps[-1].node}, not at {scenario.target}")
+        )
+    return out
+
+
+def _speed_rule(agent: Agent, path: AgentPath) -> list[Violation]:
+    """``speed``: no leg needs more than the agent's speed (with round-off slack)."""
+    out: list[Violation] = []
+    for a, b in itertools.pairwise(path.waypoints):
+        d = math.hypot(b.x - a.x, b.y - a.y)
+        dt = b.arrive - a.depart
+        # allowed: d <= speed * dt, with round-off slack on both sides
+        if d > agent.speed * dt + 1e-6 * (1.0 + d) + agent.speed * EPS_S:
+            v = math.inf if dt <= 0 else d / dt
+            out.append(
+                Violation(
+                    "speed",
+                    path.name,
+                    f"leg {a.node}->{b.node}: {d:.3f} m from {a.depart:.3f} s to "
+                    f"{b.arrive:.3f} s needs {v:.3f} m/s > speed {agent.speed:g} m/s",
+                )
+            )
+    return out
+
+
+def _endurance_rule(agent: Agent, path: AgentPath) -> list[Violation]:
+    """``endurance``: the airborne time is within the agent's endurance."""
+    t_air = path.airborne
+    if t_air > agent.endurance + EPS_S:
+        return [
+            Violation(
+                "endurance", path.name, f"airborne {t_air:.3f} s > endurance {agent.endurance:g} s"
+            )
+        ]
+    return []
+
+
+def _coverage_rules(scenario: Scenario, plan: Plan) -> list[Violation]:
+    """``reference``: every reference edge is flown by some agent; ``area``: every area of
+    interest is visited and loitered over long enough."""
+    flown: set[frozenset[str]] = set()
+    loitered: dict[str, float] = {}
+    for ap in plan.agents:
+        for a, b in itertools.pairwise(ap.waypoints):
+            flown.add(frozenset((a.node, b.node)))
+        for w in ap.waypoints:
+            loitered[w.node] = max(loitered.get(w.node, -math.inf), w.depart - w.arrive)
+    out: list[Violation] = []
+    for eu, ev in scenario.reference_edges:
+        if frozenset((eu, ev)) not in flown:
+            out.append(Violation("reference", None, f"reference edge {eu}-{ev} is not flown"))
+    for area in scenario.areas_of_interest:
+        got = loitered.get(area.node)
+        if got is None:
+            out.append(Violation("area", None, f"area of interest {area.node} is not visited"))
+        elif got < area.loiter - EPS_S:
+            out.append(
+                Violation(
+                    "area",
+                    None,
+                    f"area of interest {area.node}: longest wait {got:.3f} s < loiter "
+                    f"{area.loiter:g} s",
+                )
+            )
+    return out
+
+
+def _spacing_rule(
+    scenario: Scenario, plan: Plan, graph: EnvironmentGraph
+) -> tuple[float, list[Violation]]:
+    """``spacing``: wherever two agents' paths share a point off the launch and recovery site,
+    their times there differ by at least ΔT (the kernel
+    :func:`feint._kernels.kernels.spacing_conflicts`); with the smallest such gap."""
+    arr = plan_arrays(plan, graph)
+    margin, conflicts = spacing_conflicts(
+        arr.x, arr.y, arr.arrive, arr.depart, arr.start, scenario.spacing, graph.exempt_points()
+    )
+    out = [
+        Violation(
+            "spacing",
+            plan.agents[ka].name,
+            f"and {plan.agents[kb].name} share ({px:.2f}, {py:.2f}) only {gap:.3f} s "
+            f"apart < spacing {scenario.spacing:g} s ({_piece_name(plan, ka, pa)}; "
+            f"{_piece_name(plan, kb, pb)})",
+        )
+        for ka, pa, kb, pb, gap, px, py in conflicts
+    ]
+    return float(margin), out
+
+
+def _flag_rule(plan: Plan, rules_hold: bool) -> list[Violation]:
+    """``flag``: the plan's ``feasible`` says whether the rules hold."""
+    if plan.feasible == rules_hold:
+        return []
+    why = (
+        "feasible is true but rules are broken"
+        if plan.feasible
+        else "feasible is false but every rule holds"
+    )
+    return [Violation("flag", None, why)]
+
+
 def check_plan(
     scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None = None
 ) -> CheckReport:
     """Validate a plan against every rule of docs/formats.md §2.
+
+    The rules in the order their violations are listed: the plan's scenario and fleet; per
+    agent its waypoints (node, position, order), its ends (source, target), its legs' speed
+    and its endurance; the reference and the areas of interest; the spacing; the flag.
 
     Parameters
     ----------
@@ -117,154 +328,29 @@ def check_plan(
     >>> sorted({v.kind for v in report.violations})
     ['reference']
     """
-    g = graph if graph is not None else build_graph(scenario)
-    out: list[Violation] = []
-    if plan.scenario != scenario.name:
-        out.append(
-            Violation("scenario", None, f"plan is for {plan.scenario!r}, not {scenario.name!r}")
-        )
+    graph = graph if graph is not None else build_graph(scenario)
+    out = _plan_rules(scenario, plan)
     fleet = scenario.agents
-    if len(plan.agents) > len(fleet):
-        # fewer agents may fly (the others stay on the ground), but more have no limits to
-        # check them against; the extra ones are still checked with the first one's
-        n = len(plan.agents)
-        out.append(
-            Violation(
-                "fleet",
-                None,
-                f"plan flies {n} agents, the scenario's fleet has {len(fleet)} "
-                f"(check with --agents {n})",
-            )
-        )
     airborne: list[float] = []
-    geometry_ok = True
+    known = True
     for k, ap in enumerate(plan.agents):
         agent = fleet[k] if k < len(fleet) else fleet[0]
-        wps = ap.waypoints
-        if not wps:
+        if not ap.waypoints:
             out.append(Violation("source", ap.name, "has no waypoints"))
             airborne.append(0.0)
             continue
-        known = True
-        for j, w in enumerate(wps):
-            if w.node not in g.index:
-                out.append(Violation("node", ap.name, f"waypoint {j}: unknown node {w.node!r}"))
-                known = False
-                continue
-            nx_, ny_ = scenario.nodes[w.node]
-            off = math.hypot(w.x - nx_, w.y - ny_)
-            if off > POSITION_TOL_M:
-                out.append(
-                    Violation(
-                        "position",
-                        ap.name,
-                        f"waypoint {j} at ({w.x:.3f}, {w.y:.3f}) is {off:.3f} m from node "
-                        f"{w.node} ({nx_:.3f}, {ny_:.3f})",
-                    )
-                )
-            if w.depart < w.arrive - EPS_S:
-                out.append(
-                    Violation(
-                        "order",
-                        ap.name,
-                        f"waypoint {j} ({w.node}) departs at {w.depart:.3f} s before it "
-                        f"arrives at {w.arrive:.3f} s",
-                    )
-                )
-        geometry_ok &= known
-        if wps[0].node != scenario.source:
-            out.append(
-                Violation("source", ap.name, f"starts at {wps[0].node}, not at {scenario.source}")
-            )
-        if wps[-1].node != scenario.target:
-            out.append(
-                Violation("target", ap.name, f"ends at {wps[-1].node}, not at {scenario.target}")
-            )
-        for j in range(len(wps) - 1):
-            a, b = wps[j], wps[j + 1]
-            d = math.hypot(b.x - a.x, b.y - a.y)
-            dt = b.arrive - a.depart
-            # allowed: d <= speed * dt, with round-off slack on both sides
-            if d > agent.speed * dt + 1e-6 * (1.0 + d) + agent.speed * EPS_S:
-                v = math.inf if dt <= 0 else d / dt
-                out.append(
-                    Violation(
-                        "speed",
-                        ap.name,
-                        f"leg {a.node}->{b.node}: {d:.3f} m from {a.depart:.3f} s to "
-                        f"{b.arrive:.3f} s needs {v:.3f} m/s > speed {agent.speed:g} m/s",
-                    )
-                )
-        t_air = ap.airborne
-        airborne.append(t_air)
-        if t_air > agent.endurance + EPS_S:
-            out.append(
-                Violation(
-                    "endurance",
-                    ap.name,
-                    f"airborne {t_air:.3f} s > endurance {agent.endurance:g} s",
-                )
-            )
-
-    flown: set[frozenset[str]] = set()
-    loitered: dict[str, float] = {}
-    for ap in plan.agents:
-        for a, b in zip(ap.waypoints, ap.waypoints[1:]):
-            flown.add(frozenset((a.node, b.node)))
-        for w in ap.waypoints:
-            loitered[w.node] = max(loitered.get(w.node, -math.inf), w.depart - w.arrive)
-    for eu, ev in scenario.reference_edges:
-        if frozenset((eu, ev)) not in flown:
-            out.append(Violation("reference", None, f"reference edge {eu}-{ev} is not flown"))
-    for area in scenario.areas_of_interest:
-        got = loitered.get(area.node)
-        if got is None:
-            out.append(Violation("area", None, f"area of interest {area.node} is not visited"))
-        elif got < area.loiter - EPS_S:
-            out.append(
-                Violation(
-                    "area",
-                    None,
-                    f"area of interest {area.node}: longest wait {got:.3f} s < loiter "
-                    f"{area.loiter:g} s",
-                )
-            )
-
+        at_nodes = _waypoint_rules(scenario, graph, ap)
+        known &= not any(v.kind == "node" for v in at_nodes)
+        out += at_nodes + _end_rules(scenario, ap) + _speed_rule(agent, ap)
+        out += _endurance_rule(agent, ap)
+        airborne.append(ap.airborne)
+    out += _coverage_rules(scenario, plan)
     margin = math.inf
-    if geometry_ok and len(plan.agents) > 1:
-        arr = plan_arrays(g, plan)
-        margin, conflicts = spacing_conflicts(
-            arr.x,
-            arr.y,
-            arr.arrive,
-            arr.depart,
-            arr.start,
-            scenario.spacing,
-            g.exempt_points(),
-        )
-        for ka, pa, kb, pb, gap, px, py in conflicts:
-            out.append(
-                Violation(
-                    "spacing",
-                    plan.agents[ka].name,
-                    f"and {plan.agents[kb].name} share ({px:.2f}, {py:.2f}) only {gap:.3f} s "
-                    f"apart < spacing {scenario.spacing:g} s ({_piece_name(plan, ka, pa)}; "
-                    f"{_piece_name(plan, kb, pb)})",
-                )
-            )
-
-    rules_hold = not out
-    if plan.feasible != rules_hold:
-        out.append(
-            Violation(
-                "flag",
-                None,
-                "feasible is true but rules are broken"
-                if plan.feasible
-                else "feasible is false but every rule holds",
-            )
-        )
+    if known and len(plan.agents) > 1:
+        margin, conflicts = _spacing_rule(scenario, plan, graph)
+        out += conflicts
+    out += _flag_rule(plan, rules_hold=not out)
     return CheckReport(tuple(out), float(margin), tuple(airborne))
 
 
-__all__ = ["CheckReport", "Violation", "check_plan"]
+__all__ = ["CheckReport", "Violation", "check_plan", "require_plan_of"]

@@ -28,6 +28,7 @@ import numpy as np
 
 from feint.core.errors import FeintError
 from feint.core.plan import AgentPath, Plan, Waypoint
+from feint.core.report import Report, markdown_table
 from feint.core.scenario import Scenario
 from feint.evaluation.check import check_plan, require_plan_of
 
@@ -48,18 +49,19 @@ class Vehicle:
     turn_rate: float = math.radians(90.0)
     accept: float = 1.0
     wind: tuple[float, float] = (0.0, 0.0)
-    #: where ``accept`` was given, for the message that refuses it
-    accept_from: str = dataclasses.field(default="--accept", compare=False)
+    #: where ``accept`` was given (the parameter, or the scenario's field), for the message
+    #: that refuses it
+    accept_from: str = dataclasses.field(default="accept", compare=False)
 
     def __post_init__(self) -> None:
         if self.model not in MODELS:
-            raise FeintError("--model", f"must be one of {', '.join(MODELS)}, got {self.model!r}")
+            raise FeintError("model", f"must be one of {', '.join(MODELS)}, got {self.model!r}")
         if not (math.isfinite(self.turn_rate) and self.turn_rate > 0):
-            raise FeintError("--turn-rate", f"must be > 0, got {self.turn_rate!r}")
+            raise FeintError("turn_rate", f"must be > 0, got {self.turn_rate!r}")
         if not (math.isfinite(self.accept) and self.accept > 0):
-            raise FeintError("--accept", f"must be > 0, got {self.accept!r}")
+            raise FeintError("accept", f"must be > 0, got {self.accept!r}")
         if not all(math.isfinite(w) for w in self.wind):
-            raise FeintError("--wind", f"must be finite, got {self.wind!r}")
+            raise FeintError("wind", f"must be finite, got {self.wind!r}")
 
 
 def vehicle_for(
@@ -78,7 +80,7 @@ def vehicle_for(
         model = cast(Model, af.model) if af is not None else base.model
     if turn_rate is None and af is not None:
         turn_rate = af.turn_rate_at(scenario.agents[0].speed)
-    where = "--accept"
+    where = "accept"
     if accept is None:
         if af is not None and af.accept is not None:
             accept, where = af.accept, "agents.vehicle.accept"
@@ -221,7 +223,7 @@ def track_spacing(agents: Sequence[FlownAgent], separation: float) -> list[Track
 
 
 @dataclass(frozen=True)
-class FlightReport:
+class FlightReport(Report):
     """The flight check: each agent as flown, the plan with the flown times, the violations
     (endurance and spacing on the flown timing, and spacing on the flown tracks; empty when
     they hold), and the tracks' smallest time gaps per pair of agents."""
@@ -232,38 +234,86 @@ class FlightReport:
     track_gaps: tuple[TrackGap, ...] = ()
     #: the distance within which two tracks meet: the acceptance radius, or one step if longer
     separation: float = 0.0
+    #: the scenario's ΔT (s) the tracks' gaps are judged against
+    spacing: float = 0.0
 
     @property
     def holds(self) -> bool:
         return self.flown is not None and not self.violations
 
+    def _agent_rows(self) -> list[dict[str, Any]]:
+        return [
+            {
+                "agent": a.name,
+                "reached": a.reached,
+                "max_cross_track_m": a.max_cross_track,
+                "mean_cross_track_m": a.mean_cross_track,
+                "max_slip_s": a.max_slip,
+                "min_slip_s": a.min_slip,
+                "slips_s": list(a.slips),
+                "flown_end_s": a.depart[-1] if a.depart else None,
+            }
+            for a in self.agents
+        ]
+
+    def _gap_rows(self) -> list[dict[str, Any]]:
+        return [
+            {
+                "agents": list(pair.agents),
+                "gap_s": pair.gap if math.isfinite(pair.gap) else None,
+                "at": None if pair.at is None else list(pair.at),
+            }
+            for pair in self.track_gaps
+        ]
+
     def to_dict(self) -> dict[str, Any]:
+        """``holds``, ``violations``, ``separation_m``, the ``agents`` rows and the
+        ``track_gaps`` of docs/formats.md §8 (the tracks themselves left out)."""
         return {
             "holds": self.holds,
             "violations": list(self.violations),
             "separation_m": self.separation,
-            "agents": [
-                {
-                    "agent": a.name,
-                    "reached": a.reached,
-                    "max_cross_track_m": a.max_cross_track,
-                    "mean_cross_track_m": a.mean_cross_track,
-                    "max_slip_s": a.max_slip,
-                    "min_slip_s": a.min_slip,
-                    "slips_s": list(a.slips),
-                    "flown_end_s": a.depart[-1] if a.depart else None,
-                }
-                for a in self.agents
-            ],
-            "track_gaps": [
-                {
-                    "agents": list(g.agents),
-                    "gap_s": g.gap if math.isfinite(g.gap) else None,
-                    "at": None if g.at is None else list(g.at),
-                }
-                for g in self.track_gaps
-            ],
+            "agents": self._agent_rows(),
+            "track_gaps": self._gap_rows(),
         }
+
+    def lines(self) -> list[str]:
+        """The report as text: per agent its cross-track error and arrival slip, per two agents
+        whose tracks meet their smallest gap, each violation, and the verdict."""
+        out = [
+            f"{a.name}: cross-track max {a.max_cross_track:.2f} m, mean "
+            f"{a.mean_cross_track:.2f} m; arrival slip max {a.max_slip:.2f} s"
+            + ("" if a.reached else "; waypoints not reached")
+            for a in self.agents
+        ]
+        out += [
+            f"{pair.agents[0]}, {pair.agents[1]}: flown tracks within {self.separation:g} m "
+            f"at least {pair.gap:.2f} s apart (spacing {self.spacing:g} s)"
+            for pair in self.track_gaps
+            if math.isfinite(pair.gap)
+        ]
+        out += list(self.violations)
+        out.append("flown plan holds" if self.holds else "flown plan breaks the mission")
+        return out
+
+    def markdown_sections(self) -> list[tuple[str, str]]:
+        """The verdict, a table of the agents and one of the track gaps, and the violations."""
+        head = markdown_table(
+            ["field", "value"],
+            [["holds", self.holds], ["separation_m", self.separation], ["spacing", self.spacing]],
+        )
+        agents = self._agent_rows()
+        parts = [("", head)]
+        if agents:
+            cols = [c for c in agents[0] if c != "slips_s"]
+            parts.append(("agents", markdown_table(cols, [[r[c] for c in cols] for r in agents])))
+        gaps = self._gap_rows()
+        if gaps:
+            cols = list(gaps[0])
+            parts.append(("track_gaps", markdown_table(cols, [[r[c] for c in cols] for r in gaps])))
+        if self.violations:
+            parts.append(("violations", "\n".join(f"- {v}" for v in self.violations)))
+        return parts
 
 
 def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> FlightReport:
@@ -289,7 +339,12 @@ def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> 
     )
     if not all(a.reached for a in flown_agents):
         missed = [a.name for a in flown_agents if not a.reached]
-        return FlightReport(flown_agents, None, (f"waypoints not reached by {', '.join(missed)}",))
+        return FlightReport(
+            flown_agents,
+            None,
+            (f"waypoints not reached by {', '.join(missed)}",),
+            spacing=scenario.spacing,
+        )
     paths = []
     for p, f in zip(plan.agents, flown_agents, strict=True):
         wps = tuple(
@@ -308,14 +363,14 @@ def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> 
     step = (max(a.speed for a in scenario.agents) + math.hypot(*vehicle.wind)) * DT
     separation = max(vehicle.accept, step)
     gaps = tuple(track_spacing(flown_agents, separation))
-    for g in gaps:
-        if g.gap < scenario.spacing - 1e-6 and g.at is not None:
+    for pair in gaps:
+        if pair.gap < scenario.spacing - 1e-6 and pair.at is not None:
             kept.append(
-                f"spacing: {g.agents[0]} and {g.agents[1]} fly within {separation:g} m of "
-                f"each other at ({g.at[0]:.2f}, {g.at[1]:.2f}) only {g.gap:.3f} s apart < "
+                f"spacing: {pair.agents[0]} and {pair.agents[1]} fly within {separation:g} m of "
+                f"each other at ({pair.at[0]:.2f}, {pair.at[1]:.2f}) only {pair.gap:.3f} s apart < "
                 f"spacing {scenario.spacing:g} s (flown tracks)"
             )
-    return FlightReport(flown_agents, flown, tuple(kept), gaps, separation)
+    return FlightReport(flown_agents, flown, tuple(kept), gaps, separation, scenario.spacing)
 
 
 __all__ = [

@@ -125,11 +125,11 @@ def plan_passes(scenario: Scenario, plan: Plan, graph: EnvironmentGraph | None =
     >>> plan_passes(sc, Plan(sc.name, "manual", agents=())).edges.tolist()
     [2, 2]
     """
-    g = graph if graph is not None else build_graph(scenario)
-    pos, s_of, _, names = g.route_arrays()
+    graph = graph if graph is not None else build_graph(scenario)
+    pos, s_of, _, names = graph.route_arrays()
     n_edges = np.array([len(r) - 1 for _, r in scenario.routes()], dtype=np.int64)
     end = max((a.waypoints[-1].arrive for a in plan.agents if a.waypoints), default=0.0)
-    arr = plan_arrays(g, plan)
+    arr = plan_arrays(plan, graph)
     rows: list[tuple[int, int, float, float]] = []
     if names and not (arr.node < 0).any():
         rows = route_observations(arr.node, arr.arrive, arr.depart, arr.start, pos, s_of)

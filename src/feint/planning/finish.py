@@ -44,7 +44,7 @@ def finalize_plan(
     graph = graph if graph is not None else build_graph(scenario)
     report = check_plan(scenario, replace(plan, feasible=True), graph)
     feasible = report.rules_hold
-    metrics = {**plan.metrics, **plan_metrics(scenario, plan, graph)}
+    metrics = {**plan.metrics, **plan_metrics(scenario, plan, graph).to_dict()}
     if math.isfinite(report.spacing_margin):
         metrics["spacing_margin"] = report.spacing_margin
     final = replace(plan, feasible=feasible, metrics=metrics, fleet=Fleet.of(scenario))

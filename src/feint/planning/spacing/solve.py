@@ -61,7 +61,7 @@ def space_plan(
     info: dict[str, Any] = {"rounds": 0, "conflicts": 0, "max_delay": 0.0}
     if spacing <= 0 or n < 2:
         return SpacingResult(plan, tuple([0.0] * n), info | {"wall_s": 0.0})
-    arr = plan_arrays(graph, plan)
+    arr = plan_arrays(plan, graph)
     conflicts: list[Conflict] = [
         (a, b, dmin, dmax)
         for a, _, b, _, dmin, dmax, *_ in shared_offsets(
