@@ -354,3 +354,39 @@ def test_spacing_matches_brute_force(
         arr.x, arr.y, arr.arrive, arr.depart, arr.start, spacing, exempt
     )
     assert fast == (len(conflicts) == 0) == (not violated)
+
+
+def test_the_report_lists_the_rule_families_in_order_and_renders_itself(cross: Scenario) -> None:
+    """One agent that starts at W, flies W->C at 100 m/s, lands after 300 s, leaves C-E and N
+    out: its violations come in check_plan's order (per agent its ends, speed, endurance; then
+    coverage; then the flag); ``lines()`` is one ``kind: agent: message`` each, ``summary()``
+    the line ``feint check`` prints on stderr, ``to_dict()`` null for a margin never shared."""
+    p = make_plan(cross, [[("W", 0, 0), ("C", 1, 1), ("H", 300, 300)]])
+    report = check_plan(cross, p)
+    assert [v.kind for v in report.violations] == [
+        "source",
+        "speed",
+        "endurance",
+        "reference",
+        "area",
+        "flag",
+    ]
+    lines = report.lines()
+    assert lines[0] == "source: uav1: starts at W, not at H"
+    assert lines[1] == (
+        "speed: uav1: leg W->C: 100.000 m from 0.000 s to 1.000 s needs 100.000 m/s > speed 10 m/s"
+    )
+    assert lines[3] == "reference: reference edge C-E is not flown"
+    assert report.summary() == (
+        "INVALID: 6 violations; airborne [300.0] s; spacing margin none shared"
+    )
+    d = json.loads(report.to_json())
+    assert d["valid"] is False and d["spacing_margin"] is None and d["airborne"] == [300.0]
+    assert d["violations"][0] == {
+        "kind": "source",
+        "agent": "uav1",
+        "message": "starts at W, not at H",
+    }
+    valid = check_plan(cross, valid_plan(cross))
+    assert valid.lines() == []
+    assert valid.summary() == "valid: 0 violations; airborne [52.4, 72.4] s; spacing margin 33.82 s"

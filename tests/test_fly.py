@@ -12,7 +12,7 @@ import pytest
 from feint.core.errors import FeintError
 from feint.core.plan import write_plan
 from feint.core.scenario import load_scenario
-from feint.evaluation.fly import Vehicle, fly_agent, fly_plan
+from feint.evaluation.fly import Vehicle, fly_agent, fly_plan, vehicle_for
 from feint.planning.methods import plan as run_plan
 from tests.conftest import run_cli
 
@@ -102,6 +102,7 @@ def test_cli_fly(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert gap["agents"] == ["uav1", "uav2"] and gap["gap_s"] >= sc.spacing
     code, out, _ = run(["fly", "flight-field", str(f)])
     assert code == 0 and f"at least {gap['gap_s']:.2f} s apart (spacing 5 s)" in out
+    assert out.splitlines() == fly_plan(sc, p, vehicle_for(sc)).lines()
     code, out, _ = run(["fly", "flight-field", str(f), "--turn-rate", "20"])
     assert code == 1 and "not reached" in out
     code, _, err = run(["fly", "flight-field", str(f), "--wind", "north"])
@@ -122,7 +123,6 @@ def test_the_fleet_vehicle_block_is_the_default_vehicle() -> None:
     import dataclasses
 
     from feint.core.scenario import Airframe
-    from feint.evaluation.fly import vehicle_for
 
     sc = load_scenario("flight-field")
     assert vehicle_for(sc) == Vehicle()
@@ -172,3 +172,30 @@ def test_spacing_is_checked_on_the_flown_tracks() -> None:
     recovery = agent("uav2", track, (0, 5, 10, 40))
     assert track_spacing([a, launch], separation=0.5)[0].gap == math.inf
     assert track_spacing([a, recovery], separation=0.5)[0].gap == math.inf
+
+
+def test_the_flight_report_renders_itself() -> None:
+    """The text ``feint fly`` prints is the report's ``lines()``: per agent its errors, per two
+    agents whose tracks meet their smallest gap, each violation and the verdict; ``to_dict()``
+    leaves the tracks out, and the Markdown has a row per agent."""
+    import numpy as np
+
+    from feint.evaluation.fly import FlightReport, FlownAgent, TrackGap
+
+    track = np.zeros((3, 3))
+    a = FlownAgent("uav1", track, (0, 1), (0, 1), 0.25, 0.125, 1.5, True, slips=(1.5,))
+    b = FlownAgent("uav2", track, (0, 2), (0, 2), 0.5, 0.25, 2.0, False, slips=(2.0,))
+    gaps = (TrackGap(("uav1", "uav2"), 3.25, (1.0, 2.0)),)
+    report = FlightReport((a, b), None, ("waypoints not reached by uav2",), gaps, 0.5, 5.0)
+    assert report.lines() == [
+        "uav1: cross-track max 0.25 m, mean 0.12 m; arrival slip max 1.50 s",
+        "uav2: cross-track max 0.50 m, mean 0.25 m; arrival slip max 2.00 s; waypoints not reached",
+        "uav1, uav2: flown tracks within 0.5 m at least 3.25 s apart (spacing 5 s)",
+        "waypoints not reached by uav2",
+        "flown plan breaks the mission",
+    ]
+    d = json.loads(report.to_json())
+    assert d["holds"] is False and d["agents"][1]["flown_end_s"] == 2
+    assert d["track_gaps"] == [{"agents": ["uav1", "uav2"], "gap_s": 3.25, "at": [1.0, 2.0]}]
+    md = report.to_markdown()
+    assert "| holds | False |" in md and "| uav2 | False | 0.5 |" in md
