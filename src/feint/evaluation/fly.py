@@ -317,7 +317,31 @@ class FlightReport(Report):
 
 
 def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> FlightReport:
-    """The flight check of ``plan`` (module docstring)."""
+    """The flight check of thesis §4.2 on ``plan`` (module docstring).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The mission; its fleet's speeds and ΔT judge the flight.
+    plan : Plan
+        A valid plan of ``scenario``.
+    vehicle : Vehicle, optional
+        The kinematic vehicle (default :class:`Vehicle`; :func:`vehicle_for` gives the
+        scenario's own).
+
+    Returns
+    -------
+    FlightReport
+        Each agent as flown, the plan with the flown times (None when a waypoint is not
+        reached) and the violations on the flown timing and tracks.
+
+    Raises
+    ------
+    FeintError
+        At ``plan`` for a plan that is not a valid plan of ``scenario``; at the acceptance
+        radius's source (``accept`` or ``agents.vehicle.accept``) for a radius of half the
+        shortest leg or more.
+    """
     vehicle = vehicle or Vehicle()
     require_plan_of(scenario, plan, valid=True, doing="nothing flown")
     legs = [
