@@ -31,7 +31,7 @@ from typing import Any
 
 from feint.core.scenario import load_scenario
 from feint.evaluation.observers import STATIC
-from feint.planning.game.report import solve_game
+from feint.planning.game.equilibrium import solve_game
 from feint.study.ambush import evaluate
 
 OUT = Path(__file__).parent / "results" / "game.json"

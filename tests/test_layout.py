@@ -46,8 +46,6 @@ OVERSIZE: set[str] = {
     "feint.planning.exact.incumbent:route_elements",
     "feint.planning.exact.milp:solve_milp",
     "feint.planning.exact.models.sat:build_cpsat_model",
-    "feint.planning.game.solve",
-    "feint.planning.game.solve:solve_game",
     "feint.planning.randomized.anneal:solve_deceptive",
     "feint.planning.randomized.paths:solve_randomized",
     "feint.planning.recursive:solve_wave",

@@ -427,7 +427,7 @@ def balanced_success(
 
 def game_beside(scenario: Scenario, q: float, want: bool | None = None) -> dict[str, Any]:
     """The yardstick of the report: the exact game of thesis §3.2
-    (:func:`feint.planning.game.report. solve_game`) on the scenario's own flights for the same q,
+    (:func:`feint.planning.game.solve_game`) on the scenario's own flights for the same q,
     with the reference drawn uniformly as the report's balanced hypotheses have it — with one agent
     the game of passes, whose observer sees what this report's observers see (each pass with
     probability q, with its time and direction), else the game of seen edge sets
@@ -435,17 +435,18 @@ def game_beside(scenario: Scenario, q: float, want: bool | None = None) -> dict[
     planner's mixture; the adversaries' ``balanced`` success sits beside it.
 
     ``want`` None skips a game too large to enumerate (``{"skipped": reason}``); True raises."""
-    from feint.planning.game.report import game_summary, solve_game
+    from feint.planning.game.equilibrium import solve_game
+    from feint.planning.game.errors import GameUnsolved
 
     if want is False:
         return {"skipped": "not asked for (--no-game)"}
     try:
         game = solve_game(scenario, q=q, observe="auto", prior="uniform", time_limit=GAME_TIME_S)
-    except FeintError as exc:
+    except (FeintError, GameUnsolved) as exc:
         if want:
             raise
         return {"skipped": str(exc)}
-    return {**game_summary(game), "wall_s": game.wall_s}
+    return game.summary().to_dict()
 
 
 def _read_rows(store: Any, wanted: set[int]) -> list[dict[str, Any]]:

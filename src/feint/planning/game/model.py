@@ -1,6 +1,6 @@
 """The ambush game of thesis §3.2 as a linear program, and with Assumption 4's threshold as a
-mixed-integer one (cvxpy). The models only declare; :mod:`feint.planning.game.solve` enumerates the
-strategies and observations and solves them.
+mixed-integer one (cvxpy). The models only declare; :mod:`feint.planning.game.equilibrium`
+enumerates the strategies and observations and solves them.
 
 Notation (docs/modelling.md, "The game of §3.2"): player one's pure strategies s = (r_s, p_s)
 — a reference r_s ∈ R and a flight p_s ⊇ r_s — are mixed by x ≥ 0, Σ x = 1. Player two sees
