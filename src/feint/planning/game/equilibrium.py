@@ -249,7 +249,15 @@ def solve_game(
     0.875
     """
     t0 = clock.now()
-    opts = GameOptions(q, tmax, threshold, observe, order, prior, time_limit)
+    opts = GameOptions(
+        q=q,
+        tmax=tmax,
+        threshold=threshold,
+        observe=observe,
+        order=order,
+        prior=prior,
+        time_limit=time_limit,
+    )
     if len(scenario.routes()) < 2:
         raise FeintError("scenario", "the game needs a reference and at least one deception route")
     if opts.observe != "auto":
