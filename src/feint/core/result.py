@@ -19,10 +19,13 @@ from __future__ import annotations
 import dataclasses
 import enum
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar, Generic
+
+from typing_extensions import TypeVar
 
 from feint.core.errors import EXIT_INFEASIBLE, EXIT_NOT_FOUND, EXIT_OK
 from feint.core.plan import Plan
+from feint.core.report import Report, markdown_table
 
 
 class Status(enum.StrEnum):
@@ -63,7 +66,16 @@ class Termination(enum.StrEnum):
 class Stats:
     """Base of the per-method records: serialised field by field. A ``None`` field is left out
     unless it is declared with :func:`kept` (a key the plan file always has, null or not);
-    fields marked ``metadata={"serialize": False}`` never go into the plan file."""
+    fields marked ``metadata={"serialize": False}`` never go into the plan file.
+    :data:`HEADLINE` names the counters a one-line summary shows (thesis §4.1's for the
+    randomized search)."""
+
+    #: the fields :meth:`SolveResult.summary_lines` shows, in order
+    HEADLINE: ClassVar[tuple[str, ...]] = ()
+
+    def headline(self) -> list[str]:
+        """``name value`` of each :data:`HEADLINE` field."""
+        return [f"{name} {getattr(self, name)}" for name in self.HEADLINE]
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {}
@@ -84,9 +96,14 @@ def kept(default: Any = None) -> Any:
     return field(default=default, metadata={"keep_none": True})
 
 
+#: the type of a method's own record in :attr:`SolveResult.stats`
+S = TypeVar("S", bound=Stats, default=Stats, covariant=True)
+
+
 @dataclass(frozen=True)
-class SolveResult:
-    """A method's answer.
+class SolveResult(Report, Generic[S]):
+    """A method's answer, generic in the type of the method's own record: ``feint.plan(sc,
+    "milp")`` is typed ``SolveResult[MilpStats]``, so that ``out.stats.cuts`` type-checks.
 
     Attributes
     ----------
@@ -122,7 +139,7 @@ class SolveResult:
     bound: float | None = None
     gap: float | None = None
     wall_s: float = 0.0
-    stats: Stats | None = None
+    stats: S | None = None
     message: str = ""
     draft: Plan | None = field(default=None, repr=False)
 
@@ -145,7 +162,33 @@ class SolveResult:
         body = self.stats.to_dict() if self.stats is not None else {}
         return head | {k: v for k, v in body.items() if k not in head}
 
-    def with_plan(self, plan: Plan) -> SolveResult:
+    def summary_lines(self) -> list[str]:
+        """What ``feint plan`` tells on stderr: the status and why, the objective and bound,
+        each agent's airborne time, the correlation, the method's headline counters, the wall
+        time and the message."""
+        bound = f", bound {self.bound:.6g}" if self.bound is not None else ""
+        objective = f", objective {self.objective:.6g}{bound}" if self.objective is not None else ""
+        lines = [f"status: {self.status} ({self.termination}){objective}"]
+        if self.plan is not None:
+            times = ", ".join(f"{a.name} {a.airborne:.1f} s" for a in self.plan.agents)
+            lines.append(f"airborne: {times}")
+            lines.append(f"correlation: {self.plan.metrics.get('correlation', float('nan')):.4f}")
+        counts = self.stats.headline() if self.stats is not None else []
+        lines.append(", ".join([*counts, f"wall_s {self.wall_s:.2f}"]))
+        if self.message:
+            lines.append(self.message)
+        return lines
+
+    def to_dict(self) -> dict[str, Any]:
+        """The method's name, the plan's ``solver`` block and the message (the plan itself is
+        :meth:`feint.core.plan.Plan.to_json`)."""
+        return {"method": self.method, **self.solver, "message": self.message}
+
+    def markdown_sections(self) -> list[tuple[str, str]]:
+        rows = [(k, v) for k, v in self.to_dict().items() if v is not None and v != ""]
+        return [("", markdown_table(["field", "value"], rows))]
+
+    def with_plan(self, plan: Plan) -> SolveResult[S]:
         """This result with ``plan`` as its answer (when the status has a plan) or as its
         draft (otherwise), the plan's ``solver`` block set from the result as it stands: call
         it last, once the result is final."""
@@ -155,4 +198,4 @@ class SolveResult:
         return dataclasses.replace(self, plan=None, draft=planned)
 
 
-__all__ = ["SolveResult", "Stats", "Status", "Termination", "kept"]
+__all__ = ["S", "SolveResult", "Stats", "Status", "Termination", "kept"]
