@@ -215,7 +215,9 @@ def test_cli_game_errors(capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(["game", "urban-sample"], capsys)
     assert code == 2 and err.count("\n") == 1 and "strategies" in err
     code, _, err = run(["game", "toy-game", "--threshold", "2"], capsys)
-    assert code == 2 and "threshold" in err and err.count("\n") == 1
+    assert code == 2 and err.startswith("feint: error: --threshold: ") and err.count("\n") == 1
+    code, _, err = run(["game", "toy-game", "--time-limit", "0"], capsys)
+    assert code == 2 and err.startswith("feint: error: --time-limit: ")
     code, _, err = run(["game", "toy-game", "--top", "-1"], capsys)
     assert code == 2 and "--top" in err
 

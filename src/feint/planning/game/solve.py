@@ -5,6 +5,7 @@ one's equilibrium mixture of the exact game of thesis §3.2
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -25,6 +26,8 @@ from feint.planning.game.report import GameResult
 class GameStats(SpacedStats):
     """The ``game`` method's record: the game's value, its size, and the drawn flight's
     probability given the scenario's reference."""
+
+    HEADLINE: ClassVar[tuple[str, ...]] = ("observe", "strategies", "flights")
 
     value: float | None = None
     q: float | None = None
