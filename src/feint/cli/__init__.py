@@ -15,7 +15,7 @@ import sys
 import click
 
 from feint import __version__
-from feint.core.errors import EXIT_BAD_INPUT, EXIT_OK, FeintError
+from feint.core.errors import EXIT_BAD_INPUT, EXIT_OK, FeintError, Unanswered
 
 #: command name → ``module:attribute`` of its click command
 COMMANDS: dict[str, str] = {
@@ -97,6 +97,9 @@ def main(argv: list[str] | None = None) -> None:
         field = flag_for(exc.field) if exc.field else ""
         click.echo(f"feint: error: {field + ': ' if field else ''}{exc.detail}", err=True)
         sys.exit(EXIT_BAD_INPUT)
+    except Unanswered as exc:
+        click.echo(f"feint: {exc}", err=True)
+        sys.exit(exc.exit_code)
     except click.exceptions.UsageError as exc:
         click.echo(f"feint: error: {exc.format_message()}", err=True)
         sys.exit(EXIT_BAD_INPUT)

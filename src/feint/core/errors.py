@@ -25,3 +25,13 @@ class FeintError(Exception):
         # picklable with its two arguments: an error raised in a sweep's worker process
         # reaches the parent as itself (the default pickling would call __init__ with one)
         return (type(self), (self.field, self.detail))
+
+
+class Unanswered(Exception):
+    """A well-posed request that ends without an answer: none within the budget (exit 3) or
+    none at all, proven (exit 4). Not bad input: the command line exits with
+    :attr:`exit_code` and says why in one line."""
+
+    @property
+    def exit_code(self) -> int:
+        return EXIT_NOT_FOUND

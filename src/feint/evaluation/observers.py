@@ -481,7 +481,7 @@ class BayesAdversary:
     observation tie, however many plans each found. It ignores times and order, which the learned
     adversary weighs, so against a method its success tends to the best that edge sets allow — the
     value of the game of edge sets for the method's mixture, at most the value of the game of passes
-    (:func:`feint.planning.game.report.solve_game`). On a scenario where nearly every plan's
+    (:func:`feint.planning.game.solve_game`). On a scenario where nearly every plan's
     observation is new (many route edges) it stays near uniform.
     """
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from feint.core.errors import FeintError
+from feint.core.errors import FeintError, Unanswered
 from feint.core.result import Status, Termination
 
 
@@ -21,7 +21,7 @@ class GameTooLarge(FeintError):
     message gives the counts."""
 
 
-class GameUnsolved(Exception):
+class GameUnsolved(Unanswered):
     """A well-posed game that has no answer: :attr:`status` says which outcome it is (and its
     exit code, :attr:`exit_code`), :attr:`termination` why the solve stopped."""
 
