@@ -78,7 +78,7 @@ def main() -> None:
     walls = []
     for _ in range(3):
         t0 = time.perf_counter()
-        imp = import_osm(pbf, name="helsinki", **HELSINKI_OPTIONS)  # type: ignore[arg-type]
+        imp = import_osm(pbf, name="helsinki", **HELSINKI_OPTIONS)
         walls.append(time.perf_counter() - t0)
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "helsinki.yaml")

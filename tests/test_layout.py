@@ -51,8 +51,6 @@ OVERSIZE: set[str] = {
     "feint.planning.randomized.anneal:solve_deceptive",
     "feint.planning.randomized.paths:solve_randomized",
     "feint.planning.recursive:solve_wave",
-    "feint.readwrite.osm",
-    "feint.readwrite.osm:import_osm",
     "feint.study.ambush",
     "feint.study.ambush:_report",
     "feint.study.ambush:evaluate",

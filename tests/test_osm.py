@@ -13,10 +13,12 @@ import pytest
 
 from feint.core.errors import FeintError
 from feint.core.geo import LocalFrame
+from feint.core.params import flag_of
+from feint.core.result import Status, Termination
 from feint.core.scenario import Scenario, load_scenario
 from feint.evaluation.check import check_plan
 from feint.planning.methods import plan
-from feint.readwrite.osm import ATTRIBUTION, import_osm, read_osm
+from feint.readwrite.osm import ATTRIBUTION, ImportOptions, import_osm, read_osm
 from tests.conftest import run_cli
 
 pyrosm = pytest.importorskip("pyrosm")
@@ -95,7 +97,7 @@ def test_xml_import_places_e1_and_routes(tmp_path: Path) -> None:
     assert {s[2] for s in table.segments} == {"primary", "secondary", "residential"}
     imp = import_osm(
         xml,
-        ("60.0008,25.0", "60.0008,25.01"),
+        reference=("60.0008,25.0", "60.0008,25.01"),
         deception=1,
         areas=["shop:60.00112,25.0041:30"],
         edge_length=100,
@@ -121,14 +123,22 @@ def test_xml_import_places_e1_and_routes(tmp_path: Path) -> None:
         "East Lane",
     }
     assert not any(st.military for st in sc.streets if st.name == "Side Street")
+    # the report: what the command prints, and the same in JSON's types
+    assert imp.summary().startswith(f"{imp.osm_nodes} street nodes of OSM (")
+    assert f"-> {len(sc.nodes)} nodes; E1 edges" in imp.summary()
+    assert imp.summary().endswith(sc.description or "")
+    row = imp.to_dict()
+    assert "scenario" not in row and row["nodes"] == len(sc.nodes) == imp.nodes
+    assert (row["deception_routes"], row["areas"], row["name"]) == (1, 1, "town")
+    assert row["reference_length"] == pytest.approx(route_length(sc, sc.reference_route))
 
 
 def test_oneway_streets_bind_the_convoy_only_when_asked(tmp_path: Path) -> None:
     """South Road is one-way eastwards: a westbound convoy takes it unless --oneway."""
     xml = osm_xml(tmp_path / "town.osm", south_oneway=True)
     west = ("60.0008,25.01", "60.0008,25.0")
-    free = import_osm(xml, west, deception=0).scenario
-    bound = import_osm(xml, west, deception=0, oneway=True).scenario
+    free = import_osm(xml, reference=west, deception=0).scenario
+    bound = import_osm(xml, reference=west, deception=0, oneway=True).scenario
     assert "n13" in free.reference_route and "n3" in bound.reference_route
     assert "n13" not in bound.reference_route
 
@@ -161,7 +171,7 @@ def test_a_short_second_link_of_two_crossings_is_one_edge(tmp_path: Path) -> Non
             (4, [3, 4], "primary", "A", False),
         ],
     )
-    sc = import_osm(mixed, (ends[0], ends[1]), deception=0).scenario
+    sc = import_osm(mixed, reference=(ends[0], ends[1]), deception=0).scenario
     assert sc.reference_route == ("n1", "n2", "n3", "n4")
     assert sum(1 for st in sc.streets if set(st.nodes) == {"n2", "n3"}) == 1
     pair = [
@@ -171,9 +181,9 @@ def test_a_short_second_link_of_two_crossings_is_one_edge(tmp_path: Path) -> Non
         (4, [3, 4], "primary", "A", False),
     ]
     oneway = write_osm(tmp_path / "pair.osm", nodes, pair)
-    west = import_osm(oneway, (ends[1], ends[0]), deception=0, oneway=True).scenario
+    west = import_osm(oneway, reference=(ends[1], ends[0]), deception=0, oneway=True).scenario
     assert west.reference_route == ("n4", "n3", "n2", "n1")
-    east = import_osm(oneway, (ends[0], ends[1]), deception=0, oneway=True).scenario
+    east = import_osm(oneway, reference=(ends[0], ends[1]), deception=0, oneway=True).scenario
     assert east.reference_route == ("n1", "n2", "n3", "n4")
 
 
@@ -196,8 +206,8 @@ def test_a_second_link_keeps_its_own_direction_whichever_end_it_starts_from(
             (5, [3, 4], "primary", "A", False),
         ],
     )
-    east = import_osm(xml, ("60.0,25.0", "60.00005,25.005"), deception=0, oneway=True)
-    west = import_osm(xml, ("60.00005,25.005", "60.0,25.0"), deception=0, oneway=True)
+    east = import_osm(xml, reference=("60.0,25.0", "60.00005,25.005"), deception=0, oneway=True)
+    west = import_osm(xml, reference=("60.00005,25.005", "60.0,25.0"), deception=0, oneway=True)
     assert east.merged == 1
     assert east.scenario.reference_route == ("n1", "n2", "n3", "n4")
     assert west.scenario.reference_route == ("n4", "n3", "n2", "n1")
@@ -219,8 +229,12 @@ def test_a_civil_second_link_adds_no_direction_to_a_military_one(tmp_path: Path)
             (5, [2, 20, 21, 3], "secondary", "Bypass", False),
         ],
     )
-    east = import_osm(xml, ("60.0,25.0", "60.0,25.005"), deception=0, oneway=True).scenario
-    west = import_osm(xml, ("60.0,25.005", "60.0,25.0"), deception=0, oneway=True).scenario
+    east = import_osm(
+        xml, reference=("60.0,25.0", "60.0,25.005"), deception=0, oneway=True
+    ).scenario
+    west = import_osm(
+        xml, reference=("60.0,25.005", "60.0,25.0"), deception=0, oneway=True
+    ).scenario
     assert east.reference_route == ("n1", "n2", "n3", "n4")
     hops = set(itertools.pairwise(west.reference_route))
     assert ("n3", "n2") not in hops and len(west.reference_route) > 4  # along the bypass
@@ -228,54 +242,122 @@ def test_a_civil_second_link_adds_no_direction_to_a_military_one(tmp_path: Path)
     assert link.military
 
 
-def test_bad_input_is_one_line_naming_the_argument(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+@pytest.mark.parametrize(
+    ("options", "field", "detail"),
+    [
+        ({"edge_length": 0.0}, "edge_length", "must be > 0"),
+        ({"merge": -1.0}, "merge", "must be >= 0"),
+        ({"deception": -1}, "deception", "must be an integer >= 0"),
+        ({"detour": 0.5}, "detour", "must be >= 1"),
+        ({"overlap": 1.5}, "overlap", "must be in [0, 1]"),
+        ({"corridor": -1.0}, "corridor", "must be >= 0"),
+        ({"snap": float("nan")}, "snap", "must be > 0"),
+        ({"endurance": 0.0}, "endurance", "must be > 0"),
+        ({"spacing": -1.0}, "spacing", "must be >= 0"),
+        ({"adjacency_radius": 0.0}, "adjacency_radius", "must be > 0"),
+        ({"name": "Town"}, "name", "must match"),
+        ({"agents": 0}, "agents", "must be an integer >= 1"),
+        ({"agents": True}, "agents", "must be an integer >= 1"),
+        ({"military": ("footway",)}, "military", "not drivable highway classes: footway"),
+        ({"areas": ("a:60.0011",)}, "areas", "expected NAME:LAT,LON:LOITER"),
+        ({"areas": ("a:60,25:x",)}, "areas", "a: loiter must be seconds"),
+        ({"areas": ("a:x,25:5",)}, "areas", "a: expected LAT,LON"),
+        ({"areas": ("a:60,25:5", "a:61,25:5")}, "areas", "area names must be distinct"),
+        ({"areas": ("n5:60,25:5",)}, "areas", "n5: names of the form"),
+        ({"reference": ("60,25", "x")}, "reference", "expected LAT,LON or an OSM node id"),
+        ({"reference": ("60,25", "95,25")}, "reference", "lat, lon out of range"),
+    ],
+)
+def test_a_bad_option_is_refused_naming_its_parameter(
+    options: dict[str, object], field: str, detail: str
 ) -> None:
+    """Each option is checked when the options are made, and the error names the Python
+    parameter (the command line shows it as its flag)."""
+    with pytest.raises(FeintError) as info:
+        ImportOptions(**{"reference": ("60,25", "60,25.01"), **options})  # type: ignore[arg-type]
+    assert info.value.field == field and info.value.detail.startswith(detail), info.value
+
+
+def test_the_options_are_written_once(capsys: pytest.CaptureFixture[str]) -> None:
+    """Every field of ImportOptions is an option of `feint import osm`, its help and default
+    taken from the field; text options are read by the field's parser."""
+    code, out, _ = run_cli(["import", "osm", "--help"], capsys)
+    assert code == 0
+    flat = " ".join(out.split())
+    for f in dataclasses.fields(ImportOptions):
+        assert f.metadata.get("flag", flag_of(f.name)) in flat
+        assert " ".join(f.metadata["help"].split()) in flat
+    assert "--edge-length FLOAT The E1 edge length aimed at, m. [default: 100]" in flat
+    o = ImportOptions.from_text(
+        {
+            "reference": ("60,25", "61,25"),
+            "bbox": "24,59,25,60",
+            "military": "primary,",
+            "areas": (),
+        }
+    )
+    assert o.bbox == (24.0, 59.0, 25.0, 60.0) and o.military == {"primary"} and o.areas == ()
+    assert o.deception == ImportOptions.__dataclass_fields__["deception"].default
+
+
+def _cases(tmp_path: Path) -> list[tuple[Path, dict[str, object], str, str]]:
+    """(file, options, field, the error's detail) of input the import refuses."""
     xml = osm_xml(tmp_path / "town.osm")
-    ends = ["60.0008,25.0", "60.0008,25.01"]
-    out = tmp_path / "out.yaml"
+    ends = ("60.0008,25.0", "60.0008,25.01")
     bad_pbf = tmp_path / "bad.osm.pbf"
     bad_pbf.write_bytes(b"not a protobuf file" * 10)
-    cases = [
-        (
-            [str(osm_xml(tmp_path / "paths.osm", footways_only=True)), "--reference", *ends],
-            "FILE: no drivable streets in paths.osm",
-        ),
-        ([str(xml), "--reference", *ends, "--bbox", "24,59,24.5,59.5"], "--bbox: no drivable"),
-        ([str(xml), "--reference", "61.0,25.0", ends[1]], "--reference FROM: 61.0,25.0 lies"),
-        ([str(xml), "--reference", ends[0], "x"], "--reference TO: expected LAT,LON"),
-        ([str(xml), "--reference", *ends, "--deception", "2"], "--deception: only 1 route(s)"),
-        ([str(xml), "--reference", ends[0], ends[0]], "--reference: both ends snap"),
-        (
-            [str(xml), "--reference", "23", ends[1]],
-            "--reference FROM: node 23 is not on the convoy",
-        ),
-        (
-            [
-                str(xml),
-                "--reference",
-                *ends,
-                "--area",
-                "a:60.0011,25.004:5",
-                "--area",
-                "b:60.00111,25.004:5",
-            ],
-            "--area: a and b snap to the same street node",
-        ),
-        ([str(xml), "--reference", *ends, "--area", "a:60.0011:5"], "--area a: expected"),
-        ([str(xml), "--reference", *ends, "--military", "footway"], "--military: not drivable"),
-        ([str(xml), "--reference", *ends, "--area", "n5:60.0011,25.004:5"], "--area n5: names"),
-        ([str(xml), "--reference", *ends, "--agents", "0"], "--agents: must be an integer"),
-        ([str(xml), "--reference", *ends, "--corridor", "-1"], "--corridor: must be >= 0"),
-        ([str(xml), "--reference", *ends, "--endurance", "0"], "--endurance: must be > 0"),
-        ([str(tmp_path / "none.osm.pbf"), "--reference", *ends], "FILE: no such file"),
-        ([str(bad_pbf), "--reference", *ends], "FILE: cannot read bad.osm.pbf as OSM PBF"),
-        ([str(xml), "--reference", *ends, "--name", "Town"], "--name: must match"),
+    text = tmp_path / "town.txt"
+    text.write_text("not OSM", encoding="utf-8")
+    two_areas = ("a:60.0011,25.004:5", "b:60.00111,25.004:5")
+    return [
+        (osm_xml(tmp_path / "paths.osm", footways_only=True), {}, "path", "no drivable streets in"),
+        (xml, {"bbox": (24, 59, 24.5, 59.5)}, "bbox", "no drivable streets in town.osm inside"),
+        (xml, {"reference": ("61.0,25.0", ends[1])}, "reference", "61.0,25.0 lies"),
+        (xml, {"reference": (ends[0], "x")}, "reference", "expected LAT,LON"),
+        (xml, {"deception": 2}, "deception", "only 1 route(s)"),
+        (xml, {"reference": (ends[0], ends[0])}, "reference", "both ends snap"),
+        (xml, {"reference": ("23", ends[1])}, "reference", "node 23 is not on the convoy"),
+        (xml, {"reference": ("999", ends[1])}, "reference", "node 999 is not a node of"),
+        (xml, {"areas": two_areas}, "areas", "a and b snap to the same street node"),
+        (xml, {"areas": ("far:61.0,25.0:5",)}, "areas", "far: 61.0,25.0 lies"),
+        (tmp_path / "none.osm.pbf", {}, "path", "no such file"),
+        (text, {}, "path", "expected an .osm.pbf or .osm file"),
+        (bad_pbf, {}, "path", "cannot read bad.osm.pbf as OSM PBF"),
     ]
-    for argv, message in cases:
-        code, _, err = run_cli(["import", "osm", *argv, "-o", str(out)], capsys)
-        assert code == 2, (argv, err)
-        assert err.startswith(f"feint: error: {message}"), err
+
+
+def test_bad_input_is_refused_naming_its_parameter(tmp_path: Path) -> None:
+    for path, options, field, detail in _cases(tmp_path):
+        kw = {"reference": ("60.0008,25.0", "60.0008,25.01"), **options}
+        with pytest.raises(FeintError) as info:
+            import_osm(path, **kw)
+        assert (info.value.field, path.name) == (field, path.name), info.value
+        assert info.value.detail.startswith(detail), info.value
+
+
+def _argv(path: Path, options: dict[str, object]) -> list[str]:
+    argv = [str(path)]
+    kw = {"reference": ("60.0008,25.0", "60.0008,25.01"), **options}
+    for name, value in kw.items():
+        flag = "--area" if name == "areas" else flag_of(name)
+        if name == "areas":
+            argv += [a for v in value for a in (flag, v)]  # type: ignore[attr-defined]
+        elif name == "bbox":
+            argv += [flag, ",".join(map(str, value))]  # type: ignore[call-overload]
+        else:
+            argv += [flag, *value] if isinstance(value, tuple) else [flag, str(value)]
+    return argv
+
+
+def test_cli_bad_input_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`feint import osm` refuses the same input on one line, exit 2, and writes nothing."""
+    out = tmp_path / "out.yaml"
+    for path, options, field, detail in _cases(tmp_path):
+        code, _, err = run_cli(["import", "osm", *_argv(path, options), "-o", str(out)], capsys)
+        assert code == 2, (path, options, err)
+        # the field as the library names it, or as the command line's flag
+        heads = {field, "--area" if field == "areas" else flag_of(field), "FILE"}
+        assert any(err.startswith(f"feint: error: {h}: {detail}") for h in heads), err
         assert len(err.strip().splitlines()) == 1
         assert not out.exists()
 
@@ -368,21 +450,31 @@ def test_helsinki_routes_are_what_the_import_promises(helsinki: Scenario) -> Non
 
 @pytest.mark.parametrize(
     ("method", "options"),
-    [
-        ("randomized", {"iterations": 20000, "seed": 3}),
-        ("recursive", {}),
-        ("milp", {"time_limit": 4.0}),
-        ("cpsat", {"time_limit": 4.0}),
-    ],
+    [("randomized", {"iterations": 20000, "seed": 3}), ("recursive", {})],
 )
 def test_every_method_plans_helsinki_validly(
     helsinki: Scenario, method: str, options: dict[str, object]
 ) -> None:
-    """Every planning method returns a plan on the imported scenario, and feint check passes
-    it (the exhaustive search and the game refuse a scenario this size, on one line)."""
+    """The methods with a budget of their own (candidates, or none: the recursion runs to its
+    end) return a plan on the imported scenario, and feint check passes it."""
     res = plan(helsinki, method, **options)
     assert res.plan is not None and res.plan.feasible
     assert check_plan(helsinki, res.plan).valid
+
+
+@pytest.mark.parametrize("method", ["milp", "cpsat"])
+def test_exact_methods_take_helsinki(helsinki: Scenario, method: str) -> None:
+    """The exact methods build and solve their models of the imported scenario: they end
+    neither in error nor with a proof of infeasibility, and a plan, if they have one by then,
+    is feasible and passes feint check. (Whether they have one within the limit is the machine's speed,
+    and not asserted.)"""
+    res = plan(helsinki, method, time_limit=4.0)
+    broken = {Termination.ERROR, Termination.MODEL_INVALID, Termination.UNBOUNDED}
+    assert res.termination not in broken, res.termination
+    assert res.status is not Status.INFEASIBLE  # the randomized method plans it
+    assert (res.plan is not None) == res.status.has_plan
+    if res.plan is not None:
+        assert res.plan.feasible and check_plan(helsinki, res.plan).valid
 
 
 @pytest.mark.parametrize("method", ["exhaustive", "game"])

@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import click
 
 from feint.cli._common import err
 from feint.core.errors import FeintError
+from feint.core.params import flag_of
+from feint.readwrite.osm.options import ImportOptions
 
 
 @click.command("export")
@@ -61,109 +66,56 @@ def export_cmd(
         err.print(f"wrote {path}")
 
 
+def _shown(default: Any) -> str:
+    """A default as the command line writes it."""
+    if isinstance(default, (frozenset, set, tuple)):
+        return ",".join(sorted(str(d) for d in default))
+    return f"{default:g}" if isinstance(default, float) else str(default)
+
+
+def import_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    """The options of :class:`~feint.readwrite.osm.options.ImportOptions`, each from its field:
+    flag, help and default from the field's metadata and default (written nowhere else), the
+    type from its annotation. An option not given is passed as None (or no values), so that the
+    options' own default applies."""
+    for f in reversed(dataclasses.fields(ImportOptions)):
+        meta, kind = f.metadata, str(f.type)
+        required = f.default is dataclasses.MISSING
+        empty = required or f.default is None or f.default is False or f.default == ()
+        default = "" if empty else f" [default: {_shown(f.default)}]"
+        settings: dict[str, Any] = {"help": meta["help"] + default, "required": required}
+        if kind == "bool":
+            settings |= {"is_flag": True, "default": f.default}
+        else:
+            settings["type"] = {"int": int, "float": float, "float | None": float}.get(kind, str)
+            settings["default"] = None
+        for key in ("metavar", "nargs", "multiple"):
+            if key in meta:
+                settings[key] = meta[key]
+        flag = meta.get("flag", flag_of(f.name))
+        command = click.option(flag, f.name, **settings)(command)
+    return command
+
+
 @click.group("import")
 def import_group() -> None:
     """Make a scenario from outside data."""
 
 
 @import_group.command("osm")
-@click.argument("file", type=click.Path(dir_okay=False))
-@click.option(
-    "--reference",
-    nargs=2,
-    required=True,
-    metavar="FROM TO",
-    help="The convoy's start and end: LAT,LON or an OSM node id each.",
-)
-@click.option("--deception", type=int, default=2, show_default=True, help="K deception routes.")
-@click.option(
-    "--area",
-    "areas",
-    multiple=True,
-    metavar="NAME:LAT,LON:LOITER",
-    help="An area of interest (repeatable), snapped to the nearest street node.",
-)
-@click.option("--bbox", default=None, metavar="W,S,E,N", help="Keep the streets inside, degrees.")
-@click.option("--edge-length", type=float, default=100.0, show_default=True, help="E1 edges, m.")
-@click.option("--merge", type=float, default=None, help="Merge crossings closer than this, m.")
-@click.option(
-    "--military",
-    default=None,
-    metavar="CLASSES",
-    help="Comma-separated highway classes of Em (default motorway, trunk, primary, secondary "
-    "and their links).",
-)
-@click.option("--oneway", is_flag=True, help="The convoy drives one-way streets one way only.")
-@click.option("--detour", type=float, default=2.0, show_default=True, help="Longest decoy ÷ p_r.")
-@click.option(
-    "--overlap", type=float, default=0.3, show_default=True, help="Decoy share near earlier."
-)
-@click.option("--corridor", type=float, default=None, help="Near: within this, m (edge/2).")
-@click.option("--snap", type=float, default=250.0, show_default=True, help="Farthest snap, m.")
-@click.option("--name", default=None, help="Scenario name (default: from FILE).")
-@click.option("--agents", type=int, default=2, show_default=True)
-@click.option("--speed", type=float, default=13.5, show_default=True, help="m/s.")
-@click.option("--endurance", type=float, default=1800.0, show_default=True, help="T_max, s.")
-@click.option("--spacing", type=float, default=0.0, show_default=True, help="ΔT, s.")
-@click.option("--adjacency-radius", type=float, default=None, help="r_min, m (2.5 × edge).")
+@click.argument("path", metavar="FILE", type=click.Path(dir_okay=False))
+@import_options
 @click.option("-o", "--output", "out", required=True, type=click.Path(dir_okay=False))
-def import_osm_cmd(
-    file: str,
-    reference: tuple[str, str],
-    deception: int,
-    areas: tuple[str, ...],
-    bbox: str | None,
-    edge_length: float,
-    merge: float | None,
-    military: str | None,
-    oneway: bool,
-    detour: float,
-    overlap: float,
-    corridor: float | None,
-    snap: float,
-    name: str | None,
-    agents: int,
-    speed: float,
-    endurance: float,
-    spacing: float,
-    adjacency_radius: float | None,
-    out: str,
-) -> None:
+def import_osm_cmd(path: str, out: str, **options: Any) -> None:
     """A scenario from an OpenStreetMap extract (.osm.pbf or .osm): drivable streets as E1
     edges of similar length, the reference as the convoy's shortest route over military
     streets, K deception routes as alternatives between the same ends."""
     from feint.core.scenario import write_scenario
-    from feint.readwrite.osm import MILITARY, import_osm, parse_bbox
+    from feint.readwrite.osm.importer import import_osm
 
-    classes = MILITARY if military is None else {c.strip() for c in military.split(",") if c}
-    imp = import_osm(
-        file,
-        reference,
-        deception=deception,
-        areas=areas,
-        bbox=None if bbox is None else parse_bbox(bbox),
-        edge_length=edge_length,
-        merge=merge,
-        military=classes,
-        oneway=oneway,
-        detour=detour,
-        overlap=overlap,
-        corridor=corridor,
-        snap=snap,
-        name=name,
-        agents=agents,
-        speed=speed,
-        endurance=endurance,
-        spacing=spacing,
-        adjacency_radius=adjacency_radius,
-    )
+    imported = import_osm(path, ImportOptions.from_text(options))
     try:
-        write_scenario(imp.scenario, out, imp.header)
+        write_scenario(imported.scenario, out, imported.header)
     except OSError as exc:
         raise FeintError("--output", f"cannot write {out}: {exc.strerror}") from None
-    lo, mid, hi = imp.edge_lengths
-    err.print(
-        f"{imp.osm_nodes} street nodes of OSM ({imp.merged} merged into crossings) -> "
-        f"{len(imp.scenario.nodes)} nodes; E1 edges {lo:.0f}/{mid:.0f}/{hi:.0f} m "
-        f"(min/median/max); {imp.scenario.description}; wrote {out}"
-    )
+    err.print(f"{imported.summary()}; wrote {out}")
