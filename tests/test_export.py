@@ -149,9 +149,9 @@ def test_cli_export(
         )
         assert code == 0, err
         assert all((out / f"mission-{a.name}{suffix}").exists() for a in p.agents)
-    with pytest.raises(FeintError, match="^--format"):
+    with pytest.raises(FeintError, match="^fmt: "):
         export_plan(sc, p, "shp", tmp_path)
-    with pytest.raises(FeintError, match="^--altitude"):
+    with pytest.raises(FeintError, match="^altitude: "):
         export_plan(sc, p, "qgc", tmp_path / "alt", altitude=float("inf"))
     assert not (tmp_path / "alt").exists()
     # two agents of one name would write one file over the other: refused, nothing written

@@ -466,8 +466,8 @@ def test_every_method_plans_helsinki_validly(
 def test_exact_methods_take_helsinki(helsinki: Scenario, method: str) -> None:
     """The exact methods build and solve their models of the imported scenario: they end
     neither in error nor with a proof of infeasibility, and a plan, if they have one by then,
-    is feasible and passes feint check. (Whether they have one within the limit is the machine's speed,
-    and not asserted.)"""
+    is feasible and passes feint check. (Whether they have one within the limit is the
+    machine's speed, and not asserted.)"""
     res = plan(helsinki, method, time_limit=4.0)
     broken = {Termination.ERROR, Termination.MODEL_INVALID, Termination.UNBOUNDED}
     assert res.termination not in broken, res.termination

@@ -13,7 +13,9 @@ import numpy as np
 import pytest
 
 from feint.cli import main
+from feint.core.errors import FeintError
 from feint.core.scenario import load_scenario
+from feint.drawing.figures import image_format, write_figure
 from feint.drawing.plots import legend_labels, plot_observations, plot_plan, plot_subtours
 from feint.evaluation.compare import compare_plans, to_csv, to_markdown
 from feint.planning.exact.milp import solve_milp
@@ -33,8 +35,10 @@ def _plans(name: str):  # type: ignore[no-untyped-def]
     sc = load_scenario(name)
     first = plan(sc, "randomized", iterations=20_000, seed=3, workers=1).plan
     other_method = SECOND_METHOD[name]
+    # budgets of candidates, or none: the exact methods prove these small ones optimal, so
+    # that no plan here depends on the machine's speed
     kw: dict[str, object] = (
-        {"seed": 4, "iterations": 20_000} if other_method == "randomized" else {"time_limit": 60}
+        {"seed": 4, "iterations": 20_000} if other_method == "randomized" else {}
     )
     if other_method == "milp":
         kw["objective"] = "time"
@@ -74,7 +78,7 @@ def test_observation_legend_carries_correlations() -> None:
 def test_subtours_are_circled() -> None:
     """Fig 2-19: the cycles of --subtours none drawn on the plan."""
     sc = load_scenario("charles-river")
-    res = solve_milp(sc, objective="cost", subtours="none", time_limit=60)
+    res = solve_milp(sc, objective="cost", subtours="none")  # proved: no time limit to meet
     cycles = [c for per in res.solver["subtours_found"] for c in per]
     assert res.plan is None and res.draft is not None and cycles
     fig = plot_plan(sc, res.draft, cycles=cycles)
@@ -99,6 +103,49 @@ def test_plot_command(fmt: str, tmp_path: Path, capsys: pytest.CaptureFixture[st
     head = out.read_bytes()[:8]
     assert {"png": b"\x89PNG", "svg": b"<?xml", "pdf": b"%PDF"}[fmt] in head
     capsys.readouterr()
+
+
+def test_the_image_format_is_guessed_once(tmp_path: Path) -> None:
+    """The format given, else the file's suffix, else png; anything else is refused naming the
+    parameter at fault, before a file is written."""
+    assert image_format("a.SVG") == "svg" and image_format("a") == "png"
+    assert image_format("a.png", "pdf") == "pdf"
+    with pytest.raises(FeintError) as info:
+        image_format("a.jpg")
+    assert info.value.field == "path" and "'jpg'" in info.value.detail
+    with pytest.raises(FeintError) as info:
+        image_format("a.png", "gif", field="plot_file")
+    assert info.value.field == "fmt"
+    with pytest.raises(FeintError) as info:
+        image_format("a.jpg", field="plot_file")
+    assert info.value.field == "plot_file"
+    fig = plt.figure()
+    fig.add_subplot().plot([0, 1], [0, 1])
+    out = write_figure(fig, tmp_path / "line", "svg")
+    assert out.read_bytes().startswith(b"<?xml") and list(tmp_path.iterdir()) == [out]
+    with pytest.raises(FeintError) as info:
+        write_figure(fig, tmp_path / "no" / "such" / "line.png")
+    assert info.value.field == "path" and "cannot write" in info.value.detail
+    plt.close(fig)
+
+
+def test_plot_refuses_bad_options(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A bad window count or image format is one line, exit 2, and no file."""
+    sc, plans = _plans("toy-game")
+    with pytest.raises(FeintError) as info:
+        plot_plan(sc, plans[0], windows=0)
+    assert info.value.field == "windows"
+    f = tmp_path / "p.json"
+    f.write_text(plans[0].to_json())
+    for extra, out in (
+        (["--windows", "0"], tmp_path / "x.png"),
+        ([], tmp_path / "x.jpg"),
+    ):
+        with pytest.raises(SystemExit) as e:
+            main(["plot", "toy-game", str(f), "-o", str(out), *extra])
+        err = capsys.readouterr().err
+        assert e.value.code == 2 and len(err.strip().splitlines()) == 1, err
+        assert not out.exists()
 
 
 def test_compare_table(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -5,13 +5,15 @@ from __future__ import annotations
 import click
 
 from feint.cli._common import err
-from feint.core.errors import FeintError
+from feint.drawing.figures import IMAGE_FORMATS, image_format, write_figure
 
 
 @click.command("plot")
 @click.argument("scenario")
 @click.argument("plan_file", metavar="PLAN")
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="Figure file.")
+@click.option(
+    "-o", "--output", "path", required=True, type=click.Path(dir_okay=False), help="Figure file."
+)
 @click.option(
     "--windows",
     type=int,
@@ -22,7 +24,7 @@ from feint.core.errors import FeintError
 @click.option(
     "--format",
     "fmt",
-    type=click.Choice(["png", "svg", "pdf"]),
+    type=click.Choice(IMAGE_FORMATS),
     default=None,
     help="Image format (default: from the file name, else png).",
 )
@@ -41,7 +43,7 @@ from feint.core.errors import FeintError
 def plot_cmd(
     scenario: str,
     plan_file: str,
-    output: str,
+    path: str,
     windows: int,
     fmt: str | None,
     posteriors: bool,
@@ -49,40 +51,24 @@ def plot_cmd(
 ) -> None:
     """Draw PLAN on SCENARIO as thesis Figs 3-11 to 3-13 (and 2-19 for subtours), or with
     --flown each agent's planned legs against its flown track (§4.2)."""
-    from pathlib import Path
-
-    from feint.core._io import write_atomic
+    kind = image_format(path, fmt)  # refused before anything is loaded or drawn
     from feint.core.plan import read_plan
     from feint.core.scenario import load_scenario
-    from feint.drawing.plots import plot_plan
+    from feint.drawing.plots import draw_plan
     from feint.evaluation.check import require_plan_of
 
-    if windows < 1:
-        raise FeintError("--windows", f"must be >= 1, got {windows!r}")
     sc = load_scenario(scenario)
     p = read_plan(plan_file)
     require_plan_of(sc, p)
-    if flown:
-        from feint.drawing.plots import plot_flight
-        from feint.evaluation.fly import fly_plan, vehicle_for
-
-        fig = plot_flight(sc, p, fly_plan(sc, p, vehicle_for(sc)))
-    else:
-        cycles = [c for per in p.solver.get("subtours_found", []) for c in per]
-        fig = plot_plan(sc, p, windows=windows, cycles=cycles or None, posteriors=posteriors)
-    out = Path(output)
-    kind = fmt or (out.suffix.lstrip(".").lower() if out.suffix else "png")
-    if kind not in ("png", "svg", "pdf"):
-        raise FeintError("--format", f"unknown image format {kind!r}")
-    write_atomic(out, lambda tmp: fig.savefig(tmp, format=kind, dpi=90))
-    err.print(f"figure written to {out}")
+    fig = draw_plan(sc, p, windows=windows, posteriors=posteriors, flown=flown)
+    err.print(f"figure written to {write_figure(fig, path, kind)}")
 
 
 @click.command("map")
 @click.argument("scenario")
 @click.argument("plan_file", metavar="[PLAN]", required=False, type=click.Path(dir_okay=False))
-@click.option("-o", "--output", "out", required=True, type=click.Path(dir_okay=False))
-def map_cmd(scenario: str, plan_file: str | None, out: str) -> None:
+@click.option("-o", "--output", "path", required=True, type=click.Path(dir_okay=False))
+def map_cmd(scenario: str, plan_file: str | None, path: str) -> None:
     """An HTML map (folium, OpenStreetMap tiles) of SCENARIO and PLAN's flights, for a scenario
     with an origin."""
     from feint.core.plan import read_plan
@@ -95,8 +81,4 @@ def map_cmd(scenario: str, plan_file: str | None, out: str) -> None:
     if plan_file is not None:
         p = read_plan(plan_file)
         require_plan_of(sc, p)
-    try:
-        write_map(sc, out, p)
-    except OSError as exc:
-        raise FeintError("--output", f"cannot write {out}: {exc.strerror}") from None
-    err.print(f"map written to {out}")
+    err.print(f"map written to {write_map(sc, path, p)}")

@@ -12,6 +12,7 @@ import click
 from feint.cli._common import err
 from feint.core.errors import FeintError
 from feint.core.params import flag_of
+from feint.readwrite.formats import ALTITUDE_M, DEFAULT_VEHICLE, FORMATS, STACK_M, VEHICLES
 from feint.readwrite.osm.options import ImportOptions
 
 
@@ -21,25 +22,38 @@ from feint.readwrite.osm.options import ImportOptions
 @click.option(
     "--format",
     "fmt",
-    type=click.Choice(["qgc", "wpl", "geojson", "kml", "csv"]),
+    type=click.Choice(list(FORMATS)),
     required=True,
     help="QGroundControl .plan or MAVLink WPL 110 (one per agent), GeoJSON, KML (these four "
     "need the scenario's origin), or CSV.",
 )
 @click.option(
-    "--altitude", type=float, default=None, help="Cruise, m (the scenario's altitude, else 50)."
+    "--altitude",
+    type=float,
+    default=None,
+    help=f"Cruise, m (the scenario's altitude, else {ALTITUDE_M:g}).",
 )
 @click.option(
-    "--stack", type=float, default=None, help="Added per agent index, m (the scenario's, else 10)."
+    "--stack",
+    type=float,
+    default=None,
+    help=f"Added per agent index, m (the scenario's, else {STACK_M:g}).",
 )
 @click.option(
     "--vehicle",
-    type=click.Choice(["multirotor", "fixed-wing"]),
-    default="multirotor",
+    type=click.Choice(list(VEHICLES)),
+    default=DEFAULT_VEHICLE,
     show_default=True,
     help="qgc: the vehicle type (a multirotor holds at waypoints).",
 )
-@click.option("-o", "--output", "out", type=click.Path(file_okay=False), default=".")
+@click.option(
+    "-o",
+    "--output",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    default=".",
+    help="The folder to write in.",
+)
 def export_cmd(
     scenario: str,
     plan_file: str,
@@ -47,7 +61,7 @@ def export_cmd(
     altitude: float | None,
     stack: float | None,
     vehicle: str,
-    out: str,
+    out_dir: str,
 ) -> None:
     """Write PLAN of SCENARIO as autopilot missions (qgc, wpl: one file per agent) or as
     GeoJSON, KML or CSV in the folder -o (default: here). The plan is checked first: an invalid
@@ -60,7 +74,7 @@ def export_cmd(
     p = read_plan(plan_file)
     stem = Path(plan_file).stem
     written = export_plan(
-        sc, p, fmt, out, stem=stem, altitude=altitude, stack=stack, vehicle=vehicle
+        sc, p, fmt, out_dir, stem=stem, altitude=altitude, stack=stack, vehicle=vehicle
     )
     for path in written:
         err.print(f"wrote {path}")
@@ -105,7 +119,14 @@ def import_group() -> None:
 @import_group.command("osm")
 @click.argument("path", metavar="FILE", type=click.Path(dir_okay=False))
 @import_options
-@click.option("-o", "--output", "out", required=True, type=click.Path(dir_okay=False))
+@click.option(
+    "-o",
+    "--output",
+    "out",
+    required=True,
+    type=click.Path(dir_okay=False),
+    help="The scenario file to write.",
+)
 def import_osm_cmd(path: str, out: str, **options: Any) -> None:
     """A scenario from an OpenStreetMap extract (.osm.pbf or .osm): drivable streets as E1
     edges of similar length, the reference as the convoy's shortest route over military

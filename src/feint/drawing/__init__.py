@@ -1,2 +1,1 @@
-"""Figures and maps of scenarios and plans (matplotlib, folium). Imports core and evaluation.
-"""
+"""Figures and maps of scenarios and plans (matplotlib, folium). Imports core and evaluation."""

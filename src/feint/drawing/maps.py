@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from feint.core._io import write_text_atomic
+from feint.core.errors import FeintError
 from feint.core.geo import LocalFrame, frame_of
 from feint.core.plan import Plan
 from feint.core.scenario import Scenario
@@ -105,10 +106,20 @@ def web_map(scenario: Scenario, plan: Plan | None = None) -> Any:
     return m
 
 
-def write_map(scenario: Scenario, path: str | Path, plan: Plan | None = None) -> None:
-    """Write :func:`web_map` as one HTML file (atomically)."""
+def write_map(scenario: Scenario, path: str | Path, plan: Plan | None = None) -> Path:
+    """Write :func:`web_map` as one HTML file (atomically); returns the path.
+
+    Raises
+    ------
+    FeintError
+        The scenario has no origin (naming ``origin``), or ``path`` cannot be written.
+    """
     html = web_map(scenario, plan).get_root().render()
-    write_text_atomic(path, html)
+    try:
+        write_text_atomic(path, html)
+    except OSError as exc:
+        raise FeintError("path", f"cannot write {path}: {exc.strerror}") from None
+    return Path(path)
 
 
 __all__ = ["web_map", "write_map"]

@@ -12,6 +12,8 @@
   route.
 * :func:`plot_plan` — the composite: trajectories and observations, whole mission and windows
   (and, with ``posteriors``, the adversaries' panel below).
+* :func:`draw_plan` — what ``feint plot`` draws: the composite with the solver's subtours, or
+  the planned legs against the flown track (:func:`plot_flight`).
 
 Every ``plot_*`` takes an optional ``ax`` and returns it. They see only a scenario and a plan.
 """
@@ -30,6 +32,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Ellipse
 
+from feint.core.errors import FeintError
 from feint.core.plan import Plan
 from feint.core.scenario import Scenario
 from feint.evaluation.metrics import correlations, observations
@@ -230,7 +233,15 @@ def plot_plan(
     """Trajectories (top row) and observations (bottom row): the whole mission, then
     ``windows`` consecutive time windows (default thirds), as thesis Figs 3-12 and 3-13. With
     ``posteriors``, a third row holds :func:`plot_posteriors` (the static adversaries' posterior
-    per route at q = 1) across the figure."""
+    per route at q = 1) across the figure.
+
+    Raises
+    ------
+    FeintError
+        ``windows`` below 1.
+    """
+    if isinstance(windows, bool) or not isinstance(windows, int) or windows < 1:
+        raise FeintError("windows", f"must be an integer >= 1, got {windows!r}")
     end = max((a.waypoints[-1].arrive for a in plan.agents if a.waypoints), default=1.0)
     edges = np.linspace(0.0, end, windows + 1)
     cols = 1 + windows
@@ -305,6 +316,25 @@ def plot_flight(scenario: Scenario, plan: Plan, report: Any) -> Figure:
     return fig
 
 
+def draw_plan(
+    scenario: Scenario,
+    plan: Plan,
+    *,
+    windows: int = 3,
+    posteriors: bool = True,
+    flown: bool = False,
+) -> Figure:
+    """The figure ``feint plot`` draws: :func:`plot_plan` with the subtours the solver found
+    circled (Fig 2-19), or with ``flown`` :func:`plot_flight` of the flight check with the
+    scenario's vehicle (thesis §4.2)."""
+    if flown:
+        from feint.evaluation.fly import fly_plan, vehicle_for
+
+        return plot_flight(scenario, plan, fly_plan(scenario, plan, vehicle_for(scenario)))
+    cycles = [c for per in plan.solver.get("subtours_found", []) for c in per]
+    return plot_plan(scenario, plan, windows=windows, cycles=cycles or None, posteriors=posteriors)
+
+
 def legend_labels(ax: Axes) -> list[str]:
     """The labels an axes' legend shows (for tests and reports)."""
     leg = ax.get_legend()
@@ -312,6 +342,7 @@ def legend_labels(ax: Axes) -> list[str]:
 
 
 __all__: list[Any] = [
+    "draw_plan",
     "legend_labels",
     "plot_environment",
     "plot_flight",

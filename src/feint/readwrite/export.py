@@ -33,25 +33,15 @@ from feint.core.errors import FeintError
 from feint.core.geo import LocalFrame, frame_of
 from feint.core.plan import Plan
 from feint.core.scenario import Scenario
+from feint.readwrite.formats import (
+    ALTITUDE_M,
+    DEFAULT_VEHICLE,
+    FORMATS,
+    PER_AGENT,
+    STACK_M,
+    VEHICLES,
+)
 
-#: The formats :func:`export_plan` writes, with their file suffixes.
-FORMATS = {
-    "qgc": ".plan",
-    "wpl": ".waypoints",
-    "geojson": ".geojson",
-    "kml": ".kml",
-    "csv": ".csv",
-}
-#: The formats written one file per agent.
-PER_AGENT = ("qgc", "wpl")
-#: Cruise altitude above the home position (m) by default, and the vertical separation added per
-#: agent index: the missions do not enforce the plan's timings between waypoints (only its
-#: holds), so agents are stacked by default.
-ALTITUDE_M = 50.0
-STACK_M = 10.0
-#: QGroundControl's vehicle types (MAV_TYPE): a multirotor honours a waypoint's hold time, which
-#: ArduPilot's fixed-wing firmware ignores.
-VEHICLES = {"multirotor": 2, "fixed-wing": 1}
 _SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 
 # MAVLink common message set: MAV_CMD and MAV_FRAME values (pymavlink's dialect has them; the
@@ -175,7 +165,7 @@ def to_qgc(
     agent: int,
     altitude: float | None = None,
     stack: float | None = None,
-    vehicle: str = "multirotor",
+    vehicle: str = DEFAULT_VEHICLE,
 ) -> dict[str, Any]:
     """Agent ``agent``'s QGroundControl ``.plan`` (JSON, mission version 2): the items of
     :func:`mission_items` after home as SimpleItems, home as the planned home position; ArduPilot
@@ -439,7 +429,7 @@ def export_plan(
     stem: str | None = None,
     altitude: float | None = None,
     stack: float | None = None,
-    vehicle: str = "multirotor",
+    vehicle: str = DEFAULT_VEHICLE,
 ) -> list[Path]:
     """Write the checked plan in ``fmt`` (:data:`FORMATS`) to ``out_dir`` as ``stem`` + suffix,
     or ``stem-<agent>`` + suffix for the per-agent missions (default stem: the scenario's name
@@ -448,13 +438,13 @@ def export_plan(
     from feint.evaluation.check import require_plan_of
 
     if fmt not in FORMATS:
-        raise FeintError("--format", f"must be one of {', '.join(FORMATS)}, got {fmt!r}")
+        raise FeintError("fmt", f"must be one of {', '.join(FORMATS)}, got {fmt!r}")
     if altitude is not None and not (math.isfinite(altitude) and altitude > 0):
-        raise FeintError("--altitude", f"must be a finite number > 0, got {altitude!r}")
+        raise FeintError("altitude", f"must be a finite number > 0, got {altitude!r}")
     if stack is not None and not (math.isfinite(stack) and stack >= 0):
-        raise FeintError("--stack", f"must be a finite number >= 0, got {stack!r}")
+        raise FeintError("stack", f"must be a finite number >= 0, got {stack!r}")
     if vehicle not in VEHICLES:
-        raise FeintError("--vehicle", f"must be one of {', '.join(VEHICLES)}, got {vehicle!r}")
+        raise FeintError("vehicle", f"must be one of {', '.join(VEHICLES)}, got {vehicle!r}")
     require_plan_of(scenario, plan, valid=True, doing="nothing exported")
     names = [a.name for a in plan.agents]
     if fmt in PER_AGENT:
@@ -482,7 +472,7 @@ def export_plan(
         }[fmt]()
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
-        raise FeintError("-o", f"{out} is not a folder")
+        raise FeintError("out_dir", f"{out} is not a folder")
     out.mkdir(parents=True, exist_ok=True)
     written = []
     for name, text in texts.items():
@@ -511,7 +501,9 @@ def read_kml_points(text: str) -> list[dict[str, Any]]:
 __all__: Sequence[str] = [
     "ALTITUDE_M",
     "CSV_COLUMNS",
+    "DEFAULT_VEHICLE",
     "FORMATS",
+    "PER_AGENT",
     "STACK_M",
     "VEHICLES",
     "MissionItem",
