@@ -101,7 +101,8 @@ def import_options(command: Callable[..., Any]) -> Callable[..., Any]:
         if kind == "bool":
             settings |= {"is_flag": True, "default": f.default}
         else:
-            settings["type"] = {"int": int, "float": float, "float | None": float}.get(kind, str)
+            base = kind.removesuffix(" | None")
+            settings["type"] = {"int": int, "float": float}.get(base, str)
             settings["default"] = None
         for key in ("metavar", "nargs", "multiple"):
             if key in meta:
