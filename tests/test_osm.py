@@ -355,9 +355,9 @@ def test_cli_bad_input_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture
     for path, options, field, detail in _cases(tmp_path):
         code, _, err = run_cli(["import", "osm", *_argv(path, options), "-o", str(out)], capsys)
         assert code == 2, (path, options, err)
-        # the field as the library names it, or as the command line's flag
-        heads = {field, "--area" if field == "areas" else flag_of(field), "FILE"}
-        assert any(err.startswith(f"feint: error: {h}: {detail}") for h in heads), err
+        # the library's parameter shown as the command line's own flag or argument
+        head = "FILE" if field == "path" else "--area" if field == "areas" else flag_of(field)
+        assert err.startswith(f"feint: error: {head}: {detail}"), err
         assert len(err.strip().splitlines()) == 1
         assert not out.exists()
 

@@ -55,12 +55,16 @@ class FlagGroup(click.Group):
 
 def flag_for(field: str) -> str:
     """The command-line flag of the running command whose parameter is ``field``
-    (``time_limit`` → ``--time-limit``), or ``field`` itself when no option takes that name:
+    (``time_limit`` → ``--time-limit``; an argument by its metavar, ``path`` → ``FILE``), or
+    ``field`` itself when no parameter of the command takes that name:
     library errors name Python parameters, the command line shows its own flags."""
     for command in reversed(_running):
         for param in command.params:
-            if isinstance(param, click.Option) and param.name == field:
+            if param.name != field:
+                continue
+            if isinstance(param, click.Option):
                 return max(param.opts, key=len)
+            return param.human_readable_name
     return field
 
 

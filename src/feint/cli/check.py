@@ -8,7 +8,7 @@ from pathlib import Path
 import click
 
 from feint.cli._common import err
-from feint.core.errors import EXIT_OK, EXIT_VIOLATIONS, FeintError
+from feint.core.errors import EXIT_OK, EXIT_VIOLATIONS
 
 
 @click.command("check")
@@ -121,21 +121,16 @@ def fly_cmd(
     sc = load_scenario(scenario)
     vehicle = vehicle_for(sc, model, turn_rate, accept, wind)  # type: ignore[arg-type]
     plan = read_plan(plan_file)
-    kind = None
     if plot_file is not None:
-        kind = Path(plot_file).suffix.lstrip(".").lower() or "png"
-        if kind not in ("png", "svg", "pdf"):
-            raise FeintError("--plot", f"unknown image format {kind!r}")
+        from feint.drawing.figures import image_format
+
+        kind = image_format(plot_file, field="plot_file")  # refused before the flight
     report = fly_plan(sc, plan, vehicle)
     if plot_file is not None:
-        from feint.core._io import write_atomic
+        from feint.drawing.figures import write_figure
         from feint.drawing.plots import plot_flight
 
-        fig = plot_flight(sc, plan, report)
-        try:
-            write_atomic(plot_file, lambda tmp: fig.savefig(tmp, format=kind, dpi=90))
-        except OSError as exc:
-            raise FeintError("--plot", f"cannot write {plot_file}: {exc.strerror}") from None
+        write_figure(plot_flight(sc, plan, report), plot_file, kind, field="plot_file")
         err.print(f"figure written to {plot_file}")
     if as_json:
         click.echo(report.to_json())

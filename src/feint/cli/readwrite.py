@@ -9,6 +9,7 @@ from typing import Any
 
 import click
 
+from feint.cli import FlagGroup
 from feint.cli._common import err
 from feint.core.errors import FeintError
 from feint.core.params import flag_of
@@ -112,7 +113,7 @@ def import_options(command: Callable[..., Any]) -> Callable[..., Any]:
     return command
 
 
-@click.group("import")
+@click.group("import", cls=FlagGroup)
 def import_group() -> None:
     """Make a scenario from outside data."""
 
