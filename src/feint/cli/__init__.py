@@ -64,7 +64,9 @@ def flag_for(field: str) -> str:
                 continue
             if isinstance(param, click.Option):
                 return max(param.opts, key=len)
-            return param.human_readable_name
+            # an argument keeps its own name (``scenario``) unless its metavar differs
+            name = param.human_readable_name
+            return field if name.lower() == field else name
     return field
 
 
