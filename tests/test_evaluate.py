@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import math
-import re
 from pathlib import Path
 from typing import Any
 
@@ -18,8 +17,9 @@ from feint.core.plan import Plan
 from feint.core.report import Report
 from feint.core.scenario import Scenario, load_scenario
 from feint.evaluation.observers import LearnedAdversary, plan_passes, swap_reference
+from feint.planning.game.report import GameSummary
 from feint.study.ambush import evaluate, wilson_interval
-from feint.study.ambush_report import EvaluationReport, GameSkipped, GameValue
+from feint.study.ambush_report import EvaluationReport, GameSkipped
 from tests.conftest import make_plan, run_cli
 
 
@@ -140,10 +140,10 @@ run = run_cli
 
 def test_cli_bad_q_is_one_line_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     """Bad input is one line naming the option (the library names the parameter, ``q``; the
-    command line may show it as its flag)."""
+    command line shows it as its flag)."""
     code, _, err = run(["evaluate", "toy-game", "--q", "2"], capsys)
     assert code == 2 and err.count("\n") == 1
-    assert re.search(r"error: (--)?q: detection probability must be in \(0, 1\]", err)
+    assert err.startswith("feint: error: --q: detection probability must be in (0, 1]")
 
 
 @pytest.mark.parametrize(
@@ -241,7 +241,7 @@ def test_the_report_is_typed_and_keeps_its_json_fields() -> None:
     import dataclasses
 
     report = evaluate(load_scenario("toy-game"), plans=2, train=1, planner=route_only_planner)
-    assert isinstance(report, Report) and isinstance(report.game, GameValue)
+    assert isinstance(report, Report) and isinstance(report.game, GameSummary)
     with pytest.raises(dataclasses.FrozenInstanceError):
         report.found = 0  # type: ignore[misc]
     data = json.loads(report.to_json())
@@ -313,7 +313,7 @@ def test_bayes_and_balanced_on_the_game_of_one_route() -> None:
     sc = load_scenario("toy-game")
     report = evaluate(sc, plans=40, train=80, planner=route_only_planner, q=0.5, seed=1)
     # toy-game's own walks, each pass seen: 55/64 (docs/modelling.md)
-    assert isinstance(report.game, GameValue)
+    assert isinstance(report.game, GameSummary)
     assert report.game.value == pytest.approx(55 / 64, abs=1e-9)
     for name in ("coverage", "bayes"):
         assert report.score_of(name).balanced == pytest.approx(0.875, abs=0.08), name

@@ -39,20 +39,13 @@ OVERSIZE: set[str] = {
     "feint._kernels.randomized",
     "feint._kernels.randomized:build_problem",
     "feint._kernels.randomized:spaced_in_time_order",
-    "feint.core.environment:build_environment",
-    "feint.core.scenario",
-    "feint.evaluation.check:check_plan",
     "feint.planning.exact.cpsat:solve_cpsat",
     "feint.planning.exact.incumbent:route_elements",
     "feint.planning.exact.milp:solve_milp",
     "feint.planning.exact.models.sat:build_cpsat_model",
-    "feint.planning.game.solve",
-    "feint.planning.game.solve:solve_game",
     "feint.planning.randomized.anneal:solve_deceptive",
     "feint.planning.randomized.paths:solve_randomized",
     "feint.planning.recursive:solve_wave",
-    "feint.readwrite.osm",
-    "feint.readwrite.osm:import_osm",
 }
 #: import rings still to be broken (the same rule: the list only shrinks)
 KNOWN_CYCLES: list[set[str]] = [

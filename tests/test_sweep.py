@@ -493,8 +493,8 @@ def test_resume_refuses_rows_of_another_stream_or_spec(
     with pytest.raises(SystemExit) as info:
         main(["sweep", str(QUICK), "-o", str(out), "--resume", "--workers", "1"])
     err_text = capsys.readouterr().err
-    lines = err_text.strip().splitlines()  # the sweep's header line, then the error
-    assert info.value.code == 2 and len(lines) == 2
-    assert re.match(r"feint: error: (--)?resume: ", lines[-1])  # the parameter, or its flag
-    assert "without provenance" in lines[-1]
+    lines = err_text.strip().splitlines()  # the error alone: the heading waits for the work
+    assert info.value.code == 2 and len(lines) == 1
+    assert lines[0].startswith("feint: error: --resume: ")  # the parameter, as its flag
+    assert "without provenance" in lines[0]
     assert sorted(p.name for p in out.iterdir()) == before

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import sys
+from collections.abc import Callable
 from typing import Any
 
 import click
@@ -43,13 +44,35 @@ def sweep_cmd(
 
     sp = load_sweep(spec)
     show = sys.stderr.isatty() if progress is None else progress
-    err.print(sp.heading())
     with count_progress("sweep", show) as cb:
         report = run_sweep(
-            sp, out, workers=workers, scheduler=scheduler, resume=resume, progress=cb
+            sp,
+            out,
+            workers=workers,
+            scheduler=scheduler,
+            resume=resume,
+            progress=_announced(sp.heading(), cb),
         )
     for line in report.summary_lines():
         err.print(line)
+
+
+def _announced(
+    heading: str, progress: Callable[[int, int], None] | None
+) -> Callable[[int, int], None]:
+    """``progress`` that first prints ``heading``: once the work starts, so that bad input
+    stays one line."""
+    said = False
+
+    def cb(done: int, total: int) -> None:
+        nonlocal said
+        if not said:
+            err.print(heading)
+            said = True
+        if progress is not None:
+            progress(done, total)
+
+    return cb
 
 
 #: ``feint evaluate``'s own options of the same names as method options.

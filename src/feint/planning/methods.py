@@ -14,16 +14,20 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from feint.core.errors import FeintError
-from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.params import PARAMS, Params
-from feint.core.result import SolveResult
-from feint.core.scenario import Scenario
 from feint.planning.exact.model_files import CPSAT_FORMATS, MILP_FORMATS
 
-SolveFn = Callable[[Scenario, Any, EnvironmentGraph], SolveResult]
+if TYPE_CHECKING:
+    # the table itself imports neither NumPy nor the scenario schema: `feint plan --help` and
+    # `feint methods` read it
+    from feint.core.graph import EnvironmentGraph
+    from feint.core.result import SolveResult
+    from feint.core.scenario import Scenario
+
+SolveFn = Callable[["Scenario", Any, "EnvironmentGraph"], "SolveResult"]
 
 
 @dataclass(frozen=True)
@@ -63,8 +67,9 @@ METHODS: dict[str, Method] = {
     for m in (
         Method(
             "randomized",
-            "the mixed strategy (thesis §3.3): every route flown in random order by annealing "
-            "(default), or Algorithm 3.1 with --score thesis",
+            "the mixed strategy (thesis §3.3), by one of two generators: the annealer, which "
+            "flies every route in random order (score disclosure, the default), or Algorithm "
+            "3.1 scored by eq. 3.1 as the thesis wrote it (score thesis)",
             "feint.planning.randomized.paths:solve",
         ),
         Method(
@@ -110,13 +115,13 @@ def methods() -> dict[str, Method]:
 
 
 def get_method(name: str) -> Method:
-    """The method called ``name``; an unknown or unavailable one is bad input (``--method``)."""
+    """The method called ``name``; an unknown or unavailable one is bad input (``method``)."""
     if name not in METHODS:
-        raise FeintError("--method", f"unknown method {name!r} (known: {', '.join(METHODS)})")
+        raise FeintError("method", f"unknown method {name!r} (known: {', '.join(METHODS)})")
     m = METHODS[name]
     if not m.is_available():
         raise FeintError(
-            "--method",
+            "method",
             f"method {name!r} needs {', '.join(r.split('.')[0] for r in m.requires)}, "
             "which is not installed",
         )
@@ -128,7 +133,7 @@ def make_params(method: str, **options: Any) -> Params:
     m = get_method(method)
     if options.get("write_model") is not None and not m.model_formats:
         with_model = ", ".join(n for n, k in METHODS.items() if k.model_formats)
-        raise FeintError("--write-model", f"method {m.name!r} has no solver model ({with_model})")
+        raise FeintError("write_model", f"method {m.name!r} has no solver model ({with_model})")
     params: Params = m.params.from_options(method, options)
     return params
 
@@ -164,5 +169,8 @@ def solve(
     m = get_method(method)
     if not isinstance(params, m.params):
         raise FeintError("params", f"method {method!r} takes {m.params.__name__}")
-    g = graph if graph is not None else build_graph(scenario)
-    return m.solver()(scenario, params, g)
+    if graph is None:
+        from feint.core.graph import build_graph
+
+        graph = build_graph(scenario)
+    return m.solver()(scenario, params, graph)

@@ -54,6 +54,7 @@ from feint.evaluation.observers import (
     plan_passes,
     see,
 )
+from feint.planning.game.report import GameSummary
 from feint.study.ambush_plans import (
     TEST,
     TRAIN,
@@ -70,7 +71,6 @@ from feint.study.ambush_report import (
     EvaluationCost,
     EvaluationReport,
     GameSkipped,
-    GameValue,
 )
 
 log = logging.getLogger(__name__)
@@ -293,37 +293,31 @@ def balanced_success(
     return out
 
 
-def game_beside(scenario: Scenario, q: float, want: bool | None = None) -> GameValue | GameSkipped:
+def game_beside(
+    scenario: Scenario, q: float, want: bool | None = None
+) -> GameSummary | GameSkipped:
     """The yardstick of the report: the exact game of thesis §3.2
-    (:func:`feint.planning.game.report.solve_game`) on the scenario's own flights for the same q,
+    (:func:`feint.planning.game.solve_game`) on the scenario's own flights for the same q,
     with the reference drawn uniformly as the report's balanced hypotheses have it — with one
     agent the game of passes, whose observer sees what this report's observers see (each pass
     with probability q, with its time and direction), else the game of seen edge sets
     (``observe="auto"``). Its value is the least any planner discloses to a player two who knows
     the planner's mixture; the adversaries' ``balanced`` success sits beside it.
 
-    ``want`` None skips a game too large to enumerate (:class:`GameSkipped`); True raises."""
-    from feint.planning.game.report import solve_game
+    ``want`` None skips a game too large to enumerate, or without an answer within
+    :data:`GAME_TIME_S` (:class:`GameSkipped`, with the reason); True raises."""
+    from feint.planning.game.equilibrium import solve_game
+    from feint.planning.game.errors import GameUnsolved
 
     if want is False:
         return GameSkipped("not asked for (game=False)")
     try:
-        r = solve_game(scenario, q=q, observe="auto", prior="uniform", time_limit=GAME_TIME_S)
-    except FeintError as exc:
+        game = solve_game(scenario, q=q, observe="auto", prior="uniform", time_limit=GAME_TIME_S)
+    except (FeintError, GameUnsolved) as exc:
         if want:
             raise
         return GameSkipped(str(exc))
-    return GameValue(
-        value=r.value,
-        q=r.q,
-        observe=str(r.observe),
-        prior=str(r.prior),
-        tmax=r.tmax,
-        strategies=r.strategies,
-        observations=r.observations,
-        flights_decided=r.flights_decided,
-        wall_s=r.wall_s,
-    )
+    return game.summary()
 
 
 # ---------------------------------------------------------------------------------------------

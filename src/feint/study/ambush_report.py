@@ -13,6 +13,7 @@ from typing import Any
 
 from feint.core.report import Report
 from feint.evaluation.compare import markdown_cell
+from feint.planning.game.report import GameSummary
 
 #: The columns of the table of adversaries, in order.
 COLUMNS = [
@@ -76,40 +77,23 @@ class EvaluationCost(Report):
 
 
 @dataclass(frozen=True)
-class GameValue(Report):
-    """The yardstick beside the adversaries: the exact game of thesis §3.2 on the scenario's own
-    flights for the same q (:func:`feint.study.ambush.game_beside`)."""
-
-    value: float
-    q: float
-    observe: str
-    prior: str
-    tmax: int | None
-    strategies: int
-    observations: int
-    flights_decided: int
-    wall_s: float
-
-    def line(self) -> str:
-        """The report's summary line of the game."""
-        seen = "passes with times" if self.observe == "passes" else "seen edge sets"
-        return (
-            f"- game value (thesis §3.2, exact): {_cell(self.value)} at q = {_cell(self.q)} on "
-            f"{seen} — the least any planner discloses to a player two who knows its mixture; "
-            f"compare the `balanced` column ({self.strategies} pure strategies of player one; "
-            "`feint game`)"
-        )
-
-
-@dataclass(frozen=True)
 class GameSkipped(Report):
     """The game was not solved beside the report, and why."""
 
     skipped: str
 
-    def line(self) -> str:
-        """The report's summary line of the game."""
-        return f"- game value: not computed ({self.skipped})"
+
+def game_line(game: GameSummary | GameSkipped) -> str:
+    """The report's summary line of the game beside it."""
+    if isinstance(game, GameSkipped):
+        return f"- game value: not computed ({game.skipped})"
+    seen = "passes with times" if game.observe == "passes" else "seen edge sets"
+    return (
+        f"- game value (thesis §3.2, exact): {_cell(game.value)} at q = {_cell(game.q)} on "
+        f"{seen} — the least any planner discloses to a player two who knows its mixture; "
+        f"compare the `balanced` column ({game.strategies} pure strategies of player one; "
+        "`feint game`)"
+    )
 
 
 @dataclass(frozen=True)
@@ -136,7 +120,7 @@ class EvaluationReport(Report):
     strategy: str
     cost: EvaluationCost
     adversaries: tuple[AdversaryScore, ...]
-    game: GameValue | GameSkipped
+    game: GameSummary | GameSkipped
 
     def score_of(self, adversary: str) -> AdversaryScore:
         """The row of one adversary (``"learned"``, ``"coverage"``, ...)."""
@@ -166,7 +150,7 @@ class EvaluationReport(Report):
             f"- strategy: {self.strategy}" + (pure if self.deterministic else ""),
             f"- cost: test plans {c.test_wall_s:.1f} s, training plans {c.train_wall_s:.1f} s, "
             f"fitting {c.fit_wall_s:.2f} s, {c.plans_made} plans",
-            self.game.line(),
+            game_line(self.game),
         ]
 
     def markdown_sections(self) -> list[tuple[str, str]]:
@@ -187,7 +171,7 @@ class EvaluationReport(Report):
         w = csv.DictWriter(buf, fieldnames=[*HEADER, "game_value", *COLUMNS])
         w.writeheader()
         head = {k: getattr(self, k) for k in HEADER}
-        value = self.game.value if isinstance(self.game, GameValue) else None
+        value = self.game.value if isinstance(self.game, GameSummary) else None
         for r in self.adversaries:
             w.writerow({**head, "game_value": value, **_values(r)})
         return buf.getvalue()
@@ -209,5 +193,5 @@ __all__ = [
     "EvaluationCost",
     "EvaluationReport",
     "GameSkipped",
-    "GameValue",
+    "game_line",
 ]

@@ -340,7 +340,7 @@ def analyze(
     exact = None
     if exact_time_limit is not None:
         if scenario is None:
-            raise FeintError("scenario", "needed with exact_time_limit (the sweep's scenario)")
+            raise FeintError("scenario", "the sweep's scenario is needed to solve Problem 1 on it")
         exact = exact_reference(scenario, exact_time_limit)
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)
