@@ -39,15 +39,15 @@ def _with_pn(sc: Scenario, p_n: float) -> Scenario:
 
 
 def measure(sc: Scenario, score: str, seconds: float, seed: int, moves: int) -> dict[str, Any]:
-    g = build_graph(sc)
+    graph = build_graph(sc)
     if score == "thesis":
-        res = plan(sc, "randomized", graph=g, score=score, time_limit=seconds, seed=seed)
+        res = plan(sc, "randomized", graph=graph, score=score, time_limit=seconds, seed=seed)
     else:
-        res = deceptive.solve_deceptive(sc, graph=g, time_limit=seconds, seed=seed, moves=moves)
+        res = deceptive.solve_deceptive(sc, graph=graph, time_limit=seconds, seed=seed, moves=moves)
     row: dict[str, Any] = {"found": res.plan is not None}
     if res.plan is None:
         return row
-    assert check_plan(sc, res.plan, g).valid
+    assert check_plan(sc, res.plan, graph).valid
     unflown = deceptive.unflown_routes(res.plan)
     rho = res.plan.metrics["route_correlation"]
     flown = len(sc.routes()) - len(unflown)

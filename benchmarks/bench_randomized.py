@@ -9,17 +9,20 @@ Measured in one run, so that ratios compare like with like:
 4. the same run with N = 10 agents;
 5. peak memory after a 1 s and a 10 s budget (memory must stay flat);
 6. kernel A/B: the kernel against the one at ``OLD_KERNEL`` (the 36-argument ``run_chunk``,
-   fed its arrays as it was), one worker, the two interleaved round by round so that the
-   machine's drift affects both alike; the median ratio of their rates per case.
+   fed its arrays as it was), or with ``--ab-against COMMIT`` against the kernels package at
+   that commit (its ``build_problem`` fed the same arguments), one worker, the two interleaved
+   round by round so that the machine's drift affects both alike; the median ratio of their
+   rates per case.
 
-Usage: ``python benchmarks/bench_randomized.py [--quick] [--ab-only] [--ab-rounds R]``; writes
-``benchmarks/results/randomized.json`` (1-5) and ``benchmarks/results/kernel-ab.json`` (6) and
-prints Markdown tables.
+Usage: ``python benchmarks/bench_randomized.py [--quick] [--ab-only] [--ab-rounds R]
+[--ab-against COMMIT]``; writes ``benchmarks/results/randomized.json`` (1-5) and
+``benchmarks/results/kernel-ab.json`` (6) and prints Markdown tables.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import importlib.util
 import json
 import os
@@ -29,25 +32,31 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import replace
+from functools import partial
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
 import numpy as np
 
+from feint._kernels.problem import build_problem
+from feint._kernels.randomized import run_chunk
 from feint.core.graph import build_graph
 from feint.core.scenario import Scenario, load_scenario
+from feint.planning.randomized.common import _cdf, problem_arguments, randomized_problem
 from feint.planning.randomized.oracle import solve_randomized_oracle
 from feint.planning.randomized.paths import (
     CHUNK_SIZE,
     _Best,
-    _cdf,
     _run_one,
     chunk_seed,
-    randomized_problem,
     solve_randomized,
 )
+
+#: A search of one side of the A/B: (seed, candidates) -> (C_Tmax, C_ΔT, best score).
+Search = Callable[[int, int], tuple[Any, ...]]
 
 THESIS = {"candidates": 665_811, "met_endurance": 13_725, "met_spacing": 6_279, "correlation": 0.19}
 #: The kernel the A/B compares against: the last one before the kernel was split into steps.
@@ -81,6 +90,60 @@ def load_old_kernel(commit: str = OLD_KERNEL) -> ModuleType:
     sys.modules[name] = module
     spec.loader.exec_module(module)
     return module
+
+
+def load_kernel_package(commit: str) -> tuple[Any, Any]:
+    """The kernels package at ``commit`` (every module of ``src/feint/_kernels`` and the
+    tolerances they read) as a package of its own, ``feint_<commit>``, written to a temporary
+    directory where numba caches its compiled code between runs: its ``(run_chunk,
+    build_problem)``, wherever the package keeps them."""
+    pkg = f"feint_{commit}"
+    root = Path(tempfile.gettempdir()) / f"feint-kernels-{commit}"
+
+    def show(path: str) -> str:
+        return subprocess.run(
+            ["git", "show", f"{commit}:{path}"], cwd=REPO, capture_output=True, text=True,
+            check=True,
+        ).stdout  # fmt: skip
+
+    listing = subprocess.run(
+        ["git", "ls-tree", "--name-only", commit, "src/feint/_kernels/"],
+        cwd=REPO, capture_output=True, text=True, check=True,
+    ).stdout.split()  # fmt: skip
+    for path in [*(f for f in listing if f.endswith(".py")), "src/feint/core/tolerances.py"]:
+        text = show(path).replace("feint._kernels", f"{pkg}._kernels")
+        text = text.replace("feint.core", f"{pkg}.core")
+        dest = root / pkg / Path(path).relative_to("src/feint")
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        if not dest.exists() or dest.read_text() != text:  # its mtime keys numba's cache
+            dest.write_text(text)
+    for init in (root / pkg / "__init__.py", root / pkg / "core" / "__init__.py"):
+        if not init.exists():
+            init.write_text("")
+    sys.path.insert(0, str(root))
+    kernel = importlib.import_module(f"{pkg}._kernels.randomized")
+    build = getattr(kernel, "build_problem", None)
+    if build is None:
+        build = importlib.import_module(f"{pkg}._kernels.problem").build_problem
+    return kernel.run_chunk, build
+
+
+def search_kernel(chunk_runner: Any, arrays: Any, seed: int, n: int) -> tuple[Any, ...]:
+    """A one-worker search of ``n`` candidates with a ``run_chunk`` on its problem ``arrays``,
+    chunk by chunk as ``solve_randomized`` runs them: (C_Tmax, C_ΔT, best score)."""
+    n_agents, cap = arrays.speed.shape[0], arrays.max_wp
+    best, met_end, met_spc = np.inf, 0, 0
+    for c in range(-(-n // CHUNK_SIZE)):
+        node, arrive, depart = np.zeros(cap, np.int64), np.zeros(cap), np.zeros(cap)
+        start, records = np.zeros(n_agents + 1, np.int64), np.zeros(1024)
+        _, e, sp, _, _, score, m = chunk_runner(
+            chunk_seed(seed, c), min(CHUNK_SIZE, n - c * CHUNK_SIZE), arrays, best,
+            met_end, met_spc, node, arrive, depart, start, records,
+        )  # fmt: skip
+        met_end, met_spc = met_end + e, met_spc + sp
+        if m > 0 and score < best:
+            best = score
+    return met_end, met_spc, best
 
 
 def old_kernel_arrays(sc: Scenario) -> list[Any]:
@@ -138,7 +201,9 @@ def old_kernel_arrays(sc: Scenario) -> list[Any]:
     ]
 
 
-def search_old(old: ModuleType, args: list[Any], n_agents: int, seed: int, n: int) -> tuple:
+def search_old(
+    old: ModuleType, args: list[Any], n_agents: int, seed: int, n: int
+) -> tuple[Any, ...]:
     """A one-worker search of ``n`` candidates with the old kernel, chunk by chunk as
     ``solve_randomized`` runs them: (C_Tmax, C_ΔT, best score)."""
     n_rn, n_routes, n_aoi = args[2].shape[0], args[3].shape[0] - 1, args[10].shape[0]
@@ -166,7 +231,7 @@ def search_old(old: ModuleType, args: list[Any], n_agents: int, seed: int, n: in
     return met_end, met_spc, best
 
 
-def search_new(prob: Any, seed: int, n: int) -> tuple:
+def search_new(prob: Any, seed: int, n: int) -> tuple[Any, ...]:
     """The same search with the current kernel, through ``solve_randomized``'s chunk runner."""
     best = _Best()
     for c in range(-(-n // CHUNK_SIZE)):
@@ -174,27 +239,40 @@ def search_new(prob: Any, seed: int, n: int) -> tuple:
     return best.met_endurance, best.met_spacing, best.score
 
 
-def kernel_ab(cases: list[tuple[str, Scenario, int]], rounds: int) -> list[dict[str, Any]]:
+def kernel_ab(
+    cases: list[tuple[str, Scenario, int]], rounds: int, against: str | None = None
+) -> list[dict[str, Any]]:
     """Old and new kernel interleaved: per case, ``rounds`` rounds of one search each (seed =
     the round, the order alternating), rates in candidates per second of the thread's CPU
-    time; both must draw the same candidates."""
-    old = load_old_kernel()
+    time; both must draw the same candidates. The old kernel is ``OLD_KERNEL``'s, or with
+    ``against`` the package at that commit, both sides then searched alike."""
+    sides: Callable[[Scenario], tuple[Search, Search]]
+    if against is None:
+        old = load_old_kernel()
+
+        def sides(sc: Scenario) -> tuple[Search, Search]:
+            prob = randomized_problem(sc)
+            old_search = partial(search_old, old, old_kernel_arrays(sc), len(sc.agents))
+            return old_search, partial(search_new, prob)
+    else:
+        old_run, old_build = load_kernel_package(against)
+
+        def sides(sc: Scenario) -> tuple[Search, Search]:
+            _, arguments = problem_arguments(sc, build_graph(sc))
+            old_search = partial(search_kernel, old_run, old_build(**arguments))
+            return old_search, partial(search_kernel, run_chunk, build_problem(**arguments))
+
     rows = []
     for label, sc, n in cases:
-        args = old_kernel_arrays(sc)
-        prob = randomized_problem(sc)
-        n_agents = len(sc.agents)
+        search = dict(zip(("old", "new"), sides(sc)))
         # compile (or load from numba's cache) and warm up both
-        assert search_old(old, args, n_agents, 99, 20_000) == search_new(prob, 99, 20_000)
+        assert search["old"](99, 20_000) == search["new"](99, 20_000)
         rates: dict[str, list[float]] = {"old": [], "new": []}
         for r in range(rounds):
             got = {}
             for side in ("old", "new") if r % 2 == 0 else ("new", "old"):
                 t0 = time.thread_time()
-                if side == "old":
-                    got[side] = search_old(old, args, n_agents, r, n)
-                else:
-                    got[side] = search_new(prob, r, n)
+                got[side] = search[side](r, n)
                 rates[side].append(n / (time.thread_time() - t0))
             assert got["old"] == got["new"], (label, r, got)
         ratios = [b / a for a, b in zip(rates["old"], rates["new"])]
@@ -211,7 +289,7 @@ def kernel_ab(cases: list[tuple[str, Scenario, int]], rounds: int) -> list[dict[
     return rows
 
 
-def run_kernel_ab(rounds: int, quick: bool) -> list[dict[str, Any]]:
+def run_kernel_ab(rounds: int, quick: bool, against: str | None = None) -> list[dict[str, Any]]:
     """Section 6: write ``results/kernel-ab.json`` and print its table."""
     us = load_scenario("urban-sample")
     long_flights = replace(us, agents=tuple(replace(a, endurance=6000.0) for a in us.agents))
@@ -221,12 +299,13 @@ def run_kernel_ab(rounds: int, quick: bool) -> list[dict[str, Any]]:
         ("urban-sample, N = 3", us.with_agent_count(3), int(120_000 * scale)),
         ("urban-sample, N = 2, T_max 6000 s", long_flights, int(120_000 * scale)),
     ]
-    rows = kernel_ab(cases, rounds)
-    out = {"old_kernel": OLD_KERNEL, "rounds": rounds, "workers": 1, "cases": rows}
+    rows = kernel_ab(cases, rounds, against)
+    old_kernel = against or OLD_KERNEL
+    out = {"old_kernel": old_kernel, "rounds": rounds, "workers": 1, "cases": rows}
     res_dir = Path(__file__).parent / "results"
     res_dir.mkdir(exist_ok=True)
     (res_dir / "kernel-ab.json").write_text(json.dumps(out, indent=2) + "\n")
-    print(f"\n### Kernel A/B against {OLD_KERNEL}, one worker, {rounds} interleaved rounds\n")
+    print(f"\n### Kernel A/B against {old_kernel}, one worker, {rounds} interleaved rounds\n")
     print("| case | candidates per round | old /s | new /s | new / old, median | range |")
     print("|---|---|---|---|---|---|")
     for row in rows:
@@ -244,9 +323,12 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="short budgets (smoke run)")
     ap.add_argument("--ab-only", action="store_true", help="only the kernel A/B (section 6)")
     ap.add_argument("--ab-rounds", type=int, default=31, help="interleaved A/B rounds per case")
+    ap.add_argument(
+        "--ab-against", metavar="COMMIT", help=f"kernels package to A/B against ({OLD_KERNEL})"
+    )
     args = ap.parse_args()
     if args.ab_only:
-        run_kernel_ab(args.ab_rounds, args.quick)
+        run_kernel_ab(args.ab_rounds, args.quick, args.ab_against)
         return
     t_c = 2.0 if args.quick else 10.0
     cores = os.cpu_count() or 1
@@ -321,7 +403,7 @@ def main() -> None:
     sys.stdout.flush()
 
     # 6. kernel A/B
-    run_kernel_ab(args.ab_rounds, args.quick)
+    run_kernel_ab(args.ab_rounds, args.quick, args.ab_against)
 
 
 if __name__ == "__main__":

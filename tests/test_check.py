@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
-from feint._kernels.kernels import spacing_conflicts, spacing_ok
+from feint._kernels.spacing import spacing_conflicts, spacing_ok
 from feint.core.arrays import plan_arrays
 from feint.core.graph import build_graph
 from feint.core.plan import Fleet, Waypoint, plan_from_dict, shift_agent

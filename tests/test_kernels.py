@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import ast
+import importlib
 import os
 import shutil
 import subprocess
@@ -12,7 +14,8 @@ import pytest
 from numba import njit
 from numba.core.dispatcher import Dispatcher
 
-from feint._kernels import _cache, kernels
+import feint._kernels
+from feint._kernels import _cache, spacing, stream
 
 
 @njit
@@ -25,7 +28,7 @@ def test_a_stale_cache_is_dropped_for_the_module_only(monkeypatch: pytest.Monkey
     njit function defined in the module is, and none it merely imported."""
     recompiled: list[str] = []
     monkeypatch.setattr(Dispatcher, "recompile", lambda self: recompiled.append(self.__name__))
-    ns = {"__name__": __name__, "_here": _here, "seed_state": kernels.seed_state}
+    ns = {"__name__": __name__, "_here": _here, "seed_state": stream.seed_state}
     _cache.drop_stale_cache(ns, lambda: 7, 7)
     assert recompiled == []
     _cache.drop_stale_cache(ns, lambda: 7, 8)
@@ -34,7 +37,7 @@ def test_a_stale_cache_is_dropped_for_the_module_only(monkeypatch: pytest.Monkey
 
 _PROBE = """
 import numpy as np
-from feint._kernels.kernels import spacing_conflicts
+from feint._kernels.spacing import spacing_conflicts
 # two agents meeting only at (0, 0), 1e-7 s less than the spacing apart: no conflict within
 # EPS_S = 1e-6 of it, a conflict with EPS_S = 1e-9
 x = np.array([-10.0, 0.0, 0.0, 0.0]); y = np.array([0.0, 0.0, -10.0, 0.0])
@@ -48,7 +51,7 @@ print(len(spacing_conflicts(x, y, arrive, depart, start, 60.0, ex)[1]))
 def test_a_change_of_the_tolerances_reaches_the_cached_kernels(tmp_path: Path) -> None:
     """In a copy of the package: compile and cache a kernel, change EPS_S in feint.core.tolerances
     alone, and the kernel (loaded in a new process) uses the new value."""
-    src = Path(kernels.__file__).parents[2]
+    src = Path(spacing.__file__).parents[2]
     shutil.copytree(src / "feint", tmp_path / "feint", ignore=shutil.ignore_patterns("__pycache__"))
     env = {**os.environ, "PYTHONPATH": str(tmp_path)}
     env.pop("NUMBA_CACHE_DIR", None)
@@ -61,6 +64,46 @@ def test_a_change_of_the_tolerances_reaches_the_cached_kernels(tmp_path: Path) -
 
     assert probe() == "0"
     assert probe() == "0"  # now from the cache
-    tol = tmp_path / "feint" / "tolerances.py"
+    tol = tmp_path / "feint" / "core" / "tolerances.py"
     tol.write_text(tol.read_text().replace("EPS_S = 1e-6", "EPS_S = 1e-9"))
     assert probe() == "1"
+
+
+KERNELS = Path(feint._kernels.__file__).parent
+
+
+def _imported_modules(path: Path) -> set[str]:
+    """The feint modules a source file imports from (a name imported from a package is taken
+    for the submodule it names, when it is one), the cache helper left out."""
+    found: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("feint"):
+            assert node.module is not None
+            for alias in node.names:
+                sub = f"{node.module}.{alias.name}"
+                try:
+                    importlib.import_module(sub)
+                    found.add(sub)
+                except ImportError:
+                    found.add(node.module)
+        elif isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.startswith("feint")}
+    return found - {"feint._kernels._cache"}
+
+
+@pytest.mark.parametrize(
+    "name", sorted(p.stem for p in KERNELS.glob("*.py") if not p.stem.startswith("_"))
+)
+def test_every_kernel_module_fingerprints_what_it_inlines(name: str) -> None:
+    """A kernel module's SOURCES hold every module it imports and, for a kernel module among
+    them, that one's SOURCES (inlined code inlines in turn), and its cache fingerprint is theirs:
+    a change to any source its compiled code was built from drops its cache."""
+    module = importlib.import_module(f"feint._kernels.{name}")
+    own = set(module.SOURCES)
+    for dep_name in _imported_modules(KERNELS / f"{name}.py"):
+        dep = importlib.import_module(dep_name)
+        assert dep.__file__ in own, f"{name} imports {dep_name} without fingerprinting it"
+        missing = set(getattr(dep, "SOURCES", ())) - own
+        assert not missing, f"{name} inlines {dep_name}, which depends on {sorted(missing)}"
+    assert _cache.source_fingerprint(*module.SOURCES) == module._DEPENDENCIES
+    assert module._built_with() == module._DEPENDENCIES

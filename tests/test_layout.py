@@ -34,11 +34,6 @@ MAX_KERNEL_LINES = 150
 #: modules and functions still over the limits, each to be split (the test below fails when an
 #: entry no longer needs to be here, so the list only shrinks)
 OVERSIZE: set[str] = {
-    "feint._kernels.deceptive:anneal",
-    "feint._kernels.kernels",
-    "feint._kernels.randomized",
-    "feint._kernels.randomized:build_problem",
-    "feint._kernels.randomized:spaced_in_time_order",
     "feint.core.environment:build_environment",
     "feint.core.scenario",
     "feint.evaluation.check:check_plan",
@@ -48,8 +43,6 @@ OVERSIZE: set[str] = {
     "feint.planning.exact.models.sat:build_cpsat_model",
     "feint.planning.game.solve",
     "feint.planning.game.solve:solve_game",
-    "feint.planning.randomized.anneal:solve_deceptive",
-    "feint.planning.randomized.paths:solve_randomized",
     "feint.planning.recursive:solve_wave",
     "feint.readwrite.osm",
     "feint.readwrite.osm:import_osm",
@@ -58,9 +51,7 @@ OVERSIZE: set[str] = {
     "feint.study.ambush:evaluate",
 }
 #: import rings still to be broken (the same rule: the list only shrinks)
-KNOWN_CYCLES: list[set[str]] = [
-    {"feint.planning.randomized.anneal", "feint.planning.randomized.paths"},
-]
+KNOWN_CYCLES: list[set[str]] = []
 
 
 def module_name(path: Path) -> str:

@@ -6,6 +6,8 @@ import dataclasses
 
 import pytest
 
+from feint.core import clock
+from feint.core.errors import FeintError
 from feint.core.graph import build_graph
 from feint.core.scenario import load_scenario
 from feint.evaluation.check import check_plan
@@ -30,7 +32,7 @@ def test_every_route_is_flown_with_low_correlation(charles: object) -> None:
     assert res.plan.metrics["correlation"] < 0.19
     assert isinstance(res.stats, DeceptiveStats)
     assert res.stats.routes_flown == res.stats.routes == 7
-    assert res.stats.candidates == 60_000 and res.stats.runs == 3
+    assert res.stats.states == 60_000 and res.stats.runs == 3
 
 
 def test_iteration_budget_gives_the_same_plan_on_any_number_of_workers(charles: object) -> None:
@@ -88,3 +90,50 @@ def test_score_thesis_is_algorithm_3_1_and_disclosure_is_the_default() -> None:
     default = plan(toy, "randomized", graph=g, iterations=3000, seed=4, workers=1)
     assert isinstance(default.stats, DeceptiveStats)
     assert not isinstance(thesis.stats, DeceptiveStats)
+
+
+def test_the_plan_file_keeps_the_randomized_methods_keys(charles: object) -> None:
+    """The annealer's own counters go into the plan file under the keys of the randomized
+    method's solver block, in its order, and Algorithm 3.1's fields are not inherited."""
+    res = solve_deceptive(charles, seed=3, iterations=4_000, workers=1)
+    stats = res.stats
+    assert isinstance(stats, DeceptiveStats)
+    keys = list(stats.to_dict())
+    assert keys[:7] == [
+        "candidates",
+        "met_endurance",
+        "met_spacing",
+        "first_feasible",
+        "improvements",
+        "correlation",
+        "workers",
+    ]
+    assert stats.to_dict()["candidates"] == stats.states == 4_000
+    assert stats.to_dict()["met_spacing"] == stats.spacing_passes
+    assert res.plan is not None and res.plan.solver["first_feasible"] == stats.first_feasible_run
+    assert not hasattr(stats, "chunk_size") and not hasattr(stats, "counters")
+    assert stats.summary_items()[0] == "candidates 4000"
+
+
+def test_a_time_budget_turns_strict_after_a_quarter_of_it() -> None:
+    """toy-game cannot fly both routes at T_max = 4: on a clock that advances 1 s per reading,
+    an 8-s budget (from 1 s, deadline 9 s) has its quarter gone after the first symmetric run
+    (read at 3 s) and turns strict, well before PATIENCE runs; the strict runs go on while the
+    reading before each round is before the deadline, one run per worker per round."""
+    toy = load_scenario("toy-game")
+    with clock.use(clock.SteppingClock(step=1.0)):
+        res = solve_deceptive(toy, seed=1, time_limit=8.0, workers=1, moves=2_000)
+    assert res.termination == "time_limit"
+    stats = res.stats
+    assert isinstance(stats, DeceptiveStats)
+    # readings: t0 = 1; round 1 at 2 (symmetric; the lateness check at 3 turns strict);
+    # strict rounds at 4, 5, 6, 7, 8; the reading at 9 ends the search
+    assert stats.strict and stats.runs == 6
+    assert stats.first_feasible_run == 2 and stats.dropped_routes == ["deception-1"]
+
+
+@pytest.mark.parametrize("moves", [0, -3])
+def test_moves_below_one_are_refused_by_name(moves: int) -> None:
+    with pytest.raises(FeintError) as info:
+        solve_deceptive(load_scenario("toy-game"), iterations=100, moves=moves)
+    assert info.value.field == "moves"

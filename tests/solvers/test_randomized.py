@@ -12,14 +12,24 @@ from typing import Any
 import numpy as np
 import pytest
 
-from feint._kernels.kernels import spacing_conflicts, spacing_ok
+from feint._kernels.spacing import spacing_conflicts, spacing_ok
+from feint.core import clock
 from feint.core.arrays import plan_arrays
+from feint.core.errors import FeintError
 from feint.core.graph import build_graph
 from feint.core.scenario import FragmentLengths, load_scenario
 from feint.evaluation.check import check_plan
 from feint.evaluation.metrics import correlations
+from feint.planning.randomized.common import randomized_problem
 from feint.planning.randomized.oracle import draw_candidate, lay_out, solve_randomized_oracle
-from feint.planning.randomized.paths import STREAM, merge_counters, solve_randomized
+from feint.planning.randomized.paths import (
+    STREAM,
+    ChunkStats,
+    _Best,
+    _run_one,
+    merge_counters,
+    solve_randomized,
+)
 
 
 @pytest.mark.parametrize(
@@ -60,8 +70,6 @@ def test_counters_are_consistent() -> None:
 
 
 def test_merge_counts_improvements_in_chunk_order() -> None:
-    from feint.planning.randomized.paths import ChunkStats
-
     stats = [
         ChunkStats(0, 10, 5, 2, 7, (0.9, 0.5)),
         ChunkStats(1, 10, 5, 2, 1, (0.7, 0.4, 0.2)),
@@ -79,9 +87,42 @@ def test_no_feasible_plan() -> None:
     assert res.stats.counters["met_endurance"] == 0 and res.stats.counters["correlation"] == 1.0
 
 
-def test_time_budget() -> None:
-    res = solve_randomized(load_scenario("urban-sample"), seed=1, time_limit=0.3, workers=2)
-    assert res.termination == "time_limit" and res.stats.counters["candidates"] > 0
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_time_budget_runs_the_chunks_that_start_before_its_deadline(workers: int) -> None:
+    """On a clock that advances 1 s per reading, a 2.5-s budget starts at 1 s and every chunk
+    is taken after one reading: the chunks taken at 2 s and 3 s run, the reading at 4 s ends
+    the search, whatever the number of workers (they take chunks one at a time)."""
+    sc = load_scenario("urban-sample")
+    with clock.use(clock.SteppingClock(step=1.0)):
+        res = solve_randomized(sc, seed=1, time_limit=2.5, workers=workers, chunk_size=1000)
+    assert res.termination == "time_limit"
+    assert [c.chunk for c in res.stats.chunks] == [0, 1]
+    assert res.stats.candidates == 2000
+
+
+def test_progress_reaches_the_whole_iteration_budget() -> None:
+    """After each chunk, the share of an iteration budget spent: chunks done of all."""
+    seen: list[float] = []
+    sc = load_scenario("toy-game")
+    solve_randomized(sc, seed=1, iterations=2500, chunk_size=1000, workers=1, progress=seen.append)
+    assert seen == [1 / 3, 2 / 3, 1.0]
+
+
+@pytest.mark.parametrize(
+    "bad, field",
+    [
+        ({"chunk_size": 0}, "chunk_size"),
+        ({"iterations": 0}, "iterations"),
+        ({"iterations": 10, "time_limit": 1.0}, "iterations"),
+        ({"workers": 0}, "workers"),
+    ],
+)
+def test_a_bad_argument_is_refused_by_its_name(bad: dict[str, Any], field: str) -> None:
+    """The error names the Python parameter at fault (the params' checks may still give its
+    command-line flag, which the CLI maps back)."""
+    with pytest.raises(FeintError) as info:
+        solve_randomized(load_scenario("toy-game"), **bad)
+    assert info.value.field in (field, "--" + field.replace("_", "-"))
 
 
 def test_ten_agents() -> None:
@@ -128,7 +169,7 @@ def test_oracle_candidates_cover_the_mission() -> None:
     g = build_graph(sc)
     rnd = random.Random(4)
     for _ in range(50):
-        plan = lay_out(sc, g, draw_candidate(sc, rnd))
+        plan = lay_out(sc, draw_candidate(sc, rnd), g)
         flown = [
             frozenset((a.node, b.node))
             for ap in plan.agents
@@ -150,7 +191,7 @@ def test_hot_spacing_test_agrees_with_full_test() -> None:
     ex = g.exempt_points()
     verdicts = []
     for _ in range(300):
-        arr = plan_arrays(g, lay_out(sc, g, draw_candidate(sc, rnd)))
+        arr = plan_arrays(g, lay_out(sc, draw_candidate(sc, rnd), g))
         fast = spacing_ok(arr.x, arr.y, arr.arrive, arr.depart, arr.start, 60.0, ex)
         _, conflicts = spacing_conflicts(arr.x, arr.y, arr.arrive, arr.depart, arr.start, 60.0, ex)
         assert fast == (not conflicts)
@@ -164,8 +205,6 @@ def test_time_ordered_and_whole_layouts_agree(agents: int, spacing: float) -> No
     whole candidates tested once — give the same verdicts, the same first feasible candidate
     and the same best plan; the kernel switches between them on the pass rate, so any mix of
     the two must agree too."""
-    from feint.planning.randomized.paths import _Best, _run_one, randomized_problem
-
     sc = load_scenario("urban-sample").with_agent_count(agents)
     sc = replace(sc, spacing=spacing, agents=tuple(replace(a, endurance=6000.0) for a in sc.agents))
     prob = randomized_problem(sc)
@@ -265,8 +304,6 @@ def test_the_kernel_works_on_the_local_nodes() -> None:
     """The kernel's problem covers only the nodes a candidate can visit — the routes', the
     areas of interest, the source and the target — with the graph's distances between them,
     and its best plan comes back in the graph's node ids."""
-    from feint.planning.randomized.paths import randomized_problem
-
     sc = load_scenario("urban-sample")
     g = build_graph(sc)
     prob = randomized_problem(sc, g)

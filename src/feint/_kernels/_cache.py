@@ -7,6 +7,10 @@ therefore defines a cached njit function returning the fingerprint of the source
 (computed at import, frozen into the code when it is compiled) and calls
 :func:`drop_stale_cache` with it: when the cached value is not the current fingerprint, the
 cache was written from other sources, and every kernel of the module is recompiled on demand.
+
+Inlined code inlines in turn, so a module depends on the sources of the modules it imports and on
+theirs: each kernel module lists them as ``SOURCES`` (:func:`dependency_sources`, which follows
+the ``SOURCES`` of the modules it is given), and a test checks the list against its imports.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ from __future__ import annotations
 import hashlib
 from collections.abc import Callable, MutableMapping
 from pathlib import Path
+from types import ModuleType
 from typing import Any
 
 from numba.core.dispatcher import Dispatcher
@@ -26,6 +31,18 @@ def source_fingerprint(*paths: str | None) -> int:
         assert p is not None
         h.update(Path(p).read_bytes())
     return int.from_bytes(h.digest()[:8], "little") >> 1
+
+
+def dependency_sources(*modules: ModuleType) -> tuple[str, ...]:
+    """The source files that code inlining functions or constants of ``modules`` depends on:
+    each module's own file and, for a kernel module, the files in its ``SOURCES``, in a fixed
+    order without repeats."""
+    found: dict[str, None] = {}
+    for module in modules:
+        assert module.__file__ is not None
+        for path in (*getattr(module, "SOURCES", ()), module.__file__):
+            found[path] = None
+    return tuple(found)
 
 
 def drop_stale_cache(

@@ -17,7 +17,7 @@ simulated annealing over
 
 Moves: flip one fragment, swap two tokens, reverse a stretch of tokens (2-opt, flipping the
 fragments in it) or move one token elsewhere; Metropolis acceptance under a geometric cooling.
-The energy is the eq. 3.1 score over every route (:func:`~feint._kernels.kernels.correlate`,
+The energy is the eq. 3.1 score over every route (:func:`~feint._kernels.correlation.correlate`,
 the one implementation of the metric), plus
 
 * ``w_max`` times the largest |ρ_r|;
@@ -32,7 +32,7 @@ the one implementation of the metric), plus
 
 Accepted states within endurance that improve on the run's best and are plans — every route
 flown, or with ``strict`` the reference and every area — are laid out and tested for ΔT spacing
-(:func:`~feint._kernels.kernels.spacing_ok`, the checker's rule); the best one that passes is
+(:func:`~feint._kernels.spacing.spacing_ok`, the checker's rule); the best one that passes is
 the run's plan.
 
 Without ``strict``, the fragmenting, the moves, the energy and the test of a plan treat every
@@ -49,17 +49,17 @@ import math
 import numpy as np
 from numba import njit
 
-from feint._kernels import kernels
-from feint._kernels import randomized as _randomized
-from feint._kernels._cache import drop_stale_cache, source_fingerprint
-from feint._kernels.kernels import below32, correlate, seed_state, spacing_ok, step, unit
-from feint._kernels.randomized import Problem, Rng
-from feint.core import tolerances
+from feint._kernels import correlation, problem, spacing, stream
+from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
+from feint._kernels.correlation import correlate
+from feint._kernels.problem import Problem
+from feint._kernels.spacing import spacing_ok
+from feint._kernels.stream import Rng, below32, seed_state, step, unit
 
 
 @njit(cache=True, nogil=True, inline="always")
 def _next(rng: Rng) -> tuple[np.uint64, Rng]:
-    """64 random bits and the next state of the generator of :mod:`feint._kernels.kernels`."""
+    """64 random bits and the next state of the generator of :mod:`feint._kernels.stream`."""
     r, s0, s1, s2, s3 = step(rng[0], rng[1], rng[2], rng[3])
     return r, (s0, s1, s2, s3)
 
@@ -199,6 +199,123 @@ def lay_out(
     return m, excess
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _initial_order(
+    n_el: int, n_agents: int, n_aoi: int, rng: Rng
+) -> tuple[np.ndarray, np.ndarray, Rng]:
+    """A run's first state: the elements and N - 1 agent separators in a uniform order, then
+    the park separator (tokens), and every fragment's orientation uniform (flips)."""
+    n_tok = n_el + n_agents
+    tok = np.arange(n_tok)
+    for i in range(n_tok - 2, 0, -1):
+        j, rng = _below(rng, i + 1)
+        tmp = tok[i]
+        tok[i] = tok[j]
+        tok[j] = tmp
+    flip = np.zeros(n_el, np.bool_)
+    for e in range(n_aoi, n_el):
+        r, rng = _next(rng)
+        flip[e] = (r >> np.uint64(63)) == np.uint64(1)
+    return tok, flip, rng
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _move(
+    tok: np.ndarray, flip: np.ndarray, kind: int, i: int, j: int, n_aoi: int, n_el: int
+) -> None:
+    """One move on the state, in place, at token positions ``i`` and ``j``: ``kind`` 0 flips
+    the fragment at i (a swap where i holds an area or a separator, which have no
+    orientation), 1 swaps two tokens, 2 reverses the stretch between them (2-opt), flipping its
+    fragments, 3 moves the token at i to j."""
+    if kind == 0:  # flip one fragment (an area or a separator has no orientation: swap)
+        e = tok[i]
+        if n_aoi <= e < n_el:
+            flip[e] = not flip[e]
+        else:
+            kind = 1
+    if kind == 1:  # swap two tokens
+        tmp = tok[i]
+        tok[i] = tok[j]
+        tok[j] = tmp
+    elif kind == 2:  # reverse a stretch (2-opt), flipping its fragments
+        lo, hi = min(i, j), max(i, j)
+        while lo < hi:
+            tmp = tok[lo]
+            tok[lo] = tok[hi]
+            tok[hi] = tmp
+            lo += 1
+            hi -= 1
+        for c in range(min(i, j), max(i, j) + 1):
+            e = tok[c]
+            if n_aoi <= e < n_el:
+                flip[e] = not flip[e]
+    elif kind == 3:  # move one token from i to j
+        moved = tok[i]
+        if i < j:
+            for c in range(i, j):
+                tok[c] = tok[c + 1]
+        else:
+            for c in range(i, j, -1):
+                tok[c] = tok[c - 1]
+        tok[j] = moved
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _route_penalties(
+    pb: Problem,
+    n_el: int,
+    el_route: np.ndarray,
+    parked: np.ndarray,
+    strict: bool,
+    dropped: np.ndarray,
+    w_arr: np.ndarray,
+    w_start: np.ndarray,
+    obs_t: np.ndarray,
+    cnt: np.ndarray,
+    rho: np.ndarray,
+) -> tuple[int, float, float, float]:
+    """The energy's terms besides eq. 3.1 and the excess over T_max, of a state laid out by
+    :func:`lay_out` and scored by :func:`~feint._kernels.correlation.correlate` (its
+    observations ``obs_t``, ``cnt`` and ρ_r ``rho``): ``(mandatory, worst, lost, skew)`` —
+    mandatory elements parked, the largest |ρ_r|, the length of the routes with a parked
+    fragment (marked in ``dropped``) and the routes' timing skew, both in metres of route."""
+    n_routes = pb.route_len.shape[0]
+    n_agents = pb.speed.shape[0]
+    for r in range(n_routes):
+        dropped[r] = False
+    # symmetric (not strict): the same cost for parking any route's fragments and a plan
+    # only when nothing is parked; strict: the reference's fragments are mandatory like
+    # the areas, and a plan may leave deception routes out
+    mandatory = 0
+    for e in range(n_el):
+        if parked[e]:
+            r = el_route[e]
+            if r < 0 or (strict and r == 0 and pb.has_reference):
+                mandatory += 1
+            else:
+                dropped[r] = True
+    mission_end = 1e-300
+    for ag in range(n_agents):
+        mission_end = max(mission_end, w_arr[w_start[ag + 1] - 1])
+    worst = 0.0
+    lost = 0.0
+    skew = 0.0
+    for r in range(n_routes):
+        if dropped[r]:  # scored at its worst too, so that parking never pays in ρ or timing
+            lost += pb.route_len[r]
+            worst = 1.0
+            skew += pb.route_len[r]
+            continue
+        worst = max(worst, 1.0 if math.isnan(rho[r]) else abs(rho[r]))
+        c = cnt[r]
+        if c > 0:
+            mean_t = 0.0
+            for k in range(c):
+                mean_t += obs_t[r, k]
+            skew += pb.route_len[r] * abs(2.0 * mean_t / (c * mission_end) - 1.0)
+    return mandatory, worst, lost, skew
+
+
 @njit(cache=True, nogil=True)
 def anneal(
     seed: int,
@@ -243,18 +360,8 @@ def anneal(
     el_route = np.empty(cap_el, np.int64)
     cuts = np.empty(n_rn + 1, np.int64)
     n_el, rng = _fragment(pb, min_fragments, mean_edges, el_g0, el_g1, el_route, cuts, rng)
-    # the elements and N - 1 agent separators in a uniform order, then the park separator
-    n_tok = n_el + n_agents
-    tok = np.arange(n_tok)
-    for i in range(n_tok - 2, 0, -1):
-        j, rng = _below(rng, i + 1)
-        tmp = tok[i]
-        tok[i] = tok[j]
-        tok[j] = tmp
-    flip = np.zeros(n_el, np.bool_)
-    for e in range(n_aoi, n_el):
-        r, rng = _next(rng)
-        flip[e] = (r >> np.uint64(63)) == np.uint64(1)
+    tok, flip, rng = _initial_order(n_el, n_agents, n_aoi, rng)
+    n_tok = tok.shape[0]
     old_tok = tok.copy()
     old_flip = flip.copy()
     parked = np.zeros(n_el, np.bool_)
@@ -282,38 +389,9 @@ def anneal(
             w_node, w_arr, w_dep, w_start, pb.ptr, pb.nb, pb.rr, pb.su, pb.sv,
             pb.route_len, obs_s, obs_t, cnt, rho,
         )  # fmt: skip
-        for r in range(n_routes):
-            dropped[r] = False
-        # symmetric (not strict): the same cost for parking any route's fragments and a plan
-        # only when nothing is parked; strict: the reference's fragments are mandatory like
-        # the areas, and a plan may leave deception routes out
-        mandatory = 0
-        for e in range(n_el):
-            if parked[e]:
-                r = el_route[e]
-                if r < 0 or (strict and r == 0 and pb.has_reference):
-                    mandatory += 1
-                else:
-                    dropped[r] = True
-        mission_end = 1e-300
-        for ag in range(n_agents):
-            mission_end = max(mission_end, w_arr[w_start[ag + 1] - 1])
-        worst = 0.0
-        lost = 0.0
-        skew = 0.0
-        for r in range(n_routes):
-            if dropped[r]:  # scored at its worst too, so that parking never pays in ρ or timing
-                lost += pb.route_len[r]
-                worst = 1.0
-                skew += pb.route_len[r]
-                continue
-            worst = max(worst, 1.0 if math.isnan(rho[r]) else abs(rho[r]))
-            c = cnt[r]
-            if c > 0:
-                mean_t = 0.0
-                for k in range(c):
-                    mean_t += obs_t[r, k]
-                skew += pb.route_len[r] * abs(2.0 * mean_t / (c * mission_end) - 1.0)
+        mandatory, worst, lost, skew = _route_penalties(
+            pb, n_el, el_route, parked, strict, dropped, w_arr, w_start, obs_t, cnt, rho
+        )
         value = (
             total
             + w_max * worst
@@ -339,37 +417,7 @@ def anneal(
         kind = int(r >> np.uint64(62))
         i, rng = _below(rng, n_tok)
         j, rng = _below(rng, n_tok)
-        if kind == 0:  # flip one fragment (an area or a separator has no orientation: swap)
-            e = tok[i]
-            if n_aoi <= e < n_el:
-                flip[e] = not flip[e]
-            else:
-                kind = 1
-        if kind == 1:  # swap two tokens
-            tmp = tok[i]
-            tok[i] = tok[j]
-            tok[j] = tmp
-        elif kind == 2:  # reverse a stretch (2-opt), flipping its fragments
-            lo, hi = min(i, j), max(i, j)
-            while lo < hi:
-                tmp = tok[lo]
-                tok[lo] = tok[hi]
-                tok[hi] = tmp
-                lo += 1
-                hi -= 1
-            for c in range(min(i, j), max(i, j) + 1):
-                e = tok[c]
-                if n_aoi <= e < n_el:
-                    flip[e] = not flip[e]
-        elif kind == 3:  # move one token from i to j
-            moved = tok[i]
-            if i < j:
-                for c in range(i, j):
-                    tok[c] = tok[c + 1]
-            else:
-                for c in range(i, j, -1):
-                    tok[c] = tok[c - 1]
-            tok[j] = moved
+        _move(tok, flip, kind, i, j, n_aoi, n_el)
         new_e, new_ok, m = energy_of()
         delta = new_e - energy
         r, rng = _next(rng)
@@ -402,7 +450,8 @@ def anneal(
 # The cache
 
 #: The sources this module's compiled code depends on besides its own.
-_DEPENDENCIES = source_fingerprint(kernels.__file__, _randomized.__file__, tolerances.__file__)
+SOURCES = dependency_sources(correlation, problem, spacing, stream)
+_DEPENDENCIES = source_fingerprint(*SOURCES)
 
 
 @njit(cache=True, nogil=True)

@@ -1,8 +1,8 @@
 """A plan on plain arrays: the adapter between :class:`~feint.core.plan.Plan` and the numba kernels.
 
 Both the checker (:mod:`feint.evaluation.check`) and the metrics (:mod:`feint.evaluation.metrics`)
-evaluate a plan through the kernels of :mod:`feint._kernels.kernels`; this module sits below both,
-so neither imports the other.
+evaluate a plan through the kernels of :mod:`feint._kernels.spacing` and
+:mod:`feint._kernels.correlation`; this module sits below both, so neither imports the other.
 """
 
 from __future__ import annotations

@@ -232,7 +232,7 @@ class EnvironmentGraph:
     @cached_property
     def _route_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
         """Routes of docs/formats.md §3 as arrays for the eq. 3.1 kernel
-        (:func:`feint._kernels.kernels.route_correlations`).
+        (:func:`feint._kernels.correlation.route_correlations`).
 
         Returns ``(route_pos, route_s, route_len, names)``.
         """

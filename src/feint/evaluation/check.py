@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from feint._kernels.kernels import spacing_conflicts
+from feint._kernels.spacing import spacing_conflicts
 from feint.core.arrays import plan_arrays
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph

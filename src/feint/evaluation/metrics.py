@@ -3,7 +3,7 @@
 Observers record ``(s(u), depart_u)`` and ``(s(v), arrive_v)`` whenever an agent flies a route
 edge; ρ_r is the Pearson correlation of a route's observations (thesis eq. 3.1, §3.3.3) and the
 plan's ``correlation`` is Σ L_r·|ρ_r| / Σ L_r over the routes that qualify. The computation is the
-kernel :func:`feint._kernels.kernels.route_correlations`, the same one the randomized planner
+kernel :func:`feint._kernels.correlation.route_correlations`, the same one the randomized planner
 scores candidates with.
 """
 
@@ -13,7 +13,7 @@ import itertools
 import math
 from typing import Any
 
-from feint._kernels.kernels import route_correlations
+from feint._kernels.correlation import route_correlations
 from feint.core.arrays import plan_arrays
 from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.plan import Plan

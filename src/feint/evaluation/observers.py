@@ -3,7 +3,7 @@
 Thesis §3.2 sets the game: player one (the UAVs) flies the reference route p_r and deception
 routes; player two (the ground observers) watches the routes of R = {p_r} ∪ deception routes and
 names one as the convoy's route. The observation model is the one of docs/formats.md §3 (the
-kernel :func:`feint._kernels.kernels.route_observations`): each flight of a route edge — a
+kernel :func:`feint._kernels.correlation.route_observations`): each flight of a route edge — a
 *pass* — yields ``(s(u), depart_u)`` and ``(s(v), arrive_v)`` on that route. With Assumption 2's
 imperfect sensing (a detection probability q on every edge flown), each pass is seen
 independently with probability ``q`` (:func:`see`), so an edge flown twice has two chances;
@@ -43,7 +43,7 @@ from typing import Any
 
 import numpy as np
 
-from feint._kernels.kernels import observed_rho, route_observations
+from feint._kernels.correlation import observed_rho, route_observations
 from feint.core.arrays import plan_arrays
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
@@ -192,7 +192,7 @@ def seen_edges(passes: Passes) -> np.ndarray:
 def route_rho(passes: Passes) -> np.ndarray:
     """ρ_r of eq. 3.1 (thesis §3.3.3) on the seen observations, NaN where undefined (fewer than
     two observations, or no spread in s or t): the kernel's own computation
-    (:func:`feint._kernels.kernels.observed_rho`) on a subset of the observations; at q = 1 it
+    (:func:`feint._kernels.correlation.observed_rho`) on a subset of the observations; at q = 1 it
     equals :func:`feint.evaluation.metrics.correlations` (a test checks it)."""
     n = len(passes.names)
     cnt = np.bincount(passes.route, minlength=n).astype(np.int64) * 2

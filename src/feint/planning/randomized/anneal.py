@@ -1,6 +1,6 @@
 """The deceptive planner: plans that fly every route with uninformative order, as a mixed
-strategy (thesis §3.2–3.3.1), the ``randomized`` method's default score (``--score
-disclosure``).
+strategy (thesis §3.2–3.3.1), the ``randomized`` method's default score
+(``score="disclosure"``).
 
 A route left unflown tells an observer that it is not the reference (thesis §3.2, Game One;
 docs/formats.md §3), and eq. 3.1 over the observed routes alone rewards exactly that. This
@@ -13,11 +13,12 @@ the mission's middle, the excess over T_max).
 The search is a sequence of seeded annealing *runs* of the kernel
 :func:`feint._kernels.deceptive.anneal` (one run: a random fragmenting of every route, then
 simulated annealing over assignment, sequence and orientation). Run ``k`` is seeded from
-``(seed, k)`` only. ``workers`` threads run a *round* of runs at a time; the plan is the best
-run's in run order, so that an iteration budget gives the same plan on any number of workers.
-A symmetric run treats every route alike, so the law of its plans does not depend on which
-route is the reference: no adversary of :mod:`feint.evaluation.observers`, the learned one included,
-can then beat chance, and ``feint evaluate`` measures how close it comes.
+``(seed, k)`` only. ``workers`` threads (one per CPU core the call may use) run a *round* of
+runs at a time; the plan is the best run's in run order, so that an iteration budget gives the
+same plan on any number of workers. A symmetric run treats every route alike, so the law of its
+plans does not depend on which route is the reference: no adversary of
+:mod:`feint.evaluation.observers`, the learned one included, can then beat chance, and
+``feint evaluate`` measures how close it comes.
 
 A fragment may also be *parked* (not flown), at a cost to the energy above anything parking can
 gain. The runs are *symmetric* first: every route is treated alike and a plan must fly them all.
@@ -30,13 +31,12 @@ leaves out (they cannot be the reference); its ``dropped_routes`` say which.
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import math
-import os
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
@@ -44,16 +44,16 @@ from feint._kernels.deceptive import anneal
 from feint.core import clock
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
-from feint.core.params import RandomizedSearchParams
 from feint.core.plan import Plan
-from feint.core.result import SolveResult, Status, Termination
+from feint.core.result import SolveResult, Stats, Status
 from feint.core.scenario import Scenario
-from feint.planning.finish import finalize_plan
-from feint.planning.randomized.paths import (
+from feint.planning.randomized.common import (
+    Budget,
     RandomizedProblem,
-    RandomizedStats,
+    finish_plan,
     plan_from_arrays,
     randomized_problem,
+    resolve_budget,
 )
 
 log = logging.getLogger(__name__)
@@ -90,22 +90,70 @@ def run_seed(seed: int, run: int) -> int:
     return int(ss.generate_state(1, np.uint32)[0])
 
 
-@dataclass
-class DeceptiveStats(RandomizedStats):
-    """The search's counters in the randomized method's terms — ``candidates``: states
-    evaluated (one per move), ``met_endurance``: of them within T_max, ``met_spacing``: improving
-    ones that also met ΔT, ``first_feasible``: 1-based index of the first run with a feasible
-    plan, ``improvements``: times the best run's energy dropped, in run order — and its own:
-    annealing ``runs``, whether the search turned ``strict`` (the fleet could not fly every
-    route), ``routes_flown`` of ``routes``, and ``dropped_routes``."""
+def _key(name: str, default: int = 0) -> Any:
+    """A field written to the plan file under ``name``: the key the randomized method's
+    ``solver`` block has there (docs/formats.md §4), whichever generator ran."""
+    return field(default=default, metadata={"key": name})
 
+
+@dataclass
+class DeceptiveStats(Stats):
+    """What the annealer's search counted and how it ran.
+
+    The first five fields go into the plan file under the keys of the randomized method's
+    solver block (given in brackets), which Algorithm 3.1's :class:`RandomizedStats
+    <feint.planning.randomized.paths.RandomizedStats>` fills with its own counters.
+
+    Attributes
+    ----------
+    states : int
+        [``candidates``] States evaluated: one per move of every run.
+    accepted_within_endurance : int
+        [``met_endurance``] Accepted states that were plans but for ΔT: every agent within
+        T_max, nothing mandatory parked.
+    spacing_passes : int
+        [``met_spacing``] Of those, the ones that improved on their run's best and kept ΔT.
+    first_feasible_run : int
+        [``first_feasible``] The 1-based index of the first run with a plan (0: none).
+    improvements : int
+        Times the best run's energy dropped, in run order.
+    correlation : float
+        The eq. 3.1 score of the plan (1.0 with none).
+    workers : int or None
+        Threads the search ran on, one per CPU core it could use.
+    score : str
+        ``disclosure``: what the randomized method minimised.
+    runs, feasible_runs : int
+        Annealing runs, and those that found a plan.
+    strict : bool
+        Whether the search turned strict (the fleet could not fly every route).
+    routes, routes_flown : int
+        Candidate routes (the reference and the deception routes), and those the plan flies.
+    dropped_routes : list of str
+        The routes the plan leaves out.
+    """
+
+    states: int = _key("candidates")
+    accepted_within_endurance: int = _key("met_endurance")
+    spacing_passes: int = _key("met_spacing")
+    first_feasible_run: int = _key("first_feasible")
+    improvements: int = 0
+    correlation: float = 1.0
+    workers: int | None = None
     score: str = "disclosure"
     runs: int = 0
     feasible_runs: int = 0
     strict: bool = False
     routes: int = 0
     routes_flown: int = 0
-    dropped_routes: list[str] = dataclasses.field(default_factory=list)
+    dropped_routes: list[str] = field(default_factory=list)
+
+    def summary_items(self) -> list[str]:
+        """The counters as ``key value`` items under their plan-file keys, for a one-line
+        summary."""
+        d = self.to_dict()
+        keys = ("candidates", "met_endurance", "met_spacing", "first_feasible", "improvements")
+        return [f"{k} {d[k]}" for k in keys]
 
 
 @dataclass
@@ -146,6 +194,104 @@ def _mean_edges(scenario: Scenario) -> float:
     return float(sum(n * p for n, p in zip(fl.lengths, fl.probabilities)))
 
 
+@dataclass
+class _Search:
+    """What the runs of a search found: every run in run order, the best run, the 1-based
+    index of the first with a plan, how often the best improved, whether the search turned
+    strict, and its wall time."""
+
+    runs: list[_Run]
+    best: _Run | None
+    first_feasible: int
+    improvements: int
+    strict: bool
+    wall: float
+
+
+def _runs_of(budget: Budget, moves: int) -> tuple[int, int | None, int]:
+    """``(moves, total_runs, patience)`` of a budget: an iteration budget is cut into at least
+    two runs (so that it turns strict in time when it must) and bounds the patience; a time
+    budget has no run count."""
+    if budget.iterations is None:
+        return moves, None, PATIENCE
+    moves = min(moves, max(1, budget.iterations // 2))
+    total_runs = math.ceil(budget.iterations / moves)
+    return moves, total_runs, min(PATIENCE, max(1, total_runs // 2))
+
+
+def _search(
+    prob: RandomizedProblem,
+    seed: int,
+    budget: Budget,
+    moves: int,
+    mean: float,
+    progress: Callable[[float], None] | None,
+) -> _Search:
+    """Run rounds of annealing runs on ``budget.workers`` threads until the budget is spent,
+    turning strict when ``patience`` symmetric runs in a row (or a quarter of a time budget)
+    found no plan."""
+    moves, total_runs, patience = _runs_of(budget, moves)
+    t0 = clock.now()
+    deadline = budget.deadline(t0)
+    found = _Search([], None, 0, 0, False, 0.0)
+    next_run = 0
+    fruitless = 0
+    with ThreadPoolExecutor(max_workers=budget.workers) as pool:
+        while True:
+            if total_runs is not None:
+                # rounds end where the search may turn strict, whatever the workers
+                size = min(ROUND, total_runs - next_run)
+                if not found.strict:
+                    size = min(size, patience - fruitless)
+            else:
+                size = budget.workers if clock.now() < deadline else 0
+            if size <= 0:
+                break
+            batch = list(
+                pool.map(
+                    lambda k, strict=found.strict: _one_run(prob, seed, k, moves, mean, strict),
+                    range(next_run, next_run + size),
+                )
+            )
+            next_run += size
+            found.runs.extend(batch)
+            for r in batch:  # in run order
+                if r.node.shape[0] == 0:
+                    continue
+                if found.first_feasible == 0:
+                    found.first_feasible = r.run + 1
+                if found.best is None or r.energy < found.best.energy:
+                    found.best = r
+                    found.improvements += 1
+            if found.best is None and not found.strict:
+                fruitless += size
+                # a time budget also turns strict after a quarter of it
+                late = clock.now() - t0 >= (budget.time_limit or math.inf) / 4
+                if fruitless >= patience or (total_runs is None and late):
+                    found.strict = True
+                    log.info("deceptive: no plan flies every route; the reference only must")
+            if progress is not None:
+                progress(budget.fraction(next_run, total_runs, t0))
+    found.wall = clock.now() - t0
+    return found
+
+
+def _stats_of(found: _Search, workers: int, routes: int) -> DeceptiveStats:
+    """The counters of a search's runs (the plan's own fields are set once it is checked)."""
+    return DeceptiveStats(
+        states=sum(r.moves for r in found.runs),
+        accepted_within_endurance=sum(r.within for r in found.runs),
+        spacing_passes=sum(r.passes for r in found.runs),
+        first_feasible_run=found.first_feasible,
+        improvements=found.improvements,
+        workers=workers,
+        runs=len(found.runs),
+        strict=found.strict,
+        feasible_runs=sum(1 for r in found.runs if r.node.shape[0] > 0),
+        routes=routes,
+    )
+
+
 def solve_deceptive(
     scenario: Scenario,
     *,
@@ -170,15 +316,25 @@ def solve_deceptive(
         search. At most one; neither means the scenario's ``randomized.budget`` (its
         ``iterations`` as states).
     workers : int, optional
-        Threads running annealing runs in parallel (default: all cores).
+        CPU cores the search may use, one thread each running annealing runs (default: all
+        cores).
     moves : int
         Moves of one annealing run.
+    progress : callable, optional
+        Called with the fraction of the budget spent after each round of runs.
+    graph : EnvironmentGraph, optional
+        The scenario's graph, when the caller has built it.
 
     Returns
     -------
     SolveResult
         Method ``randomized``, with the checked plan of the best run (status ``feasible``) or
         none (``not_found``); ``stats`` a :class:`DeceptiveStats`.
+
+    Raises
+    ------
+    FeintError
+        For ``moves`` < 1, or a budget, seed or worker count the method's params refuse.
 
     Examples
     --------
@@ -188,110 +344,35 @@ def solve_deceptive(
     ...     name for name, _ in sorted(load_scenario("charles-river").routes())]
     (True, True)
     """
-    if moves < 1:
+    if isinstance(moves, bool) or moves < 1:
         raise FeintError("moves", f"must be >= 1, got {moves!r}")
-    # the same checks as the method's params (one set of rules and messages)
-    RandomizedSearchParams(seed=seed, time_limit=time_limit, iterations=iterations, workers=workers)
-    if iterations is None and time_limit is None:
-        rz = scenario.randomized
-        iterations, time_limit = rz.budget_iterations, rz.budget_seconds
-    n_workers = workers if workers is not None else (os.cpu_count() or 1)
-    g = graph if graph is not None else build_graph(scenario)
-    prob = randomized_problem(scenario, g)
+    budget = resolve_budget(
+        scenario, seed=seed, iterations=iterations, time_limit=time_limit, workers=workers
+    )
+    graph = graph if graph is not None else build_graph(scenario)
+    prob = randomized_problem(scenario, graph)
     mean = _mean_edges(scenario)
     # compile (or load from numba's cache) outside the budget
     _one_run(prob, 0, 0, 2, mean, False)
+    found = _search(prob, seed, budget, moves, mean, progress)
 
-    total_runs = None
-    patience = PATIENCE
-    if iterations is not None:
-        # at least two runs, so that a budget turns strict in time when it must
-        moves = min(moves, max(1, iterations // 2))
-        total_runs = math.ceil(iterations / moves)
-        patience = min(PATIENCE, max(1, total_runs // 2))
-    t0 = clock.now()
-    deadline = t0 + time_limit if time_limit is not None else math.inf
-    runs: list[_Run] = []
-    best: _Run | None = None
-    first_feasible = 0
-    improvements = 0
-    next_run = 0
-    strict = False
-    fruitless = 0
-    with ThreadPoolExecutor(max_workers=n_workers) as pool:
-        while True:
-            if total_runs is not None:
-                # rounds end where the search may turn strict, whatever the workers
-                size = min(ROUND, total_runs - next_run)
-                if not strict:
-                    size = min(size, patience - fruitless)
-            else:
-                size = n_workers if clock.now() < deadline else 0
-            if size <= 0:
-                break
-            batch = list(
-                pool.map(
-                    lambda k, strict=strict: _one_run(prob, seed, k, moves, mean, strict),
-                    range(next_run, next_run + size),
-                )
-            )
-            next_run += size
-            runs.extend(batch)
-            for r in batch:  # in run order
-                if r.node.shape[0] == 0:
-                    continue
-                if first_feasible == 0:
-                    first_feasible = r.run + 1
-                if best is None or r.energy < best.energy:
-                    best = r
-                    improvements += 1
-            if best is None and not strict:
-                fruitless += size
-                # a time budget also turns strict after a quarter of it
-                late = clock.now() - t0 >= (time_limit or math.inf) / 4
-                if fruitless >= patience or (total_runs is None and late):
-                    strict = True
-                    log.info("deceptive: no plan flies every route; the reference only must")
-            if progress is not None:
-                frac = (
-                    next_run / total_runs
-                    if total_runs is not None
-                    else min(1.0, (clock.now() - t0) / (time_limit or 1.0))
-                )
-                progress(frac)
-    wall = clock.now() - t0
-
-    stats = DeceptiveStats(
-        candidates=sum(r.moves for r in runs),
-        met_endurance=sum(r.within for r in runs),
-        met_spacing=sum(r.passes for r in runs),
-        first_feasible=first_feasible,
-        improvements=improvements,
-        workers=n_workers,
-        runs=len(runs),
-        strict=strict,
-        feasible_runs=sum(1 for r in runs if r.node.shape[0] > 0),
-        routes=len(scenario.routes()),
-    )
-    termination = Termination.ITERATIONS if total_runs is not None else Termination.TIME_LIMIT
+    stats = _stats_of(found, budget.workers, len(scenario.routes()))
     result = SolveResult(
         "randomized",
         Status.NOT_FOUND,
-        termination,
+        budget.termination,
         bound=None,
-        wall_s=wall,
+        wall_s=found.wall,
         stats=stats,
         message=f"no plan within endurance and spacing in {stats.runs} annealing runs",
     )
+    best = found.best
     if best is None:
         return result
-    plan = plan_from_arrays(scenario, g, best.node, best.arrive, best.depart, best.start, seed=seed)
-    plan, report = finalize_plan(scenario, plan, g)
-    if not report.rules_hold:  # the kernel and the checker share their tests: a bug
-        raise RuntimeError(
-            "deceptive kernel accepted a plan the checker refuses: "
-            + "; ".join(map(str, report.violations[:3]))
-        )
+    plan = plan_from_arrays(
+        scenario, graph, best.node, best.arrive, best.depart, best.start, seed=seed
+    )
+    plan = finish_plan(scenario, plan, graph, generator="deceptive")
     stats.correlation = plan.metrics["correlation"]
     dropped = unflown_routes(plan)
     stats.routes_flown = stats.routes - len(dropped)

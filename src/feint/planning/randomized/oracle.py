@@ -71,12 +71,13 @@ def draw_candidate(
 
 
 def lay_out(
-    scenario: Scenario, g: EnvironmentGraph, per_agent: list[list[tuple[str, Any]]]
+    scenario: Scenario, candidate: list[list[tuple[str, Any]]], graph: EnvironmentGraph
 ) -> Plan:
-    """Timed waypoints of a candidate: launch at 0, full speed, loiter at areas of interest."""
+    """Timed waypoints of a candidate (:func:`draw_candidate`): launch at 0, full speed, loiter
+    at areas of interest."""
     loiter = {a.node: a.loiter for a in scenario.areas_of_interest}
     agents = []
-    for agent, seq in zip(scenario.agents, per_agent, strict=True):
+    for agent, seq in zip(scenario.agents, candidate, strict=True):
         stops: list[tuple[str, float]] = [(scenario.source, 0.0)]
         for kind, what in seq:
             if kind == "fragment":
@@ -94,7 +95,7 @@ def lay_out(
                 t = last.depart + wait
                 continue
             if wps:
-                t += g.dist(wps[-1].node, node) / agent.speed
+                t += graph.dist(wps[-1].node, node) / agent.speed
             wps.append(Waypoint(node, x, y, t, t + wait))
             t += wait
         agents.append(AgentPath(agent.name, tuple(wps)))
@@ -109,9 +110,9 @@ def solve_randomized_oracle(
     graph: EnvironmentGraph | None = None,
 ) -> SolveResult:
     """Algorithm 3.1 in plain Python for ``iterations`` candidates, with the counters of thesis
-    §4.1 (``stats``, a :class:`~feint.planning.randomized.paths.RandomizedStats`). The best plan is
-    finalized like every method's."""
-    g = graph if graph is not None else build_graph(scenario)
+    §4.1 (``stats``, a :class:`~feint.planning.randomized.paths.RandomizedStats`). The best plan
+    is finalized like every method's."""
+    graph = graph if graph is not None else build_graph(scenario)
     rnd = random.Random(seed)
     counters: dict[str, Any] = {
         "candidates": 0,
@@ -127,19 +128,19 @@ def solve_randomized_oracle(
     for it in range(iterations):
         counters["candidates"] += 1
         per_agent = draw_candidate(scenario, rnd)
-        plan = lay_out(scenario, g, per_agent)
+        plan = lay_out(scenario, per_agent, graph)
         if any(
             ap.airborne > ag.endurance for ap, ag in zip(plan.agents, scenario.agents, strict=True)
         ):
             continue
         counters["met_endurance"] += 1
-        report = check_plan(scenario, plan, g)
+        report = check_plan(scenario, plan, graph)
         if any(v.kind == "spacing" for v in report.violations):
             continue
         counters["met_spacing"] += 1
         if not counters["first_feasible"]:
             counters["first_feasible"] = it + 1
-        score, _ = correlations(scenario, plan, g)
+        score, _ = correlations(scenario, plan, graph)
         if score < best_score:
             best_score, best = score, plan
             counters["improvements"] += 1
@@ -155,6 +156,6 @@ def solve_randomized_oracle(
     )
     if best is None:
         return out
-    final, _ = finalize_plan(scenario, best, g)
+    final, _ = finalize_plan(scenario, best, graph)
     status = Status.FEASIBLE if final.feasible else Status.NOT_FOUND
     return replace(out, status=status, objective=best_score).with_plan(final)

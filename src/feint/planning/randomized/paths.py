@@ -1,11 +1,12 @@
-"""The randomized planner: Algorithm 3.1 scored by eq. 3.1 (thesis §3.3), seeded and parallel.
+"""Algorithm 3.1 scored by eq. 3.1 (thesis §3.3.2–3.3.3), seeded and parallel: the randomized
+method with ``score="thesis"``.
 
 The search is split into *chunks* of ``chunk_size`` candidates; chunk ``c`` is one stream of the
 numba kernel :func:`feint._kernels.randomized.run_chunk` seeded from ``(seed, c)`` only.
-``workers`` threads (the kernel releases the GIL) take chunks in order and keep only their own
-best candidate, so memory stays flat whatever the budget. The merge reads chunks in index
-order, which makes an iteration budget's result identical for the same seed whatever the
-number of workers; a time budget runs as many chunks as fit.
+``workers`` threads (one per CPU core the call may use; the kernel releases the GIL) take chunks
+in order and keep only their own best candidate, so memory stays flat whatever the budget. The
+merge reads chunks in index order, which makes an iteration budget's result identical for the
+same seed whatever the number of workers; a time budget runs as many chunks as fit.
 
 Counters (docs/formats.md §4, thesis §4.1): ``candidates`` C_N, ``met_endurance`` C_Tmax,
 ``met_spacing`` C_ΔT, ``first_feasible`` C_c (1-based index of the first feasible candidate in
@@ -16,10 +17,8 @@ order), and ``correlation`` ρ_ST (1.0 with no feasible plan, as in §4.1).
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import logging
 import math
-import os
 import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -28,14 +27,20 @@ from typing import Any
 
 import numpy as np
 
-from feint._kernels.randomized import Problem, build_problem, run_chunk
+from feint._kernels.randomized import run_chunk
 from feint.core import clock
+from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
-from feint.core.params import RandomizedSearchParams
-from feint.core.plan import AgentPath, Plan, Waypoint
-from feint.core.result import SolveResult, Stats, Status, Termination
-from feint.core.scenario import FragmentLengths, Scenario
-from feint.planning.finish import finalize_plan
+from feint.core.result import SolveResult, Stats, Status
+from feint.core.scenario import Scenario
+from feint.planning.randomized.common import (
+    Budget,
+    RandomizedProblem,
+    finish_plan,
+    plan_from_arrays,
+    randomized_problem,
+    resolve_budget,
+)
 
 log = logging.getLogger(__name__)
 
@@ -48,82 +53,6 @@ CHUNK_SIZE = 1 << 16
 #: shuffle of all elements.
 STREAM = 4
 _RECORDS = 1024
-
-
-@dataclass(frozen=True, eq=False)
-class RandomizedProblem:
-    """A scenario and its Algorithm 3.1 parameters on plain arrays, built once per search.
-
-    The kernel works on the *local* nodes only — the routes', the areas of interest, the source
-    and the target, the only nodes a candidate visits — so its arrays grow with the routes, not
-    with the graph; ``nodes[k]`` is the graph index of local node ``k``.
-    """
-
-    graph: EnvironmentGraph
-    nodes: np.ndarray
-    arrays: Problem
-
-    @property
-    def n_agents(self) -> int:
-        return int(self.arrays.speed.shape[0])
-
-    @property
-    def max_waypoints(self) -> int:
-        """The most waypoints a candidate can have: the size of the kernel's best-plan buffers."""
-        return self.arrays.max_wp
-
-
-def _cdf(dist: FragmentLengths) -> tuple[np.ndarray, np.ndarray]:
-    vals = np.array(dist.lengths, dtype=np.int64)
-    cdf = np.cumsum(np.array(dist.probabilities, dtype=np.float64))
-    cdf[-1] = 1.0
-    return vals, cdf
-
-
-def randomized_problem(
-    scenario: Scenario, graph: EnvironmentGraph | None = None
-) -> RandomizedProblem:
-    """Lay a scenario out on arrays for the kernel, over its local nodes."""
-    g = graph if graph is not None else build_graph(scenario)
-    routes = [[g.index[nid] for nid in r] for _, r in scenario.routes()]
-    areas = [i for i, _ in g.areas]
-    nodes = np.unique(np.array([*itertools.chain(*routes), *areas, g.source, g.target], np.int64))
-    local = {int(v): k for k, v in enumerate(nodes)}
-    # the same formula as build_graph's, so that the distances (and the draws) are bit-identical
-    xy = np.ascontiguousarray(g.xy[nodes])
-    dist = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2))
-    route_nodes: list[int] = []
-    cum: list[float] = []
-    off = [0]
-    for route in routes:
-        acc = 0.0
-        for p, v in enumerate(route):
-            if p:
-                acc += float(dist[local[route[p - 1]], local[v]])
-            route_nodes.append(local[v])
-            cum.append(acc)
-        off.append(len(route_nodes))
-    rz = scenario.randomized
-    arrays = build_problem(
-        dist=dist,
-        xy=xy,
-        route_nodes=np.array(route_nodes, dtype=np.int64),
-        route_off=np.array(off, dtype=np.int64),
-        route_cum=np.array(cum, dtype=np.float64),
-        has_reference=bool(scenario.reference_route),
-        reference_lengths=_cdf(rz.reference_fragment_edges),
-        deception_lengths=_cdf(rz.deception_fragment_edges),
-        p_n=rz.deception_probability,
-        aoi_nodes=np.array([local[i] for i in areas], dtype=np.int64),
-        aoi_loiter=np.array([t for _, t in g.areas], dtype=np.float64),
-        speed=np.array([a.speed for a in scenario.agents], dtype=np.float64),
-        endurance=np.array([a.endurance for a in scenario.agents], dtype=np.float64),
-        source=local[g.source],
-        target=local[g.target],
-        spacing=scenario.spacing,
-        exempt=g.exempt_points(),
-    )
-    return RandomizedProblem(graph=g, nodes=nodes, arrays=arrays)
 
 
 def chunk_seed(seed: int, chunk: int) -> int:
@@ -150,6 +79,9 @@ class _Best:
 
 @dataclass(frozen=True)
 class ChunkStats:
+    """One chunk's counters (as :class:`RandomizedStats`'s, over the chunk) and the successive
+    scores of its own best candidate (``records``)."""
+
     chunk: int
     candidates: int
     met_endurance: int
@@ -194,9 +126,29 @@ def _run_one(
 
 @dataclass
 class RandomizedStats(Stats):
-    """The counters of thesis §4.1: ``candidates`` C_N, ``met_endurance`` C_Tmax,
-    ``met_spacing`` C_ΔT, ``first_feasible`` C_c, ``improvements`` C_s and the final
-    ``correlation`` ρ_ST; and how the search ran."""
+    """What an Algorithm 3.1 search counted (thesis §4.1) and how it ran.
+
+    Attributes
+    ----------
+    candidates : int
+        C_N, candidates drawn.
+    met_endurance : int
+        C_Tmax, of them within every agent's endurance.
+    met_spacing : int
+        C_ΔT, of those also keeping the temporal spacing: the feasible candidates.
+    first_feasible : int
+        C_c, the 1-based index of the first feasible candidate in chunk order (0: none).
+    improvements : int
+        C_s, times the best score dropped, in chunk order.
+    correlation : float
+        ρ_ST, the eq. 3.1 score of the plan (1.0 with no feasible candidate).
+    workers : int or None
+        Threads the search ran on, one per CPU core it could use.
+    chunk_size : int or None
+        Candidates per chunk.
+    chunks : list of ChunkStats
+        Each chunk's counters and records, in chunk order (not part of the plan file).
+    """
 
     candidates: int = 0
     met_endurance: int = 0
@@ -206,7 +158,6 @@ class RandomizedStats(Stats):
     correlation: float = 1.0
     workers: int | None = None
     chunk_size: int | None = None
-    #: each chunk's counters and records, in chunk order (not part of the plan file)
     chunks: list[ChunkStats] = dataclasses.field(
         default_factory=list, repr=False, metadata={"serialize": False}
     )
@@ -215,6 +166,10 @@ class RandomizedStats(Stats):
     def counters(self) -> dict[str, Any]:
         """The six counters of thesis §4.1 by name (the sweep's columns)."""
         return {k: getattr(self, k) for k in COUNTERS}
+
+    def summary_items(self) -> list[str]:
+        """The counters as ``name value`` items, for a one-line summary."""
+        return [f"{k} {getattr(self, k)}" for k in COUNTERS[:-1]]
 
 
 #: The counters of thesis §4.1, in the order of Table 4.1's data columns.
@@ -231,6 +186,52 @@ COUNTERS = (
 def _warm_up(prob: RandomizedProblem) -> None:
     """Compile the kernel (or load it from numba's cache) outside the time budget."""
     _run_one(prob, 0, 0, 1, _Best())
+
+
+def _search(
+    prob: RandomizedProblem,
+    seed: int,
+    budget: Budget,
+    chunk_size: int,
+    progress: Callable[[float], None] | None,
+) -> tuple[list[ChunkStats], list[_Best], float]:
+    """Run the chunks of a budget on ``budget.workers`` threads: every chunk's stats (in the
+    order they ended), each worker's best, and the wall time."""
+    iterations = budget.iterations
+    n_chunks = math.ceil(iterations / chunk_size) if iterations is not None else None
+    lock = threading.Lock()
+    next_chunk = [0]
+    stats: list[ChunkStats] = []
+    t0 = clock.now()
+    deadline = budget.deadline(t0)
+
+    def take() -> int | None:
+        with lock:
+            c = next_chunk[0]
+            if n_chunks is not None and c >= n_chunks:
+                return None
+            if clock.now() >= deadline:
+                return None
+            next_chunk[0] += 1
+            return c
+
+    def worker() -> _Best:
+        best = _Best()
+        while (c := take()) is not None:
+            size = chunk_size
+            if iterations is not None:
+                size = min(chunk_size, iterations - c * chunk_size)
+            st = _run_one(prob, seed, c, size, best)
+            with lock:
+                stats.append(st)
+                done = len(stats)
+            if progress is not None:
+                progress(budget.fraction(done, n_chunks, t0))
+        return best
+
+    with ThreadPoolExecutor(max_workers=budget.workers) as pool:
+        bests = list(pool.map(lambda _: worker(), range(budget.workers)))
+    return stats, bests, clock.now() - t0
 
 
 def solve_randomized(
@@ -256,15 +257,24 @@ def solve_randomized(
         The budget: a number of candidates, or seconds of search (T_c). At most one; neither
         means the scenario's ``randomized.budget``.
     workers : int, optional
-        Threads running chunks in parallel (default: all cores).
+        CPU cores the search may use, one thread each running chunks (default: all cores).
+    chunk_size : int
+        Candidates per chunk (module docstring).
     progress : callable, optional
         Called with the fraction of the budget spent after each chunk.
+    graph : EnvironmentGraph, optional
+        The scenario's graph, when the caller has built it.
 
     Returns
     -------
     SolveResult
         With the checked plan of the lowest-scoring feasible candidate (status ``feasible``), or
         none (``not_found``); ``stats`` a :class:`RandomizedStats`.
+
+    Raises
+    ------
+    FeintError
+        For a budget, seed or worker count the method's params refuse, or ``chunk_size`` < 1.
 
     Examples
     --------
@@ -273,91 +283,47 @@ def solve_randomized(
     >>> res.plan.feasible, res.stats.candidates
     (True, 1000)
     """
-    # the same checks as the method's params (one set of rules and messages)
-    RandomizedSearchParams(seed=seed, time_limit=time_limit, iterations=iterations, workers=workers)
-    if iterations is None and time_limit is None:
-        rz = scenario.randomized
-        iterations, time_limit = rz.budget_iterations, rz.budget_seconds
-    n_workers = workers if workers is not None else (os.cpu_count() or 1)
-    g = graph if graph is not None else build_graph(scenario)
-    prob = randomized_problem(scenario, g)
-    _warm_up(prob)
-
-    n_chunks = math.ceil(iterations / chunk_size) if iterations is not None else None
-    lock = threading.Lock()
-    next_chunk = [0]
-    stats: list[ChunkStats] = []
-    t0 = clock.now()
-    deadline = t0 + time_limit if time_limit is not None else math.inf
-
-    def take() -> int | None:
-        with lock:
-            c = next_chunk[0]
-            if n_chunks is not None and c >= n_chunks:
-                return None
-            if clock.now() >= deadline:
-                return None
-            next_chunk[0] += 1
-            return c
-
-    def worker() -> _Best:
-        best = _Best()
-        while (c := take()) is not None:
-            size = chunk_size
-            if iterations is not None:
-                size = min(chunk_size, iterations - c * chunk_size)
-            st = _run_one(prob, seed, c, size, best)
-            with lock:
-                stats.append(st)
-                done = len(stats)
-            if progress is not None:
-                frac = (
-                    done / n_chunks
-                    if n_chunks is not None
-                    else min(1.0, (clock.now() - t0) / (time_limit or 1.0))
-                )
-                progress(frac)
-        return best
-
-    with ThreadPoolExecutor(max_workers=n_workers) as pool:
-        bests = list(pool.map(lambda _: worker(), range(n_workers)))
-    wall = clock.now() - t0
-
-    stats.sort(key=lambda s: s.chunk)
-    counters = merge_counters(stats, chunk_size)
-    winner = min(
-        (b for b in bests if b.node is not None), key=lambda b: (b.score, b.chunk), default=None
+    budget = resolve_budget(
+        scenario, seed=seed, iterations=iterations, time_limit=time_limit, workers=workers
     )
-    termination = Termination.ITERATIONS if iterations is not None else Termination.TIME_LIMIT
-    stats_out = RandomizedStats(**counters, workers=n_workers, chunk_size=chunk_size, chunks=stats)
+    if isinstance(chunk_size, bool) or chunk_size < 1:
+        raise FeintError("chunk_size", f"must be >= 1, got {chunk_size!r}")
+    graph = graph if graph is not None else build_graph(scenario)
+    prob = randomized_problem(scenario, graph)
+    _warm_up(prob)
+    chunks, bests, wall = _search(prob, seed, budget, chunk_size, progress)
+
+    chunks.sort(key=lambda s: s.chunk)
+    counters = merge_counters(chunks, chunk_size)
+    stats = RandomizedStats(
+        **counters, workers=budget.workers, chunk_size=chunk_size, chunks=chunks
+    )
     result = SolveResult(
         "randomized",
         Status.NOT_FOUND,
-        termination,
+        budget.termination,
         bound=None,
         wall_s=wall,
-        stats=stats_out,
+        stats=stats,
         message=f"no feasible plan in {counters['candidates']} candidates "
         f"({counters['met_endurance']} met endurance)",
     )
-    if winner is not None:
-        assert winner.node is not None and winner.arrive is not None
-        assert winner.depart is not None and winner.start is not None
-        plan = plan_from_arrays(
-            scenario, g, winner.node, winner.arrive, winner.depart, winner.start, seed=seed
-        )
-        plan, report = finalize_plan(scenario, plan, g)
-        if not report.rules_hold:  # the kernel and the checker share their tests: a bug
-            raise RuntimeError(
-                "randomized kernel accepted a plan the checker refuses: "
-                + "; ".join(map(str, report.violations[:3]))
-            )
-        stats_out.correlation = plan.metrics["correlation"]
-        result = replace(
-            result, status=Status.FEASIBLE, objective=stats_out.correlation, message=""
-        ).with_plan(plan)
     log.info("randomized: %s", counters)
-    return result
+    winner = min(
+        (b for b in bests if b.node is not None), key=lambda b: (b.score, b.chunk), default=None
+    )
+    if winner is None:
+        return result
+    assert winner.node is not None and winner.arrive is not None
+    assert winner.depart is not None and winner.start is not None
+    plan = plan_from_arrays(
+        scenario, graph, winner.node, winner.arrive, winner.depart, winner.start, seed=seed
+    )
+    plan = finish_plan(scenario, plan, graph, generator="randomized")
+    stats.correlation = plan.metrics["correlation"]
+    return replace(
+        result, status=Status.FEASIBLE, objective=stats.correlation, message=""
+    ).with_plan(plan)
 
 
 def merge_counters(stats: list[ChunkStats], chunk_size: int) -> dict[str, Any]:
@@ -380,46 +346,3 @@ def merge_counters(stats: list[ChunkStats], chunk_size: int) -> dict[str, Any]:
         "improvements": improvements,
         "correlation": best if math.isfinite(best) else 1.0,
     }
-
-
-def plan_from_arrays(
-    scenario: Scenario,
-    g: EnvironmentGraph,
-    node: np.ndarray,
-    arrive: np.ndarray,
-    depart: np.ndarray,
-    start: np.ndarray,
-    *,
-    seed: int,
-) -> Plan:
-    """The plan of a kernel's timed waypoints (``node``: graph node indices; agent ``k`` flies
-    ``start[k]:start[k + 1]``)."""
-    agents = []
-    for k, ag in enumerate(scenario.agents):
-        wps = tuple(
-            Waypoint(
-                g.ids[int(node[i])],
-                float(g.xy[node[i], 0]),
-                float(g.xy[node[i], 1]),
-                float(arrive[i]),
-                float(depart[i]),
-            )
-            for i in range(int(start[k]), int(start[k + 1]))
-        )
-        agents.append(AgentPath(ag.name, wps))
-    return Plan(scenario=scenario.name, method="randomized", agents=tuple(agents), seed=seed)
-
-
-def solve(
-    scenario: Scenario, params: RandomizedSearchParams, graph: EnvironmentGraph
-) -> SolveResult:
-    """The ``randomized`` method of :data:`feint.planning.methods.METHODS`: with ``--score thesis``
-    Algorithm 3.1 as the thesis wrote it (:func:`solve_randomized`), with ``--score
-    disclosure`` (the default) the deceptive planner that flies every route
-    (:func:`feint.planning.randomized.anneal.solve_deceptive`)."""
-    kw = params.as_kwargs()
-    if kw.pop("score") == "thesis":
-        return solve_randomized(scenario, graph=graph, **kw)
-    from feint.planning.randomized.anneal import solve_deceptive
-
-    return solve_deceptive(scenario, graph=graph, **kw)

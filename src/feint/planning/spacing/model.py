@@ -2,7 +2,7 @@
 
 Data: N agents; conflicts c = (a, b, dmin_c, dmax_c), one per pair of path pieces that share a
 point, where [dmin_c, dmax_c] is the range of t_a − t_b over the shared set at zero delay
-(:func:`feint._kernels.kernels.shared_offsets`: crossings, overlaps and waits, not only common
+(:func:`feint._kernels.spacing.shared_offsets`: crossings, overlaps and waits, not only common
 nodes). Variables: delay d_k ≥ 0 of agent k's launch, an ordering binary m_c per conflict and
 the largest delay D. Delaying shifts the whole range by d_a − d_b, so ΔT holds when
 

@@ -2,7 +2,7 @@
 
 :func:`space_plan` takes a plan whose agents all launch at t = 0 and delays launches so that
 every shared point of docs/formats.md §2 keeps ``spacing``. Conflicts come from the one
-geometry kernel (:func:`feint._kernels.kernels.shared_offsets`); only the pairs that violate ΔT
+geometry kernel (:func:`feint._kernels.spacing.shared_offsets`); only the pairs that violate ΔT
 are put in the model at first, and after each solve every shared pair is re-checked with the
 delays and the violated ones are added, until none is left.
 """
@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
-from feint._kernels.kernels import shared_offsets
+from feint._kernels.spacing import shared_offsets
 from feint.core import clock
 from feint.core.arrays import plan_arrays
 from feint.core.graph import EnvironmentGraph

@@ -1,28 +1,12 @@
-"""The numba kernels of feint's plan evaluation, and the random generator.
+"""The spacing geometry of docs/formats.md §2 on plain arrays: where and when two agents' pieces
+meet, and whether a plan keeps temporal spacing ΔT.
 
-The kernel of the randomized planner, Algorithm 3.1, is :mod:`feint._kernels.randomized`; it
-inlines the functions of this module. numba's on-disk cache is keyed on each function's own
-source file, so a cached kernel is not recompiled when a module it inlines or reads constants
-from changes: each kernel module therefore fingerprints the sources it depends on and drops its
-own cache when they differ from those it was compiled with (:mod:`feint._kernels._cache`). This
-module depends on :mod:`feint.core.tolerances`, whose values numba freezes into the compiled code.
-
-Random numbers
---------------
-A small, fast, reproducible random generator for the numba kernels: xoshiro256+ seeded by
-splitmix64 (Blackman & Vigna). :func:`seed_state` expands a seed into four words, which the
-kernel then holds in local variables and advances with :func:`step`, so a stream depends only
-on its seed, never on numba's global generator or on threads.
-
-Plan evaluation
----------------
-Numba kernels for plan evaluation: temporal spacing (docs/formats.md §2) and eq. 3.1
-(docs/formats.md §3).
-
-These are the *only* implementations of the spacing geometry and of the correlation score in feint.
-:mod:`feint.evaluation.check` and :mod:`feint.evaluation.metrics` call them on a plan converted to
-arrays, and the randomized planner calls them on every candidate inside its hot loop, so a plan the
-planner accepts is exactly a plan the checker accepts.
+These are the *only* implementations of the spacing rule in feint: :mod:`feint.evaluation.check`
+calls :func:`spacing_conflicts` on a plan converted to arrays, the spacing model of
+:mod:`feint.planning.spacing` reads :func:`shared_offsets`, and the generators inline
+:func:`piece_gap`, :func:`fill_pieces` and :func:`pieces_ok` into their hot loops, so a plan a
+generator accepts is exactly a plan the checker accepts. The values of
+:mod:`feint.core.tolerances` are frozen into the compiled code (:mod:`feint._kernels._cache`).
 
 A plan on arrays
 ----------------
@@ -43,74 +27,9 @@ import math
 import numpy as np
 from numba import njit
 
-from feint._kernels._cache import drop_stale_cache, source_fingerprint
+from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
 from feint.core import tolerances
 from feint.core.tolerances import EPS_M, EPS_S
-
-_U64 = np.uint64
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _rotl(x: np.uint64, k: int) -> np.uint64:
-    return (x << _U64(k)) | (x >> _U64(64 - k))
-
-
-@njit(cache=True, nogil=True)
-def seed_state(seed: int) -> np.ndarray:
-    """A xoshiro256+ state from any integer seed (splitmix64 expansion)."""
-    state = np.empty(4, np.uint64)
-    z = _U64(seed & 0xFFFFFFFFFFFFFFFF)
-    for k in range(4):
-        z = z + _U64(0x9E3779B97F4A7C15)
-        x = z
-        x = (x ^ (x >> _U64(30))) * _U64(0xBF58476D1CE4E5B9)
-        x = (x ^ (x >> _U64(27))) * _U64(0x94D049BB133111EB)
-        state[k] = x ^ (x >> _U64(31))
-    return state
-
-
-@njit(cache=True, nogil=True, inline="always")
-def step(
-    s0: np.uint64, s1: np.uint64, s2: np.uint64, s3: np.uint64
-) -> tuple[np.uint64, np.uint64, np.uint64, np.uint64, np.uint64]:
-    """One xoshiro256+ step on a state held in four scalars (which stay in registers in the
-    hot loop, where an array state went through memory on every draw): ``(output, state)``."""
-    result = s0 + s3
-    t = s1 << _U64(17)
-    s2 ^= s0
-    s3 ^= s1
-    s1 ^= s2
-    s0 ^= s3
-    s2 ^= t
-    s3 = _rotl(s3, 45)
-    return result, s0, s1, s2, s3
-
-
-@njit(cache=True, nogil=True, inline="always")
-def unit(r: np.uint64) -> float:
-    """A float uniform on [0, 1) from the 53 high bits of an output."""
-    return float(r >> _U64(11)) * (1.0 / 9007199254740992.0)
-
-
-@njit(cache=True, nogil=True, inline="always")
-def below32(r32: np.uint64, n: int) -> int:
-    """An integer uniform on {0, …, n-1} from 32 random bits ``r32 < 2**32``, for
-    1 <= n < 2**32 (Lemire's multiply-shift; the bias is at most n / 2**32, below 1e-8 for the
-    sizes used here). An output's two halves give two independent draws."""
-    return int((r32 * _U64(n)) >> _U64(32))
-
-
-_LOW32 = _U64(0xFFFFFFFF)
-
-
-@njit(cache=True, nogil=True, inline="always")
-def popcount64(x: np.uint64) -> int:
-    """The number of set bits of ``x`` (SWAR; LLVM emits one ``popcnt`` where it can)."""
-    x = x - ((x >> _U64(1)) & _U64(0x5555555555555555))
-    x = (x & _U64(0x3333333333333333)) + ((x >> _U64(2)) & _U64(0x3333333333333333))
-    x = (x + (x >> _U64(4))) & _U64(0x0F0F0F0F0F0F0F0F)
-    return int((x * _U64(0x0101010101010101)) >> _U64(56))
-
 
 _INF = np.inf
 
@@ -345,7 +264,7 @@ def _waypoint_piece(
     t0, t1): kind 0 its wait (none at the first waypoint, nor where it lasts no time: a
     zero-length wait adds no point-time the moves lack), kind 1 its move to the next one.
     The one rule :func:`fill_pieces` and the randomized planner's piece-by-piece test
-    (:func:`feint._kernels.randomized.spaced_in_time_order`) share;
+    (:func:`feint._kernels.layout.spaced_in_time_order`) share;
     scalars only, since numba reference-counts every array passed to a function."""
     if kind == 0:
         return (not first) and depart > arrive, x, y, x, y, arrive, depart
@@ -572,227 +491,12 @@ def spacing_conflicts(
     return best, out
 
 
-@njit(cache=True, nogil=True)
-def route_adjacency(
-    route_pos: np.ndarray, route_s: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Each node's neighbours along the routes, for :func:`correlate`: entries
-    ``ptr[u]:ptr[u + 1]`` are ``(nb, r, s_u, s_nb)`` — node ``nb`` follows or precedes ``u``
-    on route ``r``, at distances ``s_u`` and ``s_nb`` along it — in increasing ``r``.
-
-    A move u → v is observed on route r exactly when some entry of u has ``nb == v`` and that
-    ``r`` (docs/formats.md §3: consecutive waypoints that are consecutive nodes of the route);
-    a node lies on few routes, so the scan is short where a test of every route would not be.
-    """
-    n_routes, n_nodes = route_pos.shape
-    inv = np.full((n_routes, route_s.shape[1] + 1), -1, np.int64)
-    deg = np.zeros(n_nodes + 1, np.int64)
-    for r in range(n_routes):
-        for u in range(n_nodes):
-            p = route_pos[r, u]
-            if p >= 0:
-                inv[r, p] = u
-    for r in range(n_routes):
-        for u in range(n_nodes):
-            p = route_pos[r, u]
-            if p >= 0:
-                deg[u + 1] += (p > 0) + (inv[r, p + 1] >= 0)
-    ptr = np.cumsum(deg)
-    fill = ptr[:-1].copy()
-    nb = np.empty(ptr[-1], np.int64)
-    rr = np.empty(ptr[-1], np.int64)
-    su = np.empty(ptr[-1])
-    sv = np.empty(ptr[-1])
-    for u in range(n_nodes):
-        for r in range(n_routes):
-            p = route_pos[r, u]
-            if p < 0:
-                continue
-            for q in (p - 1, p + 1):
-                if q < 0 or inv[r, q] < 0:
-                    continue
-                k = fill[u]
-                nb[k] = inv[r, q]
-                rr[k] = r
-                su[k] = route_s[r, p]
-                sv[k] = route_s[r, q]
-                fill[u] += 1
-    return ptr, nb, rr, su, sv
-
-
-@njit(cache=True, nogil=True, inline="always")
-def correlate(
-    node: np.ndarray,
-    arrive: np.ndarray,
-    depart: np.ndarray,
-    start: np.ndarray,
-    ptr: np.ndarray,
-    nb: np.ndarray,
-    rr: np.ndarray,
-    su: np.ndarray,
-    sv: np.ndarray,
-    route_len: np.ndarray,
-    obs_s: np.ndarray,
-    obs_t: np.ndarray,
-    cnt: np.ndarray,
-    rho: np.ndarray,
-) -> float:
-    """Eq. 3.1 on buffers the caller owns (the planner's hot loop allocates nothing): the
-    routes from :func:`route_adjacency`; ``obs_s``, ``obs_t`` (R, ≥ 2 × waypoints) and ``cnt``
-    (R,) receive each route's observations in order; ``rho`` receives ρ_r. Returns the total of
-    :func:`route_correlations`.
-
-    Observations are first sorted into their routes, then :func:`route_rho` computes eq. 3.1
-    from them."""
-    n_routes = route_len.shape[0]
-    for r in range(n_routes):
-        cnt[r] = 0
-    n_agents = start.shape[0] - 1
-    for a in range(n_agents):
-        for i in range(start[a], start[a + 1] - 1):
-            u = node[i]
-            v = node[i + 1]
-            for q in range(ptr[u], ptr[u + 1]):
-                if nb[q] != v:
-                    continue
-                r = rr[q]
-                c = cnt[r]
-                obs_s[r, c] = su[q]
-                obs_t[r, c] = depart[i]
-                obs_s[r, c + 1] = sv[q]
-                obs_t[r, c + 1] = arrive[i + 1]
-                cnt[r] = c + 2
-    return route_rho(obs_s, obs_t, cnt, route_len, rho)
-
-
-@njit(cache=True, nogil=True, inline="always")
-def route_rho(
-    obs_s: np.ndarray, obs_t: np.ndarray, cnt: np.ndarray, route_len: np.ndarray, rho: np.ndarray
-) -> float:
-    """Eq. 3.1 from each route's observations: ``obs_s[r, :cnt[r]]``, ``obs_t[r, :cnt[r]]``.
-    Writes ρ_r to ``rho`` (NaN where the route does not qualify: fewer than two observations or
-    no spread in s or t) and returns Σ L_r |ρ_r| / Σ L_r over the routes that qualify (1.0 when
-    none does).
-
-    Each route's sums run in local variables, shifted by its first observation (which keeps the
-    variance exact when all values are equal)."""
-    n_routes = route_len.shape[0]
-    num = 0.0
-    den = 0.0
-    for r in range(n_routes):
-        rho[r] = np.nan
-        m = cnt[r]
-        if m < 2:
-            continue
-        ks = obs_s[r, 0]
-        kt = obs_t[r, 0]
-        ss = 0.0
-        st = 0.0
-        sss = 0.0
-        stt = 0.0
-        sst = 0.0
-        for c in range(m):
-            ds = obs_s[r, c] - ks
-            dt = obs_t[r, c] - kt
-            ss += ds
-            st += dt
-            sss += ds * ds
-            stt += dt * dt
-            sst += ds * dt
-        vs = sss - ss * ss / m
-        vt = stt - st * st / m
-        # relative thresholds: cancellation leaves ~1e-16 of the raw sums when values coincide
-        if vs <= 1e-12 * (sss + 1e-300) or vt <= 1e-12 * (stt + 1e-300):
-            continue
-        value = (sst - ss * st / m) / math.sqrt(vs * vt)
-        value = min(1.0, max(-1.0, value))
-        rho[r] = value
-        num += route_len[r] * abs(value)
-        den += route_len[r]
-    if den == 0.0:
-        return 1.0
-    return num / den
-
-
-@njit(cache=True, nogil=True)
-def observed_rho(obs_s: np.ndarray, obs_t: np.ndarray, cnt: np.ndarray) -> np.ndarray:
-    """ρ_r of :func:`route_rho` for observations the caller sorted into routes (a subset of a
-    plan's, as the observers of :mod:`feint.evaluation.observers` see them)."""
-    rho = np.empty(cnt.shape[0])
-    route_rho(obs_s, obs_t, cnt, np.ones(cnt.shape[0]), rho)
-    return rho
-
-
-@njit(cache=True, nogil=True)
-def route_correlations(
-    node: np.ndarray,
-    arrive: np.ndarray,
-    depart: np.ndarray,
-    start: np.ndarray,
-    route_pos: np.ndarray,
-    route_s: np.ndarray,
-    route_len: np.ndarray,
-) -> tuple[float, np.ndarray]:
-    """Eq. 3.1 per route and the length-weighted total of docs/formats.md §3.
-
-    Parameters
-    ----------
-    route_pos : (R, n_nodes) int64
-        Position of each node on each route, -1 off the route.
-    route_s : (R, max_nodes) float64
-        Distance along the route of its k-th node.
-    route_len : (R,) float64
-        Route lengths L_r.
-
-    Returns
-    -------
-    total, rho
-        ``total`` = Σ L_r |ρ_r| / Σ L_r over qualifying routes (1.0 when none qualifies);
-        ``rho[r]`` is ρ_r, NaN where the route does not qualify.
-    """
-    ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
-    n_routes = route_len.shape[0]
-    rho = np.empty(n_routes)
-    obs_s = np.empty((n_routes, 2 * node.shape[0] + 2))
-    obs_t = np.empty((n_routes, 2 * node.shape[0] + 2))
-    cnt = np.empty(n_routes, np.int64)
-    total = correlate(
-        node, arrive, depart, start, ptr, nb, rr, su, sv, route_len, obs_s, obs_t, cnt, rho
-    )
-    return total, rho
-
-
-@njit(cache=True, nogil=True)
-def route_observations(
-    node: np.ndarray,
-    arrive: np.ndarray,
-    depart: np.ndarray,
-    start: np.ndarray,
-    route_pos: np.ndarray,
-    route_s: np.ndarray,
-) -> list[tuple[int, int, float, float]]:
-    """The observations of docs/formats.md §3 as a list ``(route, agent, s, t)``, for plots:
-    the same rule and the same order as :func:`correlate` (through :func:`route_adjacency`),
-    which only sorts them into buffers, to stay allocation-free in the planner's hot loop; a
-    test checks that the two agree."""
-    ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
-    out = [(0, 0, 0.0, 0.0)]
-    out.pop()
-    for a in range(start.shape[0] - 1):
-        for i in range(start[a], start[a + 1] - 1):
-            v = node[i + 1]
-            for q in range(ptr[node[i]], ptr[node[i] + 1]):
-                if nb[q] == v:
-                    out.append((rr[q], a, su[q], depart[i]))
-                    out.append((rr[q], a, sv[q], arrive[i + 1]))
-    return out
-
-
 # ---------------------------------------------------------------------------------------------
 # The cache
 
 #: The sources this module's compiled code depends on besides its own.
-_DEPENDENCIES = source_fingerprint(tolerances.__file__)
+SOURCES = dependency_sources(tolerances)
+_DEPENDENCIES = source_fingerprint(*SOURCES)
 
 
 @njit(cache=True, nogil=True)

@@ -1,0 +1,373 @@
+"""A scenario on the generators' arrays: the :class:`Problem` that Algorithm 3.1
+(:mod:`feint._kernels.randomized`) and the annealer (:mod:`feint._kernels.deceptive`) read, and
+the :class:`Workspace` of one Algorithm 3.1 chunk.
+
+:func:`build_problem` lays a scenario out once per search, over its *local* nodes (those a
+candidate can visit), with the catalogue of every element a candidate can hold; the kernels never
+write it, so chunks running on several threads share it.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from feint._kernels import correlation
+from feint._kernels import spacing as _spacing
+from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
+from feint._kernels.correlation import route_adjacency
+from feint._kernels.spacing import PIECE_COLS
+
+
+class Problem(NamedTuple):
+    """A scenario and Algorithm 3.1's parameters on arrays: what
+    :func:`~feint._kernels.randomized.run_chunk` and :func:`~feint._kernels.deceptive.anneal`
+    read.
+
+    Built once per search by :func:`build_problem` and never written by the kernel, so chunks
+    running on several threads share it. Nodes are numbered *locally*: only those a candidate
+    can visit (the routes', the areas of interest, the source and the target), 0..n-1.
+
+    Every element a candidate can hold — an area of interest or a fragment — has an id in a
+    catalogue fixed per problem: the areas 0..n_aoi-1, then, for each route r, start edge k
+    and length index i, the fragment ``cat_base[r] + k * n_len + i`` (cut at the route's end).
+    Element e passes the nodes ``seq[cat_g0[e] .. cat_g1[e]]`` (forward); ``cat_io[2 o]`` and
+    ``cat_io[2 o + 1]``, o = 2 e + f, are its entry and exit nodes flown forward (f = 0) or
+    reversed (f = 1), ``cat_len[e]`` its internal length and ``cat_wait[e]`` its loiter.
+    Drawing an element then costs one store, and laying it out needs no branch on its kind.
+    """
+
+    # the local graph
+    dist: np.ndarray  # (n, n) straight-line metres
+    xy: np.ndarray  # (n, 2) metres
+    source: int
+    target: int
+    exempt: tuple[float, float, float, float]  # source x, y, target x, y (docs/formats.md §2)
+    # the agents and ΔT
+    speed: np.ndarray  # (N,) m/s
+    endurance: np.ndarray  # (N,) T_max, s
+    spacing: float  # ΔT, s
+    # steps 1-2: the routes (0 = the reference when has_reference) and P_r, P_d, p_n
+    has_reference: bool
+    p_n: float
+    route_off: np.ndarray  # (R + 1,) route r's nodes are seq[route_off[r]:route_off[r + 1]]
+    n_len: int
+    thresholds: np.ndarray  # (2, ≥ 4) int64: row 0 P_r's CDF, row 1 P_d's, times 2^32
+    lengths: np.ndarray  # (2, n_len) int64: the fragment lengths, in edges
+    # the catalogue
+    n_aoi: int
+    seq: np.ndarray  # (n_rn + n_aoi + 1,) the routes' nodes, the areas', the target
+    seq_wait: np.ndarray  # per seq index: loiter, s (0 on a route)
+    cat_base: np.ndarray  # (R + 1,)
+    cat_g0: np.ndarray
+    cat_g1: np.ndarray
+    cat_io: np.ndarray  # (4 n_cat,) flat: a row length the compiler cannot know costs time
+    cat_len: np.ndarray
+    cat_wait: np.ndarray
+    max_wp: int  # waypoints of a candidate, at most (so of one agent too)
+    # step 6: the routes' adjacency (route_adjacency) and lengths L_r
+    ptr: np.ndarray
+    nb: np.ndarray
+    rr: np.ndarray
+    su: np.ndarray
+    sv: np.ndarray
+    route_len: np.ndarray
+
+
+class Workspace(NamedTuple):
+    """The buffers of one :func:`~feint._kernels.randomized.run_chunk` call: one candidate at a
+    time, reused.
+
+    Allocated inside ``run_chunk`` (:func:`make_workspace` is inlined), where the compiler sees
+    their shapes: a row length it cannot know (``PIECE_COLS`` of the pieces) costs a multiply
+    on every access, measurably in the spacing test.
+    """
+
+    perm: np.ndarray  # the elements; agent ag flies perm[a_start[ag]:a_start[ag + 1]]
+    e_flip: np.ndarray  # per catalogue element: flown reversed
+    a_len: np.ndarray  # (N,) elements per agent
+    a_start: np.ndarray  # (N + 1,)
+    # timed waypoints: in time order agent ag lays out into ag * max_wp.., then they are moved
+    # down to be contiguous; agent ag's are w_*[w_start[ag]:w_start[ag + 1]]
+    w_node: np.ndarray
+    w_x: np.ndarray
+    w_y: np.ndarray
+    w_arr: np.ndarray
+    w_dep: np.ndarray
+    w_start: np.ndarray
+    # pieces (PIECE_COLS columns); in time order agent ag's start at ag * p_cap
+    pc: np.ndarray
+    pstart: np.ndarray
+    p_cap: int
+    # the time-ordered layout's state per agent: next free waypoint slot, time after the
+    # elements laid out so far, next element (a_len: the flight to the target), next free piece
+    st_m: np.ndarray
+    st_t: np.ndarray
+    st_q: np.ndarray
+    st_p: np.ndarray
+    # in time order [ag * N + a2], the first piece of a2 to test for ag's next piece; whole,
+    # the pieces_ok cursor
+    cursor: np.ndarray
+    # eq. 3.1: each route's observations, their count, ρ_r
+    obs_s: np.ndarray
+    obs_t: np.ndarray
+    cnt: np.ndarray
+    rho: np.ndarray
+
+
+@njit(cache=True, nogil=True)
+def _catalogue(
+    route_off: np.ndarray,
+    lengths: np.ndarray,
+    has_reference: bool,
+    seq: np.ndarray,
+    seq_cum: np.ndarray,
+    seq_wait: np.ndarray,
+    n_aoi: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The element catalogue of :class:`Problem`: ``(cat_base, cat_g0, cat_g1, cat_io,
+    cat_len, cat_wait)``; ``seq_cum`` is each seq index's distance along its route."""
+    n_routes = route_off.shape[0] - 1
+    n_rn = route_off[n_routes]
+    n_len = lengths.shape[1]
+    cat_base = np.zeros(n_routes + 1, np.int64)
+    cat_base[0] = n_aoi
+    for r in range(n_routes):
+        cat_base[r + 1] = cat_base[r] + (route_off[r + 1] - route_off[r] - 1) * n_len
+    n_cat = cat_base[n_routes]
+    cat_g0 = np.zeros(n_cat, np.int64)
+    cat_g1 = np.zeros(n_cat, np.int64)
+    for v in range(n_aoi):
+        cat_g0[v] = n_rn + v
+        cat_g1[v] = n_rn + v
+    for r in range(n_routes):
+        kind = 0 if has_reference and r == 0 else 1
+        n_edges = route_off[r + 1] - route_off[r] - 1
+        for k in range(n_edges):
+            for i in range(n_len):
+                e = cat_base[r] + k * n_len + i
+                cat_g0[e] = route_off[r] + k
+                cat_g1[e] = route_off[r] + min(k + lengths[kind, i], n_edges)
+    cat_io = np.zeros(4 * n_cat, np.int64)
+    cat_len = np.zeros(n_cat)
+    cat_wait = np.zeros(n_cat)
+    for e in range(n_cat):
+        g0 = cat_g0[e]
+        g1 = cat_g1[e]
+        cat_io[4 * e] = seq[g0]
+        cat_io[4 * e + 1] = seq[g1]
+        cat_io[4 * e + 2] = seq[g1]
+        cat_io[4 * e + 3] = seq[g0]
+        cat_len[e] = seq_cum[g1] - seq_cum[g0]
+        cat_wait[e] = seq_wait[g0]
+    return cat_base, cat_g0, cat_g1, cat_io, cat_len, cat_wait
+
+
+def _sequence(
+    route_nodes: np.ndarray,
+    route_cum: np.ndarray,
+    aoi_nodes: np.ndarray,
+    aoi_loiter: np.ndarray,
+    target: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The nodes an element passes, ``seq`` of :class:`Problem`: the routes' nodes (a
+    fragment's), one node per area of interest after them, and the target last; with, per seq
+    index, its distance along its route (0 for an area) and its loiter (0 on a route)."""
+    n_rn = route_nodes.shape[0]
+    n_aoi = aoi_nodes.shape[0]
+    seq = np.concatenate([route_nodes, aoi_nodes, np.array([target], np.int64)])
+    seq_cum = np.zeros(n_rn + n_aoi + 1)
+    seq_cum[:n_rn] = route_cum
+    seq_wait = np.zeros(n_rn + n_aoi + 1)
+    seq_wait[n_rn : n_rn + n_aoi] = aoi_loiter
+    return seq, seq_cum, seq_wait
+
+
+def _length_tables(
+    reference_lengths: tuple[np.ndarray, np.ndarray],
+    deception_lengths: tuple[np.ndarray, np.ndarray],
+) -> tuple[np.ndarray, np.ndarray]:
+    """P_r and P_d as the kernel draws them: ``(thresholds, lengths)`` of :class:`Problem`.
+
+    A fragment length is drawn by comparing 32 random bits with the CDF scaled to 2^32; row 0
+    is the reference's, row 1 the deception routes' (padded: a threshold of 2^32 is never met).
+    """
+    i64 = np.int64
+    (ref_vals, ref_cdf), (dec_vals, dec_cdf) = reference_lengths, deception_lengths
+    n_len = max(ref_vals.shape[0], dec_vals.shape[0])
+    thresholds = np.full((2, max(n_len - 1, 4)), i64(4294967296))
+    thresholds[0, : ref_vals.shape[0] - 1] = np.ceil(ref_cdf[:-1] * 4294967296.0).astype(i64)
+    thresholds[1, : dec_vals.shape[0] - 1] = np.ceil(dec_cdf[:-1] * 4294967296.0).astype(i64)
+    lengths = np.zeros((2, n_len), i64)
+    lengths[0, : ref_vals.shape[0]] = ref_vals
+    lengths[1, : dec_vals.shape[0]] = dec_vals
+    return thresholds, lengths
+
+
+def _route_tables(
+    route_nodes: np.ndarray, route_off: np.ndarray, route_cum: np.ndarray, n: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Eq. 3.1's routes over ``n`` local nodes: each node's position on each route (-1 off it),
+    the distance along the route of its k-th node, and its length (``route_pos``, ``route_s``,
+    ``route_len`` of :func:`~feint._kernels.correlation.route_correlations`)."""
+    n_routes = route_off.shape[0] - 1
+    longest = max((int(route_off[r + 1] - route_off[r]) for r in range(n_routes)), default=1)
+    route_pos = np.full((n_routes, n), -1, np.int64)
+    route_s = np.zeros((n_routes, longest))
+    route_len = np.zeros(n_routes)
+    for r in range(n_routes):
+        lo, hi = int(route_off[r]), int(route_off[r + 1])
+        for p in range(hi - lo):  # in order, as route_arrays: a node met twice keeps its last
+            route_pos[r, route_nodes[lo + p]] = p
+        route_s[r, : hi - lo] = route_cum[lo:hi]
+        route_len[r] = route_cum[hi - 1]
+    return route_pos, route_s, route_len
+
+
+def build_problem(
+    *,
+    dist: np.ndarray,
+    xy: np.ndarray,
+    route_nodes: np.ndarray,
+    route_off: np.ndarray,
+    route_cum: np.ndarray,
+    has_reference: bool,
+    reference_lengths: tuple[np.ndarray, np.ndarray],
+    deception_lengths: tuple[np.ndarray, np.ndarray],
+    p_n: float,
+    aoi_nodes: np.ndarray,
+    aoi_loiter: np.ndarray,
+    speed: np.ndarray,
+    endurance: np.ndarray,
+    source: int,
+    target: int,
+    spacing: float,
+    exempt: np.ndarray,
+) -> Problem:
+    """The :class:`Problem` of a scenario laid out on local nodes.
+
+    Parameters
+    ----------
+    dist, xy : (n, n), (n, 2) float64
+        Distances between and coordinates of the local nodes.
+    route_nodes, route_off, route_cum
+        The routes stored flat: route r (0 = the reference when ``has_reference``, then the
+        deception routes) has the local nodes ``route_nodes[route_off[r]:route_off[r + 1]]``
+        at distances ``route_cum[...]`` along it.
+    reference_lengths, deception_lengths : (lengths, cdf)
+        P_r and P_d: fragment lengths in edges and their cumulative probabilities (last 1.0).
+    p_n : float
+        Probability of selecting each deception route.
+    aoi_nodes, aoi_loiter
+        The areas of interest (local nodes) and their loiter times.
+    speed, endurance : (N,) float64
+        Per agent.
+    source, target : int
+        Local nodes.
+    spacing : float
+        ΔT, seconds.
+    exempt : (2, 2) float64
+        Source and target coordinates (docs/formats.md §2).
+    """
+    i64, f64 = np.int64, np.float64
+    route_nodes = np.ascontiguousarray(route_nodes, i64)
+    route_off = np.ascontiguousarray(route_off, i64)
+    route_cum = np.ascontiguousarray(route_cum, f64)
+    aoi_nodes = np.ascontiguousarray(aoi_nodes, i64)
+    n_routes = route_off.shape[0] - 1
+    n_rn = route_nodes.shape[0]
+    n_aoi = aoi_nodes.shape[0]
+    seq, seq_cum, seq_wait = _sequence(route_nodes, route_cum, aoi_nodes, aoi_loiter, target)
+    thresholds, lengths = _length_tables(reference_lengths, deception_lengths)
+    n_len = lengths.shape[1]
+    cat = _catalogue(route_off, lengths, has_reference, seq, seq_cum, seq_wait, n_aoi)
+    n_agents = speed.shape[0]
+    max_elems = n_rn - n_routes + n_aoi + 1
+    route_pos, route_s, route_len = _route_tables(route_nodes, route_off, route_cum, xy.shape[0])
+    ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
+    ex = np.ascontiguousarray(exempt, f64)
+    return Problem(
+        dist=np.ascontiguousarray(dist, f64),
+        xy=np.ascontiguousarray(xy, f64),
+        source=int(source),
+        target=int(target),
+        exempt=(float(ex[0, 0]), float(ex[0, 1]), float(ex[1, 0]), float(ex[1, 1])),
+        speed=np.ascontiguousarray(speed, f64),
+        endurance=np.ascontiguousarray(endurance, f64),
+        spacing=float(spacing),
+        has_reference=bool(has_reference),
+        p_n=float(p_n),
+        route_off=route_off,
+        n_len=int(n_len),
+        thresholds=thresholds,
+        lengths=lengths,
+        n_aoi=int(n_aoi),
+        seq=seq,
+        seq_wait=seq_wait,
+        cat_base=cat[0],
+        cat_g0=cat[1],
+        cat_g1=cat[2],
+        cat_io=cat[3],
+        cat_len=cat[4],
+        cat_wait=cat[5],
+        max_wp=int(n_rn + 2 * max_elems + 2 * n_agents + 2),
+        ptr=ptr,
+        nb=nb,
+        rr=rr,
+        su=su,
+        sv=sv,
+        route_len=route_len,
+    )
+
+
+@njit(cache=True, nogil=True, inline="always")
+def make_workspace(pb: Problem) -> Workspace:
+    """Buffers for one chunk, sized for the largest candidate of ``pb`` (:class:`Workspace`)."""
+    n_agents = pb.speed.shape[0]
+    n_routes = pb.route_len.shape[0]
+    max_wp = pb.max_wp
+    p_cap = 2 * max_wp
+    n_w = n_agents * max_wp
+    return Workspace(
+        perm=np.zeros(pb.route_off[n_routes] - n_routes + pb.n_aoi + 1, np.int64),
+        e_flip=np.zeros(pb.cat_len.shape[0], np.bool_),
+        a_len=np.zeros(n_agents, np.int64),
+        a_start=np.zeros(n_agents + 1, np.int64),
+        w_node=np.zeros(n_w, np.int64),
+        w_x=np.zeros(n_w),
+        w_y=np.zeros(n_w),
+        w_arr=np.zeros(n_w),
+        w_dep=np.zeros(n_w),
+        w_start=np.zeros(n_agents + 1, np.int64),
+        pc=np.zeros((n_agents * p_cap + 1, PIECE_COLS)),
+        pstart=np.zeros(n_agents + 1, np.int64),
+        p_cap=p_cap,
+        st_m=np.zeros(n_agents, np.int64),
+        st_t=np.zeros(n_agents),
+        st_q=np.zeros(n_agents, np.int64),
+        st_p=np.zeros(n_agents, np.int64),
+        cursor=np.zeros(max(n_agents * n_agents, n_agents + 1), np.int64),
+        obs_s=np.zeros((n_routes, 2 * max_wp)),
+        obs_t=np.zeros((n_routes, 2 * max_wp)),
+        cnt=np.zeros(n_routes, np.int64),
+        rho=np.zeros(n_routes),
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# The cache
+
+#: The sources this module's compiled code depends on besides its own.
+SOURCES = dependency_sources(correlation, _spacing)
+_DEPENDENCIES = source_fingerprint(*SOURCES)
+
+
+@njit(cache=True, nogil=True)
+def _built_with() -> int:
+    """:data:`_DEPENDENCIES` as it was when the cached code was compiled."""
+    return _DEPENDENCIES
+
+
+drop_stale_cache(globals(), _built_with, _DEPENDENCIES)

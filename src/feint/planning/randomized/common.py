@@ -1,0 +1,207 @@
+"""What the two generators of the randomized method share: the scenario on the kernels' arrays,
+the budget, the plan of a kernel's waypoints and the finish that checks it.
+
+Algorithm 3.1 (:mod:`~feint.planning.randomized.paths`) and the annealer
+(:mod:`~feint.planning.randomized.anneal`) read the same :class:`RandomizedProblem`, resolve
+their budget by the same rules (:func:`resolve_budget`), report progress as the same fraction
+(:meth:`Budget.fraction`) and turn their best waypoints into a checked plan the same way
+(:func:`plan_from_arrays`, :func:`finish_plan`).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import os
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from feint._kernels.problem import Problem, build_problem
+from feint.core import clock
+from feint.core.graph import EnvironmentGraph, build_graph
+from feint.core.params import RandomizedSearchParams
+from feint.core.plan import AgentPath, Plan, Waypoint
+from feint.core.result import Termination
+from feint.core.scenario import FragmentLengths, Scenario
+from feint.planning.finish import finalize_plan
+
+
+@dataclass(frozen=True, eq=False)
+class RandomizedProblem:
+    """A scenario and its Algorithm 3.1 parameters on plain arrays, built once per search.
+
+    The kernels work on the *local* nodes only — the routes', the areas of interest, the source
+    and the target, the only nodes a candidate visits — so their arrays grow with the routes,
+    not with the graph; ``nodes[k]`` is the graph index of local node ``k``.
+    """
+
+    graph: EnvironmentGraph
+    nodes: np.ndarray
+    arrays: Problem
+
+    @property
+    def n_agents(self) -> int:
+        return int(self.arrays.speed.shape[0])
+
+    @property
+    def max_waypoints(self) -> int:
+        """The most waypoints a candidate can have: the size of the kernel's best-plan buffers."""
+        return self.arrays.max_wp
+
+
+def _cdf(dist: FragmentLengths) -> tuple[np.ndarray, np.ndarray]:
+    vals = np.array(dist.lengths, dtype=np.int64)
+    cdf = np.cumsum(np.array(dist.probabilities, dtype=np.float64))
+    cdf[-1] = 1.0
+    return vals, cdf
+
+
+def problem_arguments(
+    scenario: Scenario, graph: EnvironmentGraph
+) -> tuple[np.ndarray, dict[str, Any]]:
+    """A scenario over its local nodes: their graph indices, and the keyword arguments of
+    :func:`~feint._kernels.problem.build_problem` for them."""
+    routes = [[graph.index[nid] for nid in r] for _, r in scenario.routes()]
+    areas = [i for i, _ in graph.areas]
+    ends = (graph.source, graph.target)
+    nodes = np.unique(np.array([*itertools.chain(*routes), *areas, *ends], np.int64))
+    local = {int(v): k for k, v in enumerate(nodes)}
+    # the same formula as build_graph's, so that the distances (and the draws) are bit-identical
+    xy = np.ascontiguousarray(graph.xy[nodes])
+    dist = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2))
+    route_nodes: list[int] = []
+    cum: list[float] = []
+    off = [0]
+    for route in routes:
+        acc = 0.0
+        for p, v in enumerate(route):
+            if p:
+                acc += float(dist[local[route[p - 1]], local[v]])
+            route_nodes.append(local[v])
+            cum.append(acc)
+        off.append(len(route_nodes))
+    rz = scenario.randomized
+    arguments = {
+        "dist": dist,
+        "xy": xy,
+        "route_nodes": np.array(route_nodes, dtype=np.int64),
+        "route_off": np.array(off, dtype=np.int64),
+        "route_cum": np.array(cum, dtype=np.float64),
+        "has_reference": bool(scenario.reference_route),
+        "reference_lengths": _cdf(rz.reference_fragment_edges),
+        "deception_lengths": _cdf(rz.deception_fragment_edges),
+        "p_n": rz.deception_probability,
+        "aoi_nodes": np.array([local[i] for i in areas], dtype=np.int64),
+        "aoi_loiter": np.array([t for _, t in graph.areas], dtype=np.float64),
+        "speed": np.array([a.speed for a in scenario.agents], dtype=np.float64),
+        "endurance": np.array([a.endurance for a in scenario.agents], dtype=np.float64),
+        "source": local[graph.source],
+        "target": local[graph.target],
+        "spacing": scenario.spacing,
+        "exempt": graph.exempt_points(),
+    }
+    return nodes, arguments
+
+
+def randomized_problem(
+    scenario: Scenario, graph: EnvironmentGraph | None = None
+) -> RandomizedProblem:
+    """Lay a scenario out on arrays for the kernels, over its local nodes (``graph``: the
+    scenario's, built when not given)."""
+    graph = graph if graph is not None else build_graph(scenario)
+    nodes, arguments = problem_arguments(scenario, graph)
+    return RandomizedProblem(graph=graph, nodes=nodes, arrays=build_problem(**arguments))
+
+
+@dataclass(frozen=True)
+class Budget:
+    """A search's budget: ``iterations`` (the generator's own unit) or ``time_limit`` seconds,
+    exactly one of them set, and the CPU cores (``workers``, one thread each) it may use."""
+
+    iterations: int | None
+    time_limit: float | None
+    workers: int
+
+    @property
+    def termination(self) -> Termination:
+        """Why a search on this budget stops."""
+        return Termination.ITERATIONS if self.iterations is not None else Termination.TIME_LIMIT
+
+    def deadline(self, t0: float) -> float:
+        """The clock reading at which a time budget started at ``t0`` runs out (inf for an
+        iteration budget)."""
+        return t0 + self.time_limit if self.time_limit is not None else math.inf
+
+    def fraction(self, done: int, total: int | None, t0: float) -> float:
+        """The share of the budget spent, for a progress bar: ``done`` of ``total`` units for
+        an iteration budget (``total`` set), else the seconds since ``t0`` of the time limit
+        (reading the clock only then)."""
+        if total is not None:
+            return done / total
+        return min(1.0, (clock.now() - t0) / (self.time_limit or 1.0))
+
+
+def resolve_budget(
+    scenario: Scenario,
+    *,
+    seed: int,
+    iterations: int | None,
+    time_limit: float | None,
+    workers: int | None,
+) -> Budget:
+    """The budget of a search: checked by the method's params (one set of rules and messages),
+    the scenario's ``randomized.budget`` when neither ``iterations`` nor ``time_limit`` is
+    given, and all the machine's cores when ``workers`` is not."""
+    RandomizedSearchParams(seed=seed, time_limit=time_limit, iterations=iterations, workers=workers)
+    if iterations is None and time_limit is None:
+        rz = scenario.randomized
+        iterations, time_limit = rz.budget_iterations, rz.budget_seconds
+    return Budget(iterations, time_limit, workers if workers is not None else (os.cpu_count() or 1))
+
+
+def plan_from_arrays(
+    scenario: Scenario,
+    graph: EnvironmentGraph,
+    node: np.ndarray,
+    arrive: np.ndarray,
+    depart: np.ndarray,
+    start: np.ndarray,
+    *,
+    seed: int,
+) -> Plan:
+    """The plan of a kernel's timed waypoints (``node``: graph node indices; agent ``k`` flies
+    ``start[k]:start[k + 1]``)."""
+    agents = []
+    for k, ag in enumerate(scenario.agents):
+        wps = tuple(
+            Waypoint(
+                graph.ids[int(node[i])],
+                float(graph.xy[node[i], 0]),
+                float(graph.xy[node[i], 1]),
+                float(arrive[i]),
+                float(depart[i]),
+            )
+            for i in range(int(start[k]), int(start[k + 1]))
+        )
+        agents.append(AgentPath(ag.name, wps))
+    return Plan(scenario=scenario.name, method="randomized", agents=tuple(agents), seed=seed)
+
+
+def finish_plan(scenario: Scenario, plan: Plan, graph: EnvironmentGraph, *, generator: str) -> Plan:
+    """The generator's best plan finalized like every method's (checked, metrics set).
+
+    Raises
+    ------
+    RuntimeError
+        When the checker refuses a plan the kernel accepted: the two share their tests, so this
+        is a bug, never bad input.
+    """
+    plan, report = finalize_plan(scenario, plan, graph)
+    if not report.rules_hold:
+        raise RuntimeError(
+            f"{generator} kernel accepted a plan the checker refuses: "
+            + "; ".join(map(str, report.violations[:3]))
+        )
+    return plan
