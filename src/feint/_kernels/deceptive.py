@@ -261,59 +261,30 @@ def _move(
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _route_penalties(
+def _layout_buffers(
     pb: Problem,
-    n_el: int,
-    el_route: np.ndarray,
-    parked: np.ndarray,
-    strict: bool,
-    dropped: np.ndarray,
-    w_arr: np.ndarray,
-    w_start: np.ndarray,
-    obs_t: np.ndarray,
-    cnt: np.ndarray,
-    rho: np.ndarray,
-) -> tuple[int, float, float, float]:
-    """The energy's terms besides eq. 3.1 and the excess over T_max, of a state laid out by
-    :func:`lay_out` and scored by :func:`~feint._kernels.correlation.correlate` (its
-    observations ``obs_t``, ``cnt`` and ρ_r ``rho``): ``(mandatory, worst, lost, skew)`` —
-    mandatory elements parked, the largest |ρ_r|, the length of the routes with a parked
-    fragment (marked in ``dropped``) and the routes' timing skew, both in metres of route."""
-    n_routes = pb.route_len.shape[0]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Buffers for a run's layouts (:func:`lay_out`): nodes, arrivals, departures, the agents'
+    starts, and the waypoints' coordinates for the spacing test; a state may pass every node of
+    every route besides what a candidate of Algorithm 3.1 passes."""
     n_agents = pb.speed.shape[0]
-    for r in range(n_routes):
-        dropped[r] = False
-    # symmetric (not strict): the same cost for parking any route's fragments and a plan
-    # only when nothing is parked; strict: the reference's fragments are mandatory like
-    # the areas, and a plan may leave deception routes out
-    mandatory = 0
-    for e in range(n_el):
-        if parked[e]:
-            r = el_route[e]
-            if r < 0 or (strict and r == 0 and pb.has_reference):
-                mandatory += 1
-            else:
-                dropped[r] = True
-    mission_end = 1e-300
-    for ag in range(n_agents):
-        mission_end = max(mission_end, w_arr[w_start[ag + 1] - 1])
-    worst = 0.0
-    lost = 0.0
-    skew = 0.0
-    for r in range(n_routes):
-        if dropped[r]:  # scored at its worst too, so that parking never pays in ρ or timing
-            lost += pb.route_len[r]
-            worst = 1.0
-            skew += pb.route_len[r]
-            continue
-        worst = max(worst, 1.0 if math.isnan(rho[r]) else abs(rho[r]))
-        c = cnt[r]
-        if c > 0:
-            mean_t = 0.0
-            for k in range(c):
-                mean_t += obs_t[r, k]
-            skew += pb.route_len[r] * abs(2.0 * mean_t / (c * mission_end) - 1.0)
-    return mandatory, worst, lost, skew
+    cap = pb.max_wp + 2 * pb.route_off[pb.route_len.shape[0]]
+    return (
+        np.empty(cap, np.int64), np.empty(cap), np.empty(cap), np.empty(n_agents + 1, np.int64),
+        np.empty(cap), np.empty(cap),
+    )  # fmt: skip
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _score_buffers(pb: Problem) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Buffers for a run's eq. 3.1 (:func:`~feint._kernels.correlation.correlate`): each
+    route's observations, their count and ρ_r."""
+    n_routes = pb.route_len.shape[0]
+    cap = pb.max_wp + 2 * pb.route_off[n_routes]
+    return (
+        np.empty((n_routes, 2 * cap + 2)), np.empty((n_routes, 2 * cap + 2)),
+        np.empty(n_routes, np.int64), np.empty(n_routes),
+    )  # fmt: skip
 
 
 @njit(cache=True, nogil=True)
@@ -368,17 +339,8 @@ def anneal(
     dropped = np.zeros(n_routes, np.bool_)
     total_len = max(float(pb.route_len.sum()), 1e-300)
 
-    cap = pb.max_wp + 2 * n_rn
-    w_node = np.empty(cap, np.int64)
-    w_arr = np.empty(cap)
-    w_dep = np.empty(cap)
-    w_start = np.empty(n_agents + 1, np.int64)
-    w_x = np.empty(cap)
-    w_y = np.empty(cap)
-    obs_s = np.empty((n_routes, 2 * cap + 2))
-    obs_t = np.empty((n_routes, 2 * cap + 2))
-    cnt = np.empty(n_routes, np.int64)
-    rho = np.empty(n_routes)
+    w_node, w_arr, w_dep, w_start, w_x, w_y = _layout_buffers(pb)
+    obs_s, obs_t, cnt, rho = _score_buffers(pb)
     ex = np.empty((2, 2))
     ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1] = pb.exempt
 
@@ -389,9 +351,38 @@ def anneal(
             w_node, w_arr, w_dep, w_start, pb.ptr, pb.nb, pb.rr, pb.su, pb.sv,
             pb.route_len, obs_s, obs_t, cnt, rho,
         )  # fmt: skip
-        mandatory, worst, lost, skew = _route_penalties(
-            pb, n_el, el_route, parked, strict, dropped, w_arr, w_start, obs_t, cnt, rho
-        )
+        for r in range(n_routes):
+            dropped[r] = False
+        # symmetric (not strict): the same cost for parking any route's fragments and a plan
+        # only when nothing is parked; strict: the reference's fragments are mandatory like
+        # the areas, and a plan may leave deception routes out
+        mandatory = 0
+        for e in range(n_el):
+            if parked[e]:
+                r = el_route[e]
+                if r < 0 or (strict and r == 0 and pb.has_reference):
+                    mandatory += 1
+                else:
+                    dropped[r] = True
+        mission_end = 1e-300
+        for ag in range(n_agents):
+            mission_end = max(mission_end, w_arr[w_start[ag + 1] - 1])
+        worst = 0.0
+        lost = 0.0
+        skew = 0.0
+        for r in range(n_routes):
+            if dropped[r]:  # scored at its worst too, so that parking never pays in ρ or timing
+                lost += pb.route_len[r]
+                worst = 1.0
+                skew += pb.route_len[r]
+                continue
+            worst = max(worst, 1.0 if math.isnan(rho[r]) else abs(rho[r]))
+            c = cnt[r]
+            if c > 0:
+                mean_t = 0.0
+                for k in range(c):
+                    mean_t += obs_t[r, k]
+                skew += pb.route_len[r] * abs(2.0 * mean_t / (c * mission_end) - 1.0)
         value = (
             total
             + w_max * worst
