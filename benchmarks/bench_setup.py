@@ -77,7 +77,7 @@ STAGE = textwrap.dedent(
     t0 = time.perf_counter()
     from feint.core.graph import build_graph
     from feint.core.scenario import load_scenario
-    from feint.planning.randomized.paths import randomized_problem
+    from feint.planning.randomized.common import randomized_problem
     t1 = time.perf_counter()
     sc = load_scenario(sys.argv[1])
     out = {"nodes": len(sc.nodes), "import_s": t1 - t0, "load_s": time.perf_counter() - t1}

@@ -9,11 +9,12 @@ import pytest
 from feint.core import clock
 from feint.core.errors import FeintError
 from feint.core.graph import build_graph
+from feint.core.params import RandomizedSearchParams
 from feint.core.scenario import load_scenario
 from feint.evaluation.check import check_plan
-from feint.planning.methods import plan
+from feint.planning.randomized import solve
 from feint.planning.randomized.anneal import DeceptiveStats, solve_deceptive, unflown_routes
-from feint.planning.randomized.paths import solve_randomized
+from feint.planning.randomized.paths import RandomizedStats, solve_randomized
 
 
 @pytest.fixture(scope="module")
@@ -81,15 +82,21 @@ def test_the_areas_of_interest_and_the_reference_are_never_parked() -> None:
 
 
 def test_score_thesis_is_algorithm_3_1_and_disclosure_is_the_default() -> None:
+    """The randomized method's dispatcher runs Algorithm 3.1 for ``score="thesis"`` and the
+    annealer by default, each with its own stats."""
     toy = load_scenario("toy-game")
-    g = build_graph(toy)
-    thesis = plan(toy, "randomized", graph=g, score="thesis", iterations=3000, seed=4, workers=1)
-    direct = solve_randomized(toy, seed=4, iterations=3000, workers=1, graph=g)
+    graph = build_graph(toy)
+    budget = {"iterations": 3000, "seed": 4, "workers": 1}
+    thesis = solve(toy, RandomizedSearchParams(score="thesis", **budget), graph)
+    direct = solve_randomized(toy, graph=graph, **budget)
     assert thesis.plan is not None and direct.plan is not None
     assert thesis.plan.agents == direct.plan.agents
-    default = plan(toy, "randomized", graph=g, iterations=3000, seed=4, workers=1)
+    assert isinstance(thesis.stats, RandomizedStats)
+    default = solve(toy, RandomizedSearchParams(**budget), graph)
     assert isinstance(default.stats, DeceptiveStats)
-    assert not isinstance(thesis.stats, DeceptiveStats)
+    direct = solve_deceptive(toy, graph=graph, **budget)
+    assert default.plan is not None and direct.plan is not None
+    assert default.plan.agents == direct.plan.agents
 
 
 def test_the_plan_file_keeps_the_randomized_methods_keys(charles: object) -> None:
