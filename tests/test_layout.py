@@ -34,18 +34,11 @@ MAX_KERNEL_LINES = 150
 #: modules and functions still over the limits, each to be split (the test below fails when an
 #: entry no longer needs to be here, so the list only shrinks)
 OVERSIZE: set[str] = {
-    "feint.core.environment:build_environment",
-    "feint.core.scenario",
-    "feint.evaluation.check:check_plan",
     "feint.planning.exact.cpsat:solve_cpsat",
     "feint.planning.exact.incumbent:route_elements",
     "feint.planning.exact.milp:solve_milp",
     "feint.planning.exact.models.sat:build_cpsat_model",
-    "feint.planning.game.solve",
-    "feint.planning.game.solve:solve_game",
     "feint.planning.recursive:solve_wave",
-    "feint.readwrite.osm",
-    "feint.readwrite.osm:import_osm",
     "feint.study.ambush",
     "feint.study.ambush:_report",
     "feint.study.ambush:evaluate",

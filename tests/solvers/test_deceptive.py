@@ -119,7 +119,7 @@ def test_the_plan_file_keeps_the_randomized_methods_keys(charles: object) -> Non
     assert stats.to_dict()["met_spacing"] == stats.spacing_passes
     assert res.plan is not None and res.plan.solver["first_feasible"] == stats.first_feasible_run
     assert not hasattr(stats, "chunk_size") and not hasattr(stats, "counters")
-    assert stats.summary_items()[0] == "candidates 4000"
+    assert stats.headline()[0] == "candidates 4000"
 
 
 def test_a_time_budget_turns_strict_after_a_quarter_of_it() -> None:

@@ -10,7 +10,7 @@ from click.core import ParameterSource
 
 from feint.cli._common import DEFAULT_SCENARIO, err, method_options, progress_bar
 from feint.core.errors import EXIT_INFEASIBLE, EXIT_NOT_FOUND, EXIT_OK
-from feint.core.params import PARAMS
+from feint.planning.methods import METHODS
 
 if TYPE_CHECKING:
     from feint.core.result import SolveResult
@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     "method",
     default="randomized",
     show_default=True,
-    help=", ".join(PARAMS) + ".",
+    help="; ".join(f"{name}: {m.description}" for name, m in METHODS.items()) + ".",
 )
 @click.option("--agents", "agents", type=int, default=None, help="Override agents.count.")
 @method_options
@@ -93,32 +93,12 @@ def plan_cmd(
 
 
 def _summary(scenario: Scenario, result: SolveResult) -> None:
-    from feint.planning.randomized.paths import RandomizedStats
-
-    err.print(f"[bold]{scenario.name}[/]: method {result.method}, {len(scenario.agents)} agents")
-    if result.plan is not None:
-        times = ", ".join(f"{a.name} {a.airborne:.1f} s" for a in result.plan.agents)
-        err.print(f"  airborne: {times} (endurance {scenario.agents[0].endurance:g} s)")
-        err.print(f"  correlation: {result.plan.metrics.get('correlation', float('nan')):.4f}")
-        if result.method != "randomized" and result.objective is not None:
-            bound = f", bound {result.bound:.6g}" if result.bound is not None else ""
-            err.print(
-                f"  status: {result.status} ({result.termination}), "
-                f"objective {result.objective:.6g}{bound}"
-            )
-    counts: list[str] = []
-    if isinstance(result.stats, RandomizedStats):
-        st = result.stats
-        counts = [
-            f"candidates {st.candidates}",
-            f"met_endurance {st.met_endurance}",
-            f"met_spacing {st.met_spacing}",
-            f"first_feasible {st.first_feasible}",
-            f"improvements {st.improvements}",
-        ]
-    err.print("  " + ", ".join([*counts, f"wall_s {result.wall_s:.2f}"]))
-    if result.message:
-        err.print(f"  {result.message}")
+    err.print(
+        f"[bold]{scenario.name}[/]: method {result.method}, {len(scenario.agents)} agents, "
+        f"endurance {scenario.agents[0].endurance:g} s"
+    )
+    for line in result.summary_lines():
+        err.print(f"  {line}")
 
 
 @click.command("scenarios")

@@ -13,11 +13,13 @@ if TYPE_CHECKING:
     from feint.core.params import RandomizedSearchParams
     from feint.core.result import SolveResult
     from feint.core.scenario import Scenario
+    from feint.planning.randomized.anneal import DeceptiveStats
+    from feint.planning.randomized.paths import RandomizedStats
 
 
 def solve(
     scenario: Scenario, params: RandomizedSearchParams, graph: EnvironmentGraph
-) -> SolveResult:
+) -> SolveResult[RandomizedStats] | SolveResult[DeceptiveStats]:
     """The ``randomized`` method of :data:`feint.planning.methods.METHODS`: with
     ``score="thesis"`` Algorithm 3.1 as the thesis wrote it
     (:func:`~feint.planning.randomized.paths.solve_randomized`), with ``score="disclosure"``

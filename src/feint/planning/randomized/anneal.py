@@ -31,12 +31,13 @@ leaves out (they cannot be the reference); its ``dropped_routes`` say which.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -133,6 +134,14 @@ class DeceptiveStats(Stats):
         The routes the plan leaves out.
     """
 
+    HEADLINE: ClassVar[tuple[str, ...]] = (
+        "states",
+        "accepted_within_endurance",
+        "spacing_passes",
+        "first_feasible_run",
+        "improvements",
+    )
+
     states: int = _key("candidates")
     accepted_within_endurance: int = _key("met_endurance")
     spacing_passes: int = _key("met_spacing")
@@ -148,12 +157,11 @@ class DeceptiveStats(Stats):
     routes_flown: int = 0
     dropped_routes: list[str] = field(default_factory=list)
 
-    def summary_items(self) -> list[str]:
-        """The counters as ``key value`` items under their plan-file keys, for a one-line
-        summary."""
-        d = self.to_dict()
-        keys = ("candidates", "met_endurance", "met_spacing", "first_feasible", "improvements")
-        return [f"{k} {d[k]}" for k in keys]
+    def headline(self) -> list[str]:
+        """``key value`` of each :data:`HEADLINE` field under its plan-file key, so that the
+        randomized method's summary names what its plan file holds whichever generator ran."""
+        keys = {f.name: f.metadata.get("key", f.name) for f in dataclasses.fields(self)}
+        return [f"{keys[name]} {getattr(self, name)}" for name in self.HEADLINE]
 
 
 @dataclass
@@ -302,7 +310,7 @@ def solve_deceptive(
     moves: int = MOVES,
     progress: Callable[[float], None] | None = None,
     graph: EnvironmentGraph | None = None,
-) -> SolveResult:
+) -> SolveResult[DeceptiveStats]:
     """Plan every route with uninformative order (module docstring; thesis §3.3.1).
 
     Parameters

@@ -108,7 +108,7 @@ def solve_randomized_oracle(
     seed: int = 0,
     iterations: int = 1000,
     graph: EnvironmentGraph | None = None,
-) -> SolveResult:
+) -> SolveResult[RandomizedStats]:
     """Algorithm 3.1 in plain Python for ``iterations`` candidates, with the counters of thesis
     §4.1 (``stats``, a :class:`~feint.planning.randomized.paths.RandomizedStats`). The best plan
     is finalized like every method's."""

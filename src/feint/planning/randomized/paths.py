@@ -23,7 +23,7 @@ import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -124,6 +124,17 @@ def _run_one(
     )
 
 
+#: The counters of thesis §4.1, in the order of Table 4.1's data columns.
+COUNTERS = (
+    "candidates",
+    "met_endurance",
+    "met_spacing",
+    "first_feasible",
+    "improvements",
+    "correlation",
+)
+
+
 @dataclass
 class RandomizedStats(Stats):
     """What an Algorithm 3.1 search counted (thesis §4.1) and how it ran.
@@ -150,6 +161,8 @@ class RandomizedStats(Stats):
         Each chunk's counters and records, in chunk order (not part of the plan file).
     """
 
+    HEADLINE: ClassVar[tuple[str, ...]] = COUNTERS[:-1]
+
     candidates: int = 0
     met_endurance: int = 0
     met_spacing: int = 0
@@ -167,20 +180,7 @@ class RandomizedStats(Stats):
         """The six counters of thesis §4.1 by name (the sweep's columns)."""
         return {k: getattr(self, k) for k in COUNTERS}
 
-    def summary_items(self) -> list[str]:
-        """The counters as ``name value`` items, for a one-line summary."""
-        return [f"{k} {getattr(self, k)}" for k in COUNTERS[:-1]]
 
-
-#: The counters of thesis §4.1, in the order of Table 4.1's data columns.
-COUNTERS = (
-    "candidates",
-    "met_endurance",
-    "met_spacing",
-    "first_feasible",
-    "improvements",
-    "correlation",
-)
 
 
 def _warm_up(prob: RandomizedProblem) -> None:
@@ -244,7 +244,7 @@ def solve_randomized(
     chunk_size: int = CHUNK_SIZE,
     progress: Callable[[float], None] | None = None,
     graph: EnvironmentGraph | None = None,
-) -> SolveResult:
+) -> SolveResult[RandomizedStats]:
     """Algorithm 3.1 with the eq. 3.1 score (thesis §3.3.2–3.3.3).
 
     Parameters
