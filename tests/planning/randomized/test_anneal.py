@@ -1,4 +1,5 @@
-"""The deceptive planner (the randomized method's default ``--score disclosure``)."""
+"""The annealer (feint.planning.randomized.anneal), the randomized method's default
+``score="disclosure"``: every route flown, its stats, its budgets; and the dispatcher."""
 
 from __future__ import annotations
 

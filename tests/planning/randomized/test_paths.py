@@ -1,5 +1,5 @@
-"""The randomized planner (Algorithm 3.1): valid plans, reproducibility, counters, and the
-kernel against the pure-Python oracle."""
+"""Algorithm 3.1 (feint.planning.randomized.paths): valid plans, reproducibility, counters,
+budgets, and the kernel against the pure-Python oracle."""
 
 from __future__ import annotations
 
