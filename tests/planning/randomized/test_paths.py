@@ -118,11 +118,10 @@ def test_progress_reaches_the_whole_iteration_budget() -> None:
     ],
 )
 def test_a_bad_argument_is_refused_by_its_name(bad: dict[str, Any], field: str) -> None:
-    """The error names the Python parameter at fault (the params' checks may still give its
-    command-line flag, which the CLI maps back)."""
+    """The error names the Python parameter at fault (the command line maps it to its flag)."""
     with pytest.raises(FeintError) as info:
         solve_randomized(load_scenario("toy-game"), **bad)
-    assert info.value.field in (field, "--" + field.replace("_", "-"))
+    assert info.value.field == field
 
 
 def test_ten_agents() -> None:
