@@ -181,8 +181,6 @@ class RandomizedStats(Stats):
         return {k: getattr(self, k) for k in COUNTERS}
 
 
-
-
 def _warm_up(prob: RandomizedProblem) -> None:
     """Compile the kernel (or load it from numba's cache) outside the time budget."""
     _run_one(prob, 0, 0, 1, _Best())
