@@ -38,14 +38,13 @@ import numpy as np
 
 from feint.core.graph import build_graph
 from feint.core.scenario import Scenario, load_scenario
+from feint.planning.randomized.common import _cdf, randomized_problem
 from feint.planning.randomized.oracle import solve_randomized_oracle
 from feint.planning.randomized.paths import (
     CHUNK_SIZE,
     _Best,
-    _cdf,
     _run_one,
     chunk_seed,
-    randomized_problem,
     solve_randomized,
 )
 

@@ -34,23 +34,14 @@ MAX_KERNEL_LINES = 150
 #: modules and functions still over the limits, each to be split (the test below fails when an
 #: entry no longer needs to be here, so the list only shrinks)
 OVERSIZE: set[str] = {
-    "feint._kernels.deceptive:anneal",
-    "feint._kernels.kernels",
-    "feint._kernels.randomized",
-    "feint._kernels.randomized:build_problem",
-    "feint._kernels.randomized:spaced_in_time_order",
     "feint.planning.exact.cpsat:solve_cpsat",
     "feint.planning.exact.incumbent:route_elements",
     "feint.planning.exact.milp:solve_milp",
     "feint.planning.exact.models.sat:build_cpsat_model",
-    "feint.planning.randomized.anneal:solve_deceptive",
-    "feint.planning.randomized.paths:solve_randomized",
     "feint.planning.recursive:solve_wave",
 }
 #: import rings still to be broken (the same rule: the list only shrinks)
-KNOWN_CYCLES: list[set[str]] = [
-    {"feint.planning.randomized.anneal", "feint.planning.randomized.paths"},
-]
+KNOWN_CYCLES: list[set[str]] = []
 
 
 def module_name(path: Path) -> str:
