@@ -10,7 +10,7 @@ rounds of the rate ratio of the round (this tree ÷ baseline).
 Target: every ratio at least 0.97.
 
 Usage: ``python benchmarks/bench_kernel_ab.py [--baseline 24c7706] [--rounds 11]``; writes
-``benchmarks/results/kernel-ab.json`` and prints a Markdown table.
+``benchmarks/results/kernel-ab-REV.json`` and prints a Markdown table.
 """
 
 from __future__ import annotations
@@ -92,7 +92,7 @@ def main() -> None:
             "rounds": args.rounds,
             "baseline": args.baseline,
         }
-    (REPO / "benchmarks" / "results" / "kernel-ab.json").write_text(
+    (REPO / "benchmarks" / "results" / f"kernel-ab-{args.baseline}.json").write_text(
         json.dumps(table, indent=2) + "\n"
     )
     print("| case | candidates | baseline /s | new /s | new / baseline, median | range |")

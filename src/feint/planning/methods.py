@@ -70,7 +70,7 @@ METHODS: dict[str, Method] = {
             "the mixed strategy (thesis §3.3), by one of two generators: the annealer, which "
             "flies every route in random order (score disclosure, the default), or Algorithm "
             "3.1 scored by eq. 3.1 as the thesis wrote it (score thesis)",
-            "feint.planning.randomized.paths:solve",
+            "feint.planning.randomized:solve",
         ),
         Method(
             "milp",
