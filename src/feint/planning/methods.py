@@ -14,7 +14,7 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal, overload
 
 from feint.core.errors import FeintError
 from feint.core.params import PARAMS, Params
@@ -26,6 +26,9 @@ if TYPE_CHECKING:
     from feint.core.graph import EnvironmentGraph
     from feint.core.result import SolveResult
     from feint.core.scenario import Scenario
+    from feint.planning.game.solve import GameStats
+    from feint.planning.randomized.anneal import DeceptiveStats
+    from feint.planning.randomized.paths import RandomizedStats
 
 SolveFn = Callable[["Scenario", Any, "EnvironmentGraph"], "SolveResult"]
 
@@ -138,6 +141,36 @@ def make_params(method: str, **options: Any) -> Params:
     return params
 
 
+@overload
+def plan(  # the score picks the generator, and so its record
+    scenario: Scenario,
+    method: Literal["randomized"],
+    graph: EnvironmentGraph | None = None,
+    *,
+    score: Literal["thesis"],
+    **options: Any,
+) -> SolveResult[RandomizedStats]: ...
+@overload
+def plan(
+    scenario: Scenario,
+    method: Literal["randomized"] = "randomized",
+    graph: EnvironmentGraph | None = None,
+    **options: Any,
+) -> SolveResult[DeceptiveStats]: ...
+@overload
+def plan(
+    scenario: Scenario,
+    method: Literal["game"],
+    graph: EnvironmentGraph | None = None,
+    **options: Any,
+) -> SolveResult[GameStats]: ...
+@overload
+def plan(
+    scenario: Scenario,
+    method: str,
+    graph: EnvironmentGraph | None = None,
+    **options: Any,
+) -> SolveResult: ...
 def plan(
     scenario: Scenario,
     method: str = "randomized",
@@ -146,7 +179,10 @@ def plan(
 ) -> SolveResult:
     """Plan a mission with a method; its options are the fields of its params class.
 
-    The scenario's graph is built once here (or given) and passed down to every step.
+    The scenario's graph is built once here (or given) and passed down to every step. The
+    result is typed by the method's own record: ``plan(sc, "randomized")`` is a
+    ``SolveResult[DeceptiveStats]`` (the annealer), with ``score="thesis"`` a
+    ``SolveResult[RandomizedStats]`` (Algorithm 3.1).
 
     Examples
     --------
