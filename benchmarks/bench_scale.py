@@ -87,7 +87,7 @@ def ortools_row(sc: Scenario, limit: float) -> dict:
     walks = [incumbent.walk_of(d, sp, s) for s in seqs]
     loiters = [{e.area for e in s if e.area is not None} for s in seqs]
     plan = routes_to_plan(sc, g, Routes.connected(walks, loiters), "ortools")
-    return {"status": "feasible", "value": plan_value(sc, g, plan, "time"), "wall_s": wall}
+    return {"status": "feasible", "value": plan_value(sc, plan, g, "time"), "wall_s": wall}
 
 
 def rows() -> list[tuple[str, dict, Any]]:

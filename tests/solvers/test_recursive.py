@@ -12,7 +12,8 @@ from feint.core.graph import build_graph
 from feint.core.scenario import load_scenario, parse_scenario
 from feint.evaluation.check import check_plan
 from feint.planning.methods import plan
-from feint.planning.recursive import solve_band, solve_exhaustive, solve_wave
+from feint.planning.exhaustive import solve_exhaustive
+from feint.planning.recursive import solve_band, solve_wave
 
 
 def edges(walk: list[str]) -> set[str]:
@@ -49,15 +50,15 @@ def test_fig_2_13_exhaustive_gives_61() -> None:
 def test_fig_2_13_recursion_value_is_the_sum_of_stage_maxima() -> None:
     sc = load_scenario("fig-2-13")
     res = solve_band(sc)
-    assert res["value"] == res["stage_sum"] == pytest.approx(100)
-    assert res["per_agent"] == pytest.approx([100, 2])
+    assert res.value == res.stage_sum == pytest.approx(100)
+    assert res.per_agent == pytest.approx((100, 2))
 
 
 def test_fig_2_13_wave_agrees() -> None:
     """Algorithm 2.1 (times in the state) reaches the same 100 on Fig 2-13."""
     sc = load_scenario("fig-2-13")
     res = solve_wave(sc, time_step=5)
-    assert res["value"] == pytest.approx(100)
+    assert res.value == pytest.approx(100)
 
 
 @pytest.mark.parametrize("agents", [2, 3])
@@ -79,15 +80,18 @@ def test_wave_on_charles_river() -> None:
 def test_band_widens_the_state_space() -> None:
     sc = load_scenario("charles-river")
     narrow, wide = solve_band(sc, band=0), solve_band(sc, band=1)
-    assert wide["states"] > narrow["states"]
-    assert wide["value"] <= narrow["value"] + 1e-9  # more controls can only help the recursion
+    assert wide.states > narrow.states
+    assert wide.value is not None and narrow.value is not None
+    assert wide.value <= narrow.value + 1e-9  # more controls can only help the recursion
 
 
 def test_refusals_name_the_state_count() -> None:
     sc = load_scenario("charles-river")
-    with pytest.raises(FeintError, match=r"2 or 3 agents, got 4 \(.* states\); use --method milp"):
+    with pytest.raises(
+        FeintError, match=r"^agents: .*2 or 3 agents, got 4 \(.* states\); use the milp"
+    ):
         plan(sc.with_agent_count(4), "recursive")
-    with pytest.raises(FeintError, match="exhaustive search over .* walk sets exceeds"):
+    with pytest.raises(FeintError, match="^method: exhaustive search over .* walk sets exceeds"):
         plan(sc, "exhaustive")
 
 
@@ -117,4 +121,4 @@ def test_exhaustive_time_objective() -> None:
     res = solve_exhaustive(sc, objective="time")
     out = plan(sc, "exhaustive", objective="time")
     assert out.plan is not None
-    assert res["value"] == pytest.approx(out.plan.metrics["max_flight_time"])
+    assert res.value == pytest.approx(out.plan.metrics["max_flight_time"])

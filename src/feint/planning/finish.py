@@ -52,14 +52,16 @@ def finalize_plan(
     return final, replace(report, violations=kept)
 
 
-def plan_value(scenario: Scenario, g: EnvironmentGraph, plan: Plan, objective: Objective) -> float:
+def plan_value(
+    scenario: Scenario, plan: Plan, graph: EnvironmentGraph, objective: Objective
+) -> float:
     """The objective of a plan, recomputed in floats: the max over the agents of the airborne
     time (``time``, Problem 1) or the route cost (``cost``, Problem 2); spacing changes
     neither."""
     per_agent = (
         [ap.airborne for ap in plan.agents]
         if objective == "time"
-        else route_costs(scenario, plan, g)
+        else route_costs(scenario, plan, graph)
     )
     return max(per_agent) if per_agent else 0.0
 
@@ -79,8 +81,8 @@ class SpacedStats(Stats):
 
 def finish(
     scenario: Scenario,
-    g: EnvironmentGraph,
     plan: Plan,
+    graph: EnvironmentGraph,
     *,
     method: str,
     termination: Termination,
@@ -99,6 +101,8 @@ def finish(
     ----------
     plan : Plan
         The method's walks, every agent launched at t = 0.
+    graph : EnvironmentGraph
+        The scenario's graph.
     termination : Termination
         Why the method stopped.
     stats : SpacedStats
@@ -119,9 +123,9 @@ def finish(
         ``optimal``/``feasible`` with the checked plan, or ``not_found`` with the checker's
         first violations in ``stats.violations`` and the plan kept as ``draft``.
     """
-    spaced = space_plan(plan, g, scenario.spacing, time_limit)
-    final, report = finalize_plan(scenario, spaced.plan, g)
-    value = plan_value(scenario, g, final, objective)
+    spaced = space_plan(plan, graph, scenario.spacing, time_limit)
+    final, report = finalize_plan(scenario, spaced.plan, graph)
+    value = plan_value(scenario, final, graph, objective)
     status = Status.NOT_FOUND
     if final.feasible:
         status = Status.OPTIMAL if proven else Status.FEASIBLE

@@ -97,7 +97,7 @@ def test_cpsat_returns_a_plan_no_worse_than_the_start() -> None:
     d = routing_data(sc, g)
     start = routing_start(sc, g, d, "time", None)
     assert start is not None
-    start_value = plan_value(sc, g, routes_to_plan(sc, g, Routes.connected(*start), "x"), "time")
+    start_value = plan_value(sc, routes_to_plan(sc, g, Routes.connected(*start), "x"), g, "time")
     res = solve_cpsat(sc, objective="time", time_limit=4)
     assert res.plan is not None and check_plan(sc, res.plan).valid
     assert res.status in ("feasible", "optimal")
@@ -116,9 +116,9 @@ def test_only_a_start_that_holds_is_kept() -> None:
     g = build_graph(sc)
     d = routing_data(sc, g)
     start = routing_start(sc, g, d, "time", None)
-    assert start is not None and start_holds(sc, g, start)
+    assert start is not None and start_holds(sc, start, g)
     home = g.index["H"]
-    assert not start_holds(sc, g, ([[home], [home]], [set(), set()]))
+    assert not start_holds(sc, ([[home], [home]], [set(), set()]), g)
     tight = replace(sc, agents=tuple(replace(a, endurance=5.0) for a in sc.agents))
     res = solve_milp(tight, objective="time", time_limit=20)
     assert res.status == "infeasible" and res.plan is None

@@ -1,12 +1,12 @@
-"""The CP-SAT driver: Problems 1 and 2 as OR-Tools CP-SAT models
-(:mod:`feint.planning.exact.models.sat`, one ``add_circuit`` per agent), then the spacing step
-(thesis Fig 2-18)."""
+"""The CP-SAT driver: Problems 1 and 2 (thesis §2.2) as OR-Tools CP-SAT models
+(:mod:`feint.planning.exact.models.sat`, one ``add_circuit`` per agent), hinted with the warm
+start, then the spacing step (thesis Fig 2-18) through :mod:`.drive`."""
 
 from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -16,21 +16,16 @@ from feint.core import clock
 from feint.core._io import write_atomic
 from feint.core.graph import EnvironmentGraph
 from feint.core.params import CpsatParams, Objective, WarmStart
-from feint.core.result import SolveResult, Status, Termination
+from feint.core.result import SolveResult, Termination
 from feint.core.scenario import Scenario
-from feint.planning.exact.budget import remaining
+from feint.planning.exact.drive import best_bound, finish_exact, finish_proven_start, no_plan
 from feint.planning.exact.model_files import CPSAT_FORMATS
 from feint.planning.exact.models.routing import RoutingData
-from feint.planning.exact.models.sat import SCALE, build_cpsat_model
-from feint.planning.exact.prepare import prepare
+from feint.planning.exact.models.sat import SCALE, CpsatModel, build_cpsat_model
+from feint.planning.exact.prepare import ExactSetup, prepare
 from feint.planning.exact.walks import Routes, routes_to_plan
-from feint.planning.exact.warm_start import (
-    finish_proven_start,
-    finish_start,
-    prefer_warm_start,
-    start_values_of,
-)
-from feint.planning.finish import SpacedStats, finish, plan_value
+from feint.planning.exact.warm_start import Start, prefer_warm_start, start_values_of
+from feint.planning.finish import SpacedStats
 
 
 @dataclass
@@ -104,13 +99,30 @@ def solve_cpsat(
     workers: int | None = None,
     graph: EnvironmentGraph | None = None,
     write_model: str | Path | None = None,
+    conflict_limit: int | None = None,
 ) -> SolveResult:
-    """Problems 1/2 with OR-Tools CP-SAT (one circuit per agent), then the spacing step.
+    """Problems 1/2 with OR-Tools CP-SAT (one circuit per agent), then the spacing step
+    (thesis §2.2, Fig 2-18).
 
-    CP-SAT runs with one worker and ``linearization_level = 2``: with two workers its default
-    portfolio has no LP-based subsolver and the routing bound stays weak. ``write_model``
-    (``--write-model``, checked first) writes the CP-SAT model, hints included, as a protocol
-    buffer before solving: text for ``.pbtxt``, binary for ``.pb``.
+    Parameters
+    ----------
+    workers : int, optional
+        The CPU cores the call may use: CP-SAT's search workers and the randomized warm
+        start's threads. Without it CP-SAT runs one worker (deterministic, and with
+        ``linearization_level = 2`` the strongest routing bound: with a few workers its default
+        portfolio has no LP-based subsolver) and the warm start every core.
+    write_model : path, optional
+        Write the CP-SAT model, hints included, as a protocol buffer before solving: text for
+        ``.pbtxt``, binary for ``.pb`` (checked first, before any work).
+    conflict_limit : int, optional
+        Stop the search after this many conflicts (termination ``iteration_limit``): a budget
+        that, with one worker, ends at the same point on any machine.
+
+    Returns
+    -------
+    SolveResult
+        ``optimal`` (proved within ``gap``), ``feasible``, ``not_found`` or ``infeasible``
+        (proved); ``stats`` a :class:`CpsatStats`.
     """
     su = prepare(
         scenario,
@@ -124,57 +136,92 @@ def solve_cpsat(
         graph=graph,
         write_model=write_model,
     )
-    t0, deadline, end, g, start, d = su.started, su.deadline, su.end, su.graph, su.start, su.data
+    d = su.data
     stats = CpsatStats(
         objective_kind=objective, arcs=len(d.arcs), floor=su.floor, start_s=su.start_s
     )
-    # --write-model wants the solver's model: the run solves even when the bound proves the start
-    proven_start = (
-        None
-        if write_model is not None
-        else finish_proven_start(
-            scenario,
-            g,
-            objective,
-            start,
-            su.floor,
-            gap,
-            method="cpsat",
-            stats=stats,
-            end=end,
-            started=t0,
+    # write_model wants the solver's model: the run solves even when the bound proves the start
+    if write_model is None:
+        proven_start = finish_proven_start(
+            scenario, su, objective, gap, method="cpsat", stats=stats
         )
-    )
-    if proven_start is not None:
-        return proven_start
+        if proven_start is not None:
+            return proven_start
     cm = build_cpsat_model(d, objective)
     if su.floor is not None:
         # valid for every plan: times are rounded up in the model, costs to the nearest unit
         # per arc (at most n·U arcs a walk)
         slack = 0.0 if objective == "time" else 0.5 * d.n * d.max_visits
         cm.model.add(cm.objective >= math.floor(su.floor * SCALE - slack))
-    if start is not None:
-        if d.identical_agents:
-            # CP-SAT orders identical agents by value, largest first
-            # (feint.planning.exact.models.sat)
-            values = start_values_of(d, start, objective)
-            order = sorted(d.agents, key=lambda k: -values[k])
-            start = [start[0][k] for k in order], [start[1][k] for k in order]
+    if su.start is not None:
+        start = hinted_order(d, su.start, objective)
+        su = replace(su, start=start)
         stats.warm_start = hint(cm, d, *start)
     if write_model is not None:
         write_atomic(write_model, lambda tmp: _export_cpsat(cm.model, tmp))
+    solver = cpsat_solver(
+        seed=seed,
+        gap=gap,
+        workers=workers,
+        seconds=None if time_limit is None else max(0.1, su.deadline - clock.now()),
+        conflict_limit=conflict_limit,
+    )
+    code = solver.solve(cm.model)
+    termination = _TERMINATION.get(code, Termination.UNKNOWN)
+    stopped = code in (cp_model.FEASIBLE, cp_model.UNKNOWN)
+    if stopped and conflict_limit is not None and solver.num_conflicts >= conflict_limit:
+        termination = Termination.ITERATION_LIMIT
+    stats.branches = solver.num_branches
+    stats.conflicts = solver.num_conflicts
+    return _finish_cpsat(scenario, su, cm, solver, code, termination, stats, objective, gap)
+
+
+def hinted_order(d: RoutingData, start: Start, objective: Objective) -> Start:
+    """The warm start with identical agents in the order the CP-SAT model expects: by value,
+    largest first (:func:`feint.planning.exact.models.sat.define_symmetry_constraints`)."""
+    if not d.identical_agents:
+        return start
+    values = start_values_of(d, start, objective)
+    order = sorted(d.agents, key=lambda k: -values[k])
+    return [start[0][k] for k in order], [start[1][k] for k in order]
+
+
+def cpsat_solver(
+    *,
+    seed: int,
+    gap: float,
+    workers: int | None,
+    seconds: float | None,
+    conflict_limit: int | None,
+) -> cp_model.CpSolver:
+    """A CP-SAT solver with feint's settings: ``workers`` search workers (one without it),
+    ``linearization_level = 2``, the seed, the gap and the limits."""
     solver = cp_model.CpSolver()
-    solver.parameters.num_workers = 1
+    solver.parameters.num_workers = 1 if workers is None else workers
     solver.parameters.linearization_level = 2
     # CP-SAT's seed is a 32-bit integer; feint's seeds are any integer >= 0
     solver.parameters.random_seed = seed % (2**31 - 1)
     solver.parameters.relative_gap_limit = gap
-    if time_limit is not None:
-        solver.parameters.max_time_in_seconds = max(0.1, deadline - clock.now())
-    code = solver.solve(cm.model)
-    termination = _TERMINATION.get(code, Termination.UNKNOWN)
-    stats.branches = solver.num_branches
-    stats.conflicts = solver.num_conflicts
+    if seconds is not None:
+        solver.parameters.max_time_in_seconds = seconds
+    if conflict_limit is not None:
+        solver.parameters.max_number_of_conflicts = conflict_limit
+    return solver
+
+
+def _finish_cpsat(
+    scenario: Scenario,
+    su: ExactSetup,
+    cm: CpsatModel,
+    solver: cp_model.CpSolver,
+    code: Any,
+    termination: Termination,
+    stats: CpsatStats,
+    objective: Objective,
+    gap: float,
+) -> SolveResult:
+    """Read CP-SAT's solution, keep it or the warm start's plan, and finish the run."""
+    d = su.data
     plan = None
     found = code in (cp_model.OPTIMAL, cp_model.FEASIBLE)
     if found:
@@ -182,30 +229,16 @@ def solve_cpsat(
             {v for (v, kk), z in cm.loiter.items() if kk == k and solver.value(z)} for k in d.agents
         ]
         routes = Routes.connected((cm.walk(solver, d, k) for k in d.agents), loiters)
-        plan = routes_to_plan(scenario, g, routes, "cpsat")
-    plan, incumbent = prefer_warm_start(scenario, g, objective, plan, start, "cpsat")
+        plan = routes_to_plan(scenario, su.graph, routes, "cpsat")
+    plan, incumbent = prefer_warm_start(scenario, plan, su.graph, su.start, objective, "cpsat")
     stats.incumbent = incumbent
     if plan is None:
-        infeasible = code == cp_model.INFEASIBLE
-        return SolveResult(
-            "cpsat",
-            Status.INFEASIBLE if infeasible else Status.NOT_FOUND,
-            termination,
-            wall_s=clock.now() - t0,
-            stats=stats,
-            message="proven infeasible" if infeasible else "no feasible plan within the budget",
-        )
+        return no_plan("cpsat", su, stats, termination)
     has_bound = code not in (cp_model.INFEASIBLE, cp_model.MODEL_INVALID)
-    bound = solver.best_objective_bound / SCALE if has_bound else None
-    if su.floor is not None and (bound is None or bound < su.floor):
-        bound = su.floor
-    proven = code == cp_model.OPTIMAL and incumbent != "warm_start"
-    if bound is not None and (incumbent != "warm_start" or stats.warm_start == "hinted"):
-        value = plan_value(scenario, g, plan, objective)
-        proven = proven or value - bound <= gap * max(1e-9, abs(value)) + 1e-9
-    res = finish(
+    bound = best_bound(solver.best_objective_bound / SCALE if has_bound else None, su.floor)
+    return finish_exact(
         scenario,
-        g,
+        su,
         plan,
         method="cpsat",
         termination=termination,
@@ -213,16 +246,17 @@ def solve_cpsat(
         objective=objective,
         model_objective=solver.objective_value / SCALE if found else None,
         bound=bound,
-        gap_limit=gap,
-        proven=proven,
-        time_limit=remaining(end),
-        started=t0,
+        gap=gap,
+        solved=code == cp_model.OPTIMAL,
+        # a start that CP-SAT was hinted is a solution of its model
+        in_model=incumbent != "warm_start" or stats.warm_start == "hinted",
+        incumbent=incumbent,
     )
-    if not res.status.has_plan and incumbent == "solver" and start is not None:
-        res = finish_start(scenario, g, start, "cpsat", res, stats, objective, gap, end, t0)
-    return res
 
 
 def solve(scenario: Scenario, params: CpsatParams, graph: EnvironmentGraph) -> SolveResult:
     """The ``cpsat`` method of :data:`feint.planning.methods.METHODS`."""
     return solve_cpsat(scenario, graph=graph, **params.as_kwargs())
+
+
+__all__ = ["CpsatStats", "cpsat_solver", "hint", "solve", "solve_cpsat"]

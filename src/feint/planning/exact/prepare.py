@@ -61,22 +61,24 @@ def prepare(
     if write_model is not None:
         check_model_file(write_model, formats, method)
     deadline, end = deadlines(t0, time_limit)
-    g = graph if graph is not None else build_graph(scenario)
-    d = routing_data(scenario, g)
+    graph = graph if graph is not None else build_graph(scenario)
+    d = routing_data(scenario, graph)
     start: Start | None = None
     if warm_start_kind == "randomized":
-        start = warm_start(scenario, g, seed=seed, time_limit=time_limit, workers=workers)
-        d = routing_data(scenario, g, start_arcs(start))
+        start = warm_start(scenario, graph, seed=seed, time_limit=time_limit, workers=workers)
+        d = routing_data(scenario, graph, start_arcs(start))
     # over the model's arcs (widened by a randomized start): valid for every plan they carry
     floor = (
-        farthest_element_bound(scenario, d, ShortestPaths.of(d, g), objective) if d.arcs else None
+        farthest_element_bound(scenario, d, ShortestPaths.of(d, graph), objective)
+        if d.arcs
+        else None
     )
     if warm_start_kind == "routing" and d.arcs:
         budget = None if time_limit is None else deadline - clock.now()
-        start = routing_start(scenario, g, d, objective, budget, floor)
-    if start is not None and not start_holds(scenario, g, start):
+        start = routing_start(scenario, graph, d, objective, budget, floor)
+    if start is not None and not start_holds(scenario, start, graph):
         start = None
     if start is not None:
         start = canonical_start(d, start, objective)
     start_s = clock.now() - t0
-    return ExactSetup(t0, deadline, end, g, start, d, floor, start_s)
+    return ExactSetup(t0, deadline, end, graph, start, d, floor, start_s)

@@ -3,21 +3,18 @@
 
 :func:`warm_start` runs the randomized planner briefly and reads its walks;
 :func:`start_arcs` widens the model's arc set so that it can hold them (the MILP's MIP start
-and CP-SAT's hints are set by their drivers); :func:`prefer_warm_start` keeps the randomized
+and CP-SAT's hints are set by their drivers); :func:`prefer_warm_start` keeps the start's
 plan when the solver ends with none or a worse one.
 """
 
 from __future__ import annotations
 
 import itertools
-from typing import Any
 
 from feint.core.graph import EnvironmentGraph
 from feint.core.params import Objective
 from feint.core.plan import Plan
-from feint.core.result import SolveResult, Termination
 from feint.core.scenario import Scenario
-from feint.planning.exact.budget import remaining
 from feint.planning.exact.models.routing import RoutingData
 from feint.planning.exact.walks import Routes, routes_to_plan
 from feint.planning.finish import plan_value
@@ -28,13 +25,14 @@ Start = tuple[list[list[int]], list[set[int]]]
 
 def warm_start(
     scenario: Scenario,
-    g: EnvironmentGraph,
+    graph: EnvironmentGraph,
     *,
     seed: int,
     time_limit: float | None,
     workers: int | None,
 ) -> Start | None:
-    """Walks of a randomized plan, searched for a fifth of ``time_limit`` (at most 2 s)."""
+    """Walks of a randomized plan (Algorithm 3.1, thesis §3.3.2), searched for a fifth of
+    ``time_limit`` (at most 2 s) on ``workers`` threads."""
     from feint.planning.randomized.paths import solve_randomized
 
     res = solve_randomized(
@@ -42,17 +40,17 @@ def warm_start(
         seed=seed,
         time_limit=min(2.0, (time_limit or 10.0) / 5),
         workers=workers,
-        graph=g,
+        graph=graph,
     )
     if res.plan is None:
         return None
     walks, loiters = [], []
     areas = {a.node: a.loiter for a in scenario.areas_of_interest}
     for ap in res.plan.agents:
-        walks.append([g.index[w.node] for w in ap.waypoints])
+        walks.append([graph.index[w.node] for w in ap.waypoints])
         loiters.append(
             {
-                g.index[w.node]
+                graph.index[w.node]
                 for w in ap.waypoints
                 if w.node in areas and w.wait >= areas[w.node] - 1e-9
             }
@@ -98,72 +96,28 @@ def start_arcs(start: Start | None) -> list[tuple[int, int]]:
     return [a for w in (start[0] if start else []) for a in itertools.pairwise(w)]
 
 
-def finish_proven_start(
-    scenario: Scenario,
-    g: EnvironmentGraph,
-    objective: Objective,
-    start: Start | None,
-    floor: float | None,
-    gap: float,
-    *,
-    method: str,
-    stats: Any,
-    end: float,
-    started: float,
-) -> SolveResult | None:
-    """The finished run when the farthest-element bound already proves the warm start
-    optimal within ``gap`` (its value meets a bound valid for every plan over the model's
-    arcs): the start spaced, checked and reported ``optimal`` with ``incumbent``
-    ``warm_start``, without a solve. None when the bound does not meet it (``stats``: the
-    driver's record, as in :func:`finish_start`)."""
-    from feint.planning.finish import finish
-
-    if start is None or floor is None:
-        return None
-    plan = start_plan(scenario, g, start, method)
-    value = plan_value(scenario, g, plan, objective)
-    if value - floor > gap * max(1e-9, abs(value)) + 1e-9:
-        return None
-    stats.incumbent = "warm_start"
-    return finish(
-        scenario,
-        g,
-        plan,
-        method=method,
-        termination=Termination.OPTIMAL,
-        stats=stats,
-        objective=objective,
-        model_objective=value,
-        bound=floor,
-        gap_limit=gap,
-        proven=True,
-        time_limit=remaining(end),
-        started=started,
-    )
-
-
-def start_holds(scenario: Scenario, g: EnvironmentGraph, start: Start) -> bool:
+def start_holds(scenario: Scenario, start: Start, graph: EnvironmentGraph) -> bool:
     """Whether the start's plan breaks no rule but spacing (which the spacing step restores:
     at worst the agents launch one after the other). A start that breaks another rule is
     dropped, so that it never stands in for the solver or claims a proof."""
     from feint.evaluation.check import check_plan
 
-    plan = start_plan(scenario, g, start, "start")
-    report = check_plan(scenario, plan, g)
+    plan = start_plan(scenario, start, graph, "start")
+    report = check_plan(scenario, plan, graph)
     return all(v.kind in ("spacing", "flag") for v in report.violations)
 
 
-def start_plan(scenario: Scenario, g: EnvironmentGraph, start: Start, method: str) -> Plan:
+def start_plan(scenario: Scenario, start: Start, graph: EnvironmentGraph, method: str) -> Plan:
     """The warm start's walks timed at full speed, launched together."""
-    return routes_to_plan(scenario, g, Routes.connected(*start), method)
+    return routes_to_plan(scenario, graph, Routes.connected(*start), method)
 
 
 def prefer_warm_start(
     scenario: Scenario,
-    g: EnvironmentGraph,
-    objective: Objective,
     plan: Plan | None,
+    graph: EnvironmentGraph,
     start: Start | None,
+    objective: Objective,
     method: str,
 ) -> tuple[Plan | None, str | None]:
     """The warm start's plan replaces the solver's when the solver has none (stopped before
@@ -175,51 +129,8 @@ def prefer_warm_start(
     """
     if start is None:
         return plan, None
-    theirs = start_plan(scenario, g, start, method)
-    take = plan is None or plan_value(scenario, g, theirs, objective) < plan_value(
-        scenario, g, plan, objective
+    theirs = start_plan(scenario, start, graph, method)
+    take = plan is None or plan_value(scenario, theirs, graph, objective) < plan_value(
+        scenario, plan, graph, objective
     )
     return (theirs, "warm_start") if take else (plan, "solver")
-
-
-def finish_start(
-    scenario: Scenario,
-    g: EnvironmentGraph,
-    start: Start,
-    method: str,
-    failed: SolveResult,
-    stats: Any,
-    objective: Objective,
-    gap: float,
-    end: float,
-    started: float,
-) -> SolveResult:
-    """When the solver's plan, cheaper than the start, still breaks a rule once spaced and
-    checked (a patched walk, a spacing the step could not keep), finish the start instead:
-    a run with a start never ends without a plan the start would have given. The failed
-    plan's violations stay in ``stats.violations``; ``incumbent`` becomes ``warm_start``
-    (``stats``: the driver's record, a :class:`~feint.planning.finish.SpacedStats` with an
-    ``incumbent`` field)."""
-    from feint.planning.finish import finish
-
-    violations = stats.violations
-    stats.incumbent = "warm_start"
-    res = finish(
-        scenario,
-        g,
-        start_plan(scenario, g, start, method),
-        method=method,
-        termination=failed.termination,
-        stats=stats,
-        objective=objective,
-        model_objective=None,
-        bound=failed.bound,
-        gap_limit=gap,
-        proven=False,
-        time_limit=remaining(end),
-        started=started,
-    )
-    if not res.status.has_plan:
-        return failed
-    stats.violations = violations
-    return res

@@ -76,7 +76,7 @@ def flight_feasible(
         by it.
     """
     from feint.planning.exact.formulations import formulation
-    from feint.planning.exact.milp import CutLoopStats, make_solver, mip_cut_rounds
+    from feint.planning.exact.cut_loops import CutLoopStats, make_solver, mip_cut_rounds
     from feint.planning.exact.models.routing import routing_data
 
     names = ", ".join(rs.edge_name(e) for e in bits(mask))

@@ -102,8 +102,8 @@ def solve(scenario: Scenario, params: GameParams, graph: EnvironmentGraph) -> So
     left = None if params.time_limit is None else max(0.05, params.time_limit - (clock.now() - t0))
     return finish(
         scenario,
-        graph,
         plan,
+        graph,
         method="game",
         termination=Termination.COMPLETED,
         stats=stats,
