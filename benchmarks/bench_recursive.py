@@ -62,10 +62,10 @@ def measure(m: int, agents: int) -> dict[str, Any]:
     return {
         "nodes_per_stage": m,
         "agents": agents,
-        "states": out["states"],
+        "states": out.states,
         "wall_s": wall,
         "peak_mb": peak / 2**20,
-        "value": out.get("value"),
+        "value": out.value,
     }
 
 

@@ -33,13 +33,7 @@ MAX_KERNEL_LINES = 150
 
 #: modules and functions still over the limits, each to be split (the test below fails when an
 #: entry no longer needs to be here, so the list only shrinks)
-OVERSIZE: set[str] = {
-    "feint.planning.exact.cpsat:solve_cpsat",
-    "feint.planning.exact.incumbent:route_elements",
-    "feint.planning.exact.milp:solve_milp",
-    "feint.planning.exact.models.sat:build_cpsat_model",
-    "feint.planning.recursive:solve_wave",
-}
+OVERSIZE: set[str] = set()
 #: import rings still to be broken (the same rule: the list only shrinks)
 KNOWN_CYCLES: list[set[str]] = []
 

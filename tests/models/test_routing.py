@@ -47,9 +47,9 @@ def test_symmetry_breaking_keeps_the_optimum(
     agents (more agents than one area: fixings and value order both apply)."""
     sc = load(name)
     sc = replace(sc, agents=tuple(replace(sc.agents[0], name=f"u{i}") for i in range(3)))
-    with_scheme = solve_milp(sc, objective=objective, time_limit=60)  # type: ignore[arg-type]
+    with_scheme = solve_milp(sc, objective=objective)  # type: ignore[arg-type]
     monkeypatch.setattr(routing, "define_symmetry_constraints", lambda m, d, objective: None)
-    without = solve_milp(sc, objective=objective, time_limit=60)  # type: ignore[arg-type]
+    without = solve_milp(sc, objective=objective)  # type: ignore[arg-type]
     assert with_scheme.status == without.status == "optimal"
     a, b = with_scheme.solver["model_objective"], without.solver["model_objective"]
     assert a == pytest.approx(b, rel=2e-4, abs=1e-3)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import replace
 
 import pytest
@@ -11,8 +12,8 @@ from feint.core.errors import FeintError
 from feint.core.graph import build_graph
 from feint.core.scenario import load_scenario, parse_scenario
 from feint.evaluation.check import check_plan
-from feint.planning.methods import plan
 from feint.planning.exhaustive import solve_exhaustive
+from feint.planning.methods import plan
 from feint.planning.recursive import solve_band, solve_wave
 
 
@@ -122,3 +123,79 @@ def test_exhaustive_time_objective() -> None:
     out = plan(sc, "exhaustive", objective="time")
     assert out.plan is not None
     assert res.value == pytest.approx(out.plan.metrics["max_flight_time"])
+
+
+def test_every_field_reaches_the_recursion(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each field of ``RecursiveParams`` changes what the method does: ``variant`` runs
+    Algorithm 2.1 or 2.2, ``band`` widens the band, ``objective`` is the value the recursion
+    minimises (Fig 2-13: 100 of cost, 42.36 s of airborne time, the same rows flown) and
+    ``time_limit`` is the spacing step's budget."""
+    import feint.planning.finish as finish_mod
+    from feint.core.params import RecursiveParams
+
+    assert set(RecursiveParams.names()) == {"variant", "band", "objective", "time_limit"}
+    sc = load_scenario("fig-2-13")
+    cost, time = plan(sc, "recursive"), plan(sc, "recursive", objective="time")
+    assert cost.objective == pytest.approx(100) and cost.solver["objective_kind"] == "cost"
+    assert time.objective == pytest.approx(2 * math.hypot(100, 50) / 10 + 20)
+    assert time.solver["per_agent"] == pytest.approx([time.objective] * 2)
+    assert cost.plan is not None and time.plan is not None
+    assert walk_sets(time.plan) == walk_sets(cost.plan)
+    wave = plan(sc, "recursive", variant="wave")
+    assert wave.solver["variant"] == "wave" and wave.solver["states"] > cost.solver["states"]
+    wide = plan(load_scenario("charles-river"), "recursive", band=1)
+    assert wide.solver["band"] == 1
+    assert (
+        wide.solver["states"] > plan(load_scenario("charles-river"), "recursive").solver["states"]
+    )
+    budgets: list[float | None] = []
+    real = finish_mod.space_plan
+
+    def space(plan_: object, g: object, spacing: float, time_limit: float | None = None) -> object:
+        budgets.append(time_limit)
+        return real(plan_, g, spacing, time_limit)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(finish_mod, "space_plan", space)
+    plan(sc, "recursive", time_limit=7.0)
+    plan(sc, "exhaustive", time_limit=8.0)
+    assert budgets == [7.0, 8.0]
+
+
+def test_exhaustive_objective_is_the_value_searched() -> None:
+    """``ExhaustiveParams.objective``: the min–max of the totals' cost (61) or airborne time
+    (every walk flies the same length on Fig 2-13)."""
+    from feint.core.params import ExhaustiveParams
+
+    assert set(ExhaustiveParams.names()) == {"objective", "time_limit"}
+    sc = load_scenario("fig-2-13")
+    cost, time = plan(sc, "exhaustive"), plan(sc, "exhaustive", objective="time")
+    assert cost.objective == pytest.approx(61)
+    assert time.objective == pytest.approx(2 * math.hypot(100, 50) / 10 + 20)
+
+
+def test_time_objective_counts_the_loiter_of_the_first_visitor() -> None:
+    """Under ``time`` the recursion adds an area's loiter to the agent that reaches it first,
+    and the plan loiters there with that agent: the recursion's per-agent values are the
+    plan's airborne times on a walk set without shared stages."""
+    text = """
+format: feint-scenario/1
+name: loiter
+nodes: {s: [0, 0], a: [100, 50], b: [100, -50], t: [200, 0]}
+streets: [{nodes: [s, a, t], military: true}, {nodes: [s, b, t]}]
+reference: [s, a, t]
+areas_of_interest: [{node: b, loiter: 30}]
+agents: {count: 2, speed: 10, endurance: 1000}
+spacing: 0
+stages: [[s], [a, b], [t]]
+"""
+    sc = parse_scenario(text)
+    res = solve_band(sc, objective="time")
+    assert res.feasible and res.per_agent is not None
+    b = build_graph(sc).index["b"]
+    owner = next(k for k, held in enumerate(res.loiters) if b in held)
+    assert b in res.walks[owner]
+    out = plan(sc, "recursive", objective="time")
+    assert out.plan is not None and out.plan.feasible
+    airborne = sorted(ap.airborne for ap in out.plan.agents)
+    assert sorted(res.per_agent) == pytest.approx(airborne)
+    assert max(airborne) == pytest.approx(2 * math.hypot(100, 50) / 10 + 30)

@@ -55,7 +55,7 @@ def test_known_optimum_battery(
 ) -> None:
     """Every backend proves the hand-computed optimum, and its plan passes the checker."""
     sc = load(name)
-    res = solve(backend, sc, objective, time_limit=60)
+    res = solve(backend, sc, objective)
     assert res.status == "optimal", (why, res.solver)
     assert res.solver["objective"] == pytest.approx(optimum, abs=2e-3 * max(1.0, optimum) / 10), why
     assert res.plan is not None and res.plan.feasible
@@ -75,8 +75,8 @@ def test_loiter_at_the_source_or_target_is_not_airborne(
     base = replace(cross(), target=target)
     with_area = replace(base, areas_of_interest=(replace(base.areas_of_interest[0], node=area),))
     without = replace(base, areas_of_interest=())
-    res = solve(backend, with_area, "time", time_limit=30)
-    ref = solve(backend, without, "time", time_limit=30)
+    res = solve(backend, with_area, "time")
+    ref = solve(backend, without, "time")
     assert res.status == ref.status == "optimal", res.solver
     assert res.solver["objective"] == pytest.approx(ref.solver["objective"], abs=0.02)
     assert res.solver["model_objective"] == pytest.approx(res.solver["objective"], abs=0.02)
@@ -154,7 +154,7 @@ def small_scenarios(draw: st.DrawFn) -> Scenario:
 def test_backends_agree_and_bound_the_randomized_planner(sc: Scenario, objective: str) -> None:
     """milp (cuts), milp (flow) and cpsat prove the same optimum; every plan passes the
     checker; the randomized planner's best plan is never better than the proven optimum."""
-    results = {b: solve(b, sc, objective, time_limit=30) for b in BACKENDS}
+    results = {b: solve(b, sc, objective) for b in BACKENDS}
     values = []
     for b, res in results.items():
         assert res.status == "optimal", (b, res.solver)

@@ -13,8 +13,8 @@ from feint.planning.exact.milp import solve_milp
 def test_cpsat_proves_charles_river_time() -> None:
     """CP-SAT proves the same Problem 1 optimum as the MILP on charles-river (about a minute)."""
     sc = load_scenario("charles-river")
-    cp = solve_cpsat(sc, objective="time", time_limit=300)
-    milp = solve_milp(sc, objective="time", time_limit=300)
+    cp = solve_cpsat(sc, objective="time")
+    milp = solve_milp(sc, objective="time")
     assert cp.status == milp.status == "optimal"
     assert cp.solver["objective"] == pytest.approx(milp.solver["objective"], abs=0.05)
 
@@ -24,7 +24,7 @@ def test_cpsat_takes_any_seed() -> None:
     32-bit: a large seed still solves, and gives the same plan twice."""
     sc = load_scenario("toy-game")
     big = 7_649_410_250_529_249_988
-    one = solve_cpsat(sc, objective="time", seed=big, time_limit=10)
-    two = solve_cpsat(sc, objective="time", seed=big, time_limit=10)
+    one = solve_cpsat(sc, objective="time", seed=big)
+    two = solve_cpsat(sc, objective="time", seed=big)
     assert one.status == "optimal" and one.plan is not None and two.plan is not None
     assert one.plan.agents == two.plan.agents

@@ -28,12 +28,11 @@ def test_sum_bound_keeps_the_optimum(subtours: str, name: str, objective: str) -
     sc = load(name)
     # no warm start: the routing start would meet the farthest-element bound on the cross and
     # end the run before the aggregate phase
-    plain = solve_milp(sc, objective=objective, subtours=subtours, time_limit=60, warm_start="none")  # type: ignore[arg-type]
+    plain = solve_milp(sc, objective=objective, subtours=subtours, warm_start="none")  # type: ignore[arg-type]
     res = solve_milp(
         sc,
         objective=objective,
         subtours=subtours,
-        time_limit=60,
         warm_start="none",
         sum_bound=True,  # type: ignore[arg-type]
     )
@@ -61,7 +60,7 @@ def test_sum_bound_proves_infeasibility() -> None:
 def test_time_objective_is_airborne_time_before_spacing() -> None:
     """On the cross, spacing 30 s forces a launch delay; delays do not change airborne time."""
     sc = cross()
-    res = solve_milp(sc, objective="time", time_limit=30)
+    res = solve_milp(sc, objective="time")
     assert res.plan is not None
     assert max(res.solver["launch_delays"]) > 0
     assert res.plan.metrics["max_flight_time"] == pytest.approx(res.solver["objective"])
@@ -74,7 +73,7 @@ def test_thread_counts_may_change_between_solves(cross: Scenario) -> None:
     lazy cuts (LP rounds first, then the MIP) included."""
     values = []
     for workers in (None, 1, 2, 1):
-        res = solve_milp(cross, objective="time", subtours="cuts", time_limit=30, workers=workers)
+        res = solve_milp(cross, objective="time", subtours="cuts", workers=workers)
         assert res.status == "optimal", (workers, res.solver)
         values.append(res.solver["objective"])
     assert max(values) - min(values) < 1e-6
@@ -87,7 +86,7 @@ def test_subtours_none_reproduces_fig_2_19() -> None:
     sc = load_scenario("charles-river")
     g = build_graph(sc)
     c = g.cost_among(sc.agents[0], range(g.n))
-    res = solve_milp(sc, objective="cost", subtours="none", time_limit=60)
+    res = solve_milp(sc, objective="cost", subtours="none")
     cycles = [cyc for per_agent in res.solver["subtours_found"] for cyc in per_agent]
     assert cycles, "expected the thesis's trivial cycles"
     for cyc in cycles:
@@ -101,7 +100,7 @@ def test_subtours_none_reproduces_fig_2_19() -> None:
 @pytest.mark.parametrize("subtours", ["cuts", "flow"])
 def test_subtour_elimination_removes_the_cycles(subtours: str) -> None:
     sc = load_scenario("charles-river")
-    res = solve_milp(sc, objective="time", subtours=subtours, time_limit=60)  # type: ignore[arg-type]
+    res = solve_milp(sc, objective="time", subtours=subtours)  # type: ignore[arg-type]
     assert res.status == "optimal" and not any(res.solver["subtours_found"])
     assert res.plan is not None and check_plan(sc, res.plan).valid
 

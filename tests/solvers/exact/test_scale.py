@@ -59,7 +59,7 @@ def test_farthest_element_bound_is_below_the_optimum(
     d = routing_data(sc, g)
     floor = farthest_element_bound(sc, d, ShortestPaths.of(d, g), objective)  # type: ignore[arg-type]
     monkeypatch.setattr(prepare_mod, "farthest_element_bound", lambda *a, **kw: None)
-    res = solve_milp(sc, objective=objective, warm_start="none", time_limit=60)  # type: ignore[arg-type]
+    res = solve_milp(sc, objective=objective, warm_start="none")  # type: ignore[arg-type]
     assert res.status == "optimal" and res.solver.get("floor") is None and floor is not None
     assert 0 < floor <= res.objective + 1e-6  # type: ignore[operator]
 
@@ -75,34 +75,46 @@ def test_farthest_element_bound_needs_nonnegative_costs() -> None:
 
 @pytest.mark.parametrize("method", ["milp", "cpsat"])
 def test_a_tight_farthest_element_bound_proves_the_start(method: str) -> None:
-    """One point far out: its round trip is the min–max optimum, the routing start meets it and
-    both exact methods return it proven, checked, without a solve."""
+    """One point far out: its round trip bounds the min–max optimum, the routing start (its
+    local descent, without a time limit) meets it within the gap and both exact methods return
+    it proven, checked, without a solve (the node and work limits only guard against a solve
+    that would not end)."""
     sc = euclidean_instance(30, agents=4, seed=3, far=True)
-    solve = solve_milp if method == "milp" else solve_cpsat
-    res = solve(sc, objective="time", time_limit=20)
+    if method == "milp":
+        res = solve_milp(sc, objective="time", node_limit=100)
+    else:
+        res = solve_cpsat(sc, objective="time", work_limit=1.0)
     assert res.status == "optimal" and res.solver["incumbent"] == "warm_start"
     assert res.plan is not None and check_plan(sc, res.plan).valid
     far = sc.nodes["c29"]
     depot = sc.nodes["c0"]
     trip = 2 * ((far[0] - depot[0]) ** 2 + (far[1] - depot[1]) ** 2) ** 0.5
-    assert res.objective == pytest.approx(trip, rel=1e-6)
     assert res.bound == pytest.approx(trip, rel=1e-6)
+    assert res.objective is not None and trip <= res.objective <= trip * (1 + 1e-4)  # the gap
 
 
-def test_cpsat_returns_a_plan_no_worse_than_the_start() -> None:
-    """A min–max instance of 40 points and 3 agents, 4 s: CP-SAT returns a checked plan, and
-    never one worse than the routing start it was handed."""
+def test_cpsat_returns_a_plan_no_worse_than_the_start(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A min–max instance of 40 points and 3 agents that CP-SAT does not prove within its
+    work limit (deterministic time, one worker): it returns a checked plan, never one worse
+    than the routing start it was handed."""
+    import feint.planning.exact.prepare as prepare_mod
+
+    starts = []
+
+    def record(*args: object, **kw: object) -> object:
+        starts.append(routing_start(*args, **kw))  # type: ignore[arg-type]
+        return starts[-1]
+
+    monkeypatch.setattr(prepare_mod, "routing_start", record)
     sc = euclidean_instance(40, agents=3, seed=2)
     g = build_graph(sc)
-    d = routing_data(sc, g)
-    start = routing_start(sc, g, d, "time", None)
-    assert start is not None
-    start_value = plan_value(sc, routes_to_plan(sc, g, Routes.connected(*start), "x"), g, "time")
-    res = solve_cpsat(sc, objective="time", time_limit=4)
+    res = solve_cpsat(sc, objective="time", work_limit=0.5, graph=g)
+    assert len(starts) == 1 and starts[0] is not None
+    start = routes_to_plan(sc, g, Routes.connected(*starts[0]), "x")  # type: ignore[misc]
     assert res.plan is not None and check_plan(sc, res.plan).valid
-    assert res.status in ("feasible", "optimal")
-    assert res.solver["warm_start"].startswith("hinted")
-    assert res.objective is not None and res.objective <= start_value + 1e-6
+    assert res.status == "feasible" and res.termination == "iteration_limit"
+    assert res.solver["warm_start"] == "hinted"
+    assert res.objective is not None and res.objective <= plan_value(sc, start, g, "time") + 1e-6
 
 
 def test_only_a_start_that_holds_is_kept() -> None:
@@ -120,7 +132,7 @@ def test_only_a_start_that_holds_is_kept() -> None:
     home = g.index["H"]
     assert not start_holds(sc, ([[home], [home]], [set(), set()]), g)
     tight = replace(sc, agents=tuple(replace(a, endurance=5.0) for a in sc.agents))
-    res = solve_milp(tight, objective="time", time_limit=20)
+    res = solve_milp(tight, objective="time")
     assert res.status == "infeasible" and res.plan is None
 
 
@@ -133,7 +145,7 @@ def test_undirected_formulation_proves_the_directed_optimum(name: str, objective
     checker."""
     sc = load(name)
     runs = [
-        solve_milp(sc, objective=objective, formulation=f, warm_start="none", time_limit=60)  # type: ignore[arg-type]
+        solve_milp(sc, objective=objective, formulation=f, warm_start="none")  # type: ignore[arg-type]
         for f in ("directed", "undirected")
     ]
     for res in runs:
@@ -147,10 +159,8 @@ def test_undirected_formulation_on_a_tour() -> None:
     """One agent through 25 random points, undirected: the tour's length is proved, and
     the routing start is handed over as a MIP start the model accepts."""
     sc = euclidean_instance(25, seed=4)
-    res = solve_milp(sc, objective="time", formulation="undirected", time_limit=60)
-    directed = solve_milp(
-        sc, objective="time", formulation="directed", warm_start="none", time_limit=60
-    )
+    res = solve_milp(sc, objective="time", formulation="undirected")
+    directed = solve_milp(sc, objective="time", formulation="directed", warm_start="none")
     assert directed.solver["formulation"] == "directed"
     assert res.status == directed.status == "optimal"
     assert res.objective == pytest.approx(directed.objective, rel=2e-4)
@@ -159,13 +169,13 @@ def test_undirected_formulation_on_a_tour() -> None:
 
 
 def test_options_are_checked() -> None:
-    """A value outside an option's choices names the flag; the undirected model has no
+    """A value outside an option's choices names the parameter; the undirected model has no
     subtour variants."""
-    with pytest.raises(FeintError, match="--warm-start"):
+    with pytest.raises(FeintError, match="^warm_start: "):
         MilpParams(warm_start="yes")  # type: ignore[arg-type]
-    with pytest.raises(FeintError, match="--formulation"):
+    with pytest.raises(FeintError, match="^formulation: "):
         MilpParams(formulation="columns")  # type: ignore[arg-type]
-    with pytest.raises(FeintError, match="--subtours"):
+    with pytest.raises(FeintError, match="^subtours: none needs formulation directed"):
         solve_milp(load("cross"), formulation="undirected", subtours="none")
 
 
@@ -175,20 +185,23 @@ def test_a_solver_plan_that_breaks_a_rule_gives_way_to_the_start(
 ) -> None:
     """When the solver's plan, cheaper than the start, fails the checker once spaced, the
     run returns the start's plan, checked, not the failure (exit 3 only when both fail)."""
-    import feint.planning.exact.cpsat as cpsat_mod
-    import feint.planning.exact.milp as milp_mod
+    import feint.planning.exact.drive as drive_mod
     from feint.core.result import SolveResult, Status
 
-    mod = milp_mod if method == "milp" else cpsat_mod
+    calls: list[str] = []
+    real = drive_mod.finish
 
-    def broken(*args: object, **kw: object) -> SolveResult:
-        return SolveResult(method, Status.NOT_FOUND, kw["termination"], stats=kw["stats"])  # type: ignore[arg-type]
+    def broken_first(*args: object, **kw: object) -> SolveResult:
+        calls.append(str(kw["termination"]))
+        if len(calls) == 1:  # the solver's plan fails the checker
+            return SolveResult(method, Status.NOT_FOUND, kw["termination"], stats=kw["stats"])  # type: ignore[arg-type]
+        return real(*args, **kw)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(mod, "finish", broken)
+    monkeypatch.setattr(drive_mod, "finish", broken_first)
     sc = load("fig-2-13")
     solve = solve_milp if method == "milp" else solve_cpsat
-    res = solve(sc, objective="cost", time_limit=20)
-    assert res.solver["incumbent"] == "warm_start"
+    res = solve(sc, objective="cost")
+    assert len(calls) == 2 and res.solver["incumbent"] == "warm_start"
     assert res.status == "feasible" and res.plan is not None and check_plan(sc, res.plan).valid
 
 
@@ -259,7 +272,7 @@ def test_auto_formulation_is_undirected_only_for_one_agents_tour(
     assert resolve("auto", d, subtours) == expected  # type: ignore[arg-type]
     assert resolve("directed", d, subtours) == "directed"  # type: ignore[arg-type]
     if case == "tour":
-        res = solve_milp(sc, objective="time", subtours=subtours, time_limit=30)  # type: ignore[arg-type]
+        res = solve_milp(sc, objective="time", subtours=subtours)  # type: ignore[arg-type]
         assert res.solver["formulation"] == expected
         assert res.status == "optimal" and res.plan is not None and check_plan(sc, res.plan).valid
 

@@ -99,7 +99,7 @@ def solve_cpsat(
     workers: int | None = None,
     graph: EnvironmentGraph | None = None,
     write_model: str | Path | None = None,
-    conflict_limit: int | None = None,
+    work_limit: float | None = None,
 ) -> SolveResult:
     """Problems 1/2 with OR-Tools CP-SAT (one circuit per agent), then the spacing step
     (thesis §2.2, Fig 2-18).
@@ -114,9 +114,10 @@ def solve_cpsat(
     write_model : path, optional
         Write the CP-SAT model, hints included, as a protocol buffer before solving: text for
         ``.pbtxt``, binary for ``.pb`` (checked first, before any work).
-    conflict_limit : int, optional
-        Stop the search after this many conflicts (termination ``iteration_limit``): a budget
-        that, with one worker, ends at the same point on any machine.
+    work_limit : float, optional
+        Stop the search after this much of CP-SAT's deterministic time (its measure of work,
+        ``max_deterministic_time``; termination ``iteration_limit``): a budget that, with one
+        worker, ends at the same point on any machine.
 
     Returns
     -------
@@ -164,12 +165,12 @@ def solve_cpsat(
         gap=gap,
         workers=workers,
         seconds=None if time_limit is None else max(0.1, su.deadline - clock.now()),
-        conflict_limit=conflict_limit,
+        work_limit=work_limit,
     )
     code = solver.solve(cm.model)
     termination = _TERMINATION.get(code, Termination.UNKNOWN)
     stopped = code in (cp_model.FEASIBLE, cp_model.UNKNOWN)
-    if stopped and conflict_limit is not None and solver.num_conflicts >= conflict_limit:
+    if stopped and work_limit is not None and solver.deterministic_time >= work_limit:
         termination = Termination.ITERATION_LIMIT
     stats.branches = solver.num_branches
     stats.conflicts = solver.num_conflicts
@@ -192,7 +193,7 @@ def cpsat_solver(
     gap: float,
     workers: int | None,
     seconds: float | None,
-    conflict_limit: int | None,
+    work_limit: float | None,
 ) -> cp_model.CpSolver:
     """A CP-SAT solver with feint's settings: ``workers`` search workers (one without it),
     ``linearization_level = 2``, the seed, the gap and the limits."""
@@ -204,8 +205,8 @@ def cpsat_solver(
     solver.parameters.relative_gap_limit = gap
     if seconds is not None:
         solver.parameters.max_time_in_seconds = seconds
-    if conflict_limit is not None:
-        solver.parameters.max_number_of_conflicts = conflict_limit
+    if work_limit is not None:
+        solver.parameters.max_deterministic_time = work_limit
     return solver
 
 

@@ -204,66 +204,143 @@ def route_elements(
     exists) or, given ``stall``, has not improved for that many seconds (off by default: with
     many agents the search improves in rare steps, and a stall rule ends it too soon:
     benchmarks/README.md, Exact methods at scale)."""
-    from ortools.constraint_solver import pywrapcp, routing_enums_pb2
-
-    groups = elements(d)
-    nodes: list[Element | None] = [None] if d.source == d.target else [None, None]
-    disjunctions = []
-    for group in groups:
-        disjunctions.append(list(range(len(nodes), len(nodes) + len(group))))
-        nodes.extend(group)
+    rm = _RoutingModel.build(scenario, d, sp, objective)
     n_agents = len(scenario.agents)
-    if d.source == d.target:
-        manager = pywrapcp.RoutingIndexManager(len(nodes), n_agents, 0)
-    else:
-        manager = pywrapcp.RoutingIndexManager(len(nodes), n_agents, [0] * n_agents, [1] * n_agents)
-    routing = pywrapcp.RoutingModel(manager)
+    params, search, retry = _search_parameters(n_agents, d.complete, time_limit)
+    if search:
+        rm.routing.AddAtSolutionCallback(
+            _StopWhenDone(rm.routing, rm.span, n_agents, floor, stall, clock.now())
+        )
+    solution = rm.routing.SolveWithParameters(params)
+    if solution is None and retry is not None:
+        # the limit covers the first solution too, which a large tour may not reach in the
+        # short descent: the usual budget once more
+        params.time_limit.FromMilliseconds(max(1, int(1000 * retry)))
+        solution = rm.routing.SolveWithParameters(params)
+    if solution is None:
+        return None
+    return rm.sequences(solution, n_agents)
+
+
+@dataclass(frozen=True)
+class _RoutingModel:
+    """The routing library's model of the required elements: its index manager, the model,
+    the element of each routing node (None for the source and the target) and the dimension
+    whose global span is the min–max objective."""
+
+    manager: Any
+    routing: Any
+    nodes: list[Element | None]
+    span: Any
+
+    @classmethod
+    def build(
+        cls, scenario: Scenario, d: RoutingData, sp: ShortestPaths, objective: Objective
+    ) -> _RoutingModel:
+        """One routing node per element (an edge's two directions in a disjunction), the
+        transits of each agent, endurance as the time dimension's capacity, and the min–max
+        as the span cost of the objective's dimension."""
+        from ortools.constraint_solver import pywrapcp
+
+        nodes: list[Element | None] = [None] if d.source == d.target else [None, None]
+        disjunctions = []
+        for group in elements(d):
+            disjunctions.append(list(range(len(nodes), len(nodes) + len(group))))
+            nodes.extend(group)
+        n_agents = len(scenario.agents)
+        if d.source == d.target:
+            manager = pywrapcp.RoutingIndexManager(len(nodes), n_agents, 0)
+        else:
+            manager = pywrapcp.RoutingIndexManager(
+                len(nodes), n_agents, [0] * n_agents, [1] * n_agents
+            )
+        routing = pywrapcp.RoutingModel(manager)
+        time_cb, cost_cb = [], []
+        for k in range(n_agents):
+            t_mat, c_mat = _transits(scenario, d, sp, objective, nodes, k)
+            time_cb.append(routing.RegisterTransitMatrix(t_mat.tolist()))
+            cost_cb.append(routing.RegisterTransitMatrix(c_mat.tolist()))
+        horizon = [
+            int(min(a.endurance, 1e12) * SCALE) if math.isfinite(a.endurance) else 10**15
+            for a in scenario.agents
+        ]
+        routing.AddDimensionWithVehicleTransitAndCapacity(time_cb, 0, horizon, True, "time")
+        if objective == "cost":
+            routing.AddDimensionWithVehicleTransitAndCapacity(
+                cost_cb, 0, [10**15] * n_agents, True, "cost"
+            )
+        span = routing.GetDimensionOrDie("time" if objective == "time" else "cost")
+        span.SetGlobalSpanCostCoefficient(SPAN_WEIGHT)
+        for k in range(n_agents):
+            routing.SetArcCostEvaluatorOfVehicle(cost_cb[k], k)
+        for alternatives in disjunctions:
+            routing.AddDisjunction([manager.NodeToIndex(i) for i in alternatives])
+        return cls(manager, routing, nodes, span)
+
+    def sequences(self, solution: Any, n_agents: int) -> list[list[Element]]:
+        """The elements each agent serves, in order, in a routing solution."""
+        out = []
+        for k in range(n_agents):
+            seq = []
+            index = solution.Value(self.routing.NextVar(self.routing.Start(k)))
+            while not self.routing.IsEnd(index):
+                e = self.nodes[self.manager.IndexToNode(index)]
+                assert e is not None
+                seq.append(e)
+                index = solution.Value(self.routing.NextVar(index))
+            out.append(seq)
+        return out
+
+
+def _transits(
+    scenario: Scenario,
+    d: RoutingData,
+    sp: ShortestPaths,
+    objective: Objective,
+    nodes: list[Element | None],
+    k: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Agent k's transit matrices between routing nodes, in units of 1/:data:`SCALE`: time
+    (the time-shortest path from one's exit to the other's entry, plus the first's service),
+    rounded up so that a route within the horizon is within endurance in floats; and cost
+    (the same path's cost plus the service's, clipped at zero), or the time again under
+    ``time``."""
     entry = [d.source if e is None else e.entry for e in nodes]
     exit_ = [d.source if e is None else e.exit for e in nodes]
     if d.source != d.target:
         entry[1] = exit_[1] = d.target
 
-    def own(e: Element | None, k: int, table: dict[tuple[int, int, int], float]) -> float:
+    def own(e: Element | None, table: dict[tuple[int, int, int], float]) -> float:
         if e is None:
             return 0.0
         if e.area is not None:
             return d.airborne_loiter.get(e.area, 0.0) if table is d.time else 0.0
         return table[e.entry, e.exit, k]
 
-    time_cb, cost_cb = [], []
-    for k, agent in enumerate(scenario.agents):
-        hop_t = sp.length[np.ix_(exit_, entry)] / agent.speed
-        if objective == "cost":
-            hop_c = sp.along(d, {a: d.cost[a[0], a[1], k] for a in d.arcs}, exit_, entry)
-        serve_t = np.array([own(e, k, d.time) for e in nodes])
-        # rounded up, so that a route within the horizon is within endurance in floats
-        t_mat = np.ceil((hop_t + serve_t[:, None]) * SCALE - 1e-9).astype(np.int64)
-        c_mat = t_mat
-        if objective == "cost":
-            serve_c = np.array([own(e, k, d.cost) for e in nodes])
-            c_mat = np.rint(np.maximum(0.0, hop_c + serve_c[:, None]) * SCALE).astype(np.int64)
-        time_cb.append(routing.RegisterTransitMatrix(t_mat.tolist()))
-        cost_cb.append(routing.RegisterTransitMatrix(c_mat.tolist()))
-    horizon = [
-        int(min(a.endurance, 1e12) * SCALE) if math.isfinite(a.endurance) else 10**15
-        for a in scenario.agents
-    ]
-    routing.AddDimensionWithVehicleTransitAndCapacity(time_cb, 0, horizon, True, "time")
-    if objective == "cost":
-        routing.AddDimensionWithVehicleTransitAndCapacity(
-            cost_cb, 0, [10**15] * n_agents, True, "cost"
-        )
-    span = routing.GetDimensionOrDie("time" if objective == "time" else "cost")
-    span.SetGlobalSpanCostCoefficient(SPAN_WEIGHT)
-    for k in range(n_agents):
-        routing.SetArcCostEvaluatorOfVehicle(cost_cb[k], k)
-    for alternatives in disjunctions:
-        routing.AddDisjunction([manager.NodeToIndex(i) for i in alternatives])
+    hop_t = sp.length[np.ix_(exit_, entry)] / scenario.agents[k].speed
+    serve_t = np.array([own(e, d.time) for e in nodes])
+    t_mat = np.ceil((hop_t + serve_t[:, None]) * SCALE - 1e-9).astype(np.int64)
+    if objective != "cost":
+        return t_mat, t_mat
+    hop_c = sp.along(d, {a: d.cost[a[0], a[1], k] for a in d.arcs}, exit_, entry)
+    serve_c = np.array([own(e, d.cost) for e in nodes])
+    c_mat = np.rint(np.maximum(0.0, hop_c + serve_c[:, None]) * SCALE).astype(np.int64)
+    return t_mat, c_mat
+
+
+def _search_parameters(
+    n_agents: int, complete: bool, time_limit: float | None
+) -> tuple[Any, bool, float | None]:
+    """The routing search's parameters: the cheapest-arc first solution, then guided local
+    search for ``time_limit`` (two agents or more, ``time_limit`` above :data:`DESCENT_S`) or
+    the local descent alone. Returns (parameters, whether the search runs, the descent's
+    usual budget when a shorter one is tried first)."""
+    from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
     params = pywrapcp.DefaultRoutingSearchParameters()
     params.first_solution_strategy = routing_enums_pb2.FirstSolutionStrategy.PATH_CHEAPEST_ARC
     search = time_limit is not None and n_agents > 1 and time_limit > DESCENT_S
-    retry = None  # the descent's usual budget, when a shorter one is tried first
+    retry = None
     if search and time_limit is not None:
         params.local_search_metaheuristic = (
             routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
@@ -271,32 +348,10 @@ def route_elements(
         params.time_limit.FromMilliseconds(max(1, int(1000 * time_limit)))
     else:
         full = DESCENT_S if time_limit is None else min(DESCENT_S, time_limit)
-        budget = min(DESCENT_ONE_S, full) if n_agents == 1 and d.complete else full
+        budget = min(DESCENT_ONE_S, full) if n_agents == 1 and complete else full
         retry = full if budget < full else None
         params.time_limit.FromMilliseconds(max(1, int(1000 * budget)))
-    if search:
-        routing.AddAtSolutionCallback(
-            _StopWhenDone(routing, span, n_agents, floor, stall, clock.now())
-        )
-    solution = routing.SolveWithParameters(params)
-    if solution is None and retry is not None:
-        # the limit covers the first solution too, which a large tour may not reach in the
-        # short descent: the usual budget once more
-        params.time_limit.FromMilliseconds(max(1, int(1000 * retry)))
-        solution = routing.SolveWithParameters(params)
-    if solution is None:
-        return None
-    out = []
-    for k in range(n_agents):
-        seq = []
-        index = solution.Value(routing.NextVar(routing.Start(k)))
-        while not routing.IsEnd(index):
-            e = nodes[manager.IndexToNode(index)]
-            assert e is not None
-            seq.append(e)
-            index = solution.Value(routing.NextVar(index))
-        out.append(seq)
-    return out
+    return params, search, retry
 
 
 class _StopWhenDone:

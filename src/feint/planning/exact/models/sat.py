@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from ortools.sat.python import cp_model
@@ -49,80 +49,154 @@ class CpsatModel:
             here = nxt
 
 
+@dataclass
+class _Circuit:
+    """One agent's circuit while it is declared: its arcs (tail copy, head copy, literal),
+    the successors of each copy, the skip literal of each copy off the circuit, and its time
+    and cost terms."""
+
+    arcs: list[tuple[int, int, cp_model.IntVar]] = field(default_factory=list)
+    succ: dict[int, list[tuple[int, cp_model.IntVar]]] = field(default_factory=dict)
+    skip: dict[int, cp_model.IntVar] = field(default_factory=dict)
+    time_terms: list[Any] = field(default_factory=list)
+    cost_terms: list[Any] = field(default_factory=list)
+
+    def add(self, tail: int, head: int, lit: cp_model.IntVar) -> None:
+        self.arcs.append((tail, head, lit))
+        self.succ.setdefault(tail, []).append((head, lit))
+
+
+@dataclass(frozen=True)
+class _Copies:
+    """The node copies of the model: U copies of every node (copy c is node c // U, visit
+    c % U) and the closing node D = n·U."""
+
+    d: RoutingData
+
+    @property
+    def u(self) -> int:
+        return self.d.max_visits
+
+    @property
+    def closing(self) -> int:
+        return self.d.n * self.u
+
+    def name(self, c: int) -> str:
+        return "D" if c == self.closing else f"{self.d.ids[c // self.u]}#{c % self.u}"
+
+
 def build_cpsat_model(d: RoutingData, objective: Objective = "cost") -> CpsatModel:
-    """Declare the CP-SAT model of Problem 1 (``time``) or Problem 2 (``cost``)."""
+    """Declare the CP-SAT model of Problem 1 (``time``) or Problem 2 (``cost``): per agent its
+    arcs, circuit, loiters and endurance, then the mission's coverage and areas, then the
+    min–max objective (thesis §2.2)."""
     m = cp_model.CpModel()
-    u = d.max_visits
-    n = d.n
-    D = n * u
-    s, t = d.source, d.target
-    loops = s == t
-
-    def name(c: int) -> str:
-        return "D" if c == D else f"{d.ids[c // u]}#{c % u}"
-
-    # variables: copy-arc literals, self-loops, loiter assignment
+    cc = _Copies(d)
     arc: dict[tuple[int, int, int], list[tuple[int, int, cp_model.IntVar]]] = {}
     succ: list[dict[int, list[tuple[int, cp_model.IntVar]]]] = []
     loiter: dict[tuple[int, int], cp_model.IntVar] = {}
     per_agent = []
     for k in d.agents:
-        circuit: list[tuple[int, int, cp_model.IntVar]] = []
-        nxt: dict[int, list[tuple[int, cp_model.IntVar]]] = {}
+        circuit = _Circuit()
+        define_arc_variables(m, d, cc, k, circuit, arc)
+        define_circuit_constraints(m, d, cc, k, circuit)
+        define_loiter_variables(m, d, cc, k, circuit, loiter)
+        time_k = sum(circuit.time_terms)
+        define_endurance_constraint(m, d, k, time_k)
+        per_agent.append(time_k if objective == "time" else sum(circuit.cost_terms))
+        succ.append(circuit.succ)
+    define_coverage_constraints(m, d, arc)
+    define_area_constraints(m, d, loiter)
+    obj = define_objective(m, d, per_agent)
+    return CpsatModel(m, arc, succ, loiter, obj, cc.u, cc.closing)
 
-        def add(tail: int, head: int, lit: cp_model.IntVar) -> None:
-            circuit.append((tail, head, lit))  # noqa: B023 - used within this iteration
-            nxt.setdefault(tail, []).append((head, lit))  # noqa: B023
 
-        t_terms: list[Any] = []
-        c_terms: list[Any] = []
-        for i, j in d.arcs:
-            heads = [j * u + b for b in range(u) if not (j == s and b == 0)]
-            if loops and j == s:
-                heads.append(D)  # the final return to the source
-            lits = []
-            for a in range(u):
-                for h in heads:
-                    lit = m.new_bool_var(f"x[{name(i * u + a)},{name(h)},{k}]")
-                    add(i * u + a, h, lit)
-                    lits.append((i * u + a, h, lit))
-            arc[i, j, k] = lits
-            x = sum(lit for _, _, lit in lits)
-            m.add(x <= 1)
-            t_terms.append(math.ceil(d.time[i, j, k] * SCALE - 1e-9) * x)
-            c_terms.append(round(d.cost[i, j, k] * SCALE) * x)
-        if loops:
-            add(s * u, D, m.new_bool_var(f"stay[{k}]"))
-        else:
-            for a in range(u):
-                add(t * u + a, D, m.new_bool_var(f"land[{name(t * u + a)},{k}]"))
-        back = m.new_bool_var(f"x[D,{name(s * u)},{k}]")
-        m.add(back == 1)
-        add(D, s * u, back)
-        skip: dict[int, cp_model.IntVar] = {}
-        for i in range(n):
-            for a in range(u):
-                if i == s and a == 0:
-                    continue
-                lit = m.new_bool_var(f"skip[{name(i * u + a)},{k}]")
-                skip[i * u + a] = lit
-                add(i * u + a, i * u + a, lit)
-            for a in range(u - 1):
-                if (i * u + a) in skip:
-                    m.add_implication(skip[i * u + a], skip[i * u + a + 1])
-        m.add_circuit(circuit)
-        for v, _ in d.areas:
-            z = m.new_bool_var(f"z[{d.ids[v]},{k}]")
-            loiter[v, k] = z
-            if v * u in skip:
-                m.add_implication(z, skip[v * u].Not())
-            t_terms.append(math.ceil(d.airborne_loiter[v] * SCALE - 1e-9) * z)
-        time_k = sum(t_terms)
-        m.add(time_k <= math.floor(d.endurance[k] * SCALE + 1e-9))
-        per_agent.append(time_k if objective == "time" else sum(c_terms))
-        succ.append(nxt)
+def define_arc_variables(
+    m: cp_model.CpModel,
+    d: RoutingData,
+    cc: _Copies,
+    k: int,
+    circuit: _Circuit,
+    arc: dict[tuple[int, int, int], list[tuple[int, int, cp_model.IntVar]]],
+) -> None:
+    """Agent k's copy-arc literals x[(i, a), (j, b), k] for every arc (i, j) of the model, with
+    Σ_{a, b} x ≤ 1 (an arc is flown at most once per direction); the arc's rounded-up time and
+    rounded cost per literal go to the agent's terms. The final return to the source enters D
+    when s = t."""
+    u, s = cc.u, d.source
+    for i, j in d.arcs:
+        heads = [j * u + b for b in range(u) if not (j == s and b == 0)]
+        if d.source == d.target and j == s:
+            heads.append(cc.closing)  # the final return to the source
+        lits = []
+        for a in range(u):
+            for h in heads:
+                lit = m.new_bool_var(f"x[{cc.name(i * u + a)},{cc.name(h)},{k}]")
+                circuit.add(i * u + a, h, lit)
+                lits.append((i * u + a, h, lit))
+        arc[i, j, k] = lits
+        x = sum(lit for _, _, lit in lits)
+        m.add(x <= 1)
+        circuit.time_terms.append(math.ceil(d.time[i, j, k] * SCALE - 1e-9) * x)
+        circuit.cost_terms.append(round(d.cost[i, j, k] * SCALE) * x)
 
-    # constraints: coverage of p_r per edge, areas assigned once
+
+def define_circuit_constraints(
+    m: cp_model.CpModel, d: RoutingData, cc: _Copies, k: int, circuit: _Circuit
+) -> None:
+    """Agent k's circuit (s, 0) → … → t → D → (s, 0): the landing arcs into D (or, when
+    s = t, (s, 0) → D for staying on the ground), D → (s, 0) fixed, a self-loop skip[c] on
+    every copy off the circuit with copy a + 1 used only after copy a, and ``add_circuit``."""
+    u, s, t = cc.u, d.source, d.target
+    if s == t:
+        circuit.add(s * u, cc.closing, m.new_bool_var(f"stay[{k}]"))
+    else:
+        for a in range(u):
+            circuit.add(t * u + a, cc.closing, m.new_bool_var(f"land[{cc.name(t * u + a)},{k}]"))
+    back = m.new_bool_var(f"x[D,{cc.name(s * u)},{k}]")
+    m.add(back == 1)
+    circuit.add(cc.closing, s * u, back)
+    for i in range(d.n):
+        for a in range(u):
+            if i == s and a == 0:
+                continue
+            lit = m.new_bool_var(f"skip[{cc.name(i * u + a)},{k}]")
+            circuit.skip[i * u + a] = lit
+            circuit.add(i * u + a, i * u + a, lit)
+        for a in range(u - 1):
+            if (i * u + a) in circuit.skip:
+                m.add_implication(circuit.skip[i * u + a], circuit.skip[i * u + a + 1])
+    m.add_circuit(circuit.arcs)
+
+
+def define_loiter_variables(
+    m: cp_model.CpModel,
+    d: RoutingData,
+    cc: _Copies,
+    k: int,
+    circuit: _Circuit,
+    loiter: dict[tuple[int, int], cp_model.IntVar],
+) -> None:
+    """z[v, k] = 1 when agent k loiters at area v, which needs its first copy on the circuit
+    (z[v, k] ⇒ ¬skip[(v, 0)]); its airborne loiter, rounded up, goes to the agent's time."""
+    for v, _ in d.areas:
+        z = m.new_bool_var(f"z[{d.ids[v]},{k}]")
+        loiter[v, k] = z
+        if v * cc.u in circuit.skip:
+            m.add_implication(z, circuit.skip[v * cc.u].Not())
+        circuit.time_terms.append(math.ceil(d.airborne_loiter[v] * SCALE - 1e-9) * z)
+
+
+def define_endurance_constraint(m: cp_model.CpModel, d: RoutingData, k: int, time_k: Any) -> None:
+    """Agent k's airborne time within its endurance, in the model's units."""
+    m.add(time_k <= math.floor(d.endurance[k] * SCALE + 1e-9))
+
+
+def define_coverage_constraints(
+    m: cp_model.CpModel,
+    d: RoutingData,
+    arc: dict[tuple[int, int, int], list[tuple[int, int, cp_model.IntVar]]],
+) -> None:
+    """Every reference edge of p_r is flown, in either direction, by some agent."""
     for a_, b_ in d.reference_edges:
         covering: list[cp_model.IntVar] = [
             lit
@@ -131,10 +205,19 @@ def build_cpsat_model(d: RoutingData, objective: Objective = "cost") -> CpsatMod
             for _, _, lit in arc.get((e[0], e[1], k), [])
         ]
         m.add_bool_or(covering)
+
+
+def define_area_constraints(
+    m: cp_model.CpModel, d: RoutingData, loiter: dict[tuple[int, int], cp_model.IntVar]
+) -> None:
+    """Every area of interest is loitered at by exactly one agent."""
     for v, _ in d.areas:
         m.add_exactly_one(loiter[v, k] for k in d.agents)
 
-    # objective: min–max, identical agents ordered
+
+def define_objective(m: cp_model.CpModel, d: RoutingData, per_agent: list[Any]) -> cp_model.IntVar:
+    """min w, w = max_k value[k] (``add_max_equality``); identical agents ordered by value,
+    largest first."""
     bound = (
         sum(abs(round(c * SCALE)) for c in d.cost.values())
         + sum(math.ceil(x * SCALE) for x in d.time.values())
@@ -154,4 +237,18 @@ def build_cpsat_model(d: RoutingData, objective: Objective = "cost") -> CpsatMod
     obj = m.new_int_var(-bound, bound, "objective")
     m.add_max_equality(obj, values)
     m.minimize(obj)
-    return CpsatModel(m, arc, succ, loiter, obj, u, D)
+    return obj
+
+
+__all__ = [
+    "SCALE",
+    "CpsatModel",
+    "build_cpsat_model",
+    "define_arc_variables",
+    "define_area_constraints",
+    "define_circuit_constraints",
+    "define_coverage_constraints",
+    "define_endurance_constraint",
+    "define_loiter_variables",
+    "define_objective",
+]
