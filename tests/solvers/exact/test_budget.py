@@ -92,3 +92,19 @@ def test_time_limit_keeps_a_share_for_spacing(method: str, monkeypatch: pytest.M
     assert routing == [pytest.approx(100.0 + (1 - budget.SPACING_SHARE) * 6.0)]
     assert spacing == [pytest.approx(0.3)]
     assert res.status.has_plan and res.plan is not None and check_plan(sc, res.plan).valid
+
+
+def test_a_node_limit_stops_highs_on_any_machine() -> None:
+    """``node_limit`` (HiGHS's ``mip_max_nodes``) stops every MIP solve of the cut loop at the
+    same point on any machine: ten points and two agents are not proved at the root, so the
+    run ends ``feasible`` with ``iteration_limit``, a checked plan and a bound below it; the
+    same limit gives the same plan twice."""
+    from feint.core.instances import euclidean_instance
+
+    sc = euclidean_instance(10, agents=2, seed=1)
+    runs = [solve_milp(sc, objective="time", node_limit=1, warm_start="none") for _ in range(2)]
+    res = runs[0]
+    assert res.status == "feasible" and res.termination == "iteration_limit"
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+    assert res.bound is not None and res.objective is not None and res.bound < res.objective
+    assert runs[1].plan is not None and runs[1].plan.agents == res.plan.agents

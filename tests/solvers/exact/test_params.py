@@ -113,11 +113,14 @@ def test_subtours_choose_the_elimination() -> None:
     elimination (``none``) the solution holds it detached and cannot be flown; ``cuts`` and
     ``flow`` return the same flyable optimum."""
     sc = cross_scenario()
-    runs = {s: plan(sc, "milp", objective="cost", subtours=s, warm_start="none") for s in (
-        "cuts",
-        "flow",
-        "none",
-    )}
+    runs = {
+        s: plan(sc, "milp", objective="cost", subtours=s, warm_start="none")
+        for s in (
+            "cuts",
+            "flow",
+            "none",
+        )
+    }
     assert runs["none"].status == "not_found" and runs["none"].solver["subtours_found"]
     assert runs["cuts"].status == runs["flow"].status == "optimal"
     assert runs["cuts"].objective == pytest.approx(runs["flow"].objective, rel=1e-6)
@@ -201,6 +204,9 @@ def test_seed_and_workers_reach_cpsat(monkeypatch: pytest.MonkeyPatch) -> None:
     for options in ({"seed": 5, "workers": 2}, {"seed": 6}):
         plan(sc, "cpsat", warm_start="none", **options)
     assert [(kw["seed"], kw["workers"]) for _, kw in spy.calls] == [(5, 2), (6, None)]
-    assert cpsat_mod.cpsat_solver(
-        seed=6, gap=0, workers=None, seconds=None, work_limit=None
-    ).parameters.num_workers == 1
+    assert (
+        cpsat_mod.cpsat_solver(
+            seed=6, gap=0, workers=None, seconds=None, work_limit=None
+        ).parameters.num_workers
+        == 1
+    )

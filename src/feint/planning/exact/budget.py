@@ -1,5 +1,5 @@
 """How an exact run spends its ``time_limit``: the routing solve (with the warm start and
-``--sum-bound``'s phase) gets all but :data:`SPACING_SHARE` of it and the spacing step (Model
+``sum_bound``'s phase) gets all but :data:`SPACING_SHARE` of it and the spacing step (Model
 2.3) the rest, so that the whole run ends within the limit."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The two formulations of Model 2.2 the MILP driver runs (``--formulation``), behind one
+"""The two formulations of Model 2.2 the MILP driver runs (``formulation``), behind one
 interface: build the model, read the routes of a solution, separate its cuts, and
 turn a warm start into variable values.
 
@@ -203,7 +203,7 @@ class Undirected:
 
 
 def resolve(name: str, d: RoutingData, subtours: Subtours) -> str:
-    """``--formulation auto``: ``undirected`` for one agent over a complete arc set with lazy
+    """``formulation="auto"``: ``undirected`` for one agent over a complete arc set with lazy
     cuts, where it proves tours as fast as a textbook DFJ loop and the directed model does not
     (benchmarks/README.md, Exact methods at scale); ``directed`` otherwise, whose LP is the
     stronger on most street graphs and, with several agents, at least as strong on complete

@@ -93,9 +93,9 @@ class ShortestPaths:
         return cls(length, pred)
 
     @classmethod
-    def of(cls, d: RoutingData, g: EnvironmentGraph) -> ShortestPaths:
+    def of(cls, d: RoutingData, graph: EnvironmentGraph) -> ShortestPaths:
         """Metres over the model's arcs."""
-        return cls.weighted(d, {(i, j): float(g.distance[i, j]) for i, j in d.arcs})
+        return cls.weighted(d, {(i, j): float(graph.distance[i, j]) for i, j in d.arcs})
 
     def path(self, i: int, j: int) -> list[int]:
         """Nodes after i up to j on a shortest path (empty when i = j)."""
@@ -389,7 +389,7 @@ def walk_of(d: RoutingData, sp: ShortestPaths, seq: list[Element]) -> list[int]:
 
 def fill_deception(
     scenario: Scenario,
-    g: EnvironmentGraph,
+    graph: EnvironmentGraph,
     d: RoutingData,
     walk: list[int],
     loiters: set[int],
@@ -428,7 +428,7 @@ def fill_deception(
 
 def routing_start(
     scenario: Scenario,
-    g: EnvironmentGraph,
+    graph: EnvironmentGraph,
     d: RoutingData,
     objective: Objective,
     time_limit: float | None,
@@ -436,7 +436,7 @@ def routing_start(
 ) -> tuple[list[list[int]], list[set[int]]] | None:
     """The warm start ``routing``: walks and loiter sets from :func:`route_elements`, filled
     with deception hops under Problem 2 (:func:`fill_deception`); None without a solution."""
-    sp = ShortestPaths.of(d, g)
+    sp = ShortestPaths.of(d, graph)
     needed = [e.entry for grp in elements(d) for e in grp] + [d.target]
     if not np.isfinite(sp.length[d.source, needed]).all():
         return None  # some element cannot be reached over the model's arcs
@@ -453,7 +453,7 @@ def routing_start(
             held |= {v for v, _ in d.areas if v in ends}
         walk = walk_of(d, sp, seq)
         if objective == "cost":
-            walk = fill_deception(scenario, g, d, walk, held, k)
+            walk = fill_deception(scenario, graph, d, walk, held, k)
         walks.append(walk)
         loiters.append(held)
     return walks, loiters

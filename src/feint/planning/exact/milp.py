@@ -60,7 +60,7 @@ from feint.planning.finish import SpacedStats, finalize_plan
 
 @dataclass
 class SumPhaseStats(Stats):
-    """``--sum-bound``'s aggregate solve (every key written, null or not)."""
+    """``sum_bound``'s aggregate solve (every key written, null or not)."""
 
     termination: str | None = kept()
     objective: float | None = kept()
@@ -74,7 +74,7 @@ class SumPhaseStats(Stats):
 @dataclass
 class MilpStats(SpacedStats):
     """The MILP's record: the subtour handling, the cut loops' counters, the warm start, the
-    subtours found in the last solution and ``--sum-bound``'s phase."""
+    subtours found in the last solution and ``sum_bound``'s phase."""
 
     formulation: str | None = None
     subtours: str | None = None
@@ -103,7 +103,7 @@ def aggregate_bound(
     stats: MilpStats,
     node_limit: int | None = None,
 ) -> tuple[float, Any] | Literal["infeasible"] | None:
-    """``--sum-bound``: solve the aggregate problem min Σ_k v_k (``define_sum_objective``)
+    """``sum_bound``: solve the aggregate problem min Σ_k v_k (``define_sum_objective``)
     with the same subtour handling (lazy cuts, without the seeded ones) until ``deadline``; its
     best proven bound S gives the min–max model Σ_k v_k ≥ S and w ≥ S / N (``add_sum_bound``):
     max_k v_k ≥ (1/N) Σ_k v_k for every plan.
@@ -144,7 +144,7 @@ def write_routing_model(m: pyo.ConcreteModel, path: str | Path) -> None:
     (``.lp``), with the model's names (``x(i_j_k)`` for x_ijk, node indices in
     ``EnvironmentGraph.ids`` order), atomically. The file is the MILP HiGHS solved last, for
     another solver or a re-solve: a cut found on the last incumbent after the deadline is not
-    in it, and ``--sum-bound``'s aggregate model is not written (its bound rows are)."""
+    in it, and ``sum_bound``'s aggregate model is not written (its bound rows are)."""
     check_model_file(path, MILP_FORMATS, "milp")
     fmt = Path(path).suffix.lower()[1:]  # Pyomo's writer names: mps, lp
     write_atomic(

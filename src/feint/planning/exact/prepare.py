@@ -1,5 +1,5 @@
-"""The set-up both exact drivers share, before their solver runs: the ``--write-model`` file
-checked, the run's deadlines, the graph, the routing data, the warm start (``--warm-start``)
+"""The set-up both exact drivers share, before their solver runs: the ``write_model`` file
+checked, the run's deadlines, the graph, the routing data, the warm start (``warm_start``)
 and the farthest-element bound."""
 
 from __future__ import annotations

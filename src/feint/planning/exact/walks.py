@@ -52,12 +52,12 @@ def walks_from_arcs(
     multiplicities)."""
     walks, cycles = [], []
     for arcs in chosen:
-        g = nx.MultiDiGraph() if directed else nx.MultiGraph()
-        g.add_edges_from(arcs)
-        g.add_node(source)
-        view = g.to_undirected(as_view=True) if directed else g
+        net = nx.MultiDiGraph() if directed else nx.MultiGraph()
+        net.add_edges_from(arcs)
+        net.add_node(source)
+        view = net.to_undirected(as_view=True) if directed else net
         main = nx.node_connected_component(view, source)
-        sub = g.subgraph(main)
+        sub = net.subgraph(main)
         if sub.number_of_edges() == 0:
             walk = [source]
         elif source == target:
@@ -65,7 +65,7 @@ def walks_from_arcs(
         else:
             walk = [source] + [v for _, v in nx.eulerian_path(sub, source=source)]
         cyc = []
-        rest = g.subgraph(set(g.nodes) - main)
+        rest = net.subgraph(set(net.nodes) - main)
         comps = nx.weakly_connected_components(rest) if directed else nx.connected_components(rest)
         for comp in comps:
             c = rest.subgraph(comp)
@@ -109,7 +109,7 @@ def patch_walk(
     walk: list[int],
     cycles: tuple[tuple[int, ...], ...],
     loiters: frozenset[int],
-    g: EnvironmentGraph,
+    graph: EnvironmentGraph,
     agent: Agent,
     reference: frozenset[frozenset[int]],
     objective: Objective,
@@ -121,18 +121,18 @@ def patch_walk(
     when that lowers the walk's cost (a deception loop whose negative cost outweighs the
     detour) and keeps its airborne time within the endurance, and is dropped otherwise (so
     that patching never breaks the endurance)."""
-    loiter = g.airborne_loiter
+    loiter = graph.airborne_loiter
 
     def edges(seq: tuple[int, ...] | list[int], closed: bool) -> set[frozenset[int]]:
         hops = list(itertools.pairwise(seq)) + ([(seq[-1], seq[0])] if closed else [])
         return {frozenset(h) for h in hops if h[0] != h[1]}
 
     def cost(w: list[int]) -> float:
-        return float(sum(g.cost(a, b, agent) for a, b in itertools.pairwise(w) if a != b))
+        return float(sum(graph.cost(a, b, agent) for a, b in itertools.pairwise(w) if a != b))
 
     def airborne(w: list[int]) -> float:
         extra = sum(loiter[v] for v in loiters if v in w)
-        length = float(sum(g.distance[a, b] for a, b in itertools.pairwise(w) if a != b))
+        length = float(sum(graph.distance[a, b] for a, b in itertools.pairwise(w) if a != b))
         return length / agent.speed + extra
 
     required: list[tuple[int, ...]] = []
@@ -142,10 +142,10 @@ def patch_walk(
         held = any(v in loiters and v not in walk for v in cyc)
         (required if missing or held else optional).append(cyc)
     for cyc in required:
-        walk = splice(walk, cyc, g.distance, reference)
+        walk = splice(walk, cyc, graph.distance, reference)
     if objective == "cost":
         for cyc in optional:
-            trial = splice(walk, cyc, g.distance, reference)
+            trial = splice(walk, cyc, graph.distance, reference)
             if cost(trial) < cost(walk) and airborne(trial) <= agent.endurance:
                 walk = trial
     return walk
@@ -153,7 +153,7 @@ def patch_walk(
 
 def routes_to_plan(
     scenario: Scenario,
-    g: EnvironmentGraph,
+    graph: EnvironmentGraph,
     routes: Routes,
     method: str,
     patch: bool = False,
@@ -163,19 +163,21 @@ def routes_to_plan(
     (first visit; an area at the target on the last waypoint, where, like one at the source
     on the first, its loiter is outside airborne time); with ``patch`` the detached cycles
     are patched into the walks for ``objective`` (:func:`patch_walk`)."""
-    loiter = dict(g.areas)
-    reference = frozenset(frozenset((g.index[u], g.index[v])) for u, v in scenario.reference_edges)
+    loiter = dict(graph.areas)
+    reference = frozenset(
+        frozenset((graph.index[u], graph.index[v])) for u, v in scenario.reference_edges
+    )
     agents = []
     for k, ag in enumerate(scenario.agents):
         walk = list(routes.walks[k])
         if patch:
             walk = patch_walk(
-                walk, routes.cycles[k], routes.loiters[k], g, ag, reference, objective
+                walk, routes.cycles[k], routes.loiters[k], graph, ag, reference, objective
             )
         waits = [0.0] * len(walk)
         for v in routes.loiters[k]:
             at = [p for p, node in enumerate(walk) if node == v]
             if at:
-                waits[at[-1] if v == g.target else at[0]] = loiter[v]
-        agents.append(schedule_walk(g, ag, ag.name, walk, waits))
+                waits[at[-1] if v == graph.target else at[0]] = loiter[v]
+        agents.append(schedule_walk(graph, ag, ag.name, walk, waits))
     return Plan(scenario.name, method, tuple(agents))

@@ -1,4 +1,4 @@
-"""``--warm-start``: the plan handed to the exact solvers — OR-Tools routing's
+"""``warm_start``: the plan handed to the exact solvers — OR-Tools routing's
 (:mod:`.incumbent`, the default) or a randomized one (Algorithm 3.1).
 
 :func:`warm_start` runs the randomized planner briefly and reads its walks;

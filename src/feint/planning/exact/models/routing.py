@@ -278,7 +278,7 @@ def _agent_value(d: RoutingData, objective: Objective, value: AgentValue | None)
 def define_sum_objective(
     m: pyo.ConcreteModel, d: RoutingData, objective: Objective, value: AgentValue | None = None
 ) -> None:
-    """The aggregate problem behind ``--sum-bound``: minimise Σ_k T_k (``time``) or Σ_k C_k
+    """The aggregate problem behind ``sum_bound``: minimise Σ_k T_k (``time``) or Σ_k C_k
     (``cost``) over the same constraints, in place of the min–max objective. Since
     max_k v_k ≥ (1/N) Σ_k v_k for every solution, its optimum S* (or any lower bound of it)
     gives w ≥ S*/N for the min–max problem: the Lagrangian bound of w ≥ v_k with equal
@@ -361,7 +361,7 @@ def define_symmetry_constraints(
 
 
 def define_single_commodity_flow(m: pyo.ConcreteModel, d: RoutingData) -> None:
-    """Compact subtour elimination (``--subtours flow``): per agent a commodity f_ijk ≥ 0 leaves
+    """Compact subtour elimination (``subtours="flow"``): per agent a commodity f_ijk ≥ 0 leaves
     the source and every visited node consumes one unit, so every visited node is reached from
     the source: f_ijk ≤ (n − 1) x_ijk and Σ_j f_jik − Σ_j f_ijk = y_ik for i ≠ s."""
     m.f = pyo.Var(m.A, m.K, domain=pyo.NonNegativeReals, bounds=(0, d.n - 1))
@@ -386,7 +386,7 @@ def add_connectivity_cut(
     inside: Iterable[int],
     node: int | tuple[int, int],
 ) -> None:
-    """A lazily separated cutset inequality (``--subtours cuts``): for S ⊆ V \\ {s},
+    """A lazily separated cutset inequality (``subtours="cuts"``): for S ⊆ V \\ {s},
     Σ_{(u, v) ∈ A, u ∉ S, v ∈ S} x_uvk ≥ y_ik for a node i ∈ S (``node`` an int) — agent k
     enters S if it visits any node of S — or ≥ x_abk for an arc (a, b) with a or b in S
     (``node`` a pair): flying that arc visits S. The arc form is the stronger one in the LP,

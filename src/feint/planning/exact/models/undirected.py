@@ -1,4 +1,4 @@
-"""Model 2.2 over undirected edges (``--formulation undirected``): per-agent edge
+"""Model 2.2 over undirected edges (``formulation="undirected"``): per-agent edge
 multiplicities, parity and connectivity, as in the branch-and-cut for the min–max K-vehicle
 rural postman problem (Benavent, Corberán et al., Networks 2009, 2011).
 
@@ -23,7 +23,7 @@ the edges with one end in S.
 * coverage, loiter assignment, endurance and the min–max objective as in the directed model,
   with t_e x_ek and c_e x_ek in place of the arcs' terms;
 * bounds (several agents): w ≥ the farthest-element round trip
-  (:mod:`feint.planning.exact.incumbent`, valid for every plan) and, with ``--sum-bound``, the
+  (:mod:`feint.planning.exact.incumbent`, valid for every plan) and, with ``sum_bound``, the
   aggregate problem's Σ_k v_k ≥ S.
 
 Symmetry of identical agents is handled in the formulation by the area fixings of
@@ -285,7 +285,7 @@ def build_undirected_model(
 
 
 def define_sum_objective(m: pyo.ConcreteModel, e: EdgeData, objective: Objective) -> None:
-    """The aggregate problem behind ``--sum-bound``
+    """The aggregate problem behind ``sum_bound``
     (:func:`feint.planning.exact.models.routing.define_sum_objective`) over this model's values."""
     value = per_agent_value(objective)
     routing.define_sum_objective(m, e.d, objective, lambda m, k: value(m, e, k))
