@@ -17,7 +17,7 @@ from __future__ import annotations
 import logging
 import math
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, TypeVar
 
 from feint.core import clock
 from feint.core.graph import EnvironmentGraph, build_graph
@@ -79,6 +79,10 @@ class SpacedStats(Stats):
     violations: list[str] | None = None
 
 
+#: the record of the method :func:`finish` finishes
+T = TypeVar("T", bound=SpacedStats)
+
+
 def finish(
     scenario: Scenario,
     plan: Plan,
@@ -86,7 +90,7 @@ def finish(
     *,
     method: str,
     termination: Termination,
-    stats: SpacedStats,
+    stats: T,
     objective: Objective,
     model_objective: float | None,
     bound: float | None,
@@ -94,7 +98,7 @@ def finish(
     proven: bool,
     time_limit: float | None,
     started: float,
-) -> SolveResult:
+) -> SolveResult[T]:
     """Space → check → status and gap.
 
     Parameters
@@ -106,7 +110,8 @@ def finish(
     termination : Termination
         Why the method stopped.
     stats : SpacedStats
-        The method's record; its shared fields are filled here.
+        The method's record (the result's ``stats``, of its type); its shared fields are filled
+        here.
     model_objective, bound : float or None
         The model's objective value of the solution and the best proven bound.
     proven : bool
@@ -144,7 +149,7 @@ def finish(
     if not report.rules_hold:
         stats.violations = [str(v) for v in report.violations[:5]]
         log.info("%s plan infeasible: %s", method, "; ".join(stats.violations))
-    result = SolveResult(
+    result: SolveResult[T] = SolveResult(
         method=method,
         status=status,
         termination=termination,

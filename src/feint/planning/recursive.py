@@ -402,7 +402,7 @@ def _wave_walks(
 
 def solve_recursive(
     scenario: Scenario, params: RecursiveParams, graph: EnvironmentGraph
-) -> SolveResult:
+) -> SolveResult[StagedStats]:
     """The ``recursive`` method of :data:`feint.planning.methods.METHODS`: Algorithm 2.2
     (``band``) or 2.1 (``wave``) for the params' objective, then the spacing step within
     ``time_limit``."""
@@ -425,7 +425,7 @@ def solve_recursive(
 
 def solve_enumeration(
     scenario: Scenario, params: ExhaustiveParams, graph: EnvironmentGraph
-) -> SolveResult:
+) -> SolveResult[StagedStats]:
     """The ``exhaustive`` method of :data:`feint.planning.methods.METHODS`
     (:func:`feint.planning.exhaustive.solve_exhaustive`), then the spacing step within
     ``time_limit``."""

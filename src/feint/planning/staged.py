@@ -203,7 +203,7 @@ def staged_result(
     time_limit: float | None,
     started: float,
     stats: StagedStats,
-) -> SolveResult:
+) -> SolveResult[StagedStats]:
     """The result of a staged method's ``solution`` (a
     :class:`~feint.planning.recursive.RecursionResult` or
     :class:`~feint.planning.exhaustive.ExhaustiveResult`): its walks timed, spaced within

@@ -100,7 +100,7 @@ def solve_cpsat(
     graph: EnvironmentGraph | None = None,
     write_model: str | Path | None = None,
     work_limit: float | None = None,
-) -> SolveResult:
+) -> SolveResult[CpsatStats]:
     """Problems 1/2 with OR-Tools CP-SAT (one circuit per agent), then the spacing step
     (thesis §2.2, Fig 2-18).
 
@@ -109,7 +109,7 @@ def solve_cpsat(
     workers : int, optional
         The CPU cores the call may use: CP-SAT's search workers and the randomized warm
         start's threads. Without it CP-SAT runs one worker (deterministic, and with
-        ``linearization_level = 2`` the strongest routing bound: with a few workers its default
+        ``linearization_level = 2`` the strongest routing bound: with two workers its default
         portfolio has no LP-based subsolver) and the warm start every core.
     write_model : path, optional
         Write the CP-SAT model, hints included, as a protocol buffer before solving: text for
@@ -220,7 +220,7 @@ def _finish_cpsat(
     stats: CpsatStats,
     objective: Objective,
     gap: float,
-) -> SolveResult:
+) -> SolveResult[CpsatStats]:
     """Read CP-SAT's solution, keep it or the warm start's plan, and finish the run."""
     d = su.data
     plan = None
@@ -255,7 +255,9 @@ def _finish_cpsat(
     )
 
 
-def solve(scenario: Scenario, params: CpsatParams, graph: EnvironmentGraph) -> SolveResult:
+def solve(
+    scenario: Scenario, params: CpsatParams, graph: EnvironmentGraph
+) -> SolveResult[CpsatStats]:
     """The ``cpsat`` method of :data:`feint.planning.methods.METHODS`."""
     return solve_cpsat(scenario, graph=graph, **params.as_kwargs())
 

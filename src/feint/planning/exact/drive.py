@@ -10,7 +10,7 @@ warm start, bound) and its record, a :class:`~feint.planning.finish.SpacedStats`
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, TypeVar
 
 from feint.core import clock
 from feint.core.params import Objective
@@ -20,7 +20,10 @@ from feint.core.scenario import Scenario
 from feint.planning.exact.budget import remaining
 from feint.planning.exact.prepare import ExactSetup
 from feint.planning.exact.warm_start import start_plan
-from feint.planning.finish import finish, plan_value
+from feint.planning.finish import SpacedStats, finish, plan_value
+
+#: the driver's record (:class:`~.milp.MilpStats`, :class:`~.cpsat.CpsatStats`)
+T = TypeVar("T", bound=SpacedStats)
 
 
 def meets_bound(value: float, bound: float, gap: float) -> bool:
@@ -36,13 +39,13 @@ def best_bound(*bounds: float | None) -> float | None:
 
 
 def no_plan(
-    method: str, su: ExactSetup, stats: Any, termination: Termination, **kw: Any
-) -> SolveResult:
+    method: str, su: ExactSetup, stats: T, termination: Termination, **kw: Any
+) -> SolveResult[T]:
     """The result of a run that ends without a plan: ``infeasible`` when the solver proved it
     (``termination`` infeasible), ``not_found`` otherwise; ``kw`` goes to the result
     (``bound``)."""
     infeasible = termination == Termination.INFEASIBLE
-    return SolveResult(
+    result: SolveResult[T] = SolveResult(
         method,
         Status.INFEASIBLE if infeasible else Status.NOT_FOUND,
         termination,
@@ -51,11 +54,12 @@ def no_plan(
         message="proven infeasible" if infeasible else "no feasible plan within the budget",
         **kw,
     )
+    return result
 
 
 def finish_proven_start(
-    scenario: Scenario, su: ExactSetup, objective: Objective, gap: float, *, method: str, stats: Any
-) -> SolveResult | None:
+    scenario: Scenario, su: ExactSetup, objective: Objective, gap: float, *, method: str, stats: T
+) -> SolveResult[T] | None:
     """The finished run when the farthest-element bound already proves the warm start
     optimal within ``gap`` (its value meets a bound valid for every plan over the model's
     arcs): the start spaced, checked and reported ``optimal`` with ``incumbent``
@@ -67,7 +71,7 @@ def finish_proven_start(
     value = plan_value(scenario, plan, su.graph, objective)
     if not meets_bound(value, su.floor, gap):
         return None
-    stats.incumbent = "warm_start"
+    _kept_the_start(stats)
     return finish(
         scenario,
         plan,
@@ -85,6 +89,12 @@ def finish_proven_start(
     )
 
 
+def _kept_the_start(stats: Any) -> None:
+    """Record that the run returns the warm start's plan (each driver's record has an
+    ``incumbent`` field, in its own place in the plan file)."""
+    stats.incumbent = "warm_start"
+
+
 def finish_exact(
     scenario: Scenario,
     su: ExactSetup,
@@ -92,7 +102,7 @@ def finish_exact(
     *,
     method: str,
     termination: Termination,
-    stats: Any,
+    stats: T,
     objective: Objective,
     model_objective: float | None,
     bound: float | None,
@@ -100,7 +110,7 @@ def finish_exact(
     solved: bool,
     in_model: bool,
     incumbent: str | None,
-) -> SolveResult:
+) -> SolveResult[T]:
     """Prove, space, check and score the plan a driver keeps (the solver's or the warm
     start's: ``incumbent``, :func:`~.warm_start.prefer_warm_start`).
 
@@ -139,13 +149,13 @@ def finish_exact(
 def finish_start(
     scenario: Scenario,
     su: ExactSetup,
-    failed: SolveResult,
+    failed: SolveResult[T],
     *,
     method: str,
-    stats: Any,
+    stats: T,
     objective: Objective,
     gap: float,
-) -> SolveResult:
+) -> SolveResult[T]:
     """When the solver's plan, cheaper than the start, still breaks a rule once spaced and
     checked (a patched walk, a spacing the step could not keep), finish the start instead:
     a run with a start never ends without a plan the start would have given. The failed
@@ -153,7 +163,7 @@ def finish_start(
     Returns ``failed`` when the start fails too."""
     assert su.start is not None
     violations = stats.violations
-    stats.incumbent = "warm_start"
+    _kept_the_start(stats)
     res = finish(
         scenario,
         start_plan(scenario, su.start, su.graph, method),

@@ -168,7 +168,7 @@ def solve_milp(
     sum_bound: bool = False,
     write_model: str | Path | None = None,
     node_limit: int | None = None,
-) -> SolveResult:
+) -> SolveResult[MilpStats]:
     """Problems 1/2 by Model 2.2 with Pyomo + HiGHS, then the spacing step (thesis §2.4,
     Fig 2-18).
 
@@ -302,7 +302,7 @@ def _finish_milp(
     subtours: Subtours,
     gap: float,
     stats: MilpStats,
-) -> SolveResult:
+) -> SolveResult[MilpStats]:
     """The plan of the routing's solution (its subtours patched), or the warm start's when it
     is better, finished (:func:`~.drive.finish_exact`); ``none``'s solution with subtours is
     reported ``not_found`` with its plan as the draft (Fig 2-19)."""
@@ -343,7 +343,7 @@ def _finish_milp(
     return res
 
 
-def _unflyable(res: SolveResult, n_cycles: int) -> SolveResult:
+def _unflyable(res: SolveResult[MilpStats], n_cycles: int) -> SolveResult[MilpStats]:
     """``none``'s solution is the route plus detached cycles: it cannot be flown. The plan of
     the routes alone is kept as the draft for inspection (Fig 2-19), not as the answer."""
     draft = res.plan if res.plan is not None else res.draft
@@ -357,7 +357,9 @@ def _unflyable(res: SolveResult, n_cycles: int) -> SolveResult:
     return not_found.with_plan(draft)
 
 
-def solve(scenario: Scenario, params: MilpParams, graph: EnvironmentGraph) -> SolveResult:
+def solve(
+    scenario: Scenario, params: MilpParams, graph: EnvironmentGraph
+) -> SolveResult[MilpStats]:
     """The ``milp`` method of :data:`feint.planning.methods.METHODS`."""
     return solve_milp(scenario, graph=graph, **params.as_kwargs())
 
