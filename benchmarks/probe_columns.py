@@ -35,8 +35,8 @@ from pyomo.contrib.solver.common.results import SolutionStatus
 from feint.core.graph import build_graph
 from feint.core.scenario import load_scenario
 from feint.planning.exact import incumbent, separation
+from feint.planning.exact.cut_loops import make_solver
 from feint.planning.exact.formulations import Undirected
-from feint.planning.exact.milp import make_solver
 from feint.planning.exact.models import undirected as und
 from feint.planning.exact.models.routing import routing_data
 

@@ -12,8 +12,9 @@ import pytest
 from feint.core.graph import build_graph
 from feint.core.scenario import load_scenario
 from feint.evaluation.check import check_plan
+from feint.planning.exact.cut_loops import lp_cut_rounds, make_solver
 from feint.planning.exact.formulations import Directed
-from feint.planning.exact.milp import MilpStats, lp_cut_rounds, make_solver, solve_milp
+from feint.planning.exact.milp import MilpStats, solve_milp
 from feint.planning.exact.models import routing
 from feint.planning.exact.models.routing import build_routing_model, routing_data, symmetry_scheme
 from feint.planning.exact.separation import seed_component_cuts
