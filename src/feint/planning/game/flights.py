@@ -75,8 +75,8 @@ def flight_feasible(
         When the clock has passed ``deadline`` before the solve, or the model is not decided
         by it.
     """
-    from feint.planning.exact.formulations import formulation
     from feint.planning.exact.cut_loops import CutLoopStats, make_solver, mip_cut_rounds
+    from feint.planning.exact.formulations import formulation
     from feint.planning.exact.models.routing import routing_data
 
     names = ", ".join(rs.edge_name(e) for e in bits(mask))
