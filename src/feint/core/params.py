@@ -107,6 +107,10 @@ class Params:
         workers = getattr(self, "workers", None)
         if workers is not None and (isinstance(workers, bool) or workers < 1):
             raise FeintError("workers", f"must be >= 1, got {workers!r}")
+        for name in ("node_limit", "work_limit"):
+            limit = getattr(self, name, None)
+            if limit is not None and (isinstance(limit, bool) or not limit > 0):
+                raise FeintError(name, f"must be > 0, got {limit!r}")
         gap = getattr(self, "gap", None)
         if gap is not None and not 0 <= gap < 1:
             raise FeintError("gap", f"must be in [0, 1), got {gap!r}")
@@ -190,7 +194,12 @@ class MilpParams(Params):
     )
     write_model: str | None = _write_model("milp: .mps or .lp with its cuts; cpsat: .pb or .pbtxt")
     seed: int = _seed()
-    workers: int | None = _workers("milp: HiGHS threads")
+    workers: int | None = _workers("milp: HiGHS threads and the randomized warm start's threads")
+    node_limit: int | None = option(
+        None,
+        "Branch-and-bound nodes of each MIP solve (HiGHS mip_max_nodes): a budget that ends at "
+        "the same point on any machine.",
+    )
 
     def __post_init__(self) -> None:
         self._check_common()
@@ -206,7 +215,14 @@ class CpsatParams(Params):
     warm_start: WarmStart = _warm_start()
     write_model: str | None = _write_model("milp: .mps or .lp with its cuts; cpsat: .pb or .pbtxt")
     seed: int = _seed()
-    workers: int | None = _workers("cpsat: CP-SAT workers and the routing start's threads")
+    workers: int | None = _workers(
+        "cpsat: CP-SAT search workers, default one, and the randomized warm start's threads"
+    )
+    work_limit: float | None = option(
+        None,
+        "CP-SAT's deterministic time (max_deterministic_time): a budget that ends at the same "
+        "point on any machine.",
+    )
 
     def __post_init__(self) -> None:
         self._check_common()

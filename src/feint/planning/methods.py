@@ -26,9 +26,12 @@ if TYPE_CHECKING:
     from feint.core.graph import EnvironmentGraph
     from feint.core.result import SolveResult
     from feint.core.scenario import Scenario
+    from feint.planning.exact.cpsat import CpsatStats
+    from feint.planning.exact.milp import MilpStats
     from feint.planning.game.solve import GameStats
     from feint.planning.randomized.anneal import DeceptiveStats
     from feint.planning.randomized.paths import RandomizedStats
+    from feint.planning.staged import StagedStats
 
 SolveFn = Callable[["Scenario", Any, "EnvironmentGraph"], "SolveResult"]
 
@@ -157,6 +160,27 @@ def plan(
     graph: EnvironmentGraph | None = None,
     **options: Any,
 ) -> SolveResult[DeceptiveStats]: ...
+@overload
+def plan(
+    scenario: Scenario,
+    method: Literal["milp"],
+    graph: EnvironmentGraph | None = None,
+    **options: Any,
+) -> SolveResult[MilpStats]: ...
+@overload
+def plan(
+    scenario: Scenario,
+    method: Literal["cpsat"],
+    graph: EnvironmentGraph | None = None,
+    **options: Any,
+) -> SolveResult[CpsatStats]: ...
+@overload
+def plan(
+    scenario: Scenario,
+    method: Literal["recursive", "exhaustive"],
+    graph: EnvironmentGraph | None = None,
+    **options: Any,
+) -> SolveResult[StagedStats]: ...
 @overload
 def plan(
     scenario: Scenario,

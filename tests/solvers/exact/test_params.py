@@ -44,6 +44,7 @@ def test_every_field_is_tested() -> None:
         "write_model",
         "seed",
         "workers",
+        "node_limit",
     }
     assert set(CpsatParams.names()) == {
         "objective",
@@ -53,7 +54,26 @@ def test_every_field_is_tested() -> None:
         "write_model",
         "seed",
         "workers",
+        "work_limit",
     }
+
+
+def test_the_machine_free_limits_reach_the_solvers() -> None:
+    """``node_limit`` (milp) stops HiGHS's branch and bound where the proof needs more nodes,
+    the same on any machine; ``work_limit`` (cpsat) reaches CP-SAT's deterministic time; a
+    limit that is not > 0 is refused naming the field."""
+    from feint.core.errors import FeintError
+    from feint.core.instances import euclidean_instance
+
+    sc = euclidean_instance(10, agents=2, seed=1)
+    limited = plan(sc, "milp", objective="time", node_limit=1, warm_start="none")
+    full = plan(sc, "milp", objective="time", warm_start="none")
+    assert limited.termination == "iteration_limit" and full.termination == "optimal"
+    assert plan(sc, "cpsat", objective="time", work_limit=0.5).plan is not None
+    with pytest.raises(FeintError, match=r"^node_limit: must be > 0"):
+        MilpParams(node_limit=0)
+    with pytest.raises(FeintError, match=r"^work_limit: must be > 0"):
+        CpsatParams(work_limit=-1.0)
 
 
 @pytest.mark.parametrize("method", ["milp", "cpsat"])
