@@ -140,5 +140,5 @@ def import_osm_cmd(path: str, out: str, **options: Any) -> None:
     try:
         write_scenario(imported.scenario, out, imported.header)
     except OSError as exc:
-        raise FeintError("--output", f"cannot write {out}: {exc.strerror}") from None
+        raise FeintError("out", f"cannot write {out}: {exc.strerror}") from None
     err.print(f"{imported.summary()}; wrote {out}")
