@@ -76,7 +76,8 @@ def test_check_knows_the_fleet(tmp_path: Path, capsys: pytest.CaptureFixture[str
 
 def test_no_plan_found_exits_3(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     sc = tmp_path / "tight.yaml"
-    text = (Path(__file__).parent / "malformed" / "negative-speed.yaml").read_text()
+    malformed = Path(__file__).resolve().parents[1] / "core" / "malformed"
+    text = (malformed / "negative-speed.yaml").read_text()
     sc.write_text(
         text.replace("speed: -13.5", "speed: 13.5").replace("endurance: 4800", "endurance: 10")
     )
@@ -89,7 +90,7 @@ def test_no_plan_found_exits_3(tmp_path: Path, capsys: pytest.CaptureFixture[str
 @pytest.mark.parametrize(
     "argv, field",
     [
-        (["plan", "tests/malformed/negative-speed.yaml"], "agents.speed"),
+        (["plan", "tests/core/malformed/negative-speed.yaml"], "agents.speed"),
         (["plan", "toy-game", "--iterations", "0"], "--iterations"),
         (["plan", "toy-game", "--time-limit", "-1"], "--time-limit"),
         (["plan", "toy-game", "--iterations", "5", "--time-limit", "1"], "--iterations"),
@@ -111,7 +112,7 @@ def test_bad_input_is_one_line_exit_2(
     capsys: pytest.CaptureFixture[str],
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    monkeypatch.chdir(Path(__file__).resolve().parents[1])
+    monkeypatch.chdir(Path(__file__).resolve().parents[2])
     out_file = tmp_path / "never.json"
     code, _out, err = run([*argv, *(["-o", str(out_file)] if argv[0] == "plan" else [])], capsys)
     assert code == 2
@@ -153,7 +154,7 @@ def test_plan_of_another_format(tmp_path: Path, capsys: pytest.CaptureFixture[st
 def test_alias_bomb_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """feint plan on a "billion laughs" scenario exits 2 with one line naming the first
     anchor (that nothing is built from it is test_scenario's test)."""
-    from tests.test_scenario import alias_bomb
+    from tests.core.test_scenario import alias_bomb
 
     bomb = tmp_path / "bomb.yaml"
     bomb.write_text(alias_bomb())
@@ -168,10 +169,10 @@ def test_console_script_runs() -> None:
     """The installed entry point, in a real process: a malformed scenario gives exit 2 and a
     single line, no traceback."""
     proc = subprocess.run(
-        [sys.executable, "-m", "feint.cli", "plan", "tests/malformed/yaml-syntax.yaml"],
+        [sys.executable, "-m", "feint.cli", "plan", "tests/core/malformed/yaml-syntax.yaml"],
         capture_output=True,
         text=True,
-        cwd=Path(__file__).resolve().parents[1],
+        cwd=Path(__file__).resolve().parents[2],
         check=False,
     )
     assert proc.returncode == 2
@@ -198,7 +199,7 @@ def test_exact_methods_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[
     code, _, _ = run(["check", "fig-2-13", str(out)], capsys)
     assert code == 0
     tight = tmp_path / "tight.yaml"
-    text = (Path(__file__).resolve().parents[1] / "scenarios" / "toy-game.yaml").read_text()
+    text = (Path(__file__).resolve().parents[2] / "scenarios" / "toy-game.yaml").read_text()
     tight.write_text(text.replace("endurance: 4", "endurance: 1.5"))
     out = tmp_path / "none.json"
     for method in ("milp", "cpsat"):

@@ -13,7 +13,7 @@ import nbformat
 import pytest
 from nbclient import NotebookClient
 
-NOTEBOOK = Path(__file__).resolve().parents[1] / "experiments" / "exact-vs-randomized.ipynb"
+NOTEBOOK = Path(__file__).resolve().parents[2] / "experiments" / "exact-vs-randomized.ipynb"
 
 
 def test_notebook_is_stored_without_outputs() -> None:

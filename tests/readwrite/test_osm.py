@@ -410,7 +410,7 @@ def test_cli_import_reproduces_the_bundled_scenario(
     assert helsinki.airframe is not None and helsinki.altitude is not None
     text = out.read_text(encoding="utf-8")
     assert ATTRIBUTION in text and ATTRIBUTION in (
-        Path(__file__).parents[1] / "scenarios" / "helsinki.yaml"
+        Path(__file__).parents[2] / "scenarios" / "helsinki.yaml"
     ).read_text(encoding="utf-8")
 
 

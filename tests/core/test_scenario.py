@@ -73,7 +73,7 @@ def test_atomic_writes(tmp_path: Path) -> None:
 
 def test_authoring_script_reproduces_committed_files() -> None:
     """scenarios/author.py regenerates every bundled YAML byte for byte."""
-    path = Path(__file__).resolve().parents[1] / "scenarios" / "author.py"
+    path = Path(__file__).resolve().parents[2] / "scenarios" / "author.py"
     spec = importlib.util.spec_from_file_location("author", path)
     assert spec is not None and spec.loader is not None
     mod = importlib.util.module_from_spec(spec)

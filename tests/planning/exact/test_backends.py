@@ -20,7 +20,7 @@ from feint.planning.exact.milp import solve_milp
 from feint.planning.randomized.paths import solve_randomized
 from tests.conftest import cross_scenario as cross
 from tests.conftest import load
-from tests.solvers.exact.conftest import BACKENDS, solve
+from tests.planning.exact.conftest import BACKENDS, solve
 
 # (scenario, objective, optimum, why)
 BATTERY = [

@@ -38,7 +38,7 @@ from feint.study.sweep import (
     run_sweep,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 QUICK = ROOT / "experiments" / "factor-study-quick.yaml"
 FULL = ROOT / "experiments" / "factor-study.yaml"
 
@@ -450,7 +450,7 @@ def test_base_scenario_is_parsed_once_per_process_and_again_when_its_file_change
     from feint.study.sweep import base_scenario
 
     path = tmp_path / "mission.yaml"
-    text = (Path(__file__).parent.parent / "scenarios" / "fig-2-13.yaml").read_text()
+    text = (Path(__file__).parents[2] / "scenarios" / "fig-2-13.yaml").read_text()
     path.write_text(text)
     first = base_scenario(str(path))
     assert base_scenario(str(path)) is first  # cached: no second parse

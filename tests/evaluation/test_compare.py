@@ -15,7 +15,7 @@ from feint.evaluation.check import check_plan
 from feint.evaluation.compare import COLUMNS, compare_plans
 from feint.evaluation.metrics import correlations
 from tests.conftest import make_plan
-from tests.test_check import valid_plan
+from tests.evaluation.test_check import valid_plan
 
 
 def test_rows_are_what_the_checker_and_the_metric_find(cross: Scenario) -> None:
