@@ -28,9 +28,9 @@ REPO = Path(__file__).resolve().parents[1]
 
 #: case → (scenario, agents, options, candidates)
 CASES: dict[str, tuple[str, int, dict[str, object], int]] = {
-    "Algorithm 3.1, urban-sample, N = 2": ("urban-sample", 2, {"score": "thesis"}, 500_000),
-    "Algorithm 3.1, urban-sample, N = 3": ("urban-sample", 3, {"score": "thesis"}, 120_000),
-    "annealer, urban-sample, N = 2": ("urban-sample", 2, {"score": "disclosure"}, 20_000),
+    "Algorithm 3.1, urban-sample, N = 2": ("urban-sample", 2, {"score": "thesis"}, 5_000_000),
+    "Algorithm 3.1, urban-sample, N = 3": ("urban-sample", 3, {"score": "thesis"}, 1_000_000),
+    "annealer, urban-sample, N = 2": ("urban-sample", 2, {"score": "disclosure"}, 200_000),
 }
 
 CHILD = """

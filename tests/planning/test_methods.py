@@ -149,3 +149,66 @@ def test_band_from_the_command_line(tmp_path: Path, capsys: pytest.CaptureFixtur
     with pytest.raises(SystemExit) as info:
         main(["plan", "fig-2-13", "--band", "1"])
     assert info.value.code == 2 and "--band: method 'randomized'" in capsys.readouterr().err
+
+
+def test_every_randomized_field_reaches_its_code() -> None:
+    """Each field of ``RandomizedSearchParams``, given through :func:`plan`, changes what runs
+    or is refused: ``seed`` the plan, ``iterations`` the candidates drawn, ``time_limit`` the
+    termination (on an injected clock), ``workers`` the threads recorded, ``score`` the
+    generator and so the record's type, ``progress`` gets called."""
+    from feint.core import clock
+    from feint.core.params import RandomizedSearchParams
+    from feint.planning.randomized.anneal import DeceptiveStats
+    from feint.planning.randomized.paths import RandomizedStats
+
+    assert set(RandomizedSearchParams.names()) == {
+        "seed", "time_limit", "iterations", "workers", "score", "progress"
+    }  # fmt: skip
+    sc = load_scenario("urban-sample")
+    a, b = (plan(sc, "randomized", score="thesis", iterations=3000, seed=s) for s in (1, 2))
+    assert a.plan is not None and b.plan is not None and a.plan.agents != b.plan.agents
+    assert a.stats is not None and a.stats.candidates == 3000
+    with clock.use(clock.SteppingClock(step=1.0)):
+        timed = plan(sc, "randomized", score="thesis", time_limit=2.5, workers=1)
+    assert timed.termination == "time_limit"
+    one, two = (
+        plan(sc, "randomized", score="thesis", iterations=3000, seed=1, workers=w) for w in (1, 2)
+    )
+    assert one.stats is not None and two.stats is not None
+    assert (one.stats.workers, two.stats.workers) == (1, 2)
+    assert isinstance(a.stats, RandomizedStats)
+    assert isinstance(plan(sc, "randomized", iterations=2000, seed=1).stats, DeceptiveStats)
+    seen: list[float] = []
+    plan(sc, "randomized", score="thesis", iterations=3000, progress=seen.append)
+    assert seen and seen[-1] == pytest.approx(1.0)
+    with pytest.raises(FeintError, match=r"^score: must be"):
+        plan(sc, "randomized", score="both")
+
+
+def test_every_game_field_reaches_its_code() -> None:
+    """Each field of ``GameParams``, given through :func:`plan`, changes what runs or is
+    refused: ``q`` the game solved, ``observe`` its observations, ``seed`` the flight drawn,
+    ``time_limit`` the outcome (on an injected clock)."""
+    from feint.core import clock
+    from feint.core.params import GameParams
+
+    assert set(GameParams.names()) == {"q", "observe", "seed", "time_limit"}
+    sc = load_scenario("toy-game")
+    full, half = (plan(sc, "game", q=q, observe="set") for q in (1.0, 0.5))
+    assert full.stats is not None and half.stats is not None
+    assert (full.stats.q, half.stats.q) == (1.0, 0.5) and full.stats.value != half.stats.value
+    passes = plan(sc, "game", observe="passes")
+    assert passes.stats is not None and (passes.stats.observe, full.stats.observe) == (
+        "passes",
+        "set",
+    )
+    drawn = {
+        tuple(plan(sc, "game", q=0.5, seed=s).stats.drawn_edges or ())  # type: ignore[union-attr]
+        for s in range(8)
+    }
+    assert len(drawn) > 1  # the seed draws from the mixture
+    with clock.use(clock.SteppingClock(step=1.0)):
+        out = plan(sc, "game", time_limit=0.5)
+    assert out.status == Status.NOT_FOUND and out.exit_code == 3
+    with pytest.raises(FeintError, match=r"^q: detection probability"):
+        plan(sc, "game", q=0.0)
