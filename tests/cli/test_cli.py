@@ -213,8 +213,6 @@ def test_exact_methods_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[
             "milp",
             "--subtours",
             "none",
-            "--time-limit",
-            "60",
             "-o",
             str(out),
         ],

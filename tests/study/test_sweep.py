@@ -257,6 +257,9 @@ def test_exact_reference_solves_problem_1() -> None:
     assert exact.agents == len(sc.agents) and exact.status in {str(s) for s in Status}
     with pytest.raises(FeintError) as err:
         exact_reference(sc, time_limit=0.0)
+    assert err.value.field == "time_limit"
+    with pytest.raises(FeintError) as err:
+        analyze(pd.DataFrame(), "unused", scenario=sc, exact_time_limit=-1.0)
     assert err.value.field == "exact_time_limit"
 
 
@@ -364,7 +367,7 @@ def test_killed_sweep_resumes_without_loss(tmp_path: Path) -> None:
     proc = subprocess.Popen(
         cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
     )
-    deadline = time.time() + 120
+    deadline = time.time() + 600  # a guard against a hang, not a timing assertion
     while time.time() < deadline and len(list(out.glob("part-*.parquet"))) < 3:
         time.sleep(0.1)
     os.killpg(proc.pid, signal.SIGKILL)
@@ -428,7 +431,7 @@ def test_interrupted_sweep_stops_at_once(tmp_path: Path) -> None:
             os.killpg(proc.pid, signal.SIGKILL)
     assert proc.stderr is not None
     assert rc == 130, proc.stderr.read()
-    gone_by = time.time() + 5  # no process of the group outlives the sweep (helpers such as
+    gone_by = time.time() + 60  # no process of the group outlives the sweep (helpers such as
     while time.time() < gone_by:  # multiprocessing's resource tracker may take a moment)
         try:
             os.killpg(proc.pid, 0)

@@ -10,7 +10,7 @@ from typing import Any
 
 import click
 
-from feint.core.params import cli_fields, flag_of
+from feint.core.params import PARAMS, cli_fields, flag_of
 
 DEFAULT_SCENARIO = "urban-sample"
 
@@ -91,7 +91,7 @@ def click_type(f: dataclasses.Field[Any]) -> dict[str, Any]:
     if "choices" in f.metadata:
         return {"type": click.Choice(list(f.metadata["choices"]))}
     if kind.startswith("bool"):
-        return {"is_flag": True, "default": False}
+        return {"is_flag": True, "default": bool(f.default)}
     if kind.startswith("int"):
         return {"type": int}
     if kind.startswith("float"):
@@ -107,7 +107,15 @@ def method_options(
     for name, (f, users) in reversed(cli_fields().items()):
         if name in exclude:
             continue
+        helps: list[str] = []  # each method's own text where they differ (workers)
+        for method in users:
+            own = next(g for g in dataclasses.fields(PARAMS[method]) if g.name == name)  # type: ignore[arg-type]
+            if own.metadata["help"] not in helps:
+                helps.append(own.metadata["help"])
         default = "" if f.default is None or f.default is False else f" [default: {f.default}]"
-        help_text = f"{f.metadata['help']}{default} ({', '.join(users)})"
-        command = click.option(flag_of(name), name, help=help_text, **click_type(f))(command)
+        help_text = f"{' '.join(helps)}{default} ({', '.join(users)})"
+        # a flag that is on by default is turned off by --no-NAME
+        flag = flag_of(name)
+        flags = f"{flag}/--no-{flag[2:]}" if f.default is True else flag
+        command = click.option(flags, name, help=help_text, **click_type(f))(command)
     return command

@@ -51,14 +51,11 @@ def game_cmd(
     from feint.core._io import write_text_atomic
     from feint.core.scenario import load_scenario
     from feint.planning.game.equilibrium import solve_game
-    from feint.planning.game.errors import GameUnsolved
 
     sc = load_scenario(scenario)
-    try:
-        result = solve_game(sc, **{k: v for k, v in given.items() if v is not None})
-    except GameUnsolved as exc:
-        err.print(f"feint: {exc}")
-        ctx.exit(exc.exit_code)
+    # a game without an answer (out of time, or no strategy) is core.errors.Unanswered,
+    # which main() turns into its exit code
+    result = solve_game(sc, **{k: v for k, v in given.items() if v is not None})
     text = result.to_json() if as_json else result.to_markdown(top)
     if out is not None:
         write_text_atomic(out, text)

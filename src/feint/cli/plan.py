@@ -10,7 +10,7 @@ from click.core import ParameterSource
 
 from feint.cli._common import DEFAULT_SCENARIO, err, method_options, progress_bar
 from feint.core.errors import EXIT_INFEASIBLE, EXIT_NOT_FOUND, EXIT_OK
-from feint.planning.methods import METHODS
+from feint.planning.methods import DEFAULT_METHOD, METHODS
 
 if TYPE_CHECKING:
     from feint.core.result import SolveResult
@@ -22,7 +22,7 @@ if TYPE_CHECKING:
 @click.option(
     "--method",
     "method",
-    default="randomized",
+    default=DEFAULT_METHOD,
     show_default=True,
     help="; ".join(f"{name}: {m.description}" for name, m in METHODS.items()) + ".",
 )

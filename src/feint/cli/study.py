@@ -12,6 +12,7 @@ from click.core import ParameterSource
 
 from feint.cli._common import count_progress, err, method_options
 from feint.core.errors import EXIT_NOT_FOUND
+from feint.planning.methods import DEFAULT_METHOD
 
 
 @click.command("sweep")
@@ -81,7 +82,7 @@ EVALUATE_OWN = ("seed", "time_limit", "workers", "write_model", "q")
 
 @click.command("evaluate")
 @click.argument("scenario")
-@click.option("--method", default="randomized", show_default=True, help="Planning method.")
+@click.option("--method", default=DEFAULT_METHOD, show_default=True, help="Planning method.")
 @click.option("--plans", type=int, default=None, help="K test plans (default 100).")
 @click.option("--train", type=int, default=None, help="T training plans per hypothesis (30).")
 @click.option("--time-limit", type=float, default=None, help="Each plan's time limit, s.")

@@ -12,6 +12,7 @@ Pyomo, HiGHS or OR-Tools.
 from __future__ import annotations
 
 import dataclasses
+import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -41,6 +42,15 @@ def check_q(q: float, field: str = "q") -> float:
     return float(q)
 
 
+def usable_cores() -> int:
+    """The CPU cores this process may use (its affinity, as ``taskset`` sets it): what
+    ``workers=None`` means in every method and entry point."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # platforms without affinity
+        return os.cpu_count() or 1
+
+
 def flag_of(name: str) -> str:
     """The command-line flag of a params field: ``time_limit`` → ``--time-limit``."""
     return "--" + name.replace("_", "-")
@@ -58,8 +68,8 @@ def _time_limit() -> Any:
     )
 
 
-def _workers(what: str) -> Any:
-    return option(None, f"CPU cores the call may use ({what}; default: all).")
+def _workers(what: str, default: str = "all") -> Any:
+    return option(None, f"CPU cores the call may use ({what}; default: {default}).")
 
 
 def _objective() -> Any:
@@ -216,7 +226,8 @@ class CpsatParams(Params):
     write_model: str | None = _write_model("milp: .mps or .lp with its cuts; cpsat: .pb or .pbtxt")
     seed: int = _seed()
     workers: int | None = _workers(
-        "cpsat: CP-SAT search workers, default one, and the randomized warm start's threads"
+        "cpsat: CP-SAT's search workers, and the randomized warm start's threads",
+        "one search worker, whose LP bounds the routing best",
     )
     work_limit: float | None = option(
         None,

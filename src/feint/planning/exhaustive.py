@@ -10,12 +10,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from feint.core import clock
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
-from feint.core.params import Objective
+from feint.core.params import ExhaustiveParams, Objective
 from feint.core.report import Report
+from feint.core.result import SolveResult
 from feint.core.scenario import Scenario
-from feint.planning.staged import StagedProblem, covered, staged_problem
+from feint.planning.staged import StagedProblem, StagedStats, covered, staged_problem, staged_result
 
 #: Joint walk sets beyond which exhaustive search refuses.
 MAX_WALK_SETS = 2_000_000
@@ -128,4 +130,23 @@ def _total(p: StagedProblem, objective: Objective, w: list[int], loiter_at: set[
     return float(fly + sum(p.loiter[v] for v in loiter_at))
 
 
-__all__ = ["MAX_WALK_SETS", "ExhaustiveResult", "solve_exhaustive"]
+def solve(
+    scenario: Scenario, params: ExhaustiveParams, graph: EnvironmentGraph
+) -> SolveResult[StagedStats]:
+    """The ``exhaustive`` method of :data:`feint.planning.methods.METHODS`
+    (:func:`solve_exhaustive`), then the spacing step within ``time_limit``."""
+    t0 = clock.now()
+    out = solve_exhaustive(scenario, objective=params.objective, graph=graph)
+    return staged_result(
+        scenario,
+        graph,
+        out,
+        method="exhaustive",
+        objective=params.objective,
+        time_limit=params.time_limit,
+        started=t0,
+        stats=StagedStats(),
+    )
+
+
+__all__ = ["MAX_WALK_SETS", "ExhaustiveResult", "solve", "solve_exhaustive"]

@@ -68,6 +68,9 @@ class Method:
         return fn
 
 
+#: the method ``feint plan``, ``feint evaluate`` and :func:`plan` run when none is named
+DEFAULT_METHOD = "randomized"
+
 METHODS: dict[str, Method] = {
     m.name: m
     for m in (
@@ -101,7 +104,7 @@ METHODS: dict[str, Method] = {
         Method(
             "exhaustive",
             "all staged walk sets of a tiny instance: true min–max of totals",
-            "feint.planning.recursive:solve_enumeration",
+            "feint.planning.exhaustive:solve",
             requires=("pyomo.environ", "highspy"),
         ),
         Method(
@@ -197,7 +200,7 @@ def plan(
 ) -> SolveResult: ...
 def plan(
     scenario: Scenario,
-    method: str = "randomized",
+    method: str = DEFAULT_METHOD,
     graph: EnvironmentGraph | None = None,
     **options: Any,
 ) -> SolveResult:

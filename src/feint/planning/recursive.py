@@ -29,7 +29,7 @@ import numpy as np
 from feint.core import clock
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
-from feint.core.params import ExhaustiveParams, Objective, RecursiveParams
+from feint.core.params import Objective, RecursiveParams
 from feint.core.report import Report
 from feint.core.result import SolveResult
 from feint.core.scenario import Scenario
@@ -423,26 +423,4 @@ def solve_recursive(
     )
 
 
-def solve_enumeration(
-    scenario: Scenario, params: ExhaustiveParams, graph: EnvironmentGraph
-) -> SolveResult[StagedStats]:
-    """The ``exhaustive`` method of :data:`feint.planning.methods.METHODS`
-    (:func:`feint.planning.exhaustive.solve_exhaustive`), then the spacing step within
-    ``time_limit``."""
-    from feint.planning.exhaustive import solve_exhaustive
-
-    t0 = clock.now()
-    out = solve_exhaustive(scenario, objective=params.objective, graph=graph)
-    return staged_result(
-        scenario,
-        graph,
-        out,
-        method="exhaustive",
-        objective=params.objective,
-        time_limit=params.time_limit,
-        started=t0,
-        stats=StagedStats(),
-    )
-
-
-__all__ = ["RecursionResult", "solve_band", "solve_enumeration", "solve_recursive", "solve_wave"]
+__all__ = ["RecursionResult", "solve_band", "solve_recursive", "solve_wave"]

@@ -111,7 +111,7 @@ def exact_reference(scenario: Scenario, time_limit: float) -> ExactReference:
     from feint.planning.methods import plan
 
     if isinstance(time_limit, bool) or not isinstance(time_limit, (int, float)) or time_limit <= 0:
-        raise FeintError("exact_time_limit", f"must be > 0, got {time_limit!r}")
+        raise FeintError("time_limit", f"must be > 0, got {time_limit!r}")
     res = plan(scenario, "milp", objective="time", time_limit=float(time_limit))
     return ExactReference(str(res.status), res.objective, res.bound, len(scenario.agents))
 
@@ -341,6 +341,8 @@ def analyze(
     if exact_time_limit is not None:
         if scenario is None:
             raise FeintError("scenario", "the sweep's scenario is needed to solve Problem 1 on it")
+        if isinstance(exact_time_limit, bool) or not exact_time_limit > 0:
+            raise FeintError("exact_time_limit", f"must be > 0, got {exact_time_limit!r}")
         exact = exact_reference(scenario, exact_time_limit)
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)

@@ -30,7 +30,6 @@ import itertools
 import json
 import logging
 import math
-import os
 import signal
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -44,6 +43,7 @@ from pydantic import ValidationError
 from feint.core import clock
 from feint.core._io import StrictModel, load_yaml, read_text, schema_error, write_atomic
 from feint.core.errors import FeintError
+from feint.core.params import usable_cores
 from feint.core.report import Report
 from feint.core.scenario import Scenario, load_scenario, scenario_from_dict, scenario_to_dict
 
@@ -441,7 +441,7 @@ def run_batches(
             if progress:
                 progress(finished, total)
     else:
-        n = workers or os.cpu_count() or 1
+        n = workers or usable_cores()
         # (a process pool that notices a worker killed from outside — the OOM killer — and
         # fails with BrokenProcessPool, where multiprocessing.Pool would wait forever)
         pool = ProcessPoolExecutor(max_workers=n, initializer=_ignore_interrupts)

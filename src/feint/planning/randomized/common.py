@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import os
 from dataclasses import dataclass
 from typing import Any
 
@@ -21,7 +20,7 @@ import numpy as np
 from feint._kernels.problem import Problem, build_problem
 from feint.core import clock
 from feint.core.graph import EnvironmentGraph, build_graph
-from feint.core.params import RandomizedSearchParams
+from feint.core.params import RandomizedSearchParams, usable_cores
 from feint.core.plan import AgentPath, Plan, Waypoint
 from feint.core.result import Termination
 from feint.core.scenario import FragmentLengths, Scenario
@@ -158,7 +157,7 @@ def resolve_budget(
     if iterations is None and time_limit is None:
         rz = scenario.randomized
         iterations, time_limit = rz.budget_iterations, rz.budget_seconds
-    return Budget(iterations, time_limit, workers if workers is not None else (os.cpu_count() or 1))
+    return Budget(iterations, time_limit, workers if workers is not None else usable_cores())
 
 
 def plan_from_arrays(
