@@ -183,3 +183,46 @@ def test_only_the_clock_reads_the_time() -> None:
             ):
                 readers.append(f"{mod}:{node.lineno}")
     assert not readers, f"reads the machine's clock directly: {readers}"
+
+
+def _functions() -> list[tuple[str, ast.FunctionDef | ast.AsyncFunctionDef]]:
+    return [
+        (mod, node)
+        for mod, path in MODULES.items()
+        for node in ast.walk(ast.parse(path.read_text()))
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))
+    ]
+
+
+def test_the_graph_is_called_graph_after_the_scenario_and_the_plan() -> None:
+    """One vocabulary: no parameter is called ``g``, and a function that takes the scenario,
+    a plan and the graph takes them in the order (scenario, plan, graph)."""
+    wrong = []
+    for mod, fn in _functions():
+        names = [a.arg for a in (*fn.args.posonlyargs, *fn.args.args, *fn.args.kwonlyargs)]
+        if "g" in names:
+            wrong.append(f"{mod}:{fn.name} has a parameter g")
+        order = [n for n in names if n in ("scenario", "plan", "graph")]
+        if order != sorted(order, key=("scenario", "plan", "graph").index):
+            wrong.append(f"{mod}:{fn.name} takes {order}")
+    assert not wrong, wrong
+
+
+def test_no_clock_is_read_but_the_one() -> None:
+    """Nor through ``from time import …`` or ``datetime.now``."""
+    readers = []
+    for mod, path in MODULES.items():
+        if mod == "feint.core.clock":
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module == "time":
+                clocks = {"perf_counter", "monotonic", "time", "time_ns", "perf_counter_ns"}
+                if clocks & {a.name for a in node.names}:
+                    readers.append(f"{mod}:{node.lineno}")
+            if (
+                isinstance(node, ast.Attribute)
+                and node.attr in ("now", "utcnow", "time_ns")
+                and ast.unparse(node.value) in ("datetime", "datetime.datetime", "time")
+            ):
+                readers.append(f"{mod}:{node.lineno}")
+    assert not readers, f"reads the machine's clock directly: {readers}"

@@ -1,4 +1,5 @@
-"""The adversaries of feint.observers (thesis §3.2) on hand-built plans with known answers."""
+"""The adversaries of feint.evaluation.observers (thesis §3.2) on hand-built plans with known
+answers."""
 
 from __future__ import annotations
 

@@ -103,7 +103,7 @@ S = TypeVar("S", bound=Stats, default=Stats, covariant=True)
 @dataclass(frozen=True)
 class SolveResult(Report, Generic[S]):
     """A method's answer, generic in the type of the method's own record: ``feint.plan(sc,
-    "milp")`` is typed ``SolveResult[MilpStats]``, so that ``out.stats.cuts`` type-checks.
+    "milp")`` is typed ``SolveResult[MilpStats]``, so that ``out.stats.cuts_added`` type-checks.
 
     Attributes
     ----------
@@ -123,7 +123,7 @@ class SolveResult(Report, Generic[S]):
         Wall time of the whole solve, seconds.
     stats : Stats or None
         The method's own record (:class:`feint.planning.randomized.paths.RandomizedStats`,
-        :class:`feint.planning.exact.MilpStats`, …).
+        :class:`feint.planning.exact.milp.MilpStats`, …).
     message : str
         One line for the user when there is no plan.
     draft : Plan or None

@@ -129,7 +129,8 @@ class Undirected:
 
     name = "undirected"
     # Its LP relaxes parity, so fractional cutsets lift the bound little; the integer loop
-    # alone (the textbook DFJ loop's) proves tours sooner (benchmarks/README.md, Scale).
+    # alone (the textbook DFJ loop's) proves tours sooner (benchmarks/README.md, "Exact methods
+    # at scale": one agent's tours, milp-undirected).
     lp_rounds = False
 
     def __init__(self, d: RoutingData) -> None:
