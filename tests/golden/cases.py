@@ -11,11 +11,12 @@ from typing import Any
 
 #: name → (scenario, method, options)
 CASES: dict[str, tuple[str, str, dict[str, Any]]] = {
-    "anneal-urban": ("urban-sample", "randomized", {"seed": 3, "iterations": 4000}),
+    # the randomized plans are the same on any number of workers, but record the number
+    "anneal-urban": ("urban-sample", "randomized", {"seed": 3, "iterations": 4000, "workers": 2}),
     "thesis-urban": (
         "urban-sample",
         "randomized",
-        {"seed": 5, "iterations": 20000, "score": "thesis"},
+        {"seed": 5, "iterations": 20000, "score": "thesis", "workers": 2},
     ),
     "milp-hexagon": ("toy-hexagon", "milp", {"seed": 1, "objective": "time"}),
     "cpsat-hexagon": ("toy-hexagon", "cpsat", {"seed": 1, "objective": "cost", "workers": 1}),

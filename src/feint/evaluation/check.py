@@ -13,7 +13,6 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from feint._kernels.spacing import spacing_conflicts
 from feint.core.arrays import plan_arrays
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
@@ -266,7 +265,13 @@ def _spacing_rule(
 ) -> tuple[float, list[Violation]]:
     """``spacing``: wherever two agents' paths share a point off the launch and recovery site,
     their times there differ by at least ΔT (the kernel
-    :func:`feint._kernels.spacing.spacing_conflicts`); with the smallest such gap."""
+    :func:`feint._kernels.spacing.spacing_conflicts`); with the smallest such gap, infinite
+    where no two agents fly. The kernel is loaded only then: numba's start costs more than
+    the whole check of a one-agent plan."""
+    if sum(1 for a in plan.agents if a.waypoints) < 2:
+        return math.inf, []
+    from feint._kernels.spacing import spacing_conflicts
+
     arr = plan_arrays(plan, graph)
     margin, conflicts = spacing_conflicts(
         arr.x, arr.y, arr.arrive, arr.depart, arr.start, scenario.spacing, graph.exempt_points()
