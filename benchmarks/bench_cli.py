@@ -2,7 +2,8 @@
 ``feint check`` of a plan, each in a fresh process, median of 5 runs (after one warm-up run,
 so that Python's and numba's caches are as a user's second call finds them).
 
-Targets: ``--version`` and ``--help`` within 0.3 s, ``feint check`` within 0.6 s.
+Targets: ``--version`` and ``--help`` within 0.3 s, ``feint check`` within 0.6 s (of a
+one-agent plan of toy-game and a two-agent plan of urban-sample).
 
 With ``--baseline REV`` the same commands also run from a git worktree of ``REV`` (made under
 the system's temporary folder, run with ``PYTHONPATH`` pointing at its ``src``), interleaved
@@ -25,15 +26,26 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-TARGETS = {"--version": 0.3, "--help": 0.3, "plan --help": 0.3, "check": 0.6}
+TARGETS = {
+    "--version": 0.3,
+    "--help": 0.3,
+    "plan --help": 0.3,
+    "check, one agent": 0.6,
+    "check, two agents": 0.6,
+}
+#: the plans checked: (scenario, agents)
+PLANS = {"check, one agent": ("toy-game", 1), "check, two agents": ("urban-sample", 2)}
 
 
-def commands(plan_file: Path) -> dict[str, list[str]]:
+def commands(plan_files: dict[str, Path]) -> dict[str, list[str]]:
     return {
         "--version": ["--version"],
         "--help": ["--help"],
         "plan --help": ["plan", "--help"],
-        "check": ["check", "toy-game", str(plan_file)],
+        **{
+            name: ["check", PLANS[name][0], str(path), "--agents", str(PLANS[name][1])]
+            for name, path in plan_files.items()
+        },
     }
 
 
@@ -66,24 +78,17 @@ def main() -> None:
     if args.baseline:
         trees[args.baseline] = worktree(args.baseline)
     with tempfile.TemporaryDirectory() as tmp:
-        plan_file = Path(tmp) / "plan.json"
-        subprocess.run(
-            [
-                sys.executable,
-                "-m",
-                "feint.cli",
-                "plan",
-                "toy-game",
-                "--iterations",
-                "2000",
-                "-o",
-                str(plan_file),
-            ],
-            env=dict(os.environ, PYTHONPATH=str(REPO / "src")),
-            capture_output=True,
-            check=True,
-        )
-        cmds = commands(plan_file)
+        plan_files = {}
+        for name, (scenario, agents) in PLANS.items():
+            plan_files[name] = Path(tmp) / f"{scenario}.json"
+            argv = ["plan", scenario, "--agents", str(agents), "--iterations", "20000"]
+            subprocess.run(
+                [sys.executable, "-m", "feint.cli", *argv, "-o", str(plan_files[name])],
+                env=dict(os.environ, PYTHONPATH=str(REPO / "src")),
+                capture_output=True,
+                check=True,
+            )
+        cmds = commands(plan_files)
         rows: dict[str, dict[str, list[float]]] = {c: {t: [] for t in trees} for c in cmds}
         for name, argv in cmds.items():
             for src in trees.values():
