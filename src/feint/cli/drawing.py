@@ -55,11 +55,9 @@ def plot_cmd(
     from feint.core.plan import read_plan
     from feint.core.scenario import load_scenario
     from feint.drawing.plots import draw_plan
-    from feint.evaluation.check import require_plan_of
 
     sc = load_scenario(scenario)
     p = read_plan(plan_file)
-    require_plan_of(sc, p)
     fig = draw_plan(sc, p, windows=windows, posteriors=posteriors, flown=flown)
     err.print(f"figure written to {write_figure(fig, path, kind)}")
 
@@ -74,11 +72,7 @@ def map_cmd(scenario: str, plan_file: str | None, path: str) -> None:
     from feint.core.plan import read_plan
     from feint.core.scenario import load_scenario
     from feint.drawing.maps import write_map
-    from feint.evaluation.check import require_plan_of
 
     sc = load_scenario(scenario)
-    p = None
-    if plan_file is not None:
-        p = read_plan(plan_file)
-        require_plan_of(sc, p)
+    p = None if plan_file is None else read_plan(plan_file)
     err.print(f"map written to {write_map(sc, path, p)}")

@@ -23,6 +23,7 @@ Objective = Literal["time", "cost"]
 Subtours = Literal["cuts", "flow", "none"]
 Variant = Literal["band", "wave"]
 Score = Literal["disclosure", "thesis"]
+GameObserve = Literal["auto", "passes", "set"]
 ProgressFn = Callable[[float], None]
 
 
@@ -278,7 +279,7 @@ class GameParams(Params):
     q: float = option(
         1.0, "Game method: detection probability q of the game (Assumption 2), in (0, 1]."
     )
-    observe: str = option(
+    observe: GameObserve = option(
         "auto",
         "Game method: the game's observations — passes with times (one agent), seen edge sets, "
         "or auto (passes where they can be enumerated).",

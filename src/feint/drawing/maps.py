@@ -114,6 +114,10 @@ def write_map(scenario: Scenario, path: str | Path, plan: Plan | None = None) ->
     FeintError
         The scenario has no origin (naming ``origin``), or ``path`` cannot be written.
     """
+    if plan is not None:
+        from feint.evaluation.check import require_plan_of
+
+        require_plan_of(scenario, plan)
     html = web_map(scenario, plan).get_root().render()
     try:
         write_text_atomic(path, html)

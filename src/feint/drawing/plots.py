@@ -326,7 +326,11 @@ def draw_plan(
 ) -> Figure:
     """The figure ``feint plot`` draws: :func:`plot_plan` with the subtours the solver found
     circled (Fig 2-19), or with ``flown`` :func:`plot_flight` of the flight check with the
-    scenario's vehicle (thesis §4.2)."""
+    scenario's vehicle (thesis §4.2). A plan of another scenario is refused
+    (:func:`~feint.evaluation.check.require_plan_of`)."""
+    from feint.evaluation.check import require_plan_of
+
+    require_plan_of(scenario, plan)
     if flown:
         from feint.evaluation.fly import fly_plan, vehicle_for
 

@@ -76,7 +76,7 @@ def solve(scenario: Scenario, params: GameParams, graph: EnvironmentGraph) -> So
         game = solve_game(
             scenario,
             q=params.q,
-            observe=params.observe,  # type: ignore[arg-type]
+            observe=params.observe,
             prior="uniform",
             time_limit=params.time_limit,
             graph=graph,
