@@ -220,6 +220,9 @@ def test_cli_refuses_two_formats_and_workers_with_a_scheduler(
     for extra in (["--csv", "--json"], ["--workers", "1", "--scheduler", "tcp://127.0.0.1:1"]):
         code, _, err = run(["evaluate", "toy-game", *extra], capsys)
         assert code == 2 and err.count("\n") == 1, err
+    assert err.startswith("feint: error: --workers: give workers or a scheduler, not both")
+    with pytest.raises(FeintError, match="^workers: give workers or a scheduler"):
+        evaluate(load_scenario("toy-game"), plans=2, workers=1, scheduler="tcp://127.0.0.1:1")
 
 
 def no_plan(scenario: Scenario, seed: int) -> Plan | None:

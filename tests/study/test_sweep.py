@@ -267,6 +267,9 @@ def test_bad_workers_name_the_parameter(tmp_path: Path) -> None:
     with pytest.raises(FeintError) as err:
         run_sweep(load_sweep(QUICK), tmp_path / "res", workers=0)
     assert err.value.field == "workers" and not (tmp_path / "res").exists()
+    with pytest.raises(FeintError, match="^workers: give workers or a scheduler, not both"):
+        run_sweep(load_sweep(QUICK), tmp_path / "res", workers=1, scheduler="tcp://127.0.0.1:1")
+    assert not (tmp_path / "res").exists()
 
 
 def test_dask_local_cluster_gives_the_same_results(tmp_path: Path) -> None:

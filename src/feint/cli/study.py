@@ -142,8 +142,6 @@ def evaluate_cmd(
 
     if sum((as_md, as_csv, as_json)) > 1:
         raise click.UsageError("choose one output format: --markdown, --csv or --json")
-    if workers is not None and scheduler is not None:
-        raise click.UsageError("give --workers or --scheduler, not both")
     sc = load_scenario(scenario)
     options = {
         name: value

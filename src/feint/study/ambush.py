@@ -131,6 +131,8 @@ def _checked(
         raise FeintError("seed", f"must be an integer >= 0, got {seed!r}")
     if workers is not None:
         check_count("workers", workers, 1)
+        if scheduler is not None:
+            raise FeintError("workers", "give workers or a scheduler, not both")
     if scheduler is not None and not scheduler.startswith("tcp://"):
         raise FeintError("scheduler", f"expected tcp://HOST:PORT, got {scheduler!r}")
     if time_limit is not None and not time_limit > 0:

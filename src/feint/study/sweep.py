@@ -520,6 +520,8 @@ def run_sweep(
         isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
     ):
         raise FeintError("workers", f"must be an integer >= 1, got {workers!r}")
+    if workers is not None and scheduler is not None:
+        raise FeintError("workers", "give workers or a scheduler, not both")
     origin = provenance(spec)
     store, done = open_store(out, origin, resume=resume)
     todo = [ex for ex in executions(spec) if ex.index not in done]
