@@ -174,7 +174,7 @@ def evaluate(
     time_limit: float | None = None,
     q: float = 1.0,
     seed: int = 0,
-    workers: int | None = 1,
+    workers: int | None = None,
     scheduler: str | None = None,
     work: str | Path | None = None,
     resume: bool = False,
@@ -205,7 +205,7 @@ def evaluate(
         hypothesis, k).
     workers : int or None
         The CPU cores the evaluation may use, one process per core, each plan on one core
-        (None: all cores); 1 runs in this process.
+        (None, the default: all this process may use); 1 runs in this process.
     scheduler : str or None
         A Dask scheduler ``tcp://host:port`` that makes the plans instead (``workers`` is then
         not used).
