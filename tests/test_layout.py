@@ -162,8 +162,11 @@ def test_no_submodule_shares_a_public_name_with_a_function() -> None:
         for node in tree.body:
             if isinstance(node, ast.ImportFrom):
                 names |= {a.asname or a.name for a in node.names}
-        if mod == "feint":  # the lazy exports
-            names |= set(__import__("feint")._EXPORTS)
+        for node in tree.body:  # the lazy exports (feint.core.lazy)
+            target = node.target if isinstance(node, ast.AnnAssign) else None
+            if isinstance(target, ast.Name) and target.id == "_EXPORTS":
+                assert isinstance(node.value, ast.Dict)  # type: ignore[union-attr]
+                names |= {k.value for k in node.value.keys if isinstance(k, ast.Constant)}  # type: ignore[union-attr]
         clashes += [f"{mod}.{n}" for n in sorted(subs & names) if not n.startswith("_")]
     assert not clashes, f"a function hides a submodule: {clashes}"
 

@@ -15,8 +15,9 @@ method (``solve``).
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from feint.core.lazy import lazy_exports
 
 #: public name → the module that defines it
 _EXPORTS: dict[str, str] = {
@@ -42,14 +43,7 @@ if TYPE_CHECKING:
     from feint.planning.game.report import GameResult, GameSummary, MixtureEntry, Response
 
 
-def __getattr__(name: str) -> Any:
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(_EXPORTS[name]), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted([*globals(), *_EXPORTS])
+__getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)
 
 
 __all__ = [

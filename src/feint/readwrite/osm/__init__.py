@@ -33,25 +33,26 @@ reads the options without loading networkx.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from feint.core.lazy import lazy_exports
 
 #: public name → the submodule that defines it
 _EXPORTS: dict[str, str] = {
-    "DRIVABLE": "options",
-    "MILITARY": "options",
-    "AreaSpec": "options",
-    "ImportOptions": "options",
-    "Point": "options",
-    "parse_area": "options",
-    "parse_bbox": "options",
-    "parse_classes": "options",
-    "parse_point": "options",
-    "StreetTable": "extract",
-    "read_osm": "extract",
-    "ATTRIBUTION": "importer",
-    "ImportReport": "importer",
-    "import_osm": "importer",
+    "DRIVABLE": ".options",
+    "MILITARY": ".options",
+    "AreaSpec": ".options",
+    "ImportOptions": ".options",
+    "Point": ".options",
+    "parse_area": ".options",
+    "parse_bbox": ".options",
+    "parse_classes": ".options",
+    "parse_point": ".options",
+    "StreetTable": ".extract",
+    "read_osm": ".extract",
+    "ATTRIBUTION": ".importer",
+    "ImportReport": ".importer",
+    "import_osm": ".importer",
 }
 
 if TYPE_CHECKING:
@@ -70,17 +71,7 @@ if TYPE_CHECKING:
     )
 
 
-def __getattr__(name: str) -> Any:
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted([*globals(), *_EXPORTS])
+__getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)
 
 
 __all__ = [
