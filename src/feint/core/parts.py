@@ -2,8 +2,8 @@
 the agents and their airframe and cruise altitude, and the parameters of Algorithm 3.1 (§3.3.2).
 
 :class:`~feint.core.scenario.Scenario` holds them; :mod:`feint.core.schema` builds them from a
-file's fields once each rule holds. Agents are held one by one so that mixed fleets can be added
-later.
+file's fields once each rule holds. Agents are held one by one: a mixed fleet (thesis §5.2) gives
+each its own speed, endurance, sensors, sites, vehicle and altitude.
 """
 
 from __future__ import annotations
@@ -31,19 +31,32 @@ class Street:
 
 @dataclass(frozen=True)
 class AreaOfInterest:
-    """A vertex of V_A with its loiter time t_v in seconds (thesis §2.2)."""
+    """A vertex of V_A with its loiter time t_v in seconds (thesis §2.2), and the sensor an agent
+    must carry for its loiter there to count (thesis §5.2: "one aircraft type may not have the
+    sensors required for a particular aspect of the mission"); ``None``: any agent."""
 
     node: str
     loiter: float
+    sensor: str | None = None
 
 
 @dataclass(frozen=True)
 class Agent:
-    """One UAV: cruise speed (m/s) and endurance T_max (airborne seconds)."""
+    """One UAV: cruise speed (m/s) and endurance T_max (airborne seconds), and what a mixed fleet
+    (thesis §5.2) sets per agent type: the type's name, the sensors carried, the launch and
+    recovery nodes (``None``: the scenario's ``source`` and ``target``), the kinematic vehicle
+    (``None``: the scenario's ``airframe``) and the cruise altitude above the launch site in
+    metres (``None``: the scenario's ``altitude``)."""
 
     name: str
     speed: float
     endurance: float
+    kind: str | None = None
+    sensors: frozenset[str] = frozenset()
+    launch: str | None = None
+    recovery: str | None = None
+    vehicle: Airframe | None = None
+    cruise: float | None = None
 
 
 @dataclass(frozen=True)

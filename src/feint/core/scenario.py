@@ -102,6 +102,38 @@ class Scenario:
     def agent_count(self) -> int:
         return len(self.agents)
 
+    def launch_of(self, agent: int) -> str:
+        """The node agent number ``agent`` (from 0) launches at: its own, else ``source``."""
+        return self.agents[agent].launch or self.source
+
+    def recovery_of(self, agent: int) -> str:
+        """The node agent number ``agent`` (from 0) recovers at: its own, else ``target``."""
+        return self.agents[agent].recovery or self.target
+
+    @property
+    def sites(self) -> tuple[str, ...]:
+        """Every launch and recovery node, each once, in agent order: the points that
+        docs/formats.md §2 exempts from the spacing rule."""
+        out: dict[str, None] = {}
+        for k in range(len(self.agents)):
+            out[self.launch_of(k)] = None
+            out[self.recovery_of(k)] = None
+        return tuple(out) if out else (self.source, self.target)
+
+    @property
+    def mixed(self) -> bool:
+        """True when the fleet is not one type flying from ``source`` to ``target``: agents differ
+        in speed, endurance, sensors, vehicle or altitude, an agent has its own site, or an area
+        of interest requires a sensor."""
+        first = self.agents[0]
+        own = ("speed", "endurance", "sensors", "vehicle", "cruise")
+        return (
+            any(getattr(a, f) != getattr(first, f) for a in self.agents for f in own)
+            or any(a.launch not in (None, self.source) for a in self.agents)
+            or any(a.recovery not in (None, self.target) for a in self.agents)
+            or any(area.sensor is not None for area in self.areas_of_interest)
+        )
+
     def with_agent_count(self, count: int) -> Scenario:
         """The same mission flown by ``count`` agents like the first one (``--agents N``)."""
         if isinstance(count, bool) or not isinstance(count, int) or count < 1:
