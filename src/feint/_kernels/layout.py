@@ -15,9 +15,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from feint._kernels import problem
+from feint._kernels import delays, problem
 from feint._kernels import spacing as _spacing
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
+from feint._kernels.delays import launch_delays, shift_agents
 from feint._kernels.problem import Problem, Workspace
 from feint._kernels.spacing import (
     _INF,
@@ -274,16 +275,17 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
 
 
 @njit(cache=True, nogil=True, inline="always")
-def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
+def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int, bool]:
     """Step 5b of Algorithm 3.1 (thesis §3.3.2, the ΔT test), for when most candidates pass
-    it: the timed waypoints (every agent launching at t = 0 from the source) laid out one
-    agent after the other, then the spacing test of docs/formats.md §2 on the whole candidate
-    (:func:`fill_pieces` and :func:`pieces_ok`, the body of
-    :func:`~feint._kernels.spacing.spacing_ok`).
+    it or when ΔT is kept by timing: the timed waypoints (every agent launching at t = 0 from
+    the source) laid out one agent after the other, then the spacing test of docs/formats.md
+    §2 on the whole candidate (:func:`fill_pieces` and :func:`pieces_ok`, the body of
+    :func:`~feint._kernels.spacing.spacing_ok`). With ``pb.delay`` a candidate that breaks ΔT
+    gets the launch delays that keep it (:func:`~feint._kernels.delays.launch_delays`, in
+    ``ws.delay``) instead of being rejected.
 
     A loop of its own, lighter than :func:`spaced_in_time_order`'s without its tests. The same
-    verdicts as it. Returns (no conflict, number of
-    waypoints).
+    verdicts as it when ``pb.delay`` is off. Returns (keeps ΔT, number of waypoints, delayed).
     """
     perm = ws.perm
     e_flip = ws.e_flip
@@ -343,15 +345,19 @@ def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
     if pb.spacing > 0.0:
         fill_pieces(w_x, w_y, w_arr, w_dep, w_start, ws.pc, ws.pstart)
         if not pieces_ok(ws.pc, ws.pstart, ws.cursor, pb.spacing, pb.exempt):
-            return False, m
-    return True, m
+            if not pb.delay:
+                return False, m, False
+            launch_delays(ws.pc, ws.pstart, pb.spacing, pb.exempt, ws.delay, ws.iv_lo, ws.iv_hi)
+            shift_agents(w_arr, w_dep, w_start, ws.delay)
+            return True, m, True
+    return True, m, False
 
 
 # ---------------------------------------------------------------------------------------------
 # The cache
 
 #: The sources this module's compiled code depends on besides its own.
-SOURCES = dependency_sources(problem, _spacing, tolerances)
+SOURCES = dependency_sources(delays, problem, _spacing, tolerances)
 _DEPENDENCIES = source_fingerprint(*SOURCES)
 
 

@@ -49,6 +49,7 @@ class Problem(NamedTuple):
     speed: np.ndarray  # (N,) m/s
     endurance: np.ndarray  # (N,) T_max, s
     spacing: float  # ΔT, s
+    delay: bool  # ΔT kept by launch delays (:mod:`~feint._kernels.delays`), else by rejection
     # steps 1-2: the routes (0 = the reference when has_reference) and P_r, P_d, p_n
     has_reference: bool
     p_n: float
@@ -110,6 +111,11 @@ class Workspace(NamedTuple):
     # in time order [ag * N + a2], the first piece of a2 to test for ag's next piece; whole,
     # the pieces_ok cursor
     cursor: np.ndarray
+    # spacing by timing (:func:`~feint._kernels.delays.launch_delays`): each agent's launch
+    # delay, and the intervals of delay that would break ΔT
+    delay: np.ndarray
+    iv_lo: np.ndarray
+    iv_hi: np.ndarray
     # eq. 3.1: each route's observations, their count, ρ_r
     obs_s: np.ndarray
     obs_t: np.ndarray
@@ -245,6 +251,7 @@ def build_problem(
     target: int,
     spacing: float,
     exempt: np.ndarray,
+    delay: bool = True,
 ) -> Problem:
     """The :class:`Problem` of a scenario laid out on local nodes.
 
@@ -270,6 +277,9 @@ def build_problem(
         ΔT, seconds.
     exempt : (2, 2) float64
         Source and target coordinates (docs/formats.md §2).
+    delay : bool
+        Keep ΔT by launch delays (:mod:`~feint._kernels.delays`); False: reject a candidate
+        that breaks it, as Algorithm 3.1's step 5 does.
     """
     i64, f64 = np.int64, np.float64
     route_nodes = np.ascontiguousarray(route_nodes, i64)
@@ -297,6 +307,7 @@ def build_problem(
         speed=np.ascontiguousarray(speed, f64),
         endurance=np.ascontiguousarray(endurance, f64),
         spacing=float(spacing),
+        delay=bool(delay),
         has_reference=bool(has_reference),
         p_n=float(p_n),
         route_off=route_off,
@@ -349,6 +360,9 @@ def make_workspace(pb: Problem) -> Workspace:
         st_q=np.zeros(n_agents, np.int64),
         st_p=np.zeros(n_agents, np.int64),
         cursor=np.zeros(max(n_agents * n_agents, n_agents + 1), np.int64),
+        delay=np.zeros(n_agents),
+        iv_lo=np.zeros(4 * n_w + 16),
+        iv_hi=np.zeros(4 * n_w + 16),
         obs_s=np.zeros((n_routes, 2 * max_wp)),
         obs_t=np.zeros((n_routes, 2 * max_wp)),
         cnt=np.zeros(n_routes, np.int64),

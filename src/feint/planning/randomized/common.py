@@ -19,8 +19,9 @@ import numpy as np
 
 from feint._kernels.problem import Problem, build_problem
 from feint.core import clock
+from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
-from feint.core.params import RandomizedSearchParams, usable_cores
+from feint.core.params import RandomizedSearchParams, SpacingRule, usable_cores
 from feint.core.plan import AgentPath, Plan, Waypoint
 from feint.core.result import Termination
 from feint.core.scenario import FragmentLengths, Scenario
@@ -105,13 +106,17 @@ def problem_arguments(
 
 
 def randomized_problem(
-    scenario: Scenario, graph: EnvironmentGraph | None = None
+    scenario: Scenario, graph: EnvironmentGraph | None = None, spacing: SpacingRule = "delay"
 ) -> RandomizedProblem:
     """Lay a scenario out on arrays for the kernels, over its local nodes (``graph``: the
-    scenario's, built when not given)."""
+    scenario's, built when not given), keeping ΔT by launch delays or by rejection
+    (``spacing``, :class:`~feint.core.params.RandomizedSearchParams`)."""
+    if spacing not in ("delay", "reject"):
+        raise FeintError("spacing", f"must be delay or reject, got {spacing!r}")
     graph = graph if graph is not None else build_graph(scenario)
     nodes, arguments = problem_arguments(scenario, graph)
-    return RandomizedProblem(graph=graph, nodes=nodes, arrays=build_problem(**arguments))
+    arrays = build_problem(**arguments, delay=spacing == "delay")
+    return RandomizedProblem(graph=graph, nodes=nodes, arrays=arrays)
 
 
 @dataclass(frozen=True)
