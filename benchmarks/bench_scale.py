@@ -84,7 +84,7 @@ def ortools_row(sc: Scenario, limit: float) -> dict:
     wall = time.perf_counter() - t0
     if seqs is None:
         return {"status": "not_found", "wall_s": wall}
-    walks = [incumbent.walk_of(d, sp, s) for s in seqs]
+    walks = [incumbent.walk_of(d, sp, s, k) for k, s in enumerate(seqs)]
     loiters = [{e.area for e in s if e.area is not None} for s in seqs]
     plan = routes_to_plan(sc, g, Routes.connected(walks, loiters), "ortools")
     return {"status": "feasible", "value": plan_value(sc, plan, g, "time"), "wall_s": wall}

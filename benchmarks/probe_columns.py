@@ -72,7 +72,6 @@ def main() -> None:
         endurance=(d.endurance[0],),
         reference_edges=(),
         areas=(),
-        airborne_loiter={},
     )
     e1 = und.EdgeData.of(d1)
     pm = und.build_undirected_model(e1, "cost")
@@ -87,7 +86,7 @@ def main() -> None:
     at = {a: q for q, a in enumerate(e1.edges)}
     pm.flies = pyo.Constraint(pm.REF, rule=lambda m, r: m.u[r] <= xs[at[ref[r]]])
     pm.there = pyo.Constraint(pm.AREA, rule=lambda m, q: m.held[q] <= m.y[areas[q], 0])
-    loiter = sum(d.airborne_loiter.get(v, 0.0) * pm.held[q] for q, v in enumerate(areas))
+    loiter = sum(d.airborne(0).get(v, 0.0) * pm.held[q] for q, v in enumerate(areas))
     pm.airborne = pyo.Constraint(expr=und.airborne_time(pm, e1, 0) + loiter <= d.endurance[0])
     pm.pi = pyo.Param(pm.REF, mutable=True, initialize=0.0)
     pm.sigma = pyo.Param(pm.AREA, mutable=True, initialize=0.0)

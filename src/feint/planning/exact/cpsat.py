@@ -61,7 +61,7 @@ def hint(cm: Any, d: RoutingData, walks: list[list[int]], loiters: list[set[int]
         copies = []
         for p, node in enumerate(walk):
             last = p == len(walk) - 1 and p > 0
-            if last and d.source == d.target and node == d.source:
+            if last and not d.path(k) and node == d.start(k):
                 copies.append(cm.closing)
                 continue
             copy = seen.get(node, 0)
@@ -70,7 +70,7 @@ def hint(cm: Any, d: RoutingData, walks: list[list[int]], loiters: list[set[int]
         if any(c > u for c in seen.values()):
             continue  # visits a node more often than the model allows
         steps = set(itertools.pairwise(copies))
-        if d.source != d.target:
+        if d.path(k):
             steps.add((copies[-1], cm.closing))
         for tail, heads in cm.succ[k].items():
             for head, lit in heads:

@@ -57,9 +57,9 @@ def _loiter_values(
     return [*values, (m.w, max(start_values_of(d, (walks, loiters), objective)))]
 
 
-def _visits_ok(d: RoutingData, walk: list[int], objective: Objective) -> bool:
-    """Whether the walk visits no node more often than the model allows."""
-    visits = Counter(walk[:-1] if d.source == d.target else walk)
+def _visits_ok(d: RoutingData, k: int, walk: list[int], objective: Objective) -> bool:
+    """Whether agent k's walk visits no node more often than the model allows."""
+    visits = Counter(walk[:-1] if not d.path(k) else walk)
     caps = routing.visit_caps(d, objective)
     return all(c <= caps[i] for i, c in visits.items())
 
@@ -84,7 +84,7 @@ class Directed:
         x = dict(m.x.items())  # no index validation per lookup
         chosen = [[(i, j) for i, j in d.arcs if (x[i, j, k].value or 0) > 0.5] for k in d.agents]
         loiters = [{v for v, _ in d.areas if (m.z[v, k].value or 0) > 0.5} for k in d.agents]
-        return walks_from_arcs(d.source, d.target, chosen, loiters)
+        return walks_from_arcs(_starts(d), _ends(d), chosen, loiters)
 
     def separate_fractional(self, m: Any) -> int:
         return separation.separate_fractional(m, self.d)
@@ -105,7 +105,7 @@ class Directed:
             walk = walks[k]
             steps = list(itertools.pairwise(walk))
             used = set(steps)
-            if len(used) != len(steps) or not used <= arcs or not _visits_ok(d, walk, objective):
+            if len(used) != len(steps) or not used <= arcs or not _visits_ok(d, k, walk, objective):
                 return None
             values += [(m.x[i, j, k], float((i, j) in used)) for i, j in d.arcs]
             values += [(m.y[i, k], float(i in walk)) for i in range(d.n)]
@@ -120,7 +120,8 @@ class Directed:
         found = {(inside, rhs) for _, inside, rhs in ms.cut_log}
         for inside, rhs in found:
             for k in self.d.agents:
-                routing.add_connectivity_cut(m, self.d, k, inside, rhs)
+                if self.d.start(k) not in inside:  # the cut holds for an agent launched outside
+                    routing.add_connectivity_cut(m, self.d, k, inside, rhs)
         routing.add_sum_bound(m, self.d, objective, bound)
 
 
@@ -151,7 +152,7 @@ class Undirected:
             for k in d.agents
         ]
         loiters = [{v for v, _ in d.areas if (m.z[v, k].value or 0) > 0.5} for k in d.agents]
-        return walks_from_arcs(d.source, d.target, chosen, loiters, directed=False)
+        return walks_from_arcs(_starts(d), _ends(d), chosen, loiters, directed=False)
 
     def separate_fractional(self, m: Any) -> int:
         return separation.separate_fractional_undirected(m, self.e)
@@ -173,7 +174,7 @@ class Undirected:
             mult = Counter((min(a, b), max(a, b)) for a, b in itertools.pairwise(walk) if a != b)
             if not set(mult) <= edges or max(mult.values(), default=0) > 2:
                 return None
-            if not _visits_ok(d, walk, objective):
+            if not _visits_ok(d, k, walk, objective):
                 return None
             degree: Counter[int] = Counter()
             for (a, b), c in mult.items():
@@ -182,10 +183,10 @@ class Undirected:
             xs = undirected.x_vars(m, e, k)
             values += [(x, float(mult.get(a, 0))) for a, x in zip(e.edges, xs, strict=True)]
             values += [
-                (m.y[i, k], float(i in walk and (degree[i] > 0 or i in (d.source, d.target))))
+                (m.y[i, k], float(i in walk and (degree[i] > 0 or i in e.ends(k))))
                 for i in range(d.n)
             ]
-            values += [(m.p[i, k], float((degree[i] - e.odd(i)) // 2)) for i in range(d.n)]
+            values += [(m.p[i, k], float((degree[i] - e.odd(i, k)) // 2)) for i in range(d.n)]
         return values + _loiter_values(m, d, walks, loiters, objective)
 
     def sum_model(self, objective: Objective, subtours: Subtours) -> Any:
@@ -199,8 +200,17 @@ class Undirected:
                 undirected.add_required_cut(m, self.e, inside)
             else:
                 for kk in self.d.agents:
-                    undirected.add_agent_cut(m, self.e, kk, inside, node)
+                    if not inside & set(self.e.ends(kk)):  # its sites outside the cut
+                        undirected.add_agent_cut(m, self.e, kk, inside, node)
         undirected.add_sum_bound(m, self.e, objective, bound)
+
+
+def _starts(d: RoutingData) -> list[int]:
+    return [d.start(k) for k in d.agents]
+
+
+def _ends(d: RoutingData) -> list[int]:
+    return [d.end(k) for k in d.agents]
 
 
 def resolve(name: str, d: RoutingData, subtours: Subtours) -> str:

@@ -4,10 +4,13 @@ solver starts and handed to it (HiGHS's MIP start, CP-SAT's hints).
 Problems 1 and 2 are posed to the routing library over the *required elements* of the mission
 (thesis §2.2): every reference edge {u, v} ∈ p_r as a pair of routing nodes, one per
 direction, in a disjunction that takes exactly one (fly u → v or v → u), and every area of
-interest away from the source and the target as a routing node whose service time is its
-loiter. A vehicle's transit between two elements is the time-shortest path over the model's
-arcs from the exit of the first to the entry of the second, plus the first's own service
-(an edge's flight time, an area's loiter). Endurance is the time dimension's capacity; the
+interest as a routing node whose service time is its loiter. A vehicle's transit between two
+elements is the time-shortest path over the model's arcs from the exit of the first to the
+entry of the second, at its own speed, plus the first's own service (an edge's flight time,
+an area's loiter). Each vehicle starts and ends at its agent's own launch and recovery node
+(a mixed fleet's sites, thesis §5.2), and an element is open only to the vehicles whose
+service counts (an area requiring a sensor: those carrying it). Endurance, per vehicle, is
+the time dimension's capacity; the
 min–max objective is the dimension's global span cost (Problem 1: time; Problem 2: cost, the
 arc costs c_ij of :meth:`feint.core.graph.EnvironmentGraph.cost`, clipped at zero because the
 library takes none below it), the sum of the arc costs its tie-breaker.
@@ -20,9 +23,10 @@ The first solution (cheapest arc, then local descent to a local optimum) takes w
 second at the sizes feint plans; with more agents than one and a time budget, guided local
 search continues for :data:`SEARCH_SHARE` of it (at most :data:`SEARCH_MAX_S`, or
 :data:`SEARCH_MAX_COMPLETE_S` over a complete arc set), or until it meets the farthest-element
-bound. Areas of
-interest at the source or the target are loitered outside airborne time
-(:attr:`~feint.core.graph.EnvironmentGraph.airborne_loiter`) by the first agent.
+bound. An area of
+interest at an agent's own launch or recovery node, whose sensor it carries, is no element: the
+first such agent loiters there on the ground, outside airborne time
+(:meth:`~feint.planning.exact.models.routing.RoutingData.airborne`).
 """
 
 from __future__ import annotations
@@ -64,6 +68,9 @@ DESCENT_S = 1.0
 DESCENT_ONE_S = 0.2
 #: Global span coefficient: the min–max term's weight against the sum of arc costs.
 SPAN_WEIGHT = 100
+#: A transit out of reach over the model's arcs, in units of 1/SCALE: beyond every horizon
+#: (an endurance, or 10**15 without one), so that no route takes it.
+UNREACHABLE = 1e16
 
 
 @dataclass(frozen=True)
@@ -127,41 +134,64 @@ class ShortestPaths:
         return out
 
 
+def ground_loiterer(d: RoutingData, v: int) -> int | None:
+    """The first agent that may loiter at area v (it carries v's sensor) and launches or
+    recovers there: it loiters on the ground, outside airborne time; None when no such agent
+    exists."""
+    return next((k for k in d.agents if d.may_loiter(v, k) and v in (d.start(k), d.end(k))), None)
+
+
 def elements(d: RoutingData) -> list[list[Element]]:
-    """The required elements, each a list of alternatives (an edge's two directions)."""
-    ends = {d.source, d.target}
+    """The required elements, each a list of alternatives (an edge's two directions); an area
+    loitered on the ground (:func:`ground_loiterer`) is none."""
     out: list[list[Element]] = [[Element(u, v), Element(v, u)] for u, v in d.reference_edges]
-    out += [[Element(v, v, area=v)] for v, _ in d.areas if v not in ends]
+    out += [[Element(v, v, area=v)] for v, _ in d.areas if ground_loiterer(d, v) is None]
     return out
+
+
+def serving(d: RoutingData, e: Element) -> list[int]:
+    """The agents whose service of element ``e`` counts: those carrying an area's sensor, or
+    the reference's."""
+    if e.area is not None:
+        return [k for k in d.agents if d.may_loiter(e.area, k)]
+    return [k for k in d.agents if d.covers(k)]
+
+
+def _reach(d: RoutingData, sp: ShortestPaths, objective: Objective, speed: float, k: int) -> Any:
+    """Agent k's time-shortest (``time``) or cost-shortest (``cost``) values between nodes."""
+    if objective == "time":
+        return sp.length / speed
+    return ShortestPaths.weighted(d, {a: d.cost[a[0], a[1], k] for a in d.arcs}).length
 
 
 def trip_values(
     scenario: Scenario, d: RoutingData, sp: ShortestPaths, objective: Objective
-) -> dict[Element, float] | None:
-    """Per element, the cheapest round trip s → entry, the element, exit → t of any agent:
-    Problem 1 in seconds (an area's airborne loiter included), Problem 2 in cost over
-    cost-shortest paths. None under Problem 2 when some arc costs less than zero."""
-    s, t = d.source, d.target
+) -> tuple[dict[Element, float], float] | None:
+    """Per element, the cheapest trip s_k → entry, the element, exit → t_k of an agent k
+    serving it (:func:`serving`), and the largest over the agents of their own trip
+    s_k → t_k: Problem 1 in seconds (an area's airborne loiter included), Problem 2 in cost
+    over cost-shortest paths. None under Problem 2 when some arc costs less than zero."""
     if objective == "cost" and any(c < 0 for c in d.cost.values()):
         return None
     out: dict[Element, float] = {}
-    alts = [e for group in elements(d) for e in group] + ([Element(s, s)] if s != t else [])
+    direct = 0.0
+    alts = [e for group in elements(d) for e in group]
     for k, agent in enumerate(scenario.agents):
-        if objective == "time":
-            reach = sp.length / agent.speed
-        else:
-            reach = ShortestPaths.weighted(d, {a: d.cost[a[0], a[1], k] for a in d.arcs}).length
+        reach = _reach(d, sp, objective, agent.speed, k)
+        s, t = d.start(k), d.end(k)
+        if s != t:
+            direct = max(direct, float(reach[s, t]))
         for e in alts:
+            if k not in serving(d, e):
+                continue
             if e.area is not None:
-                own = d.airborne_loiter.get(e.area, 0.0) if objective == "time" else 0.0
-            elif e.entry == e.exit:
-                own = 0.0
+                own = d.airborne(k).get(e.area, 0.0) if objective == "time" else 0.0
             else:
                 table = d.time if objective == "time" else d.cost
                 own = table.get((e.entry, e.exit, k), math.inf)
             value = float(reach[s, e.entry] + own + reach[e.exit, t])
             out[e] = min(out.get(e, math.inf), value)
-    return out
+    return out, direct
 
 
 def farthest_element_bound(
@@ -169,19 +199,17 @@ def farthest_element_bound(
 ) -> float | None:
     """A lower bound on the min–max objective of every plan over the model's arcs, whatever
     its visits and multiplicities (so not only the MILP's plans): each required element — a
-    reference edge, an area of interest — is reached from the source and left for the target
-    by some agent, so w ≥ max over the elements of the cheapest round trip through it
-    (:func:`trip_values`; an edge's cheaper direction), and w ≥ the s → t trip when s ≠ t,
-    since every agent flies it. Problem 2 has no such bound when an arc costs less than zero
-    (a walk can then gain by shuttling on it): None."""
-    trips = trip_values(scenario, d, sp, objective)
-    if trips is None:
+    reference edge, an area of interest — is reached from its launch node and left for its
+    recovery node by some agent that serves it, so w ≥ max over the elements of the cheapest
+    such trip through it (:func:`trip_values`; an edge's cheaper direction), and w ≥ every
+    agent's own s_k → t_k trip, which it flies. Problem 2 has no such bound when an arc costs
+    less than zero (a walk can then gain by shuttling on it): None."""
+    found = trip_values(scenario, d, sp, objective)
+    if found is None:
         return None
-    best = 0.0
+    trips, best = found
     for group in elements(d):
-        best = max(best, min(trips[e] for e in group))
-    if d.source != d.target:
-        best = max(best, trips[Element(d.source, d.source)])
+        best = max(best, min(trips.get(e, math.inf) for e in group))
     if not math.isfinite(best):
         return None  # an element out of reach: the model decides (infeasible)
     # less the shortest paths' rounding (each arc weighs 1e-12 more than it is)
@@ -225,39 +253,48 @@ def route_elements(
 @dataclass(frozen=True)
 class _RoutingModel:
     """The routing library's model of the required elements: its index manager, the model,
-    the element of each routing node (None for the source and the target) and the dimension
+    the element of each routing node (None for a depot: the first ``len(depots)`` nodes, at
+    the graph nodes ``depots``, every agent's launch and recovery node once) and the dimension
     whose global span is the min–max objective."""
 
     manager: Any
     routing: Any
     nodes: list[Element | None]
     span: Any
+    depots: list[int]
 
     @classmethod
     def build(
         cls, scenario: Scenario, d: RoutingData, sp: ShortestPaths, objective: Objective
     ) -> _RoutingModel:
-        """One routing node per element (an edge's two directions in a disjunction), the
-        transits of each agent, endurance as the time dimension's capacity, and the min–max
-        as the span cost of the objective's dimension."""
+        """One depot per launch or recovery node, each agent starting and ending at its own;
+        one routing node per element (an edge's two directions in a disjunction), open only to
+        the agents serving it (:func:`serving`: the domain of its vehicle variable); the transits
+        of each agent at its own speed, its endurance as the time dimension's capacity, and
+        the min–max as the span cost of the objective's dimension."""
         from ortools.constraint_solver import pywrapcp
 
-        nodes: list[Element | None] = [None] if d.source == d.target else [None, None]
+        n_agents = len(scenario.agents)
+        ends = [(d.start(k), d.end(k)) for k in range(n_agents)]
+        depots = list(dict.fromkeys(i for pair in ends for i in pair))
+        nodes: list[Element | None] = [None] * len(depots)
         disjunctions = []
         for group in elements(d):
             disjunctions.append(list(range(len(nodes), len(nodes) + len(group))))
             nodes.extend(group)
-        n_agents = len(scenario.agents)
-        if d.source == d.target:
+        if len(depots) == 1:
             manager = pywrapcp.RoutingIndexManager(len(nodes), n_agents, 0)
         else:
             manager = pywrapcp.RoutingIndexManager(
-                len(nodes), n_agents, [0] * n_agents, [1] * n_agents
+                len(nodes),
+                n_agents,
+                [depots.index(s) for s, _ in ends],
+                [depots.index(t) for _, t in ends],
             )
         routing = pywrapcp.RoutingModel(manager)
         time_cb, cost_cb = [], []
         for k in range(n_agents):
-            t_mat, c_mat = _transits(scenario, d, sp, objective, nodes, k)
+            t_mat, c_mat = _transits(scenario, d, sp, objective, nodes, depots, k)
             time_cb.append(routing.RegisterTransitMatrix(t_mat.tolist()))
             cost_cb.append(routing.RegisterTransitMatrix(c_mat.tolist()))
         horizon = [
@@ -275,7 +312,14 @@ class _RoutingModel:
             routing.SetArcCostEvaluatorOfVehicle(cost_cb[k], k)
         for alternatives in disjunctions:
             routing.AddDisjunction([manager.NodeToIndex(i) for i in alternatives])
-        return cls(manager, routing, nodes, span)
+        for i, e in enumerate(nodes):
+            allowed = [] if e is None else serving(d, e)
+            if e is not None and len(allowed) < n_agents:
+                # the vehicle of an element, -1 when it is not performed (an edge's unused
+                # direction); SetAllowedVehiclesForIndex does the same, but its Python binding
+                # takes no list in this OR-Tools
+                routing.VehicleVar(manager.NodeToIndex(i)).SetValues([-1, *allowed])
+        return cls(manager, routing, nodes, span, depots)
 
     def sequences(self, solution: Any, n_agents: int) -> list[list[Element]]:
         """The elements each agent serves, in order, in a routing solution."""
@@ -298,33 +342,37 @@ def _transits(
     sp: ShortestPaths,
     objective: Objective,
     nodes: list[Element | None],
+    depots: list[int],
     k: int,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Agent k's transit matrices between routing nodes, in units of 1/:data:`SCALE`: time
-    (the time-shortest path from one's exit to the other's entry, plus the first's service),
-    rounded up so that a route within the horizon is within endurance in floats; and cost
-    (the same path's cost plus the service's, clipped at zero), or the time again under
-    ``time``."""
-    entry = [d.source if e is None else e.entry for e in nodes]
-    exit_ = [d.source if e is None else e.exit for e in nodes]
-    if d.source != d.target:
-        entry[1] = exit_[1] = d.target
+    """Agent k's transit matrices between routing nodes (the first ``len(depots)`` at the
+    graph nodes ``depots``), in units of 1/:data:`SCALE`: time (the time-shortest path from
+    one's exit to the other's entry, plus the first's service), rounded up so that a route
+    within the horizon is within endurance in floats; and cost (the same path's cost plus the
+    service's, clipped at zero), or the time again under ``time``. A pair out of reach over
+    the model's arcs (another agent's site, or an element it does not serve, in another
+    component) is at :data:`UNREACHABLE`, beyond every horizon."""
+    entry = [*depots, *(e.entry for e in nodes[len(depots) :] if e is not None)]
+    exit_ = [*depots, *(e.exit for e in nodes[len(depots) :] if e is not None)]
+    airborne = d.airborne(k)
 
     def own(e: Element | None, table: dict[tuple[int, int, int], float]) -> float:
         if e is None:
             return 0.0
         if e.area is not None:
-            return d.airborne_loiter.get(e.area, 0.0) if table is d.time else 0.0
+            return airborne.get(e.area, 0.0) if table is d.time else 0.0
         return table[e.entry, e.exit, k]
 
     hop_t = sp.length[np.ix_(exit_, entry)] / scenario.agents[k].speed
     serve_t = np.array([own(e, d.time) for e in nodes])
-    t_mat = np.ceil((hop_t + serve_t[:, None]) * SCALE - 1e-9).astype(np.int64)
+    t_raw = np.minimum((hop_t + serve_t[:, None]) * SCALE, UNREACHABLE)
+    t_mat = np.ceil(t_raw - 1e-9).astype(np.int64)
     if objective != "cost":
         return t_mat, t_mat
     hop_c = sp.along(d, {a: d.cost[a[0], a[1], k] for a in d.arcs}, exit_, entry)
     serve_c = np.array([own(e, d.cost) for e in nodes])
-    c_mat = np.rint(np.maximum(0.0, hop_c + serve_c[:, None]) * SCALE).astype(np.int64)
+    c_raw = np.minimum(np.maximum(0.0, hop_c + serve_c[:, None]) * SCALE, UNREACHABLE)
+    c_mat = np.rint(c_raw).astype(np.int64)
     return t_mat, c_mat
 
 
@@ -376,14 +424,14 @@ class _StopWhenDone:
             self.routing.solver().FinishCurrentSearch()
 
 
-def walk_of(d: RoutingData, sp: ShortestPaths, seq: list[Element]) -> list[int]:
-    """The graph walk s → each element in turn → t along shortest paths."""
-    walk = [d.source]
+def walk_of(d: RoutingData, sp: ShortestPaths, seq: list[Element], k: int) -> list[int]:
+    """Agent k's graph walk s_k → each element in turn → t_k along shortest paths."""
+    walk = [d.start(k)]
     for e in seq:
         walk += sp.path(walk[-1], e.entry)
         if e.exit != e.entry:
             walk.append(e.exit)
-    walk += sp.path(walk[-1], d.target)
+    walk += sp.path(walk[-1], d.end(k))
     return walk
 
 
@@ -401,7 +449,7 @@ def fill_deception(
     that the walk stays a MIP start). Each hop lowers the walk's cost."""
     agent = scenario.agents[k]
     arcs = set(d.arcs)
-    loiter = sum(d.airborne_loiter.get(v, 0.0) for v in loiters)
+    loiter = sum(d.airborne(k).get(v, 0.0) for v in loiters)
     airborne = loiter + sum(d.time[a, b, k] for a, b in itertools.pairwise(walk))
     neg = sorted(
         ((d.cost[i, j, k] + d.cost[j, i, k]) / (d.time[i, j, k] + d.time[j, i, k]), i, j)
@@ -410,7 +458,7 @@ def fill_deception(
     )
     while True:
         used = set(itertools.pairwise(walk))
-        visits = Counter(walk[:-1] if d.source == d.target else walk)
+        visits = Counter(walk[:-1] if not d.path(k) else walk)
         cap = d.max_visits
         for _, u, v in neg:
             extra = d.time[u, v, k] + d.time[v, u, k]
@@ -435,25 +483,41 @@ def routing_start(
     floor: float | None = None,
 ) -> tuple[list[list[int]], list[set[int]]] | None:
     """The warm start ``routing``: walks and loiter sets from :func:`route_elements`, filled
-    with deception hops under Problem 2 (:func:`fill_deception`); None without a solution."""
+    with deception hops under Problem 2 (:func:`fill_deception`); an area at the launch or
+    recovery node of an agent that may loiter there is loitered by it on the ground
+    (:func:`ground_loiterer`). None without a solution."""
     sp = ShortestPaths.of(d, graph)
-    needed = [e.entry for grp in elements(d) for e in grp] + [d.target]
-    if not np.isfinite(sp.length[d.source, needed]).all():
-        return None  # some element cannot be reached over the model's arcs
+    if not _in_reach(d, sp):
+        return None  # some element or site cannot be reached over the model's arcs
     most = SEARCH_MAX_COMPLETE_S if d.complete else SEARCH_MAX_S
     search = None if time_limit is None else min(most, SEARCH_SHARE * time_limit)
     seqs = route_elements(scenario, d, sp, objective, search, floor)
     if seqs is None:
         return None
-    ends = {d.source, d.target}
     walks, loiters = [], []
     for k, seq in enumerate(seqs):
         held = {e.area for e in seq if e.area is not None}
-        if k == 0:
-            held |= {v for v, _ in d.areas if v in ends}
-        walk = walk_of(d, sp, seq)
+        held |= {v for v, _ in d.areas if ground_loiterer(d, v) == k}
+        walk = walk_of(d, sp, seq, k)
         if objective == "cost":
             walk = fill_deception(scenario, graph, d, walk, held, k)
         walks.append(walk)
         loiters.append(held)
     return walks, loiters
+
+
+def _in_reach(d: RoutingData, sp: ShortestPaths) -> bool:
+    """Whether every agent reaches its recovery node from its launch node, and every
+    element's alternatives are each reached and left by an agent serving it, over the model's
+    arcs."""
+    length = sp.length
+    if not all(np.isfinite(length[d.start(k), d.end(k)]) for k in d.agents):
+        return False
+    return all(
+        any(
+            np.isfinite(length[d.start(k), e.entry]) and np.isfinite(length[e.exit, d.end(k)])
+            for k in serving(d, e)
+        )
+        for group in elements(d)
+        for e in group
+    )

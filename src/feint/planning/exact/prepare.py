@@ -19,6 +19,7 @@ from feint.planning.exact.warm_start import (
     Start,
     canonical_start,
     start_arcs,
+    start_fits,
     start_holds,
     warm_start,
 )
@@ -76,7 +77,7 @@ def prepare(
     if warm_start_kind == "routing" and d.arcs:
         budget = None if time_limit is None else deadline - clock.now()
         start = routing_start(scenario, graph, d, objective, budget, floor)
-    if start is not None and not start_holds(scenario, start, graph):
+    if start is not None and not (start_fits(d, start) and start_holds(scenario, start, graph)):
         start = None
     if start is not None:
         start = canonical_start(d, start, objective)

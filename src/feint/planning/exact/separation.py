@@ -1,10 +1,15 @@
 """Separation of the cutset inequalities that eliminate subtours (thesis §2.4, Fig 2-19).
 
-* :func:`separate_fractional` — on an LP point, per agent and node, a max-flow from the source
-  (SciPy's Dinic, :class:`MinCuts`); a flow below what the node needs gives a violated set;
+* :func:`separate_fractional` — on an LP point, per agent and node, a max-flow from the agent's
+  launch node (SciPy's Dinic, :class:`MinCuts`); a flow below what the node needs gives a
+  violated set;
 * :func:`seed_component_cuts` — once, before the first MIP solve, the sets the LP point flies
   in full (its likely subtours);
-* :func:`separate_integer` — on a MIP incumbent, its components not reached from the source.
+* :func:`separate_integer` — on a MIP incumbent, its components not reached from the launch
+  node.
+
+A set S is cut for agent k only when S ∌ s_k (the undirected model's: S ∌ s_k, t_k); a cut
+summed over the agents only when S holds no agent's launch or recovery node.
 
 Every cut is added through :func:`feint.planning.exact.models.routing.add_connectivity_cut`, the
 model's own constraint family.
@@ -31,11 +36,14 @@ _EPS = 1e-6
 
 
 def cut_every_agent(m: pyo.ConcreteModel, d: RoutingData, sets: Iterable[frozenset[int]]) -> int:
-    """For each set C ∌ s, x_k(δ⁻(C)) ≥ y_ik for every node i of C and every agent k (valid
-    whatever the agent: every route is connected to the source); returns how many."""
+    """For each set C, x_k(δ⁻(C)) ≥ y_ik for every node i of C and every agent k with
+    s_k ∉ C (valid whatever the agent: every route is connected to its launch node); returns
+    how many."""
     added = 0
     for inside in sorted(sets, key=sorted):
         for k in d.agents:
+            if d.start(k) in inside:
+                continue
             for node in sorted(inside):
                 add_connectivity_cut(m, d, k, inside, node)
                 added += 1
@@ -44,8 +52,8 @@ def cut_every_agent(m: pyo.ConcreteModel, d: RoutingData, sets: Iterable[frozens
 
 def separate_integer(m: pyo.ConcreteModel, d: RoutingData, routes: Routes) -> int:
     """Cutset inequalities for the components of an integer solution's routes not reached
-    from the source (``routes``, rebuilt from the loaded solution); returns how many were
-    added.
+    from the agent's launch node (``routes``, rebuilt from the loaded solution); returns how
+    many were added.
 
     A component C found for one agent is cut for every agent and every node of C
     (:func:`cut_every_agent`): a component one agent flies detached is one the others may
@@ -88,8 +96,8 @@ class MinCuts:
 
 
 def separate_fractional(m: pyo.ConcreteModel, d: RoutingData, tol: float = 1e-4) -> int:
-    """Cutset inequalities violated by an LP solution: for every agent k and node i ≠ s, the
-    max flow from the source to i in the graph with capacities x_ijk; when it is below
+    """Cutset inequalities violated by an LP solution: for every agent k and node i ≠ s_k, the
+    max flow from s_k to i in the graph with capacities x_ijk; when it is below
     r_i = max(y_ik, x_ak over the arcs a at i), the sink side S of the min cut is violated.
     Of the cut's valid right-hand sides (y_jk for j ∈ S, x_ak for an arc a touching S:
     :func:`add_connectivity_cut`) the largest in the LP point is taken: with y_ik alone the
@@ -105,13 +113,14 @@ def separate_fractional(m: pyo.ConcreteModel, d: RoutingData, tol: float = 1e-4)
         y = [m.y[i, k].value or 0.0 for i in range(d.n)]
         cuts = MinCuts(d.n, x)
         seen: set[frozenset[int]] = set()
+        s = d.start(k)
         for i in range(d.n):
-            if i == d.source:
+            if i == s:
                 continue
             need = max([y[i]] + [x[a] for a in touching[i]])
             if need <= tol:
                 continue
-            value, key = cuts.cut(d.source, i)
+            value, key = cuts.cut(s, i)
             if value >= need - tol:
                 continue
             if key in seen:
@@ -152,12 +161,12 @@ def connected_unions(
 def seed_component_cuts(m: pyo.ConcreteModel, d: RoutingData) -> int:
     """Cutsets on likely subtours, added once after the LP loop, before the first MIP solve.
 
-    For every agent, the arcs the LP point flies in full (x_ijk = 1) form components; those
-    without the source and the target, and the unions of up to :data:`SEED_DEPTH` of them
+    For every agent, the arcs the LP point flies in full (x_ijk = 1) form components; those without
+    the agent's launch and recovery nodes, and the unions of up to :data:`SEED_DEPTH` of them
     connected by arcs, are the detached cycles the first MIP round would otherwise find (on
     charles-river: single deception routes out and back, and chains of neighbouring ones).
-    Each set S gets x_k(δ⁻(S)) ≥ y_ik for every node i ∈ S and every agent
-    (:func:`cut_every_agent`; S ∌ s). Returns how many were added. Unions matter: a first
+    Each set S gets x_k(δ⁻(S)) ≥ y_ik for every node i ∈ S and every agent with s_k ∉ S
+    (:func:`cut_every_agent`). Returns how many were added. Unions matter: a first
     incumbent often flies two or three neighbouring deception routes as one detached cycle,
     which cuts on single components leave for a later lazy round."""
     arcs = set(d.arcs)
@@ -168,7 +177,7 @@ def seed_component_cuts(m: pyo.ConcreteModel, d: RoutingData) -> int:
         comps = [
             frozenset(c)
             for c in nx.connected_components(full)
-            if d.source not in c and d.target not in c and len(c) > 1
+            if d.start(k) not in c and d.end(k) not in c and len(c) > 1
         ]
         joined = {
             (p, q)
@@ -192,15 +201,18 @@ def separate_integer_undirected(m: pyo.ConcreteModel, e: EdgeData, routes: Route
     deception loop flown for its negative cost) gets x_k(δ(C)) ≥ 2 y_ik for every agent and
     every node of C: another agent may fly it next round. With two components or more holding
     required nodes, the rest of the graph beyond the walks gets its row as well (the textbook
-    loop's cut of the depot's component). Returns how many rows were added."""
+    loop's cut of the depot's component). Returns how many rows were added. A row summed over
+    the agents needs C free of every launch and recovery node; an agent's row, of its own
+    (:func:`add_agent_cut`)."""
     required = e.required_nodes()
+    sites = e.d.sites
     added = 0
     seen: set[frozenset[int]] = set()
     for k, cs in enumerate(routes.cycles):
         for cyc in cs:
             comp = frozenset(cyc)
             if comp & required:
-                if comp not in seen:
+                if comp not in seen and not comp & sites:
                     add_required_cut(m, e, comp)
                     added += 1
                 if len(e.d.agents) > 1:
@@ -208,6 +220,8 @@ def separate_integer_undirected(m: pyo.ConcreteModel, e: EdgeData, routes: Route
                     added += 1
             elif comp not in seen:
                 for kk in e.d.agents:
+                    if comp & set(e.ends(kk)):
+                        continue
                     for node in sorted(comp):
                         add_agent_cut(m, e, kk, comp, node)
                         added += 1
@@ -217,33 +231,41 @@ def separate_integer_undirected(m: pyo.ConcreteModel, e: EdgeData, routes: Route
     flown = frozenset().union(*(frozenset(w) for w in routes.walks))
     rest = frozenset(range(e.d.n)) - flown
     detached = [c for c in seen if c & required]
-    if len(detached) > 1 and rest & required and rest not in seen:
+    if len(detached) > 1 and rest & required and rest not in seen and not rest & sites:
         add_required_cut(m, e, rest)
         added += 1
     return added
 
 
-def _support(e: EdgeData, x: dict[tuple[int, int], float]) -> dict[tuple[int, int], float]:
-    """Both directions of each edge at capacity x_e, the target merged into the source (an
-    arc of capacity 4 each way), for s → i cuts whose sink side holds neither."""
+def _support(
+    e: EdgeData, x: dict[tuple[int, int], float], sites: list[int]
+) -> dict[tuple[int, int], float]:
+    """Both directions of each edge at capacity x_e, every node of ``sites`` merged into the
+    first (an arc of capacity 4 per agent each way), for ``sites[0]`` → i cuts whose sink side
+    holds none of them."""
     cap = {}
     for (i, j), v in x.items():
         if v > _EPS:
             cap[i, j] = cap[j, i] = v
-    if e.path:
-        s, t = e.d.source, e.d.target
+    s = sites[0]
+    for t in sites[1:]:
         cap[s, t] = cap[t, s] = cap.get((s, t), 0.0) + 4.0 * max(1, len(e.d.agents))
     return cap
 
 
+def _merged(*nodes: int) -> list[int]:
+    """``nodes`` each once, in their order."""
+    return list(dict.fromkeys(nodes))
+
+
 def separate_fractional_undirected(m: pyo.ConcreteModel, e: EdgeData, tol: float = 1e-4) -> int:
-    """Connectivity cuts violated by an LP point, by max flow from the source (the target
-    merged into it): per agent k and node i, a minimum s → i cut below 2 y_ik gives
-    x_k(δ(S)) ≥ 2 y_jk for the node j of the sink side S with the largest y_jk; with several
-    agents, on the capacities Σ_k x_ek, a minimum cut below 2 around a required node gives
-    Σ_k x_k(δ(S)) ≥ 2. Returns how many rows were added."""
+    """Connectivity cuts violated by an LP point, by max flow from the agent's launch node (its
+    recovery node merged into it): per agent k and node i, a minimum s_k → i cut below 2 y_ik
+    gives x_k(δ(S)) ≥ 2 y_jk for the node j of the sink side S with the largest y_jk; with
+    several agents, on the capacities Σ_k x_ek with every agent's sites merged, a minimum cut
+    below 2 around a required node gives Σ_k x_k(δ(S)) ≥ 2. Returns how many rows were
+    added."""
     d = e.d
-    ends = {d.source, d.target}
     added = 0
     seen: set[tuple[int | None, frozenset[int]]] = set()
     total: dict[tuple[int, int], float] = dict.fromkeys(e.edges, 0.0)
@@ -252,20 +274,22 @@ def separate_fractional_undirected(m: pyo.ConcreteModel, e: EdgeData, tol: float
         for a, v in x.items():
             total[a] += v
         y = [m.y[i, k].value or 0.0 for i in range(d.n)]
-        cuts = MinCuts(d.n, _support(e, x))
+        ends = _merged(*e.ends(k))
+        cuts = MinCuts(d.n, _support(e, x, ends))
         for i in range(d.n):
             if i in ends or 2 * y[i] <= tol:
                 continue
-            value, side = cuts.cut(d.source, i)
+            value, side = cuts.cut(ends[0], i)
             if value >= 2 * y[i] - tol or (k, side) in seen:
                 continue
             seen.add((k, side))
             add_agent_cut(m, e, k, side, max(side, key=lambda j: y[j]))
             added += 1
     if len(d.agents) > 1:
-        cuts = MinCuts(d.n, _support(e, total))
-        for i in sorted(e.required_nodes() - ends):
-            value, side = cuts.cut(d.source, i)
+        sites = _merged(*(i for k in d.agents for i in e.ends(k)))
+        cuts = MinCuts(d.n, _support(e, total, sites))
+        for i in sorted(e.required_nodes() - d.sites):
+            value, side = cuts.cut(sites[0], i)
             if value >= 2 - tol or (None, side) in seen:
                 continue
             seen.add((None, side))

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -21,12 +21,13 @@ from feint.core.graph import EnvironmentGraph
 from feint.core.params import Objective
 from feint.core.plan import Plan, schedule_walk
 from feint.core.scenario import Agent, Scenario
+from feint.planning.exact.agents import agent_sites, airborne_loiter
 
 
 @dataclass(frozen=True)
 class Routes:
-    """A solution of a routing model: per agent the walk from the source and detached cycles,
-    and the areas of interest it loiters at."""
+    """A solution of a routing model: per agent the walk from its launch node and detached
+    cycles, and the areas of interest it loiters at."""
 
     walks: tuple[tuple[int, ...], ...]
     cycles: tuple[tuple[tuple[int, ...], ...], ...]
@@ -40,18 +41,18 @@ class Routes:
 
 
 def walks_from_arcs(
-    source: int,
-    target: int,
+    sources: Sequence[int],
+    targets: Sequence[int],
     chosen: list[list[tuple[int, int]]],
     loiters: list[set[int]],
     directed: bool = True,
 ) -> Routes:
-    """Per agent, an Euler trail source → target through the arcs connected to the source, and
-    an Euler circuit of every other component (a subtour). ``directed=False`` reads each pair
-    as an undirected edge, repeated as often as it is flown (the undirected model's
-    multiplicities)."""
+    """Per agent k, an Euler trail ``sources[k]`` → ``targets[k]`` (its launch and recovery
+    node) through the arcs connected to its launch node, and an Euler circuit of every other
+    component (a subtour). ``directed=False`` reads each pair as an undirected edge, repeated
+    as often as it is flown (the undirected model's multiplicities)."""
     walks, cycles = [], []
-    for arcs in chosen:
+    for source, target, arcs in zip(sources, targets, chosen, strict=True):
         net = nx.MultiDiGraph() if directed else nx.MultiGraph()
         net.add_edges_from(arcs)
         net.add_node(source)
@@ -115,13 +116,14 @@ def patch_walk(
     objective: Objective,
 ) -> list[int]:
     """Patch an agent's detached cycles into its walk (a time-limited incumbent with
-    subtours). A cycle that flies a reference edge or holds an area the agent loiters at, and
-    is not on the walk, is required: it is spliced (:func:`splice`). The others are optional:
-    under ``time`` they are dropped (they only add airborne time); under ``cost`` one is spliced
-    when that lowers the walk's cost (a deception loop whose negative cost outweighs the
-    detour) and keeps its airborne time within the endurance, and is dropped otherwise (so
-    that patching never breaks the endurance)."""
-    loiter = graph.airborne_loiter
+    subtours). A cycle that flies a reference edge (of ``reference``: the edges whose pass by
+    this agent counts) or holds an area the agent loiters at, and is not on the walk, is
+    required: it is spliced (:func:`splice`). The others are optional: under ``time`` they are
+    dropped (they only add airborne time); under ``cost`` one is spliced when that lowers the
+    walk's cost (a deception loop whose negative cost outweighs the detour) and keeps its
+    airborne time within the endurance, and is dropped otherwise (so that patching never
+    breaks the endurance). An area at the walk's own ends is loitered on the ground."""
+    loiter = airborne_loiter(graph.areas, walk[0], walk[-1])
 
     def edges(seq: tuple[int, ...] | list[int], closed: bool) -> set[frozenset[int]]:
         hops = list(itertools.pairwise(seq)) + ([(seq[-1], seq[0])] if closed else [])
@@ -160,13 +162,14 @@ def routes_to_plan(
     objective: Objective = "cost",
 ) -> Plan:
     """Timed plan of a routing solution at full speed, launch 0, loiter at the assigned areas
-    (first visit; an area at the target on the last waypoint, where, like one at the source
-    on the first, its loiter is outside airborne time); with ``patch`` the detached cycles
-    are patched into the walks for ``objective`` (:func:`patch_walk`)."""
+    (first visit; an area at the agent's recovery node on the last waypoint, where, like one
+    at its launch node on the first, its loiter is outside airborne time); with ``patch`` the
+    detached cycles are patched into the walks for ``objective`` (:func:`patch_walk`)."""
     loiter = dict(graph.areas)
     reference = frozenset(
         frozenset((graph.index[u], graph.index[v])) for u, v in scenario.reference_edges
     )
+    _, recovery = agent_sites(scenario, graph)
     agents = []
     for k, ag in enumerate(scenario.agents):
         walk = list(routes.walks[k])
@@ -178,6 +181,6 @@ def routes_to_plan(
         for v in routes.loiters[k]:
             at = [p for p, node in enumerate(walk) if node == v]
             if at:
-                waits[at[-1] if v == graph.target else at[0]] = loiter[v]
+                waits[at[-1] if v == recovery[k] else at[0]] = loiter[v]
         agents.append(schedule_walk(graph, ag, ag.name, walk, waits))
     return Plan(scenario.name, method, tuple(agents))

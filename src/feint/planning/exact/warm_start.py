@@ -15,6 +15,7 @@ from feint.core.graph import EnvironmentGraph
 from feint.core.params import Objective
 from feint.core.plan import Plan
 from feint.core.scenario import Scenario
+from feint.planning.exact.agents import carries
 from feint.planning.exact.models.routing import RoutingData
 from feint.planning.exact.walks import Routes, routes_to_plan
 from feint.planning.finish import plan_value
@@ -32,7 +33,8 @@ def warm_start(
     workers: int | None,
 ) -> Start | None:
     """Walks of a randomized plan (Algorithm 3.1, thesis §3.3.2), searched for a fifth of
-    ``time_limit`` (at most 2 s) on ``workers`` threads."""
+    ``time_limit`` (at most 2 s) on ``workers`` threads; an agent's loiters are those long
+    enough at areas whose sensor it carries."""
     from feint.planning.randomized.paths import solve_randomized
 
     res = solve_randomized(
@@ -45,8 +47,8 @@ def warm_start(
     if res.plan is None:
         return None
     walks, loiters = [], []
-    areas = {a.node: a.loiter for a in scenario.areas_of_interest}
-    for ap in res.plan.agents:
+    for ap, agent in zip(res.plan.agents, scenario.agents, strict=True):
+        areas = {a.node: a.loiter for a in scenario.areas_of_interest if carries(agent, a.sensor)}
         walks.append([graph.index[w.node] for w in ap.waypoints])
         loiters.append(
             {
@@ -65,7 +67,7 @@ def start_values_of(d: RoutingData, start: Start, objective: Objective) -> list[
         hops = [(a, b) for a, b in itertools.pairwise(walk) if a != b]
         if objective == "time":
             value = sum(d.time[a, b, k] for a, b in hops)
-            value += sum(d.airborne_loiter.get(v, 0.0) for v in held)
+            value += sum(d.airborne(k).get(v, 0.0) for v in held)
         else:
             value = sum(d.cost[a, b, k] for a, b in hops)
         out.append(float(value))
@@ -94,6 +96,18 @@ def canonical_start(d: RoutingData, start: Start, objective: Objective) -> Start
 def start_arcs(start: Start | None) -> list[tuple[int, int]]:
     """The arcs a warm start flies: added to the model's arc set so that it can hold them."""
     return [a for w in (start[0] if start else []) for a in itertools.pairwise(w)]
+
+
+def start_fits(d: RoutingData, start: Start) -> bool:
+    """Whether every agent's walk of the start runs from its own launch node to its own
+    recovery node and loiters only where it carries the area's sensor."""
+    walks, loiters = start
+    return len(walks) == len(d.agents) and all(
+        bool(walks[k])
+        and (walks[k][0], walks[k][-1]) == (d.start(k), d.end(k))
+        and all(d.may_loiter(v, k) for v in loiters[k])
+        for k in d.agents
+    )
 
 
 def start_holds(scenario: Scenario, start: Start, graph: EnvironmentGraph) -> bool:

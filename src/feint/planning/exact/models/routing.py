@@ -3,8 +3,14 @@
 A model only declares; :mod:`feint.planning.exact` runs it. Each constraint family is one
 ``define_*`` function whose docstring states its mathematics. Notation: agents k ∈ K, directed
 arcs (i, j) ∈ A (pairs within ``adjacency_radius`` and every street edge, both ways), travel
-times t_ij^k, Problem 2 costs c_ij^k, source s, target t, reference edges p_r, areas of
+times t_ij^k, Problem 2 costs c_ij^k, agent k's launch node s_k and recovery node t_k (the
+scenario's source s and target t unless its type has its own), reference edges p_r, areas of
 interest v ∈ V_A with loiter t_v, endurance T_k.
+
+A mixed fleet (thesis §5.2) is the same model with each agent's own data: its speed (t_ij^k,
+c_ij^k), endurance, sites (flow conservation, degrees and cutsets at s_k and t_k) and sensors
+(z_vk = 0 for an area v whose sensor agent k does not carry: it may fly over v, but its loiter
+there does not count); the min–max is over the agents' own values.
 
 Modelling choice (documented in the README): an agent flies each arc at most once per direction
 (``x`` binary) and visits each node at most ``max_visits`` = U times (default 2). U = 2 is needed
@@ -18,6 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
@@ -25,6 +32,7 @@ import pyomo.environ as pyo
 
 from feint.core.graph import EnvironmentGraph
 from feint.core.scenario import Scenario
+from feint.planning.exact.agents import agent_sites, airborne_loiter, barred_loiters
 
 Objective = Literal["time", "cost"]
 Subtours = Literal["cuts", "flow", "none"]
@@ -32,7 +40,14 @@ Subtours = Literal["cuts", "flow", "none"]
 
 @dataclass(frozen=True, eq=False)
 class RoutingData:
-    """Plain data of Problems 1 and 2 on the arc set: what every exact model is built from."""
+    """Plain data of Problems 1 and 2 on the arc set: what every exact model is built from.
+
+    ``source`` and ``target`` are the scenario's; ``starts`` and ``ends`` each agent's launch
+    and recovery node (empty: every agent at ``source`` and ``target``), read through
+    :meth:`start` and :meth:`end`. ``barred`` holds the (area, agent) pairs whose loiter does
+    not count (the agent lacks the area's sensor); ``coverers`` the agents whose pass over a
+    reference edge counts (None: every agent). :meth:`airborne` is agent k's airborne
+    loiter."""
 
     n: int
     ids: tuple[str, ...]
@@ -45,9 +60,47 @@ class RoutingData:
     endurance: tuple[float, ...]
     reference_edges: tuple[tuple[int, int], ...]
     areas: tuple[tuple[int, float], ...]
-    airborne_loiter: dict[int, float]  # t_v, 0 at the source and the target
     identical_agents: bool
     max_visits: int = 2
+    starts: tuple[int, ...] = ()
+    ends: tuple[int, ...] = ()
+    barred: frozenset[tuple[int, int]] = frozenset()
+    coverers: tuple[int, ...] | None = None
+
+    def start(self, k: int) -> int:
+        """s_k: agent k's launch node."""
+        return self.starts[k] if self.starts else self.source
+
+    def end(self, k: int) -> int:
+        """t_k: agent k's recovery node."""
+        return self.ends[k] if self.ends else self.target
+
+    def path(self, k: int) -> bool:
+        """Whether agent k flies a path (s_k ≠ t_k) rather than a round trip."""
+        return self.start(k) != self.end(k)
+
+    @cached_property
+    def sites(self) -> frozenset[int]:
+        """Every agent's launch and recovery node."""
+        return frozenset(self.start(k) for k in self.agents) | frozenset(
+            self.end(k) for k in self.agents
+        )
+
+    @cached_property
+    def _airborne(self) -> dict[int, dict[int, float]]:
+        return {k: airborne_loiter(self.areas, self.start(k), self.end(k)) for k in self.agents}
+
+    def airborne(self, k: int) -> dict[int, float]:
+        """Agent k's airborne loiter t_v^k at each area: t_v, 0 at s_k and t_k."""
+        return self._airborne[k]
+
+    def may_loiter(self, v: int, k: int) -> bool:
+        """Whether agent k's loiter at area v counts (it carries the area's sensor)."""
+        return (v, k) not in self.barred
+
+    def covers(self, k: int) -> bool:
+        """Whether agent k's pass over a reference edge counts (it carries its sensor)."""
+        return self.coverers is None or k in self.coverers
 
     @property
     def complete(self) -> bool:
@@ -68,7 +121,9 @@ def routing_data(
     extra_arcs: Iterable[tuple[int, int]] = (),
     max_visits: int = 2,
 ) -> RoutingData:
-    """Routing data of a scenario; ``extra_arcs`` widen the arc set (e.g. a warm start's)."""
+    """Routing data of a scenario; ``extra_arcs`` widen the arc set (e.g. a warm start's).
+    Agents are identical (:func:`symmetry_scheme`) when they share speed, endurance, sites,
+    sensors and vehicle."""
     arcs = sorted(set(graph.arcs()) | {(int(i), int(j)) for i, j in extra_arcs if i != j})
     agents = tuple(range(len(scenario.agents)))
     time: dict[tuple[int, int, int], float] = {}
@@ -80,7 +135,12 @@ def routing_data(
         for q, (i, j) in enumerate(arcs):
             time[i, j, k] = float(length[q] / ag.speed)
             cost[i, j, k] = graph.cost(i, j, ag)
-    first = scenario.agents[0]
+    starts, ends = agent_sites(scenario, graph)
+
+    def kind(k: int) -> tuple[Any, ...]:
+        a = scenario.agents[k]
+        return (a.speed, a.endurance, starts[k], ends[k], a.sensors, a.vehicle)
+
     return RoutingData(
         n=graph.n,
         ids=graph.ids,
@@ -95,11 +155,11 @@ def routing_data(
             (graph.index[u], graph.index[v]) for u, v in scenario.reference_edges
         ),
         areas=graph.areas,
-        airborne_loiter=graph.airborne_loiter,
-        identical_agents=all(
-            (a.speed, a.endurance) == (first.speed, first.endurance) for a in scenario.agents
-        ),
+        identical_agents=all(kind(k) == kind(0) for k in agents),
         max_visits=max_visits,
+        starts=starts,
+        ends=ends,
+        barred=barred_loiters(scenario, graph),
     )
 
 
@@ -109,15 +169,15 @@ def visit_caps(d: RoutingData, objective: Objective) -> list[int]:
     objective obeys the triangle inequality (Problem 1, whose times are straight-line
     distances; Problem 2 when every cost is the time): a walk through i twice, a → i → b,
     is shortcut to a → b at no loss and no gain of airborne time, i keeping its other
-    visit (and its loiter). Nodes at a reference edge (whose hops must stay), the source and
-    the target keep U."""
+    visit (and its loiter). Nodes at a reference edge (whose hops must stay) and every
+    agent's launch and recovery node keep U."""
     n = d.n
     metric = objective == "time" or all(
         abs(d.cost[key] - d.time[key]) <= 1e-9 * max(1.0, d.time[key]) for key in d.cost
     )
     if not (d.complete and metric) or d.max_visits < 2:
         return [d.max_visits] * n
-    keep = {d.source, d.target} | {i for e in d.reference_edges for i in e}
+    keep = set(d.sites) | {i for e in d.reference_edges for i in e}
     return [d.max_visits if i in keep else 1 for i in range(n)]
 
 
@@ -135,25 +195,32 @@ def define_flow_variables(m: pyo.ConcreteModel, d: RoutingData) -> None:
     m.x = pyo.Var(m.A, m.K, domain=pyo.Binary)
     m.y = pyo.Var(m.V, m.K, domain=pyo.Binary)
     m.z = pyo.Var(m.VA, m.K, domain=pyo.Binary)
+    bar_loiters(m, d)
+
+
+def bar_loiters(m: pyo.ConcreteModel, d: RoutingData) -> None:
+    """z_vk = 0 (its upper bound) where agent k lacks the sensor area v requires."""
+    for v, k in sorted(d.barred):
+        m.z[v, k].setub(0)
 
 
 def define_conservation_constraints(
     m: pyo.ConcreteModel, d: RoutingData, caps: list[int] | None = None
 ) -> None:
-    """Flow conservation source → target for every agent and node i:
-    Σ_j x_jik − Σ_j x_ijk = −1 at i = s, +1 at i = t, 0 elsewhere (all 0 when s = t);
-    at most U visits: Σ_j x_jik ≤ U y_ik and Σ_j x_ijk ≤ U y_ik, where for s ≠ t the take-off
-    counts as a visit of s (Σ_j x_jsk ≤ U − 1) and the landing as one of t (Σ_j x_tjk ≤ U − 1).
-    ``caps`` gives U per node (:func:`visit_caps`; ``max_visits`` everywhere by default)."""
+    """Flow conservation s_k → t_k for every agent k and node i:
+    Σ_j x_jik − Σ_j x_ijk = −1 at i = s_k, +1 at i = t_k, 0 elsewhere (all 0 when s_k = t_k);
+    at most U visits: Σ_j x_jik ≤ U y_ik and Σ_j x_ijk ≤ U y_ik, where for s_k ≠ t_k the
+    take-off counts as a visit of s_k (Σ_j x_js_kk ≤ U − 1) and the landing as one of t_k
+    (Σ_j x_t_kjk ≤ U − 1). ``caps`` gives U per node (:func:`visit_caps`; ``max_visits``
+    everywhere by default)."""
     ins = {i: d.in_arcs(i) for i in range(d.n)}
     outs = {i: d.out_arcs(i) for i in range(d.n)}
     caps = caps if caps is not None else [d.max_visits] * d.n
-    path = d.source != d.target
 
     def balance(m: pyo.ConcreteModel, i: int, k: int) -> object:
         rhs = 0
-        if path:
-            rhs = -1 if i == d.source else (1 if i == d.target else 0)
+        if d.path(k):
+            rhs = -1 if i == d.start(k) else (1 if i == d.end(k) else 0)
         inflow = sum(m.x[a, b, k] for a, b in ins[i])
         outflow = sum(m.x[a, b, k] for a, b in outs[i])
         return inflow - outflow == rhs
@@ -162,12 +229,12 @@ def define_conservation_constraints(
 
     def degree_in(m: pyo.ConcreteModel, i: int, k: int) -> object:
         u = caps[i]
-        cap = u - 1 if path and i == d.source else u
+        cap = u - 1 if d.path(k) and i == d.start(k) else u
         return sum(m.x[a, b, k] for a, b in ins[i]) <= cap * m.y[i, k]
 
     def degree_out(m: pyo.ConcreteModel, i: int, k: int) -> object:
         u = caps[i]
-        cap = u - 1 if path and i == d.target else u
+        cap = u - 1 if d.path(k) and i == d.end(k) else u
         return sum(m.x[a, b, k] for a, b in outs[i]) <= cap * m.y[i, k]
 
     m.degree_in = pyo.Constraint(m.V, m.K, rule=degree_in)
@@ -175,35 +242,42 @@ def define_conservation_constraints(
 
 
 def define_visit_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
-    """A node is visited only when flown into (or is the source): y_ik ≤ Σ_j x_jik for
-    i ≠ s, and y_sk = y_tk = 1 when s ≠ t (every agent takes off and lands); y_sk ≥ y_ik when
-    s = t (an agent that flies leaves from the source). y_tk = 1 is implied for integer
-    points (the landing flies into t) but not in the LP, where the degree bound alone lets
-    y_tk fall to 1/U and weakens every cutset around the target."""
+    """A node is visited only when flown into (or is the agent's launch node): y_ik ≤ Σ_j x_jik
+    for i ≠ s_k, and y_s_kk = y_t_kk = 1 when s_k ≠ t_k (every agent takes off and lands);
+    y_s_kk ≥ y_ik when s_k = t_k (an agent that flies leaves from its site). y_t_kk = 1 is
+    implied for integer points (the landing flies into t_k) but not in the LP, where the
+    degree bound alone lets y_t_kk fall to 1/U and weakens every cutset around it."""
 
     def rule(m: pyo.ConcreteModel, i: int, k: int) -> object:
-        if i == d.source:
-            return m.y[i, k] == 1 if d.source != d.target else pyo.Constraint.Skip
-        if i == d.target and d.source != d.target:
+        s, t = d.start(k), d.end(k)
+        if i == s:
+            return m.y[i, k] == 1 if s != t else pyo.Constraint.Skip
+        if i == t and s != t:
             return m.y[i, k] == 1
         return m.y[i, k] <= sum(m.x[a, b, k] for a, b in d.in_arcs(i))
 
     m.visit = pyo.Constraint(m.V, m.K, rule=rule)
-    if d.source == d.target:
-        m.visit_source = pyo.Constraint(
-            m.V, m.K, rule=lambda m, i, k: m.y[d.source, k] >= m.y[i, k]
-        )
+    if any(not d.path(k) for k in d.agents):
+
+        def from_site(m: pyo.ConcreteModel, i: int, k: int) -> object:
+            if d.path(k):
+                return pyo.Constraint.Skip
+            return m.y[d.start(k), k] >= m.y[i, k]
+
+        m.visit_source = pyo.Constraint(m.V, m.K, rule=from_site)
 
 
 def define_reference_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
     """Every reference edge {u, v} ∈ p_r is flown by some agent in either direction — per edge,
-    not the thesis's aggregate Σ x ≥ n_r: Σ_k (x_uvk + x_vuk) ≥ 1."""
+    not the thesis's aggregate Σ x ≥ n_r: Σ_k (x_uvk + x_vuk) ≥ 1, over the agents whose
+    pass counts (those carrying the reference's sensor)."""
     arcs = set(d.arcs)
     m.R = pyo.Set(initialize=list(range(len(d.reference_edges))))
+    agents = [k for k in d.agents if d.covers(k)]
 
     def rule(m: pyo.ConcreteModel, r: int) -> object:
         u, v = d.reference_edges[r]
-        terms = [m.x[a, b, k] for k in d.agents for a, b in ((u, v), (v, u)) if (a, b) in arcs]
+        terms = [m.x[a, b, k] for k in agents for a, b in ((u, v), (v, u)) if (a, b) in arcs]
         return sum(terms) >= 1
 
     m.reference = pyo.Constraint(m.R, rule=rule)
@@ -211,16 +285,17 @@ def define_reference_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
 
 def define_area_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
     """Every area of interest v is assigned to one agent, which visits it and loiters there:
-    Σ_k z_vk = 1 and z_vk ≤ y_vk."""
+    Σ_k z_vk = 1 and z_vk ≤ y_vk (z_vk = 0 for an agent without v's sensor:
+    :func:`bar_loiters`)."""
     m.area_assigned = pyo.Constraint(m.VA, rule=lambda m, v: sum(m.z[v, k] for k in m.K) == 1)
     m.area_visited = pyo.Constraint(m.VA, m.K, rule=lambda m, v, k: m.z[v, k] <= m.y[v, k])
 
 
 def airborne_time(m: pyo.ConcreteModel, d: RoutingData, k: int) -> Any:
-    """T_k = Σ_(i,j) t_ij x_ijk + Σ_v t_v z_vk (thesis §2.2), where t_v = 0 for an area at the
-    source or the target: the plan loiters there before the take-off or after the landing,
-    outside airborne time (docs/formats.md §2, :attr:`EnvironmentGraph.airborne_loiter`)."""
-    loiter = d.airborne_loiter
+    """T_k = Σ_(i,j) t_ij^k x_ijk + Σ_v t_v^k z_vk (thesis §2.2), where t_v^k = 0 for an area
+    at agent k's launch or recovery node: it loiters there before the take-off or after the
+    landing, outside airborne time (docs/formats.md §2, :meth:`RoutingData.airborne`)."""
+    loiter = d.airborne(k)
     return sum(d.time[i, j, k] * m.x[i, j, k] for i, j in d.arcs) + sum(
         loiter[v] * m.z[v, k] for v in loiter if loiter[v]
     )
@@ -242,7 +317,7 @@ def define_endurance_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
     together could exceed it (a row that cannot bind is left out: it is dense over every arc)."""
 
     def rule(m: pyo.ConcreteModel, k: int) -> object:
-        most = sum(d.time[i, j, k] for i, j in d.arcs) + sum(d.airborne_loiter.values())
+        most = sum(d.time[i, j, k] for i, j in d.arcs) + sum(d.airborne(k).values())
         if most <= d.endurance[k]:
             return pyo.Constraint.Skip
         return airborne_time(m, d, k) <= d.endurance[k]
@@ -362,15 +437,15 @@ def define_symmetry_constraints(
 
 def define_single_commodity_flow(m: pyo.ConcreteModel, d: RoutingData) -> None:
     """Compact subtour elimination (``subtours="flow"``): per agent a commodity f_ijk ≥ 0 leaves
-    the source and every visited node consumes one unit, so every visited node is reached from
-    the source: f_ijk ≤ (n − 1) x_ijk and Σ_j f_jik − Σ_j f_ijk = y_ik for i ≠ s."""
+    its launch node and every visited node consumes one unit, so every visited node is reached
+    from s_k: f_ijk ≤ (n − 1) x_ijk and Σ_j f_jik − Σ_j f_ijk = y_ik for i ≠ s_k."""
     m.f = pyo.Var(m.A, m.K, domain=pyo.NonNegativeReals, bounds=(0, d.n - 1))
     m.f_cap = pyo.Constraint(
         m.A, m.K, rule=lambda m, i, j, k: m.f[i, j, k] <= (d.n - 1) * m.x[i, j, k]
     )  # each visited node consumes one unit, so n - 1 units suffice on any arc
 
     def consume(m: pyo.ConcreteModel, i: int, k: int) -> object:
-        if i == d.source:
+        if i == d.start(k):
             return pyo.Constraint.Skip
         inflow = sum(m.f[a, b, k] for a, b in d.in_arcs(i))
         outflow = sum(m.f[a, b, k] for a, b in d.out_arcs(i))
@@ -386,7 +461,7 @@ def add_connectivity_cut(
     inside: Iterable[int],
     node: int | tuple[int, int],
 ) -> None:
-    """A lazily separated cutset inequality (``subtours="cuts"``): for S ⊆ V \\ {s},
+    """A lazily separated cutset inequality (``subtours="cuts"``): for S ⊆ V \\ {s_k},
     Σ_{(u, v) ∈ A, u ∉ S, v ∈ S} x_uvk ≥ y_ik for a node i ∈ S (``node`` an int) — agent k
     enters S if it visits any node of S — or ≥ x_abk for an arc (a, b) with a or b in S
     (``node`` a pair): flying that arc visits S. The arc form is the stronger one in the LP,

@@ -3,11 +3,14 @@ OR-Tools samples: data, variables, constraints, objective.
 
 One ``add_circuit`` per agent over U copies of every node (U = ``max_visits``, so an agent may pass
 a node up to U times, as in the MILP of :mod:`feint.planning.exact.models.routing`) plus a closing
-node D: the circuit runs (s, 0) → … → t → D → (s, 0); when s = t, the final return to s enters D and
-(s, 0) → D means "stays on the ground". A copy off the circuit carries a self-loop; copy a + 1 is
-used only after copy a. An arc is flown at most once per direction (the sum of its copy literals is
-at most 1). Times and costs are integers in units of 1/SCALE s; times are rounded up so that an
-integer-feasible route is feasible in floats. Min–max through ``add_max_equality``.
+node D: agent k's circuit runs (s_k, 0) → … → t_k → D → (s_k, 0) from its own launch node s_k to its
+own recovery node t_k; when s_k = t_k, the final return to s_k enters D and (s_k, 0) → D means
+"stays on the ground". A copy off the circuit carries a self-loop; copy a + 1 is used only after
+copy a. An arc is flown at most once per direction (the sum of its copy literals is at most 1). An
+agent without the sensor an area requires has no loiter literal there (it may still fly over it); a
+reference edge is covered by the agents carrying its sensor. Times and costs are integers in units
+of 1/SCALE s; times are rounded up so that an integer-feasible route is feasible in floats. Min–max
+through ``add_max_equality``.
 """
 
 from __future__ import annotations
@@ -35,15 +38,15 @@ class CpsatModel:
     closing: int
 
     def walk(self, solver: cp_model.CpSolver, d: RoutingData, k: int) -> list[int]:
-        """Agent k's walk, read along its circuit from (s, 0) to D."""
-        u = self.copies
-        here = d.source * u
-        walk = [d.source]
+        """Agent k's walk, read along its circuit from (s_k, 0) to D."""
+        u, s = self.copies, d.start(k)
+        here = s * u
+        walk = [s]
         while True:
             nxt = next(h for h, lit in self.succ[k].get(here, []) if solver.value(lit))
             if nxt == self.closing:
-                if d.source == d.target and len(walk) > 1:
-                    walk.append(d.source)
+                if not d.path(k) and len(walk) > 1:
+                    walk.append(s)
                 return walk
             walk.append(nxt // u)
             here = nxt
@@ -120,12 +123,12 @@ def define_arc_variables(
 ) -> None:
     """Agent k's copy-arc literals x[(i, a), (j, b), k] for every arc (i, j) of the model, with
     Σ_{a, b} x ≤ 1 (an arc is flown at most once per direction); the arc's rounded-up time and
-    rounded cost per literal go to the agent's terms. The final return to the source enters D
-    when s = t."""
-    u, s = cc.u, d.source
+    rounded cost per literal go to the agent's terms. The final return to the launch node
+    enters D when s_k = t_k."""
+    u, s = cc.u, d.start(k)
     for i, j in d.arcs:
         heads = [j * u + b for b in range(u) if not (j == s and b == 0)]
-        if d.source == d.target and j == s:
+        if not d.path(k) and j == s:
             heads.append(cc.closing)  # the final return to the source
         lits = []
         for a in range(u):
@@ -143,10 +146,11 @@ def define_arc_variables(
 def define_circuit_constraints(
     m: cp_model.CpModel, d: RoutingData, cc: _Copies, k: int, circuit: _Circuit
 ) -> None:
-    """Agent k's circuit (s, 0) → … → t → D → (s, 0): the landing arcs into D (or, when
-    s = t, (s, 0) → D for staying on the ground), D → (s, 0) fixed, a self-loop skip[c] on
-    every copy off the circuit with copy a + 1 used only after copy a, and ``add_circuit``."""
-    u, s, t = cc.u, d.source, d.target
+    """Agent k's circuit (s_k, 0) → … → t_k → D → (s_k, 0): the landing arcs into D (or, when
+    s_k = t_k, (s_k, 0) → D for staying on the ground), D → (s_k, 0) fixed, a self-loop
+    skip[c] on every copy off the circuit with copy a + 1 used only after copy a, and
+    ``add_circuit``."""
+    u, s, t = cc.u, d.start(k), d.end(k)
     if s == t:
         circuit.add(s * u, cc.closing, m.new_bool_var(f"stay[{k}]"))
     else:
@@ -177,13 +181,17 @@ def define_loiter_variables(
     loiter: dict[tuple[int, int], cp_model.IntVar],
 ) -> None:
     """z[v, k] = 1 when agent k loiters at area v, which needs its first copy on the circuit
-    (z[v, k] ⇒ ¬skip[(v, 0)]); its airborne loiter, rounded up, goes to the agent's time."""
+    (z[v, k] ⇒ ¬skip[(v, 0)]); its airborne loiter, rounded up, goes to the agent's time. No
+    z[v, k] where agent k lacks the sensor v requires."""
+    airborne = d.airborne(k)
     for v, _ in d.areas:
+        if not d.may_loiter(v, k):
+            continue
         z = m.new_bool_var(f"z[{d.ids[v]},{k}]")
         loiter[v, k] = z
         if v * cc.u in circuit.skip:
             m.add_implication(z, circuit.skip[v * cc.u].Not())
-        circuit.time_terms.append(math.ceil(d.airborne_loiter[v] * SCALE - 1e-9) * z)
+        circuit.time_terms.append(math.ceil(airborne[v] * SCALE - 1e-9) * z)
 
 
 def define_endurance_constraint(m: cp_model.CpModel, d: RoutingData, k: int, time_k: Any) -> None:
@@ -196,11 +204,13 @@ def define_coverage_constraints(
     d: RoutingData,
     arc: dict[tuple[int, int, int], list[tuple[int, int, cp_model.IntVar]]],
 ) -> None:
-    """Every reference edge of p_r is flown, in either direction, by some agent."""
+    """Every reference edge of p_r is flown, in either direction, by some agent whose pass
+    counts (one carrying the reference's sensor)."""
     for a_, b_ in d.reference_edges:
         covering: list[cp_model.IntVar] = [
             lit
             for k in d.agents
+            if d.covers(k)
             for e in ((a_, b_), (b_, a_))
             for _, _, lit in arc.get((e[0], e[1], k), [])
         ]
@@ -210,9 +220,10 @@ def define_coverage_constraints(
 def define_area_constraints(
     m: cp_model.CpModel, d: RoutingData, loiter: dict[tuple[int, int], cp_model.IntVar]
 ) -> None:
-    """Every area of interest is loitered at by exactly one agent."""
+    """Every area of interest is loitered at by exactly one agent (of those carrying its
+    sensor)."""
     for v, _ in d.areas:
-        m.add_exactly_one(loiter[v, k] for k in d.agents)
+        m.add_exactly_one(loiter[v, k] for k in d.agents if (v, k) in loiter)
 
 
 def define_objective(m: cp_model.CpModel, d: RoutingData, per_agent: list[Any]) -> cp_model.IntVar:

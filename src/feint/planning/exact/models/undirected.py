@@ -11,15 +11,15 @@ the edges with one end in S.
 
 * x_ek ∈ {0, 1, 2}: times agent k flies edge e (at most once each way, as the directed model);
 * y_ik ∈ {0, 1}: agent k visits node i; z_vk ∈ {0, 1}: it loiters at area v;
-* p_ik ∈ ℤ≥0: half the degree — x_k(δ(i)) = 2 p_ik + b_i, b_i = 1 at the ends of a path
-  (s ≠ t) and 0 elsewhere (**parity**: every node but a path's ends is entered as often as
-  left); p_ik ≤ U_i y_ik (U_i − 1 at a path's ends), U_i the visits allowed at node i
+* p_ik ∈ ℤ≥0: half the degree — x_k(δ(i)) = 2 p_ik + b_ik, b_ik = 1 at the ends of agent k's
+  path (s_k ≠ t_k) and 0 elsewhere (**parity**: every node but a path's ends is entered as often
+  as left); p_ik ≤ U_i y_ik (U_i − 1 at a path's ends), U_i the visits allowed at node i
   (:func:`feint.planning.exact.models.routing.visit_caps`: ``max_visits``, or 1 where a second visit
   cannot pay);
-* **linking**: x_ek ≤ 2 y_ik for e ∋ i, y_ik ≤ p_ik for i ∉ {s, t};
-* **connectivity** (lazy): x_k(δ(S)) ≥ 2 y_ik for S ∌ s, t and i ∈ S (an agent visiting S
-  enters and leaves it), and Σ_k x_k(δ(S)) ≥ 2 for such S holding a required element (an area
-  of interest, or both ends of a reference edge);
+* **linking**: x_ek ≤ 2 y_ik for e ∋ i, y_ik ≤ p_ik for i ∉ {s_k, t_k};
+* **connectivity** (lazy): x_k(δ(S)) ≥ 2 y_ik for S ∌ s_k, t_k and i ∈ S (an agent visiting S
+  enters and leaves it), and Σ_k x_k(δ(S)) ≥ 2 for S holding a required element (an area
+  of interest, or both ends of a reference edge) and no agent's launch or recovery node;
 * coverage, loiter assignment, endurance and the min–max objective as in the directed model,
   with t_e x_ek and c_e x_ek in place of the arcs' terms;
 * bounds (several agents): w ≥ the farthest-element round trip
@@ -77,13 +77,13 @@ class EdgeData:
     def cost(self, e: tuple[int, int], k: int) -> float:
         return self.d.cost[e[0], e[1], k]
 
-    @property
-    def path(self) -> bool:
-        return self.d.source != self.d.target
+    def ends(self, k: int) -> tuple[int, int]:
+        """(s_k, t_k): agent k's launch and recovery node."""
+        return self.d.start(k), self.d.end(k)
 
-    def odd(self, i: int) -> int:
-        """b_i: 1 at the two ends of a path (s ≠ t), 0 elsewhere."""
-        return int(self.path and i in (self.d.source, self.d.target))
+    def odd(self, i: int, k: int) -> int:
+        """b_ik: 1 at the two ends of agent k's path (s_k ≠ t_k), 0 elsewhere."""
+        return int(self.d.path(k) and i in self.ends(k))
 
     def required_nodes(self) -> frozenset[int]:
         """Nodes some agent must visit: the areas of interest and the reference edges' ends."""
@@ -111,29 +111,29 @@ def define_variables(m: pyo.ConcreteModel, e: EdgeData, caps: list[int]) -> None
     m.y = pyo.Var(m.V, m.K, domain=pyo.Binary)
     m.z = pyo.Var(m.VA, m.K, domain=pyo.Binary)
     m.p = pyo.Var(m.V, m.K, domain=pyo.NonNegativeIntegers, bounds=lambda m, i, k: (0, caps[i]))
+    routing.bar_loiters(m, d)
 
 
 def define_degree_constraints(m: pyo.ConcreteModel, e: EdgeData, caps: list[int]) -> None:
-    """Parity x_k(δ(i)) = 2 p_ik + b_i; visits p_ik ≤ U y_ik (U − 1 at a path's ends, whose
-    take-off or landing is a visit); linking x_ek ≤ 2 y_ik for e ∋ i and y_ik ≤ p_ik off the
-    ends; y_sk = y_tk = 1 for a path (every agent takes off and lands), y_sk ≥ y_ik for a
-    round trip (an agent that flies leaves from the source)."""
+    """Parity x_k(δ(i)) = 2 p_ik + b_ik; visits p_ik ≤ U y_ik (U − 1 at a path's ends, whose
+    take-off or landing is a visit); linking x_ek ≤ 2 y_ik for e ∋ i and y_ik ≤ p_ik off
+    s_k and t_k; y_s_kk = y_t_kk = 1 for a path (every agent takes off and lands),
+    y_s_kk ≥ y_ik for a round trip (an agent that flies leaves from its site)."""
     d = e.d
-    ends = (d.source, d.target)
 
     position = {a: q for q, a in enumerate(e.edges)}
 
     def parity(m: pyo.ConcreteModel, i: int, k: int) -> object:
         xs = x_vars(m, e, k)
-        return pyo.quicksum(xs[position[a]] for a in e.at[i]) == 2 * m.p[i, k] + e.odd(i)
+        return pyo.quicksum(xs[position[a]] for a in e.at[i]) == 2 * m.p[i, k] + e.odd(i, k)
 
     def visits(m: pyo.ConcreteModel, i: int, k: int) -> object:
-        cap = caps[i] - 1 if e.path and i in ends else caps[i]
+        cap = caps[i] - 1 if d.path(k) and i in e.ends(k) else caps[i]
         return m.p[i, k] <= cap * m.y[i, k]
 
     def visited(m: pyo.ConcreteModel, i: int, k: int) -> object:
-        if i in ends:
-            if e.path:
+        if i in e.ends(k):
+            if d.path(k):
                 return m.y[i, k] == 1
             return pyo.Constraint.Skip
         return m.y[i, k] <= m.p[i, k]
@@ -141,11 +141,12 @@ def define_degree_constraints(m: pyo.ConcreteModel, e: EdgeData, caps: list[int]
     m.parity = pyo.Constraint(m.V, m.K, rule=parity)
     m.visits = pyo.Constraint(m.V, m.K, rule=visits)
     m.visited = pyo.Constraint(m.V, m.K, rule=visited)
-    # a node every agent must visit (one agent: an area of interest, a path's ends) needs no
+    # a node the agent must visit (one agent: an area of interest; its path's ends) needs no
     # linking row: y_ik = 1 in every solution
-    fixed = set(ends if e.path else ()) | ({v for v, _ in d.areas} if len(d.agents) == 1 else set())
+    areas = {v for v, _ in d.areas} if len(d.agents) == 1 else set()
+    fixed = {k: set(e.ends(k) if d.path(k) else ()) | areas for k in d.agents}
     pairs = [
-        (q, i, k) for q, a in enumerate(e.edges) for i in a if i not in fixed for k in d.agents
+        (q, i, k) for q, a in enumerate(e.edges) for i in a for k in d.agents if i not in fixed[k]
     ]
     m.link = pyo.Constraint(
         range(len(pairs)),
@@ -153,29 +154,34 @@ def define_degree_constraints(m: pyo.ConcreteModel, e: EdgeData, caps: list[int]
             x_vars(m, e, pairs[r][2])[pairs[r][0]] <= 2 * m.y[pairs[r][1], pairs[r][2]]
         ),
     )
-    if not e.path:
-        m.visit_source = pyo.Constraint(
-            m.V, m.K, rule=lambda m, i, k: m.y[d.source, k] >= m.y[i, k]
-        )
+    if any(not d.path(k) for k in d.agents):
+
+        def from_site(m: pyo.ConcreteModel, i: int, k: int) -> object:
+            if d.path(k):
+                return pyo.Constraint.Skip
+            return m.y[d.start(k), k] >= m.y[i, k]
+
+        m.visit_source = pyo.Constraint(m.V, m.K, rule=from_site)
 
 
 def define_reference_constraints(m: pyo.ConcreteModel, e: EdgeData) -> None:
-    """Every reference edge is flown by some agent: Σ_k x_ek ≥ 1."""
+    """Every reference edge is flown by some agent whose pass counts: Σ_k x_ek ≥ 1."""
     ref = [(min(a, b), max(a, b)) for a, b in e.d.reference_edges]
     m.R = pyo.Set(initialize=list(range(len(ref))))
-    m.reference = pyo.Constraint(m.R, rule=lambda m, r: sum(m.x[ref[r], k] for k in m.K) >= 1)
+    agents = [k for k in e.d.agents if e.d.covers(k)]
+    m.reference = pyo.Constraint(m.R, rule=lambda m, r: sum(m.x[ref[r], k] for k in agents) >= 1)
 
 
 def define_area_constraints(m: pyo.ConcreteModel, e: EdgeData) -> None:
     """Every area of interest is assigned to one agent that visits it: Σ_k z_vk = 1,
-    z_vk ≤ y_vk."""
+    z_vk ≤ y_vk (z_vk = 0 for an agent without v's sensor)."""
     m.area_assigned = pyo.Constraint(m.VA, rule=lambda m, v: sum(m.z[v, k] for k in m.K) == 1)
     m.area_visited = pyo.Constraint(m.VA, m.K, rule=lambda m, v, k: m.z[v, k] <= m.y[v, k])
 
 
 def airborne_time(m: pyo.ConcreteModel, e: EdgeData, k: int) -> Any:
-    """T_k = Σ_e t_e x_ek + Σ_v t_v z_vk (airborne loiter only, as the directed model)."""
-    loiter = e.d.airborne_loiter
+    """T_k = Σ_e t_e^k x_ek + Σ_v t_v^k z_vk (airborne loiter only, as the directed model)."""
+    loiter = e.d.airborne(k)
     xs = x_vars(m, e, k)
     flown = pyo.quicksum(e.time(a, k) * x for a, x in zip(e.edges, xs, strict=True))
     return flown + sum(loiter[v] * m.z[v, k] for v in loiter if loiter[v])
@@ -205,7 +211,7 @@ def define_endurance_and_objective(
     def endurance(m: pyo.ConcreteModel, k: int) -> object:
         xs = x_vars(m, e, k)
         most = sum(e.time(a, k) * x.ub for a, x in zip(e.edges, xs, strict=True))
-        if most + sum(d.airborne_loiter.values()) <= d.endurance[k]:
+        if most + sum(d.airborne(k).values()) <= d.endurance[k]:
             return pyo.Constraint.Skip
         return airborne_time(m, e, k) <= d.endurance[k]
 
@@ -248,7 +254,7 @@ def x_vars(m: pyo.ConcreteModel, e: EdgeData, k: int) -> list[Any]:
 def add_agent_cut(
     m: pyo.ConcreteModel, e: EdgeData, k: int, inside: Iterable[int], node: int
 ) -> None:
-    """x_k(δ(S)) ≥ 2 y_ik for S ∌ s, t and i ∈ S."""
+    """x_k(δ(S)) ≥ 2 y_ik for S ∌ s_k, t_k and i ∈ S."""
     s_set = frozenset(inside)
     xs = x_vars(m, e, k)
     crossing = [xs[q] for q in crossing_edges(e, s_set)]
@@ -257,8 +263,8 @@ def add_agent_cut(
 
 
 def add_required_cut(m: pyo.ConcreteModel, e: EdgeData, inside: Iterable[int]) -> None:
-    """Σ_k x_k(δ(S)) ≥ 2 for S ∌ s, t holding a required node (:meth:`EdgeData.required_nodes`:
-    some agent flies into S and back out)."""
+    """Σ_k x_k(δ(S)) ≥ 2 for S holding a required node (:meth:`EdgeData.required_nodes`) and
+    no agent's launch or recovery node: some agent flies into S and back out."""
     s_set = frozenset(inside)
     at = crossing_edges(e, s_set)
     crossing = [x_vars(m, e, k)[q] for k in e.d.agents for q in at]

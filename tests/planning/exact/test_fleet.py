@@ -1,0 +1,205 @@
+"""The exact methods on a mixed fleet (thesis §5.2): agents of their own speed, endurance,
+sensors and launch and recovery nodes. On a seven-node instance small enough to enumerate, the
+MILP (directed and undirected, lazy cuts and the compact flow) and CP-SAT prove the optimum a
+brute-force enumeration finds; every plan flies from each agent's own site to its own, and an
+area requiring a sensor is loitered at by an agent carrying it."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import replace
+
+import pytest
+
+from feint.core.graph import build_graph
+from feint.core.plan import Plan
+from feint.core.scenario import Scenario, parse_scenario
+from feint.evaluation.check import check_plan
+from feint.planning.exact.cpsat import solve_cpsat
+from feint.planning.exact.incumbent import ShortestPaths, farthest_element_bound, routing_start
+from feint.planning.exact.milp import solve_milp
+from feint.planning.exact.models.routing import routing_data
+from feint.planning.exact.warm_start import start_plan
+
+# Every pair of nodes is an arc (adjacency_radius null), so a shortest path is the straight
+# hop and a plan's best order of its elements is found by enumeration.
+SMALL_YAML = """
+format: feint-scenario/1
+name: fleet-small
+nodes:
+  H1: [0, 0]
+  H2: [400, 0]
+  R1: [100, 150]
+  R2: [300, 150]
+  A1: [300, 300]
+  A2: [400, 300]
+  A3: [200, -200]
+streets:
+  - {nodes: [R1, R2], military: true}
+  - {nodes: [H1, R1]}
+  - {nodes: [H2, R2]}
+reference: [R1, R2]
+areas_of_interest:
+  - {node: A1, loiter: 10}
+  - {node: A2, loiter: 5}
+  - {node: A3, loiter: 8}
+source: H1
+target: H1
+agents: {count: 3, speed: 10, endurance: 1000}
+spacing: 2
+costs: {reference: 1}
+adjacency_radius: null
+"""
+
+
+def small_fleet() -> Scenario:
+    """A fast agent with a camera at H1; a slow one with the infrared sensor that A1
+    requires, launching and recovering at H2; a third, of its own speed and a short endurance,
+    launching at H2 and recovering at H1."""
+    sc = parse_scenario(SMALL_YAML)
+    a1, a2, a3 = sc.agents
+    wing = replace(a1, speed=20.0, endurance=80.0, kind="wing", sensors=frozenset({"camera"}))
+    ir = replace(a2, speed=10.0, endurance=130.0, kind="ir", sensors=frozenset({"ir"}))
+    hop = replace(a3, speed=12.0, endurance=45.0, kind="hop", launch="H2", recovery="H1")
+    agents = (wing, replace(ir, launch="H2", recovery="H2"), hop)
+    areas = tuple(replace(a, sensor="ir") if a.node == "A1" else a for a in sc.areas_of_interest)
+    return replace(sc, agents=agents, areas_of_interest=areas)
+
+
+def brute_force(sc: Scenario, objective: str) -> float:
+    """The min–max optimum by enumeration: every assignment of the required elements (the
+    reference edge in either direction, each area of interest) to the agents whose service
+    counts, each agent's elements in every order, straight hops between them; ``time`` counts
+    the airborne loiter (none at the agent's own sites), ``cost`` the flight alone (every cost
+    is the time here)."""
+    xy = sc.nodes
+
+    def hop(a: str, b: str) -> float:
+        return math.dist(xy[a], xy[b])
+
+    ((u, v),) = sc.reference_edges
+    elements: list[tuple[list[tuple[str, str]], float, str | None]] = [
+        ([(u, v), (v, u)], 0.0, None)
+    ]
+    elements += [([(a.node, a.node)], a.loiter, a.sensor) for a in sc.areas_of_interest]
+
+    def best_of(k: int, mine: list[int]) -> float:
+        agent = sc.agents[k]
+        s, t = sc.launch_of(k), sc.recovery_of(k)
+        best = math.inf
+        for order in itertools.permutations(mine):
+            for ways in itertools.product(*(elements[q][0] for q in order)):
+                here, metres, loiter = s, 0.0, 0.0
+                for q, (entry, exit_) in zip(order, ways, strict=True):
+                    metres += hop(here, entry) + hop(entry, exit_)
+                    if entry not in (s, t):
+                        loiter += elements[q][1]
+                    here = exit_
+                flight = (metres + hop(here, t)) / agent.speed
+                if flight + loiter <= agent.endurance + 1e-9:
+                    best = min(best, flight + loiter if objective == "time" else flight)
+        return best
+
+    allowed = [
+        [k for k, a in enumerate(sc.agents) if sensor is None or sensor in a.sensors]
+        for _, _, sensor in elements
+    ]
+    optimum = math.inf
+    for who in itertools.product(*allowed):
+        values = [best_of(k, [q for q, w in enumerate(who) if w == k]) for k in range(3)]
+        optimum = min(optimum, max(values))
+    return optimum
+
+
+def assert_fleet_rules(sc: Scenario, plan: Plan) -> None:
+    """Each agent flies from its own launch node to its own recovery node, and every area
+    requiring a sensor is loitered at long enough by an agent carrying it."""
+    for k, ap in enumerate(plan.agents):
+        assert ap.name == sc.agents[k].name
+        assert (ap.waypoints[0].node, ap.waypoints[-1].node) == (sc.launch_of(k), sc.recovery_of(k))
+    for area in sc.areas_of_interest:
+        if area.sensor is None:
+            continue
+        by = [
+            k
+            for k, ap in enumerate(plan.agents)
+            for w in ap.waypoints
+            if w.node == area.node and w.depart - w.arrive >= area.loiter - 1e-6
+        ]
+        assert by and all(area.sensor in sc.agents[k].sensors for k in by), (area, by)
+
+
+#: (method, options): both formulations of the MILP, its compact flow, and CP-SAT
+EXACT = [
+    ("milp", {"formulation": "directed", "subtours": "cuts"}),
+    ("milp", {"formulation": "directed", "subtours": "flow"}),
+    ("milp", {"formulation": "undirected", "subtours": "cuts"}),
+    ("cpsat", {"workers": 1}),
+]
+
+
+def run(method: str, sc: Scenario, objective: str, **kw: object):  # type: ignore[no-untyped-def]
+    if method == "cpsat":
+        return solve_cpsat(sc, objective=objective, **kw)  # type: ignore[arg-type]
+    return solve_milp(sc, objective=objective, **kw)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("objective", ["time", "cost"])
+@pytest.mark.parametrize(("method", "options"), EXACT)
+def test_exact_methods_prove_the_brute_force_optimum(
+    method: str, options: dict[str, object], objective: str
+) -> None:
+    """Without a warm start the solver's own model proves the optimum of the enumeration, over
+    the agents' own times (or costs), sites, endurances and sensors; the plan passes the
+    checker and the fleet's rules."""
+    sc = small_fleet()
+    expected = brute_force(sc, objective)
+    res = run(method, sc, objective, warm_start="none", **options)
+    assert res.status == "optimal", res.solver
+    assert res.objective == pytest.approx(expected, abs=1e-2)
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+    assert_fleet_rules(sc, res.plan)
+
+
+def test_the_instance_needs_every_fleet_rule() -> None:
+    """The enumeration's optimum moves when any one of the fleet's rules is dropped: the
+    sensor, the sites, the speeds or the endurances (so a model ignoring one cannot pass)."""
+    sc = small_fleet()
+    base = brute_force(sc, "time")
+    plain = tuple(replace(a, sensors=frozenset({"ir"})) for a in sc.agents)
+    assert brute_force(replace(sc, agents=plain), "time") < base - 1e-6
+    home = tuple(replace(a, launch=None, recovery=None) for a in sc.agents)
+    assert abs(brute_force(replace(sc, agents=home), "time") - base) > 1e-6
+    slow = tuple(replace(a, speed=10.0) for a in sc.agents)
+    assert brute_force(replace(sc, agents=slow), "time") > base + 1e-6
+    long = tuple(replace(a, endurance=1000.0) for a in sc.agents)
+    assert brute_force(replace(sc, agents=long), "time") < base - 1e-6
+
+
+@pytest.mark.parametrize("objective", ["time", "cost"])
+def test_routing_warm_start_respects_the_fleet(objective: str) -> None:
+    """OR-Tools routing's start: each vehicle from its own site to its own, at its own speed
+    and endurance, and a sensor's area served only by a vehicle carrying it; its plan breaks
+    no rule but spacing, and the farthest-element bound lies below the optimum."""
+    sc = small_fleet()
+    g = build_graph(sc)
+    d = routing_data(sc, g)
+    floor = farthest_element_bound(sc, d, ShortestPaths.of(d, g), objective)  # type: ignore[arg-type]
+    start = routing_start(sc, g, d, objective, None, floor)  # type: ignore[arg-type]
+    assert start is not None
+    plan = start_plan(sc, start, g, "start")
+    assert_fleet_rules(sc, plan)
+    assert all(v.kind == "spacing" for v in check_plan(sc, plan, g).violations)
+    assert floor is not None and floor <= brute_force(sc, objective) + 1e-9
+
+
+@pytest.mark.parametrize("method", ["milp", "cpsat"])
+def test_with_the_routing_start_the_optimum_is_the_same(method: str) -> None:
+    """With the default warm start (OR-Tools routing) each method ends at the same optimum."""
+    sc = small_fleet()
+    res = run(method, sc, "time", **({"workers": 1} if method == "cpsat" else {}))
+    assert res.status == "optimal", res.solver
+    assert res.objective == pytest.approx(brute_force(sc, "time"), abs=1e-2)
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+    assert_fleet_rules(sc, res.plan)
