@@ -133,24 +133,26 @@ def lay_out(
     flip: np.ndarray,
     el_g0: np.ndarray,
     el_g1: np.ndarray,
+    el_route: np.ndarray,
     parked: np.ndarray,
     w_node: np.ndarray,
     w_arr: np.ndarray,
     w_dep: np.ndarray,
     w_start: np.ndarray,
 ) -> tuple[int, float]:
-    """The timed waypoints of a state (every agent launching from the source at t = 0 and
-    flying straight between consecutive waypoints), and the agents' excess over T_max summed
-    as shares of it. Tokens ``>= n_el`` are separators; the last one, ``n_el + N - 1``, parks
-    the elements after it (``parked[e]`` is set for them). Returns (waypoints, excess)."""
+    """The timed waypoints of a state (every agent launching from its launch site at t = 0 and
+    flying straight between consecutive waypoints to its recovery site), and the agents' excess
+    over T_max summed as shares of it, plus one for every element an agent holds without the
+    sensor it requires (``pb.allowed``; ``el_route[e]`` is element e's route, -1 for an area).
+    Tokens ``>= n_el`` are separators; the last one, ``n_el + N - 1``, parks the elements after
+    it (``parked[e]`` is set for them). Returns (waypoints, excess)."""
     dist = pb.dist
     seq = pb.seq
     seq_wait = pb.seq_wait
     speed = pb.speed
     endurance = pb.endurance
-    source = pb.source
-    to_target = seq.shape[0] - 1
     n_agents = speed.shape[0]
+    to_target = seq.shape[0] - n_agents  # agent ag's recovery: seq[to_target + ag]
     n_tok = tok.shape[0]
     park = n_el + n_agents - 1
     m = 0
@@ -162,7 +164,7 @@ def lay_out(
     for ag in range(n_agents):
         w_start[ag] = m
         sp = speed[ag]
-        w_node[m] = source
+        w_node[m] = pb.launch[ag]
         w_arr[m] = 0.0
         w_dep[m] = 0.0
         m += 1
@@ -177,10 +179,13 @@ def lay_out(
                 parked[tok[q]] = True
                 q += 1
                 continue
-            if closing:  # an agent's separator or the end: fly to the target
-                p0, dp, count, wait = to_target, 1, 1, 0.0
+            if closing:  # an agent's separator or the end: fly to its recovery site
+                p0, dp, count, wait = to_target + ag, 1, 1, 0.0
             else:
                 e = tok[q]
+                r = el_route[e]
+                if not pb.allowed[e if r < 0 else pb.cat_base[r], ag]:
+                    excess += 1.0
                 g0 = el_g0[e]
                 g1 = el_g1[e]
                 count, wait = g1 - g0 + 1, seq_wait[g0]
@@ -419,7 +424,7 @@ def anneal(
         and ``over`` (a closure over the buffers)."""
         if lay:
             m, over = lay_out(
-                pb, tok, n_el, flip, el_g0, el_g1, parked, w_node, w_arr, w_dep, w_start
+                pb, tok, n_el, flip, el_g0, el_g1, el_route, parked, w_node, w_arr, w_dep, w_start
             )
         total = correlate(
             w_node, w_arr, w_dep, w_start, pb.ptr, pb.nb, pb.rr, pb.su, pb.sv,

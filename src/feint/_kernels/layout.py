@@ -59,11 +59,11 @@ def _launch(pb: Problem, ws: Workspace) -> None:
     cursor = ws.cursor
     p_cap = ws.p_cap
     xy = pb.xy
-    source = pb.source
     max_wp = pb.max_wp
     n_agents = pb.speed.shape[0]
     for ag in range(n_agents):
         m0 = ag * max_wp
+        source = pb.launch[ag]
         w_node[m0] = source
         w_x[m0] = xy[source, 0]
         w_y[m0] = xy[source, 1]
@@ -203,7 +203,7 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
     exs = pb.exempt
     max_wp = pb.max_wp
     n_agents = speed.shape[0]
-    to_target = seq.shape[0] - 1
+    to_target = seq.shape[0] - n_agents  # agent ag's recovery: seq[to_target + ag]
     test_spacing = spacing > 0.0 and n_agents > 1
     _launch(pb, ws)
     left = n_agents
@@ -216,8 +216,8 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
                 t_lo = st_t[a2]
                 ag = a2
         q = st_q[ag]
-        if q == a_len[ag]:  # the flight to the target
-            p0, dp, count, wait = to_target, 1, 1, 0.0
+        if q == a_len[ag]:  # the flight to its recovery site
+            p0, dp, count, wait = to_target + ag, 1, 1, 0.0
             left -= 1
         else:
             e = perm[a_start[ag] + q]
@@ -304,13 +304,13 @@ def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int, bool]:
     cat_g0 = pb.cat_g0
     cat_g1 = pb.cat_g1
     speed = pb.speed
-    source = pb.source
     n_agents = speed.shape[0]
-    to_target = seq.shape[0] - 1
+    to_target = seq.shape[0] - n_agents  # agent ag's recovery: seq[to_target + ag]
     m = 0
     for ag in range(n_agents):
         w_start[ag] = m
         sp = speed[ag]
+        source = pb.launch[ag]
         w_node[m] = source
         w_x[m] = xy[source, 0]
         w_y[m] = xy[source, 1]
@@ -319,8 +319,8 @@ def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int, bool]:
         m += 1
         t = 0.0
         for q in range(a_len[ag] + 1):
-            if q == a_len[ag]:  # the flight to the target
-                p0, dp, count, wait = to_target, 1, 1, 0.0
+            if q == a_len[ag]:  # the flight to its recovery site
+                p0, dp, count, wait = to_target + ag, 1, 1, 0.0
             else:
                 e = perm[a_start[ag] + q]
                 g0 = cat_g0[e]

@@ -28,12 +28,14 @@ class Problem(NamedTuple):
 
     Built once per search by :func:`build_problem` and never written by the kernel, so chunks
     running on several threads share it. Nodes are numbered *locally*: only those a candidate
-    can visit (the routes', the areas of interest, the source and the target), 0..n-1.
+    can visit (the routes', the areas of interest, the agents' launch and recovery sites),
+    0..n-1.
 
     Every element a candidate can hold — an area of interest or a fragment — has an id in a
     catalogue fixed per problem: the areas 0..n_aoi-1, then, for each route r, start edge k
     and length index i, the fragment ``cat_base[r] + k * n_len + i`` (cut at the route's end).
-    Element e passes the nodes ``seq[cat_g0[e] .. cat_g1[e]]`` (forward); ``cat_io[2 o]`` and
+    Element e passes the nodes ``seq[cat_g0[e] .. cat_g1[e]]`` (forward), and agent a's flight
+    to its recovery site the node ``seq[seq.shape[0] - N + a]``; ``cat_io[2 o]`` and
     ``cat_io[2 o + 1]``, o = 2 e + f, are its entry and exit nodes flown forward (f = 0) or
     reversed (f = 1), ``cat_len[e]`` its internal length and ``cat_wait[e]`` its loiter.
     Drawing an element then costs one store, and laying it out needs no branch on its kind.
@@ -42,12 +44,13 @@ class Problem(NamedTuple):
     # the local graph
     dist: np.ndarray  # (n, n) straight-line metres
     xy: np.ndarray  # (n, 2) metres
-    source: int
-    target: int
     exempt: tuple[float, float, float, float]  # source x, y, target x, y (docs/formats.md §2)
     # the agents and ΔT
+    launch: np.ndarray  # (N,) each agent's launch site (local node)
+    recovery: np.ndarray  # (N,) each agent's recovery site (local node)
     speed: np.ndarray  # (N,) m/s
     endurance: np.ndarray  # (N,) T_max, s
+    allowed: np.ndarray  # (n_cat, N) bool: agent a carries the sensor element e requires
     spacing: float  # ΔT, s
     delay: bool  # ΔT kept by launch delays (:mod:`~feint._kernels.delays`), else by rejection
     # steps 1-2: the routes (0 = the reference when has_reference) and P_r, P_d, p_n
@@ -59,7 +62,7 @@ class Problem(NamedTuple):
     lengths: np.ndarray  # (2, n_len) int64: the fragment lengths, in edges
     # the catalogue
     n_aoi: int
-    seq: np.ndarray  # (n_rn + n_aoi + 1,) the routes' nodes, the areas', the target
+    seq: np.ndarray  # (n_rn + n_aoi + N,) the routes' nodes, the areas', each agent's recovery
     seq_wait: np.ndarray  # per seq index: loiter, s (0 on a route)
     cat_base: np.ndarray  # (R + 1,)
     cat_g0: np.ndarray
@@ -176,19 +179,39 @@ def _sequence(
     route_cum: np.ndarray,
     aoi_nodes: np.ndarray,
     aoi_loiter: np.ndarray,
-    target: int,
+    recovery: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The nodes an element passes, ``seq`` of :class:`Problem`: the routes' nodes (a
-    fragment's), one node per area of interest after them, and the target last; with, per seq
-    index, its distance along its route (0 for an area) and its loiter (0 on a route)."""
+    fragment's), one node per area of interest after them, and each agent's recovery site
+    last; with, per seq index, its distance along its route (0 for an area) and its loiter (0
+    on a route)."""
     n_rn = route_nodes.shape[0]
     n_aoi = aoi_nodes.shape[0]
-    seq = np.concatenate([route_nodes, aoi_nodes, np.array([target], np.int64)])
-    seq_cum = np.zeros(n_rn + n_aoi + 1)
+    n = n_rn + n_aoi + recovery.shape[0]
+    seq = np.concatenate([route_nodes, aoi_nodes, recovery.astype(np.int64)])
+    seq_cum = np.zeros(n)
     seq_cum[:n_rn] = route_cum
-    seq_wait = np.zeros(n_rn + n_aoi + 1)
+    seq_wait = np.zeros(n)
     seq_wait[n_rn : n_rn + n_aoi] = aoi_loiter
     return seq, seq_cum, seq_wait
+
+
+def _allowed(
+    cat_base: np.ndarray,
+    n_aoi: int,
+    n_agents: int,
+    route_allowed: np.ndarray | None,
+    aoi_allowed: np.ndarray | None,
+) -> np.ndarray:
+    """``allowed`` of :class:`Problem`: per catalogue element, the agents that carry the
+    sensor it requires — an area's own, a fragment's its route's."""
+    allowed = np.ones((int(cat_base[-1]), n_agents), np.bool_)
+    if aoi_allowed is not None:
+        allowed[:n_aoi] = aoi_allowed
+    if route_allowed is not None:
+        for r in range(cat_base.shape[0] - 1):
+            allowed[cat_base[r] : cat_base[r + 1]] = route_allowed[r]
+    return allowed
 
 
 def _length_tables(
@@ -247,10 +270,12 @@ def build_problem(
     aoi_loiter: np.ndarray,
     speed: np.ndarray,
     endurance: np.ndarray,
-    source: int,
-    target: int,
+    launch: np.ndarray,
+    recovery: np.ndarray,
     spacing: float,
     exempt: np.ndarray,
+    route_allowed: np.ndarray | None = None,
+    aoi_allowed: np.ndarray | None = None,
     delay: bool = True,
 ) -> Problem:
     """The :class:`Problem` of a scenario laid out on local nodes.
@@ -271,12 +296,15 @@ def build_problem(
         The areas of interest (local nodes) and their loiter times.
     speed, endurance : (N,) float64
         Per agent.
-    source, target : int
-        Local nodes.
+    launch, recovery : (N,) int64
+        Each agent's launch and recovery site, local nodes.
     spacing : float
         ΔT, seconds.
     exempt : (2, 2) float64
         Source and target coordinates (docs/formats.md §2).
+    route_allowed, aoi_allowed : (R, N), (n_aoi, N) bool, optional
+        Which agents carry the sensor each route's fragments and each area require (thesis
+        §5.2's mixed fleet); every agent when not given.
     delay : bool
         Keep ΔT by launch delays (:mod:`~feint._kernels.delays`); False: reject a candidate
         that breaks it, as Algorithm 3.1's step 5 does.
@@ -289,11 +317,14 @@ def build_problem(
     n_routes = route_off.shape[0] - 1
     n_rn = route_nodes.shape[0]
     n_aoi = aoi_nodes.shape[0]
-    seq, seq_cum, seq_wait = _sequence(route_nodes, route_cum, aoi_nodes, aoi_loiter, target)
+    n_agents = speed.shape[0]
+    launch = np.ascontiguousarray(launch, i64)
+    recovery = np.ascontiguousarray(recovery, i64)
+    seq, seq_cum, seq_wait = _sequence(route_nodes, route_cum, aoi_nodes, aoi_loiter, recovery)
     thresholds, lengths = _length_tables(reference_lengths, deception_lengths)
     n_len = lengths.shape[1]
     cat = _catalogue(route_off, lengths, has_reference, seq, seq_cum, seq_wait, n_aoi)
-    n_agents = speed.shape[0]
+    allowed = _allowed(cat[0], n_aoi, n_agents, route_allowed, aoi_allowed)
     max_elems = n_rn - n_routes + n_aoi + 1
     route_pos, route_s, route_len = _route_tables(route_nodes, route_off, route_cum, xy.shape[0])
     ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
@@ -301,9 +332,10 @@ def build_problem(
     return Problem(
         dist=np.ascontiguousarray(dist, f64),
         xy=np.ascontiguousarray(xy, f64),
-        source=int(source),
-        target=int(target),
         exempt=(float(ex[0, 0]), float(ex[0, 1]), float(ex[1, 0]), float(ex[1, 1])),
+        launch=launch,
+        recovery=recovery,
+        allowed=allowed,
         speed=np.ascontiguousarray(speed, f64),
         endurance=np.ascontiguousarray(endurance, f64),
         spacing=float(spacing),

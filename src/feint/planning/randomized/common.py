@@ -65,7 +65,10 @@ def problem_arguments(
     :func:`~feint._kernels.problem.build_problem` for them."""
     routes = [[graph.index[nid] for nid in r] for _, r in scenario.routes()]
     areas = [i for i, _ in graph.areas]
-    ends = (graph.source, graph.target)
+    n_agents = scenario.agent_count
+    launch = [graph.index[scenario.launch_of(k)] for k in range(n_agents)]
+    recovery = [graph.index[scenario.recovery_of(k)] for k in range(n_agents)]
+    ends = (graph.source, graph.target, *launch, *recovery)
     nodes = np.unique(np.array([*itertools.chain(*routes), *areas, *ends], np.int64))
     local = {int(v): k for k, v in enumerate(nodes)}
     # the same formula as build_graph's, so that the distances (and the draws) are bit-identical
@@ -97,8 +100,15 @@ def problem_arguments(
         "aoi_loiter": np.array([t for _, t in graph.areas], dtype=np.float64),
         "speed": np.array([a.speed for a in scenario.agents], dtype=np.float64),
         "endurance": np.array([a.endurance for a in scenario.agents], dtype=np.float64),
-        "source": local[graph.source],
-        "target": local[graph.target],
+        "launch": np.array([local[v] for v in launch], dtype=np.int64),
+        "recovery": np.array([local[v] for v in recovery], dtype=np.int64),
+        "aoi_allowed": np.array(
+            [
+                [area.sensor is None or area.sensor in agent.sensors for agent in scenario.agents]
+                for area in scenario.areas_of_interest
+            ],
+            dtype=np.bool_,
+        ).reshape(len(areas), n_agents),
         "spacing": scenario.spacing,
         "exempt": graph.exempt_points(),
     }
