@@ -290,16 +290,12 @@ def build_problem(
         at distances ``route_cum[...]`` along it.
     reference_lengths, deception_lengths : (lengths, cdf)
         P_r and P_d: fragment lengths in edges and their cumulative probabilities (last 1.0).
-    p_n : float
-        Probability of selecting each deception route.
+    p_n, spacing : float
+        Probability of selecting each deception route; ΔT, seconds.
     aoi_nodes, aoi_loiter
         The areas of interest (local nodes) and their loiter times.
-    speed, endurance : (N,) float64
-        Per agent.
-    launch, recovery : (N,) int64
-        Each agent's launch and recovery site, local nodes.
-    spacing : float
-        ΔT, seconds.
+    speed, endurance, launch, recovery : (N,) float64, float64, int64, int64
+        Per agent: m/s, s, and its launch and recovery site (local nodes).
     exempt : (2, 2) float64
         Source and target coordinates (docs/formats.md §2).
     route_allowed, aoi_allowed : (R, N), (n_aoi, N) bool, optional
