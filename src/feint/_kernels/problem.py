@@ -299,11 +299,9 @@ def build_problem(
     exempt : (2, 2) float64
         Source and target coordinates (docs/formats.md §2).
     route_allowed, aoi_allowed : (R, N), (n_aoi, N) bool, optional
-        Which agents carry the sensor each route's fragments and each area require (thesis
-        §5.2's mixed fleet); every agent when not given.
+        The agents carrying the sensor each route and area requires (default: all; §5.2).
     delay : bool
-        Keep ΔT by launch delays (:mod:`~feint._kernels.delays`); False: reject a candidate
-        that breaks it, as Algorithm 3.1's step 5 does.
+        Keep ΔT by launch delays (:mod:`~feint._kernels.delays`), else by rejection (step 5).
     """
     i64, f64 = np.int64, np.float64
     route_nodes = np.ascontiguousarray(route_nodes, i64)
@@ -314,8 +312,6 @@ def build_problem(
     n_rn = route_nodes.shape[0]
     n_aoi = aoi_nodes.shape[0]
     n_agents = speed.shape[0]
-    launch = np.ascontiguousarray(launch, i64)
-    recovery = np.ascontiguousarray(recovery, i64)
     seq, seq_cum, seq_wait = _sequence(route_nodes, route_cum, aoi_nodes, aoi_loiter, recovery)
     thresholds, lengths = _length_tables(reference_lengths, deception_lengths)
     n_len = lengths.shape[1]
@@ -329,8 +325,8 @@ def build_problem(
         dist=np.ascontiguousarray(dist, f64),
         xy=np.ascontiguousarray(xy, f64),
         exempt=(float(ex[0, 0]), float(ex[0, 1]), float(ex[1, 0]), float(ex[1, 1])),
-        launch=launch,
-        recovery=recovery,
+        launch=np.ascontiguousarray(launch, i64),
+        recovery=np.ascontiguousarray(recovery, i64),
         allowed=allowed,
         speed=np.ascontiguousarray(speed, f64),
         endurance=np.ascontiguousarray(endurance, f64),
