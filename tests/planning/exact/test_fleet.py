@@ -6,6 +6,7 @@ area requiring a sensor is loitered at by an agent carrying it."""
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from dataclasses import replace
@@ -67,12 +68,16 @@ def small_fleet() -> Scenario:
     return replace(sc, agents=agents, areas_of_interest=areas)
 
 
+#: Whether the data model lets the reference require a sensor (``Scenario.reference_sensor``)
+HAS_REFERENCE_SENSOR = "reference_sensor" in {f.name for f in dataclasses.fields(Scenario)}
+
+
 def brute_force(sc: Scenario, objective: str) -> float:
     """The min–max optimum by enumeration: every assignment of the required elements (the
     reference edge in either direction, each area of interest) to the agents whose service
-    counts, each agent's elements in every order, straight hops between them; ``time`` counts
-    the airborne loiter (none at the agent's own sites), ``cost`` the flight alone (every cost
-    is the time here)."""
+    counts (those carrying the element's sensor), each agent's elements in every order,
+    straight hops between them; ``time`` counts the airborne loiter (none at the agent's own
+    sites), ``cost`` the flight alone (every cost is the time here)."""
     xy = sc.nodes
 
     def hop(a: str, b: str) -> float:
@@ -80,7 +85,7 @@ def brute_force(sc: Scenario, objective: str) -> float:
 
     ((u, v),) = sc.reference_edges
     elements: list[tuple[list[tuple[str, str]], float, str | None]] = [
-        ([(u, v), (v, u)], 0.0, None)
+        ([(u, v), (v, u)], 0.0, getattr(sc, "reference_sensor", None))
     ]
     elements += [([(a.node, a.node)], a.loiter, a.sensor) for a in sc.areas_of_interest]
 
@@ -113,11 +118,23 @@ def brute_force(sc: Scenario, objective: str) -> float:
 
 
 def assert_fleet_rules(sc: Scenario, plan: Plan) -> None:
-    """Each agent flies from its own launch node to its own recovery node, and every area
-    requiring a sensor is loitered at long enough by an agent carrying it."""
+    """Each agent flies from its own launch node to its own recovery node within its own
+    endurance, every area requiring a sensor is loitered at long enough only by agents
+    carrying it, and a reference requiring a sensor is flown by an agent carrying it."""
     for k, ap in enumerate(plan.agents):
         assert ap.name == sc.agents[k].name
         assert (ap.waypoints[0].node, ap.waypoints[-1].node) == (sc.launch_of(k), sc.recovery_of(k))
+        assert ap.waypoints[-1].arrive - ap.waypoints[0].depart <= sc.agents[k].endurance + 1e-6
+    sensor = getattr(sc, "reference_sensor", None)
+    if sensor is not None:
+        ((u, v),) = sc.reference_edges
+        by = {
+            k
+            for k, ap in enumerate(plan.agents)
+            for a, b in itertools.pairwise(ap.waypoints)
+            if {a.node, b.node} == {u, v}
+        }
+        assert any(sensor in sc.agents[k].sensors for k in by), by
     for area in sc.areas_of_interest:
         if area.sensor is None:
             continue
@@ -130,11 +147,14 @@ def assert_fleet_rules(sc: Scenario, plan: Plan) -> None:
         assert by and all(area.sensor in sc.agents[k].sensors for k in by), (area, by)
 
 
-#: (method, options): both formulations of the MILP, its compact flow, and CP-SAT
+#: (method, options): both formulations of the MILP with lazy cuts (and with the aggregate
+#: problem's bound, whose cuts go to the min–max model), its compact flow, and CP-SAT
 EXACT = [
     ("milp", {"formulation": "directed", "subtours": "cuts"}),
+    ("milp", {"formulation": "directed", "subtours": "cuts", "sum_bound": True}),
     ("milp", {"formulation": "directed", "subtours": "flow"}),
     ("milp", {"formulation": "undirected", "subtours": "cuts"}),
+    ("milp", {"formulation": "undirected", "subtours": "cuts", "sum_bound": True}),
     ("cpsat", {"workers": 1}),
 ]
 
@@ -194,12 +214,33 @@ def test_routing_warm_start_respects_the_fleet(objective: str) -> None:
     assert floor is not None and floor <= brute_force(sc, objective) + 1e-9
 
 
-@pytest.mark.parametrize("method", ["milp", "cpsat"])
-def test_with_the_routing_start_the_optimum_is_the_same(method: str) -> None:
-    """With the default warm start (OR-Tools routing) each method ends at the same optimum."""
+@pytest.mark.parametrize(
+    ("method", "start"), [("milp", "routing"), ("cpsat", "routing"), ("milp", "randomized")]
+)
+def test_with_a_warm_start_the_optimum_is_the_same(method: str, start: str) -> None:
+    """With a warm start (OR-Tools routing, the default, or Algorithm 3.1's plan) each method
+    ends at the same optimum."""
     sc = small_fleet()
-    res = run(method, sc, "time", **({"workers": 1} if method == "cpsat" else {}))
+    kw: dict[str, object] = {"workers": 1} if method == "cpsat" else {}
+    res = run(method, sc, "time", warm_start=start, seed=3, **kw)
     assert res.status == "optimal", res.solver
     assert res.objective == pytest.approx(brute_force(sc, "time"), abs=1e-2)
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+    assert_fleet_rules(sc, res.plan)
+
+
+@pytest.mark.skipif(not HAS_REFERENCE_SENSOR, reason="the data model has no reference_sensor")
+@pytest.mark.parametrize(("method", "options"), EXACT)
+def test_a_reference_requiring_a_sensor_is_flown_by_a_carrier(
+    method: str, options: dict[str, object]
+) -> None:
+    """When the reference requires the infrared sensor, only the slow agent's pass counts: the
+    optimum moves, and each method proves the enumeration's."""
+    sc = replace(small_fleet(), reference_sensor="ir")  # type: ignore[call-arg]
+    expected = brute_force(sc, "time")
+    assert expected > brute_force(small_fleet(), "time") + 1e-6
+    res = run(method, sc, "time", warm_start="none", **options)
+    assert res.status == "optimal", res.solver
+    assert res.objective == pytest.approx(expected, abs=1e-2)
     assert res.plan is not None and check_plan(sc, res.plan).valid
     assert_fleet_rules(sc, res.plan)

@@ -1,6 +1,7 @@
 """What each agent of a fleet, mixed or not (thesis §5.2), brings to the exact methods: its own
 launch and recovery node, the areas of interest whose loiter it may fly (it carries their
-sensor), and its airborne loiter — an area's t_v, or 0 at its own launch and recovery node,
+sensor), whether its pass over the reference counts (it carries the reference's sensor, where
+the scenario names one), and its airborne loiter — an area's t_v, or 0 at its own launch and recovery node,
 where it loiters on the ground (docs/formats.md §2).
 
 Written once for the models (:class:`~feint.planning.exact.models.routing.RoutingData`), the
@@ -45,6 +46,31 @@ def carries(agent: Agent, sensor: str | None) -> bool:
     return sensor is None or sensor in agent.sensors
 
 
+def reference_sensor(scenario: Scenario) -> str | None:
+    """The sensor an agent must carry for its pass over a reference edge to count: the
+    scenario's ``reference_sensor`` where its data model has one, else None (any agent)."""
+    sensor = getattr(scenario, "reference_sensor", None)
+    return sensor if isinstance(sensor, str) else None
+
+
+def reference_coverers(scenario: Scenario) -> tuple[int, ...] | None:
+    """The agents whose pass over a reference edge counts (those carrying
+    :func:`reference_sensor`); None when the reference requires no sensor.
+
+    Raises
+    ------
+    FeintError
+        At ``reference_sensor`` when no agent carries it.
+    """
+    sensor = reference_sensor(scenario)
+    if sensor is None:
+        return None
+    out = tuple(k for k, a in enumerate(scenario.agents) if carries(a, sensor))
+    if not out:
+        raise FeintError("reference_sensor", f"no agent carries {sensor!r}")
+    return out
+
+
 def barred_loiters(scenario: Scenario, graph: EnvironmentGraph) -> frozenset[tuple[int, int]]:
     """The pairs (v, k) of an area of interest v that requires a sensor agent k does not
     carry: k may fly over v, but its loiter there does not count (thesis §5.2).
@@ -63,4 +89,11 @@ def barred_loiters(scenario: Scenario, graph: EnvironmentGraph) -> frozenset[tup
     return frozenset(out)
 
 
-__all__ = ["agent_sites", "airborne_loiter", "barred_loiters", "carries"]
+__all__ = [
+    "agent_sites",
+    "airborne_loiter",
+    "barred_loiters",
+    "carries",
+    "reference_coverers",
+    "reference_sensor",
+]

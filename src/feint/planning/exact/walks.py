@@ -21,7 +21,7 @@ from feint.core.graph import EnvironmentGraph
 from feint.core.params import Objective
 from feint.core.plan import Plan, schedule_walk
 from feint.core.scenario import Agent, Scenario
-from feint.planning.exact.agents import agent_sites, airborne_loiter
+from feint.planning.exact.agents import agent_sites, airborne_loiter, carries, reference_sensor
 
 
 @dataclass(frozen=True)
@@ -164,19 +164,20 @@ def routes_to_plan(
     """Timed plan of a routing solution at full speed, launch 0, loiter at the assigned areas
     (first visit; an area at the agent's recovery node on the last waypoint, where, like one
     at its launch node on the first, its loiter is outside airborne time); with ``patch`` the
-    detached cycles are patched into the walks for ``objective`` (:func:`patch_walk`)."""
+    detached cycles are patched into the walks for ``objective`` (:func:`patch_walk`; the
+    reference edges count for an agent carrying the reference's sensor)."""
     loiter = dict(graph.areas)
     reference = frozenset(
         frozenset((graph.index[u], graph.index[v])) for u, v in scenario.reference_edges
     )
     _, recovery = agent_sites(scenario, graph)
+    sensor = reference_sensor(scenario)
     agents = []
     for k, ag in enumerate(scenario.agents):
         walk = list(routes.walks[k])
         if patch:
-            walk = patch_walk(
-                walk, routes.cycles[k], routes.loiters[k], graph, ag, reference, objective
-            )
+            own = reference if carries(ag, sensor) else frozenset()  # its pass counts
+            walk = patch_walk(walk, routes.cycles[k], routes.loiters[k], graph, ag, own, objective)
         waits = [0.0] * len(walk)
         for v in routes.loiters[k]:
             at = [p for p, node in enumerate(walk) if node == v]

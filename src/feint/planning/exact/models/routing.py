@@ -32,7 +32,12 @@ import pyomo.environ as pyo
 
 from feint.core.graph import EnvironmentGraph
 from feint.core.scenario import Scenario
-from feint.planning.exact.agents import agent_sites, airborne_loiter, barred_loiters
+from feint.planning.exact.agents import (
+    agent_sites,
+    airborne_loiter,
+    barred_loiters,
+    reference_coverers,
+)
 
 Objective = Literal["time", "cost"]
 Subtours = Literal["cuts", "flow", "none"]
@@ -160,6 +165,7 @@ def routing_data(
         starts=starts,
         ends=ends,
         barred=barred_loiters(scenario, graph),
+        coverers=reference_coverers(scenario),
     )
 
 
