@@ -21,7 +21,7 @@ from feint.planning.exact.cpsat import solve_cpsat
 from feint.planning.exact.incumbent import ShortestPaths, farthest_element_bound, routing_start
 from feint.planning.exact.milp import solve_milp
 from feint.planning.exact.models.routing import routing_data
-from feint.planning.exact.warm_start import start_plan
+from feint.planning.exact.warm_start import start_fits, start_holds, start_plan
 
 # Every pair of nodes is an arc (adjacency_radius null), so a shortest path is the straight
 # hop and a plan's best order of its elements is found by enumeration.
@@ -201,7 +201,8 @@ def test_the_instance_needs_every_fleet_rule() -> None:
 def test_routing_warm_start_respects_the_fleet(objective: str) -> None:
     """OR-Tools routing's start: each vehicle from its own site to its own, at its own speed
     and endurance, and a sensor's area served only by a vehicle carrying it; its plan breaks
-    no rule but spacing, and the farthest-element bound lies below the optimum."""
+    no rule but spacing (and its unset ``feasible`` flag: the spacing step restores both), so
+    the exact methods keep it, and the farthest-element bound lies below the optimum."""
     sc = small_fleet()
     g = build_graph(sc)
     d = routing_data(sc, g)
@@ -210,7 +211,8 @@ def test_routing_warm_start_respects_the_fleet(objective: str) -> None:
     assert start is not None
     plan = start_plan(sc, start, g, "start")
     assert_fleet_rules(sc, plan)
-    assert all(v.kind == "spacing" for v in check_plan(sc, plan, g).violations)
+    assert all(v.kind in ("spacing", "flag") for v in check_plan(sc, plan, g).violations)
+    assert start_fits(d, start) and start_holds(sc, start, g)
     assert floor is not None and floor <= brute_force(sc, objective) + 1e-9
 
 
