@@ -1,8 +1,8 @@
 """What each agent of a fleet, mixed or not (thesis §5.2), brings to the exact methods: its own
 launch and recovery node, the areas of interest whose loiter it may fly (it carries their
 sensor), whether its pass over the reference counts (it carries the reference's sensor, where
-the scenario names one), and its airborne loiter — an area's t_v, or 0 at its own launch and recovery node,
-where it loiters on the ground (docs/formats.md §2).
+the scenario names one), and its airborne loiter — an area's t_v, or 0 at its own launch and
+recovery node, where it loiters on the ground (docs/formats.md §2).
 
 Written once for the models (:class:`~feint.planning.exact.models.routing.RoutingData`), the
 walks (:func:`feint.planning.exact.walks.routes_to_plan`) and the warm starts. Plain Python
