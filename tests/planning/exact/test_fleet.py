@@ -246,3 +246,45 @@ def test_a_reference_requiring_a_sensor_is_flown_by_a_carrier(
     assert res.objective == pytest.approx(expected, abs=1e-2)
     assert res.plan is not None and check_plan(sc, res.plan).valid
     assert_fleet_rules(sc, res.plan)
+
+
+def with_site_area(node: str, sensor: str | None) -> Scenario:
+    """:func:`small_fleet` with one more area of interest (20 s, requiring ``sensor``) at the
+    site ``node``."""
+    sc = small_fleet()
+    extra = replace(sc.areas_of_interest[0], node=node, loiter=20.0, sensor=sensor)
+    return replace(sc, areas_of_interest=(*sc.areas_of_interest, extra))
+
+
+SITE_METHODS = [EXACT[0], EXACT[2], EXACT[3], EXACT[5]]
+
+
+@pytest.mark.parametrize(("method", "options"), SITE_METHODS)
+def test_an_area_at_a_carriers_own_site_is_loitered_on_the_ground(
+    method: str, options: dict[str, object]
+) -> None:
+    """An infrared area at H2, the site of the infrared agent and of an agent without the
+    sensor: the carrier loiters there before its take-off or after its landing, outside its
+    airborne time, and the optimum is the enumeration's."""
+    sc = with_site_area("H2", "ir")
+    expected = brute_force(sc, "time")
+    assert math.isfinite(expected)
+    res = run(method, sc, "time", warm_start="none", **options)
+    assert res.status == "optimal", res.solver
+    assert res.objective == pytest.approx(expected, abs=1e-2)
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+    assert_fleet_rules(sc, res.plan)
+
+
+@pytest.mark.parametrize(("method", "options"), SITE_METHODS)
+def test_a_sensor_area_out_of_its_carriers_reach_is_proven_infeasible(
+    method: str, options: dict[str, object]
+) -> None:
+    """An infrared area at H1, a site of the agents without the sensor only: the infrared
+    agent must fly there and loiter airborne, beyond its endurance; the enumeration finds no
+    plan, and each method proves none exists."""
+    sc = with_site_area("H1", "ir")
+    assert brute_force(sc, "time") == math.inf
+    res = run(method, sc, "time", warm_start="none", **options)
+    assert res.status == "infeasible", res.solver
+    assert res.plan is None
