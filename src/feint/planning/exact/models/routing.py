@@ -505,7 +505,7 @@ def build_routing_model(
 
 
 def build_shortest_path_model(d: RoutingData) -> pyo.ConcreteModel:
-    """Model 2.1 (thesis §2.4): N agents' shortest paths source → target, min–max cost, flow
+    """Model 2.1 (thesis §2.4): N agents' shortest paths s_k → t_k, min–max cost, flow
     conservation only. Without coverage constraints its optimum avoids the costly reference
     edges — the baseline that shows why Model 2.2 needs them."""
     m = pyo.ConcreteModel(name="model-2.1")
