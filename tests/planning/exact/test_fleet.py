@@ -13,6 +13,7 @@ from dataclasses import replace
 
 import pytest
 
+from feint.core.errors import FeintError
 from feint.core.graph import build_graph
 from feint.core.plan import Plan
 from feint.core.scenario import Scenario, parse_scenario
@@ -288,3 +289,21 @@ def test_a_sensor_area_out_of_its_carriers_reach_is_proven_infeasible(
     res = run(method, sc, "time", warm_start="none", **options)
     assert res.status == "infeasible", res.solver
     assert res.plan is None
+
+
+def test_routing_data_reads_each_agents_sites_and_sensors() -> None:
+    """Routing data names each agent's own launch and recovery node, bars the loiter of an
+    agent without an area's sensor, and counts the fleet as identical only when every type
+    agrees; an area whose sensor no agent carries is refused at its field."""
+    sc = small_fleet()
+    g = build_graph(sc)
+    d = routing_data(sc, g)
+    h1, h2, a1 = g.index["H1"], g.index["H2"], g.index["A1"]
+    assert [(d.start(k), d.end(k)) for k in d.agents] == [(h1, h1), (h2, h2), (h2, h1)]
+    assert [d.may_loiter(a1, k) for k in d.agents] == [False, True, False]
+    assert not d.identical_agents and d.sites == {h1, h2}
+    same = routing_data(parse_scenario(SMALL_YAML), g)
+    assert same.identical_agents and {same.start(k) for k in same.agents} == {h1}
+    areas = tuple(replace(a, sensor="sonar") for a in sc.areas_of_interest)
+    with pytest.raises(FeintError, match=r"areas_of_interest\[0\]\.sensor"):
+        routing_data(replace(sc, areas_of_interest=areas), g)
