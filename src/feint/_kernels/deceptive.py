@@ -53,7 +53,7 @@ from feint._kernels import correlation, problem, spacing, stream
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
 from feint._kernels.correlation import correlate
 from feint._kernels.problem import Problem
-from feint._kernels.spacing import spacing_ok
+from feint._kernels.spacing import exempt_rows, spacing_ok
 from feint._kernels.stream import Rng, below32, seed_state, step, unit
 
 
@@ -341,8 +341,7 @@ def anneal(
 
     w_node, w_arr, w_dep, w_start, w_x, w_y = _layout_buffers(pb)
     obs_s, obs_t, cnt, rho = _score_buffers(pb)
-    ex = np.empty((2, 2))
-    ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1] = pb.exempt
+    ex = exempt_rows(pb.exempt)
 
     def energy_of() -> tuple[float, bool, int]:  # closure over the buffers
         """(energy, within T_max with nothing mandatory parked, waypoints)."""

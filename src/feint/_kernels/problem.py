@@ -18,7 +18,7 @@ from feint._kernels import correlation
 from feint._kernels import spacing as _spacing
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
 from feint._kernels.correlation import route_adjacency
-from feint._kernels.spacing import PIECE_COLS
+from feint._kernels.spacing import PIECE_COLS, exempt_tuple
 
 
 class Problem(NamedTuple):
@@ -44,7 +44,7 @@ class Problem(NamedTuple):
     xy: np.ndarray  # (n, 2) metres
     source: int
     target: int
-    exempt: tuple[float, float, float, float]  # source x, y, target x, y (docs/formats.md §2)
+    exempt: tuple[float, ...]  # every launch and recovery site (spacing.exempt_tuple)
     # the agents and ΔT
     speed: np.ndarray  # (N,) m/s
     endurance: np.ndarray  # (N,) T_max, s
@@ -268,8 +268,9 @@ def build_problem(
         Local nodes.
     spacing : float
         ΔT, seconds.
-    exempt : (2, 2) float64
-        Source and target coordinates (docs/formats.md §2).
+    exempt : (k, 2) float64
+        The coordinates of every launch and recovery site (docs/formats.md §2), k at most
+        ``MAX_SITES``.
     """
     i64, f64 = np.int64, np.float64
     route_nodes = np.ascontiguousarray(route_nodes, i64)
@@ -287,13 +288,12 @@ def build_problem(
     max_elems = n_rn - n_routes + n_aoi + 1
     route_pos, route_s, route_len = _route_tables(route_nodes, route_off, route_cum, xy.shape[0])
     ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
-    ex = np.ascontiguousarray(exempt, f64)
     return Problem(
         dist=np.ascontiguousarray(dist, f64),
         xy=np.ascontiguousarray(xy, f64),
         source=int(source),
         target=int(target),
-        exempt=(float(ex[0, 0]), float(ex[0, 1]), float(ex[1, 0]), float(ex[1, 1])),
+        exempt=tuple(float(v) for v in exempt_tuple(np.ascontiguousarray(exempt, f64))),
         speed=np.ascontiguousarray(speed, f64),
         endurance=np.ascontiguousarray(endurance, f64),
         spacing=float(spacing),

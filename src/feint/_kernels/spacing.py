@@ -26,22 +26,58 @@ import math
 
 import numpy as np
 from numba import njit
+from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
 from feint.core import tolerances
-from feint.core.tolerances import EPS_M, EPS_S
+from feint.core.tolerances import EPS_M, EPS_S, MAX_SITES
 
 _INF = np.inf
 
 
+#: The length of the exempt tuple: MAX_SITES (x, y) pairs, the unused ones NaN.
+EXEMPT_LEN = 2 * MAX_SITES
+
+
+@njit(cache=True, nogil=True)
+def exempt_tuple(ex: np.ndarray) -> tuple[float, ...]:
+    """The exempt points of docs/formats.md §2 (every launch and recovery site), rows (x, y)
+    of ``ex``, as the one flat tuple the kernels take: :data:`EXEMPT_LEN` floats, the pairs
+    past the last site NaN. Scalars, not an array: numba reference-counts every array passed
+    to a function, which cost more than the whole test in the hot loop; one size for every
+    scenario, so that the kernels compile once. Rows that are NaN (:func:`exempt_rows`'s
+    padding) end the sites."""
+    if ex.shape[0] > MAX_SITES:
+        raise ValueError("more exempt points than MAX_SITES")
+    flat = np.full(EXEMPT_LEN, np.nan)
+    for k in range(ex.shape[0]):
+        flat[2 * k] = ex[k, 0]
+        flat[2 * k + 1] = ex[k, 1]
+    return to_fixed_tuple(flat, EXEMPT_LEN)
+
+
+@njit(cache=True, nogil=True)
+def exempt_rows(exs: tuple[float, ...]) -> np.ndarray:
+    """The rows (x, y) of an exempt tuple (:func:`exempt_tuple`), NaN past the last site: the
+    array form :func:`spacing_ok` and :func:`shared_offsets` take."""
+    ex = np.empty((MAX_SITES, 2))
+    for k in range(MAX_SITES):
+        ex[k, 0] = exs[2 * k]
+        ex[k, 1] = exs[2 * k + 1]
+    return ex
+
+
 @njit(cache=True, nogil=True, inline="always")
-def _exempt(px: float, py: float, ex: tuple[float, float, float, float]) -> bool:
-    """True where (px, py) is within EPS_M of an exempt point: ``ex`` = (source x, y, target
-    x, y). Scalars, not an array: numba reference-counts every array passed to a function,
-    which cost more than the whole test in the hot loop."""
-    return (abs(px - ex[0]) <= EPS_M and abs(py - ex[1]) <= EPS_M) or (
-        abs(px - ex[2]) <= EPS_M and abs(py - ex[3]) <= EPS_M
-    )
+def _exempt(px: float, py: float, ex: tuple[float, ...]) -> bool:
+    """True where (px, py) is within EPS_M of an exempt point of ``ex`` (:func:`exempt_tuple`);
+    the scan stops at the first NaN pair, so one site costs what it always did."""
+    for k in range(MAX_SITES):
+        sx = ex[2 * k]
+        if sx != sx:
+            return False
+        if abs(px - sx) <= EPS_M and abs(py - ex[2 * k + 1]) <= EPS_M:
+            return True
+    return False
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -76,13 +112,13 @@ def piece_offsets(
     by1: float,
     bt0: float,
     bt1: float,
-    ex: tuple[float, float, float, float],
+    ex: tuple[float, ...],
 ) -> tuple[float, float, float, float, float, float]:
     """The range of ``t_a - t_b`` over the points two pieces share: the geometry of
     docs/formats.md §2.
 
     A piece whose two ends coincide (within EPS_M) is a wait over [t0, t1]; otherwise a move
-    from (x0, y0) at t0 to (x1, y1) at t1. Points at ``ex`` = (source x, y, target x, y) are
+    from (x0, y0) at t0 to (x1, y1) at t1. Points at ``ex`` (the sites, :func:`exempt_tuple`) are
     exempt. Where a and b share a point p, a is there at t_a(p) (an interval for a wait) and b
     at t_b(p); the differences ``t_a - t_b`` over the whole shared set fill an interval
     [dmin, dmax]. Delaying a by d_a and b by d_b shifts it by d_a - d_b, so temporal spacing
@@ -228,7 +264,7 @@ def piece_gap(
     by1: float,
     bt0: float,
     bt1: float,
-    ex: tuple[float, float, float, float],
+    ex: tuple[float, ...],
 ) -> tuple[float, float, float]:
     """Smallest time difference over the points two pieces share, and one point attaining it:
     the distance from 0 to the range of :func:`piece_offsets`. ``(inf, nan, nan)`` when the
@@ -337,7 +373,7 @@ def pieces_ok(
     pstart: np.ndarray,
     cursor: np.ndarray,
     spacing: float,
-    exs: tuple[float, float, float, float],
+    exs: tuple[float, ...],
 ) -> bool:
     """The verdict of :func:`spacing_ok` on pieces laid out by :func:`fill_pieces`.
 
@@ -413,7 +449,7 @@ def spacing_ok(
     pstart = np.empty(start.shape[0], np.int64)
     cursor = np.empty(start.shape[0], np.int64)
     fill_pieces(x, y, arrive, depart, start, pc, pstart)
-    return pieces_ok(pc, pstart, cursor, spacing, (ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1]))
+    return pieces_ok(pc, pstart, cursor, spacing, exempt_tuple(ex))
 
 
 @njit(cache=True, nogil=True)
@@ -434,7 +470,7 @@ def shared_offsets(
     y_max)``; a piece index, relative to the agent's first waypoint, is ``2 j`` for the wait at
     waypoint j and ``2 j + 1`` for the move from j to j + 1.
     """
-    exs = (ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1])
+    exs = exempt_tuple(ex)
     n_agents = start.shape[0] - 1
     out = [(0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)]
     out.pop()

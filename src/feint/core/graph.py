@@ -23,6 +23,7 @@ import numpy as np
 
 from feint.core.errors import FeintError
 from feint.core.scenario import Agent, Scenario
+from feint.core.tolerances import MAX_SITES
 
 
 class Distances:
@@ -258,8 +259,16 @@ class EnvironmentGraph:
         return self._route_arrays
 
     def exempt_points(self) -> np.ndarray:
-        """Source and target coordinates: the launch and recovery site of docs/formats.md §2."""
-        return np.array([self.xy[self.source], self.xy[self.target]], dtype=np.float64)
+        """The coordinates of every launch and recovery node (``Scenario.sites``: the source
+        and the target, and each agent type's own), one row each: the points docs/formats.md
+        §2 exempts from the spacing rule. At most
+        :data:`~feint.core.tolerances.MAX_SITES` rows, as the spacing kernels take them."""
+        sites = self.scenario.sites
+        if len(sites) > MAX_SITES:
+            raise FeintError(
+                "agents", f"at most {MAX_SITES} launch and recovery nodes, got {len(sites)}"
+            )
+        return np.array([self.xy[self.index[s]] for s in sites], dtype=np.float64).reshape(-1, 2)
 
 
 def build_graph(scenario: Scenario) -> EnvironmentGraph:

@@ -24,6 +24,7 @@ import yaml
 
 from feint.core._io import load_yaml, read_text, write_text_atomic
 from feint.core.errors import FeintError
+from feint.core.fleet import agent_types, fleet_to_yaml
 from feint.core.parts import (
     Agent,
     Airframe,
@@ -69,6 +70,8 @@ class Scenario:
     edge_costs: Mapping[frozenset[str], float] = field(default_factory=lambda: MappingProxyType({}))
     altitude: Altitude | None = None
     airframe: Airframe | None = None
+    #: the sensor an agent must carry for its pass over a reference edge to count (thesis §5.2)
+    reference_sensor: str | None = None
 
     # --- derived views (cheap; computed on demand) ---
     @property
@@ -110,6 +113,21 @@ class Scenario:
         """The node agent number ``agent`` (from 0) recovers at: its own, else ``target``."""
         return self.agents[agent].recovery or self.target
 
+    def vehicle_of(self, agent: int) -> Airframe | None:
+        """The kinematic vehicle of agent number ``agent`` (from 0): its type's own, else the
+        scenario's ``airframe`` (None: a point mass, docs/formats.md §8)."""
+        return self.agents[agent].vehicle or self.airframe
+
+    def cruise_of(self, agent: int) -> float | None:
+        """The cruise altitude above its launch site (m) given for agent number ``agent`` (from
+        0), before stacking: its type's own ``cruise``, else ``altitude.cruise`` for it, else
+        None. The type's own wins, and ``altitude.stack`` is added per agent on top of either
+        (:func:`feint.readwrite.export.cruise_altitude`)."""
+        own = self.agents[agent].cruise
+        if own is not None:
+            return own
+        return self.altitude.base(agent) if self.altitude is not None else None
+
     @property
     def sites(self) -> tuple[str, ...]:
         """Every launch and recovery node, each once, in agent order: the points that
@@ -121,23 +139,42 @@ class Scenario:
         return tuple(out) if out else (self.source, self.target)
 
     @property
+    def required_sensors(self) -> tuple[str, ...]:
+        """The sensors the mission requires (areas of interest, then the reference), each once:
+        only agents carrying one may observe what requires it (thesis §5.2)."""
+        out: dict[str, None] = {a.sensor: None for a in self.areas_of_interest if a.sensor}
+        if self.reference_sensor is not None:
+            out[self.reference_sensor] = None
+        return tuple(out)
+
+    @property
     def mixed(self) -> bool:
         """True when the fleet is not one type flying from ``source`` to ``target``: agents differ
         in speed, endurance, sensors, vehicle or altitude, an agent has its own site, or an area
-        of interest requires a sensor."""
+        of interest or the reference requires a sensor that not every agent carries (one that
+        all carry restricts nothing)."""
         first = self.agents[0]
         own = ("speed", "endurance", "sensors", "vehicle", "cruise")
         return (
             any(getattr(a, f) != getattr(first, f) for a in self.agents for f in own)
             or any(a.launch not in (None, self.source) for a in self.agents)
             or any(a.recovery not in (None, self.target) for a in self.agents)
-            or any(area.sensor is not None for area in self.areas_of_interest)
+            or any(s not in a.sensors for s in self.required_sensors for a in self.agents)
         )
 
     def with_agent_count(self, count: int) -> Scenario:
-        """The same mission flown by ``count`` agents like the first one (``--agents N``)."""
+        """The same mission flown by ``count`` agents like the first one (``--agents N``); a
+        fleet of several agent types is refused (field ``agents``): which type the count is of
+        is not said."""
         if isinstance(count, bool) or not isinstance(count, int) or count < 1:
             raise FeintError("agents.count", f"must be an integer >= 1, got {count!r}")
+        types = agent_types(self.agents)
+        if len(types) > 1:
+            names = ", ".join(str(a.kind) for a, _ in types)
+            raise FeintError(
+                "agents",
+                f"a count of agents needs a fleet of one type; this one has {len(types)} ({names})",
+            )
         template = self.agents[0]
         agents = tuple(replace(template, name=f"uav{i + 1}") for i in range(count))
         return replace(self, agents=agents)
@@ -255,28 +292,19 @@ def scenario_to_dict(sc: Scenario) -> dict[str, Any]:
             d["streets"].append(s)
     if sc.reference_route:
         d["reference"] = list(sc.reference_route)
+    if sc.reference_sensor is not None:
+        d["reference_sensor"] = sc.reference_sensor
     if sc.deception_routes:
         d["deception_routes"] = [list(r) for r in sc.deception_routes]
     if sc.areas_of_interest:
         d["areas_of_interest"] = [
-            {"node": a.node, "loiter": _number(a.loiter)} for a in sc.areas_of_interest
+            {"node": a.node, "loiter": _number(a.loiter)}
+            | ({"sensor": a.sensor} if a.sensor else {})
+            for a in sc.areas_of_interest
         ]
     d["source"] = sc.source
     d["target"] = sc.target
-    a0 = sc.agents[0]
-    d["agents"] = {
-        "count": len(sc.agents),
-        "speed": _number(a0.speed),
-        "endurance": _number(a0.endurance),
-    }
-    if sc.airframe is not None:
-        af = sc.airframe
-        v: dict[str, Any] = {"model": af.model}
-        for key in ("turn_rate", "lateral_acceleration", "accept"):
-            value = getattr(af, key)
-            if value is not None:
-                v[key] = _number(value)
-        d["agents"]["vehicle"] = v
+    d["agents"] = fleet_to_yaml(sc.agents, sc.airframe)
     d["spacing"] = _number(sc.spacing)
     d["costs"] = {"reference": _number(sc.cost_reference), "deception": _number(sc.cost_deception)}
     d["adjacency_radius"] = None if sc.adjacency_radius is None else _number(sc.adjacency_radius)

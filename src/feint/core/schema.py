@@ -14,6 +14,8 @@ Rules checked beyond the contract's (thesis §2.2, §3.2):
   with the reference;
 * areas of interest are distinct nodes with loiter ≥ 0;
 * speed and endurance > 0, spacing ≥ 0, a_r ≥ 1, a_d ≤ 0, adjacency_radius > 0 or null;
+* the fleet's rules (:mod:`feint.core.fleet`), and every sensor an area of interest or the
+  reference requires is carried by some agent;
 * ``stages`` name each node at most once.
 
 One optional field extends the contract without changing it: ``edge_costs``, explicit Problem 2
@@ -33,6 +35,7 @@ from pydantic import Field, ValidationError
 
 from feint.core._io import StrictModel, schema_error
 from feint.core.errors import FeintError
+from feint.core.fleet import RawFleet, check_name, fleet_agents, positive, raw_fleet
 from feint.core.parts import (
     Agent,
     Airframe,
@@ -62,20 +65,7 @@ class _RawStreet(StrictModel):
 class _RawArea(StrictModel):
     node: str
     loiter: float
-
-
-class _RawVehicle(StrictModel):
-    model: Literal["point-mass", "dubins"] = "point-mass"
-    turn_rate: float | None = None
-    lateral_acceleration: float | None = None
-    accept: float | None = None
-
-
-class _RawAgents(StrictModel):
-    count: int
-    speed: float
-    endurance: float
-    vehicle: _RawVehicle | None = None
+    sensor: str | None = None
 
 
 class _RawAltitude(StrictModel):
@@ -119,11 +109,13 @@ class _RawScenario(StrictModel):
     nodes: dict[str, list[float]] = Field(min_length=1)
     streets: list[_RawStreet] = Field(default_factory=list)
     reference: list[str] | None = None
+    reference_sensor: str | None = None
     deception_routes: list[list[str]] = Field(default_factory=list)
     areas_of_interest: list[_RawArea] = Field(default_factory=list)
     source: str | None = None
     target: str | None = None
-    agents: _RawAgents
+    # one agent type (a mapping) or a list of them: read by feint.core.fleet.raw_fleet
+    agents: Any
     spacing: float = 0.0
     costs: _RawCosts = _RawCosts()
     adjacency_radius: float | None = None
@@ -254,7 +246,7 @@ def _areas_of_interest(raw: _RawScenario, nodes: Mapping[str, Any]) -> tuple[Are
         seen[a.node] = i
         if a.loiter < 0:
             raise FeintError(f"areas_of_interest[{i}].loiter", f"must be >= 0, got {a.loiter!r}")
-        areas.append(AreaOfInterest(a.node, float(a.loiter)))
+        areas.append(AreaOfInterest(a.node, float(a.loiter), a.sensor))
     return tuple(areas)
 
 
@@ -281,39 +273,20 @@ def _source_and_target(
     return source, target
 
 
-def _agents(raw: _RawScenario) -> tuple[Agent, ...]:
-    ag = raw.agents
-    if ag.count < 1:
-        raise FeintError("agents.count", f"must be >= 1, got {ag.count!r}")
-    if ag.speed <= 0:
-        raise FeintError("agents.speed", f"must be > 0, got {ag.speed!r}")
-    if ag.endurance <= 0:
-        raise FeintError("agents.endurance", f"must be > 0, got {ag.endurance!r}")
-    return tuple(
-        Agent(f"uav{i + 1}", float(ag.speed), float(ag.endurance)) for i in range(ag.count)
-    )
-
-
-def _positive(value: float | None, where: str) -> None:
-    if value is not None and not (math.isfinite(value) and value > 0):
-        raise FeintError(where, f"must be > 0, got {value!r}")
-
-
-def _airframe(raw: _RawScenario) -> Airframe | None:
-    v = raw.agents.vehicle
-    if v is None:
-        return None
-    if v.turn_rate is not None and v.lateral_acceleration is not None:
-        raise FeintError("agents.vehicle", "give turn_rate or lateral_acceleration, not both")
-    _positive(v.turn_rate, "agents.vehicle.turn_rate")
-    _positive(v.lateral_acceleration, "agents.vehicle.lateral_acceleration")
-    _positive(v.accept, "agents.vehicle.accept")
-    return Airframe(
-        v.model,
-        None if v.turn_rate is None else float(v.turn_rate),
-        None if v.lateral_acceleration is None else float(v.lateral_acceleration),
-        None if v.accept is None else float(v.accept),
-    )
+def _sensors(
+    raw: _RawScenario, areas: Sequence[AreaOfInterest], agents: Sequence[Agent]
+) -> str | None:
+    """Every sensor an area of interest or the reference requires is carried by some agent
+    (thesis §5.2); returns the reference's."""
+    carried = {s for a in agents for s in a.sensors}
+    required = [(f"areas_of_interest[{i}].sensor", a.sensor) for i, a in enumerate(areas)]
+    if raw.reference_sensor is not None and not raw.reference:
+        raise FeintError("reference_sensor", "there is no reference to require it on")
+    required.append(("reference_sensor", raw.reference_sensor))
+    for where, sensor in required:
+        if sensor is not None and check_name(sensor, where) not in carried:
+            raise FeintError(where, f"no agent carries {sensor!r}")
+    return raw.reference_sensor
 
 
 def _altitude(raw: _RawScenario) -> Altitude | None:
@@ -325,7 +298,7 @@ def _altitude(raw: _RawScenario) -> Altitude | None:
         raise FeintError("altitude.cruise", "needs at least one altitude")
     for i, c in enumerate(cruise):
         where = "altitude.cruise" if isinstance(a.cruise, (int, float)) else f"altitude.cruise[{i}]"
-        _positive(c, where)
+        positive(c, where)
     if not (math.isfinite(a.stack) and a.stack >= 0):
         raise FeintError("altitude.stack", f"must be >= 0, got {a.stack!r}")
     return Altitude(tuple(float(c) for c in cruise), float(a.stack))
@@ -440,6 +413,7 @@ class ScenarioFields(TypedDict):
     nodes: Mapping[str, tuple[float, float]]
     streets: tuple[Street, ...]
     reference_route: tuple[str, ...]
+    reference_sensor: str | None
     deception_routes: tuple[tuple[str, ...], ...]
     areas_of_interest: tuple[AreaOfInterest, ...]
     source: str
@@ -456,7 +430,7 @@ class ScenarioFields(TypedDict):
     airframe: Airframe | None
 
 
-def _fields(raw: _RawScenario) -> ScenarioFields:
+def _fields(raw: _RawScenario, fleet: RawFleet) -> ScenarioFields:
     """The fields of a file whose structure and types are valid, once every rule holds."""
     _check_name(raw)
     nodes = _nodes(raw)
@@ -465,8 +439,8 @@ def _fields(raw: _RawScenario) -> ScenarioFields:
     deception = _deception_routes(raw, nodes, streets, reference)
     areas = _areas_of_interest(raw, nodes)
     source, target = _source_and_target(raw, nodes, reference, areas)
-    agents = _agents(raw)
-    airframe = _airframe(raw)
+    agents, airframe = fleet_agents(fleet, nodes, source, target)
+    reference_sensor = _sensors(raw, areas, agents)
     altitude = _altitude(raw)
     _check_scalars(raw)
     stages = _stages(raw, nodes)
@@ -479,6 +453,7 @@ def _fields(raw: _RawScenario) -> ScenarioFields:
         nodes=MappingProxyType(nodes),
         streets=streets,
         reference_route=reference,
+        reference_sensor=reference_sensor,
         deception_routes=deception,
         areas_of_interest=areas,
         source=source,
@@ -510,7 +485,7 @@ def scenario_fields(data: Any, *, where: str = "scenario") -> ScenarioFields:
         raw = _RawScenario.model_validate(data)
     except ValidationError as exc:
         raise schema_error(exc, expected=FORMAT, keys="node ids") from None
-    return _fields(raw)
+    return _fields(raw, raw_fleet(raw.agents, format_name=FORMAT))
 
 
 __all__ = ["FORMAT", "NAME_RE", "ScenarioFields", "scenario_fields"]
