@@ -305,6 +305,90 @@ spacing 5 s are this file's choice for the small field."""
     return sc, header
 
 
+def mixed_fleet() -> tuple[Scenario, str]:
+    e = 250.0  # edge length
+    streets = [
+        StreetSpec([(0, 0), (3000, 0)], military=True, name="Main Road", key="m"),
+        StreetSpec([(0, 1000), (3000, 1000)], military=True, name="North Road", key="n"),
+        StreetSpec([(0, -1000), (3000, -1000)], military=True, name="South Road", key="s"),
+        StreetSpec([(0, -1000), (0, 1000)], name="West Lane", key="w"),
+        StreetSpec([(1500, -1000), (1500, 1000)], name="Mill Lane", key="c"),
+        StreetSpec([(3000, -1000), (3000, 1000)], name="East Lane", key="e"),
+    ]
+    env = build_environment(
+        streets,
+        edge_length=e,
+        extra_nodes={
+            "depot": (1500.0, -500.0),
+            "a1": (750.0, 500.0),
+            "a2": (2250.0, -500.0),
+            "a3": (2250.0, 500.0),
+        },
+    )
+
+    def route(*pts: tuple[float, float]) -> list[str]:
+        return env.route_through(list(pts))
+
+    def vehicle(model: str, turn_rate: float, accept: float) -> dict[str, Any]:
+        return {"model": model, "turn_rate": turn_rate, "accept": accept}
+
+    quad = {"speed": 8.0, "endurance": 1200.0, "cruise": 40.0, "launch": "depot"}
+    sc = env.to_scenario(
+        name="mixed-fleet",
+        description="A mixed fleet (thesis §5.2): a fixed wing and two multirotors, two sites",
+        origin={"lat": 46.95, "lon": 7.45},
+        reference=route((0, 0), (3000, 0)),
+        reference_sensor="camera",
+        deception_routes=[route((0, 1000), (3000, 1000)), route((0, -1000), (3000, -1000))],
+        areas_of_interest=[
+            {"node": "a1", "loiter": 60, "sensor": "thermal"},
+            {"node": "a2", "loiter": 60, "sensor": "thermal"},
+            {"node": "a3", "loiter": 30},
+        ],
+        agents=[
+            {
+                "type": "wing",
+                "count": 1,
+                "speed": 20.0,
+                "endurance": 3600.0,
+                "cruise": 120.0,
+                "sensors": ["camera"],
+                "vehicle": vehicle("dubins", 30.0, 10.0),
+            },
+            {
+                "type": "quad-thermal",
+                "count": 1,
+                **quad,
+                "sensors": ["thermal"],
+                "recovery": "depot",
+                "vehicle": vehicle("point-mass", 180.0, 2.0),
+            },
+            {
+                "type": "quad",
+                "count": 1,
+                **quad,
+                "sensors": ["camera"],
+                "recovery": "depot",
+                "vehicle": vehicle("point-mass", 180.0, 2.0),
+            },
+        ],
+        spacing=30,
+        costs={"reference": 2.0, "deception": -0.5},
+        adjacency_radius=760,
+    )
+    header = """\
+mixed-fleet: a mixed fleet on two sites, the "heterogeneous vehicle types" of thesis §5.2.
+A 3 km x 2 km district: the reference p_r is Main Road (12 edges of 250 m) from the airstrip
+m0 in the west to m12 in the east, North and South Road are the deception routes, three lanes
+join them. Three agent types: a fixed wing (20 m/s, endurance 60 min, a camera, cruise 120 m)
+launching at m0 and recovering at m12, and two multirotors (8 m/s, endurance 20 min, cruise
+40 m) launching and recovering at the depot south of Main Road, one with a thermal sensor and
+one with a camera. The reference requires the camera, the areas a1 and a2 the thermal sensor
+(only the one multirotor carries it: about 600 s of flight and loiter from the depot); a3 any
+agent. Spacing 30 s; the spacing rule exempts m0, m12 and the depot."""
+    return sc, header
+
+
 #: The import behind ``helsinki.yaml``: ``feint import osm`` with these options.
 HELSINKI_OPTIONS = {
     "reference": ("60.1711,24.9360", "60.1649,24.9520"),
@@ -357,7 +441,16 @@ reaches a waypoint within 3 m (for feint export and feint fly)."""
     return sc, header
 
 
-ALL = [toy_game, toy_hexagon, fig_2_13, charles_river, urban_sample, flight_field, helsinki]
+ALL = [
+    toy_game,
+    toy_hexagon,
+    fig_2_13,
+    charles_river,
+    urban_sample,
+    flight_field,
+    mixed_fleet,
+    helsinki,
+]
 
 
 def render_all() -> dict[str, str]:

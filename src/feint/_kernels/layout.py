@@ -93,7 +93,7 @@ def _piece_clashes(
     ymin: float,
     ymax: float,
     spacing: float,
-    exs: tuple[float, float, float, float],
+    exs: tuple[float, ...],
 ) -> bool:
     """Whether agent ``ag``'s new piece (ends, times and bounding box) comes within ``spacing``
     of a piece another agent has laid out so far (``pc``, agent a2's up to ``st_p[a2]``).

@@ -49,11 +49,13 @@ def exempt_tuple(ex: np.ndarray) -> tuple[float, ...]:
     padding) end the sites."""
     if ex.shape[0] > MAX_SITES:
         raise ValueError("more exempt points than MAX_SITES")
+    if ex.shape[0] == MAX_SITES:  # exempt_rows's (the annealer's, on every state): no copy
+        return to_fixed_tuple(ex.reshape(EXEMPT_LEN), EXEMPT_LEN)  # type: ignore[call-arg]
     flat = np.full(EXEMPT_LEN, np.nan)
     for k in range(ex.shape[0]):
         flat[2 * k] = ex[k, 0]
         flat[2 * k + 1] = ex[k, 1]
-    return to_fixed_tuple(flat, EXEMPT_LEN)
+    return to_fixed_tuple(flat, EXEMPT_LEN)  # type: ignore[call-arg]  # (a numba intrinsic)
 
 
 @njit(cache=True, nogil=True)

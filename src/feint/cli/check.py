@@ -16,12 +16,12 @@ from feint.core.errors import EXIT_OK, EXIT_VIOLATIONS
 @click.argument("plan_file", metavar="PLAN")
 @click.option(
     "--agents",
-    "agents",
+    "agent_count",  # (not "agents": an error at the scenario's field is not this flag's)
     type=int,
     default=None,
     help="Override agents.count (for a plan made with plan --agents N).",
 )
-def check_cmd(scenario: str, plan_file: str, agents: int | None) -> None:
+def check_cmd(scenario: str, plan_file: str, agent_count: int | None) -> None:
     """Validate PLAN against SCENARIO (docs/formats.md §2); list each violation. Exit 0 valid,
     1 not.
 
@@ -33,8 +33,8 @@ def check_cmd(scenario: str, plan_file: str, agents: int | None) -> None:
     from feint.evaluation.check import check_plan
 
     sc = load_scenario(scenario)
-    if agents is not None:
-        sc = sc.with_agent_count(agents)
+    if agent_count is not None:
+        sc = sc.with_agent_count(agent_count)
     report = check_plan(sc, read_plan(plan_file))
     for line in report.lines():
         click.echo(line)

@@ -26,7 +26,8 @@ if TYPE_CHECKING:
     show_default=True,
     help="; ".join(f"{name}: {m.description}" for name, m in METHODS.items()) + ".",
 )
-@click.option("--agents", "agents", type=int, default=None, help="Override agents.count.")
+# (not called "agents": an error at the scenario's field ``agents`` is not this flag's)
+@click.option("--agents", "agent_count", type=int, default=None, help="Override agents.count.")
 @method_options
 @click.option(
     "-o",
@@ -46,7 +47,7 @@ def plan_cmd(
     /,
     scenario: str,
     method: str,
-    agents: int | None,
+    agent_count: int | None,
     output: str | None,
     progress: bool | None,
     **given: Any,
@@ -62,8 +63,8 @@ def plan_cmd(
     from feint.planning.methods import plan as run_plan
 
     sc = load_scenario(scenario)
-    if agents is not None:
-        sc = sc.with_agent_count(agents)
+    if agent_count is not None:
+        sc = sc.with_agent_count(agent_count)
     options = {
         name: value
         for name, value in given.items()

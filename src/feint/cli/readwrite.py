@@ -32,7 +32,8 @@ from feint.readwrite.osm.options import ImportOptions
     "--altitude",
     type=float,
     default=None,
-    help=f"Cruise, m (the scenario's altitude, else {ALTITUDE_M:g}).",
+    help=f"Cruise, m (each agent's own: its type's, else the scenario's altitude, else "
+    f"{ALTITUDE_M:g}).",
 )
 @click.option(
     "--stack",
@@ -43,9 +44,9 @@ from feint.readwrite.osm.options import ImportOptions
 @click.option(
     "--vehicle",
     type=click.Choice(list(VEHICLES)),
-    default=DEFAULT_VEHICLE,
-    show_default=True,
-    help="qgc: the vehicle type (a multirotor holds at waypoints).",
+    default=None,
+    help="qgc: the vehicle type (a multirotor holds at waypoints); default each agent's own "
+    f"(a dubins vehicle is a fixed wing), else {DEFAULT_VEHICLE}.",
 )
 @click.option(
     "-o",
@@ -61,7 +62,7 @@ def export_cmd(
     fmt: str,
     altitude: float | None,
     stack: float | None,
-    vehicle: str,
+    vehicle: str | None,
     out_dir: str,
 ) -> None:
     """Write PLAN of SCENARIO as autopilot missions (qgc, wpl: one file per agent) or as

@@ -19,6 +19,7 @@ from pydantic import ConfigDict, Field, ValidationError
 
 from feint.core._io import StrictModel, read_text, schema_error, write_text_atomic
 from feint.core.errors import FeintError
+from feint.core.fleet import agent_types
 from feint.core.graph import EnvironmentGraph
 from feint.core.scenario import Agent, Scenario
 
@@ -60,20 +61,81 @@ class AgentPath:
 
 
 @dataclass(frozen=True)
+class FleetType:
+    """One agent type of a mixed fleet (thesis §5.2) as a plan records it: its name (None for
+    the unnamed type of a one-type file), how many agents, their speed, endurance, sensors and
+    launch and recovery nodes."""
+
+    type: str | None
+    count: int
+    speed: float
+    endurance: float
+    sensors: tuple[str, ...] = ()
+    launch: str | None = None
+    recovery: str | None = None
+
+
+@dataclass(frozen=True)
 class Fleet:
     """The fleet a plan was planned for: ``count`` agents of ``speed`` (m/s) and ``endurance``
-    (airborne seconds): the ``agents`` of its scenario."""
+    (airborne seconds): the ``agents`` of its scenario. A fleet of several types, or one whose
+    type is named, carries sensors or has its own sites, also lists its ``types`` (``speed``
+    and ``endurance`` are then the first agent's)."""
 
     count: int
     speed: float
     endurance: float
+    types: tuple[FleetType, ...] = ()
 
     @classmethod
     def of(cls, scenario: Scenario) -> Fleet:
-        """A scenario's fleet: how many agents, and the first one's speed and endurance (the
-        agents of a scenario file are alike)."""
+        """A scenario's fleet: how many agents, the first one's speed and endurance, and its
+        types unless it is one unnamed type without sensors or sites of its own."""
         first = scenario.agents[0]
-        return cls(len(scenario.agents), first.speed, first.endurance)
+        types: list[FleetType] = []
+        k = 0
+        for agent, count in agent_types(scenario.agents):
+            types.append(
+                FleetType(
+                    agent.kind,
+                    count,
+                    agent.speed,
+                    agent.endurance,
+                    tuple(sorted(agent.sensors)),
+                    scenario.launch_of(k),
+                    scenario.recovery_of(k),
+                )
+            )
+            k += count
+        plain = len(types) == 1 and types[0] == FleetType(
+            None, len(scenario.agents), first.speed, first.endurance, (), scenario.source,
+            scenario.target,
+        )  # fmt: skip
+        return cls(
+            len(scenario.agents), first.speed, first.endurance, () if plain else tuple(types)
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The plan file's ``fleet`` (docs/formats.md §2)."""
+        out: dict[str, Any] = {
+            "count": self.count,
+            "speed": self.speed,
+            "endurance": self.endurance,
+        }
+        if self.types:
+            out["types"] = [
+                {
+                    "type": t.type,
+                    "count": t.count,
+                    "speed": t.speed,
+                    "endurance": t.endurance,
+                    "sensors": list(t.sensors),
+                    "launch": t.launch,
+                    "recovery": t.recovery,
+                }
+                for t in self.types
+            ]
+        return out
 
 
 @dataclass(frozen=True)
@@ -92,17 +154,7 @@ class Plan:
     fleet: Fleet | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        fleet = (
-            {}
-            if self.fleet is None
-            else {
-                "fleet": {
-                    "count": self.fleet.count,
-                    "speed": self.fleet.speed,
-                    "endurance": self.fleet.endurance,
-                }
-            }
-        )
+        fleet = {} if self.fleet is None else {"fleet": self.fleet.to_dict()}
         return {
             "format": FORMAT,
             "scenario": self.scenario,
@@ -160,10 +212,21 @@ class _RawAgent(StrictModel):
     waypoints: list[_RawWaypoint]
 
 
+class _RawFleetType(StrictModel):
+    type: str | None
+    count: int
+    speed: float
+    endurance: float
+    sensors: list[str] = Field(default_factory=list)
+    launch: str | None = None
+    recovery: str | None = None
+
+
 class _RawFleet(StrictModel):
     count: int
     speed: float
     endurance: float
+    types: list[_RawFleetType] = Field(default_factory=list)
 
 
 class _RawPlan(StrictModel):
@@ -203,8 +266,16 @@ def plan_from_dict(data: Any) -> Plan:
         seed=raw.seed,
         metrics=dict(raw.metrics),
         solver=dict(raw.solver),
-        fleet=None if raw.fleet is None else Fleet(**raw.fleet.model_dump()),
+        fleet=None if raw.fleet is None else _fleet(raw.fleet),
     )
+
+
+def _fleet(raw: _RawFleet) -> Fleet:
+    types = tuple(
+        FleetType(t.type, t.count, t.speed, t.endurance, tuple(t.sensors), t.launch, t.recovery)
+        for t in raw.types
+    )
+    return Fleet(raw.count, raw.speed, raw.endurance, types)
 
 
 def read_plan(path: str | Path) -> Plan:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -183,19 +184,30 @@ def _waypoint_rules(
     return out
 
 
-def _end_rules(scenario: Scenario, path: AgentPath) -> list[Violation]:
-    """``source``, ``target``: the agent starts at the source and ends at the target."""
+def _end_rules(scenario: Scenario, k: int, path: AgentPath) -> list[Violation]:
+    """``source``, ``target``: the agent starts at its launch node and ends at its recovery
+    node (its type's own, else the scenario's source and target)."""
     wps = path.waypoints
+    launch, recovery = _sites_of(scenario, k)
     out: list[Violation] = []
-    if wps[0].node != scenario.source:
-        out.append(
-            Violation("source", path.name, f"starts at {wps[0].node}, not at {scenario.source}")
-        )
-    if wps[-1].node != scenario.target:
-        out.append(
-            Violation("target", path.name, f"ends at {wps[-1].node}, not at {scenario.target}")
-        )
+    if wps[0].node != launch:
+        out.append(Violation("source", path.name, f"starts at {wps[0].node}, not at {launch}"))
+    if wps[-1].node != recovery:
+        out.append(Violation("target", path.name, f"ends at {wps[-1].node}, not at {recovery}"))
     return out
+
+
+def _agent_of(scenario: Scenario, k: int) -> Agent:
+    """The fleet's agent that judges the plan's agent ``k``: the one at that position, the
+    first for agents beyond the fleet (reported as a ``fleet`` violation)."""
+    fleet = scenario.agents
+    return fleet[k] if k < len(fleet) else fleet[0]
+
+
+def _sites_of(scenario: Scenario, k: int) -> tuple[str, str]:
+    """Launch and recovery nodes of the plan's agent ``k`` (as :func:`_agent_of` matches)."""
+    k = k if k < len(scenario.agents) else 0
+    return scenario.launch_of(k), scenario.recovery_of(k)
 
 
 def _speed_rule(agent: Agent, path: AgentPath) -> list[Violation]:
@@ -230,33 +242,75 @@ def _endurance_rule(agent: Agent, path: AgentPath) -> list[Violation]:
     return []
 
 
-def _coverage_rules(scenario: Scenario, plan: Plan) -> list[Violation]:
-    """``reference``: every reference edge is flown by some agent; ``area``: every area of
-    interest is visited and loitered over long enough."""
-    flown: set[frozenset[str]] = set()
-    loitered: dict[str, float] = {}
-    for ap in plan.agents:
+def _without(plan: Plan, agents: Iterable[int], sensor: str) -> str:
+    """``uav2, uav3 without 'ir'``: the agents whose observation does not count."""
+    return f"{', '.join(plan.agents[k].name for k in agents)} without {sensor!r}"
+
+
+def _reference_rules(
+    scenario: Scenario, plan: Plan, sensors: Sequence[frozenset[str]]
+) -> list[Violation]:
+    """``reference``: every reference edge is flown by some agent, one carrying the
+    reference's sensor when it requires one (``sensors[k]``: what plan agent k carries); an
+    agent without it may fly the edge, but its pass does not count."""
+    flown: dict[frozenset[str], dict[int, None]] = {}
+    for k, ap in enumerate(plan.agents):
         for a, b in itertools.pairwise(ap.waypoints):
-            flown.add(frozenset((a.node, b.node)))
-        for w in ap.waypoints:
-            loitered[w.node] = max(loitered.get(w.node, -math.inf), w.depart - w.arrive)
+            flown.setdefault(frozenset((a.node, b.node)), {})[k] = None
+    need = scenario.reference_sensor
     out: list[Violation] = []
     for eu, ev in scenario.reference_edges:
-        if frozenset((eu, ev)) not in flown:
+        by = flown.get(frozenset((eu, ev)), {})
+        if not by:
             out.append(Violation("reference", None, f"reference edge {eu}-{ev} is not flown"))
-    for area in scenario.areas_of_interest:
-        got = loitered.get(area.node)
-        if got is None:
-            out.append(Violation("area", None, f"area of interest {area.node} is not visited"))
-        elif got < area.loiter - EPS_S:
+        elif need is not None and not any(need in sensors[k] for k in by):
             out.append(
                 Violation(
-                    "area",
-                    None,
-                    f"area of interest {area.node}: longest wait {got:.3f} s < loiter "
-                    f"{area.loiter:g} s",
+                    "reference",
+                    plan.agents[next(iter(by))].name,
+                    f"reference edge {eu}-{ev} requires sensor {need!r}: flown only by "
+                    f"{_without(plan, by, need)}",
                 )
             )
+    return out
+
+
+def _area_rules(
+    scenario: Scenario, plan: Plan, sensors: Sequence[frozenset[str]]
+) -> list[Violation]:
+    """``area``: every area of interest is visited and loitered over long enough, by an agent
+    carrying the area's sensor when it requires one (``sensors[k]``: what plan agent k
+    carries); an agent without it may pass or wait there, but its wait does not count."""
+    waits: dict[str, dict[int, float]] = {}
+    for k, ap in enumerate(plan.agents):
+        for w in ap.waypoints:
+            at = waits.setdefault(w.node, {})
+            at[k] = max(at.get(k, -math.inf), w.depart - w.arrive)
+    out: list[Violation] = []
+    for area in scenario.areas_of_interest:
+        here = waits.get(area.node)
+        if here is None:
+            out.append(Violation("area", None, f"area of interest {area.node} is not visited"))
+            continue
+        need = area.sensor
+        others = [k for k in here if need is not None and need not in sensors[k]]
+        got = max((t for k, t in here.items() if k not in others), default=None)
+        if got is not None and got >= area.loiter - EPS_S:
+            continue
+        who = plan.agents[others[0]].name if others else None
+        if got is None:
+            assert need is not None
+            message = (
+                f"area of interest {area.node} requires sensor {need!r}: visited only by "
+                f"{_without(plan, others, need)}"
+            )
+        else:
+            by = "" if need is None else f" by an agent carrying {need!r}"
+            message = (
+                f"area of interest {area.node}: longest wait{by} {got:.3f} s < loiter "
+                f"{area.loiter:g} s"
+            )
+        out.append(Violation("area", who, message))
     return out
 
 
@@ -335,21 +389,21 @@ def check_plan(
     """
     graph = graph if graph is not None else build_graph(scenario)
     out = _plan_rules(scenario, plan)
-    fleet = scenario.agents
     airborne: list[float] = []
     known = True
     for k, ap in enumerate(plan.agents):
-        agent = fleet[k] if k < len(fleet) else fleet[0]
+        agent = _agent_of(scenario, k)
         if not ap.waypoints:
             out.append(Violation("source", ap.name, "has no waypoints"))
             airborne.append(0.0)
             continue
         at_nodes = _waypoint_rules(scenario, graph, ap)
         known &= not any(v.kind == "node" for v in at_nodes)
-        out += at_nodes + _end_rules(scenario, ap) + _speed_rule(agent, ap)
+        out += at_nodes + _end_rules(scenario, k, ap) + _speed_rule(agent, ap)
         out += _endurance_rule(agent, ap)
         airborne.append(ap.airborne)
-    out += _coverage_rules(scenario, plan)
+    sensors = [_agent_of(scenario, k).sensors for k in range(len(plan.agents))]
+    out += _reference_rules(scenario, plan, sensors) + _area_rules(scenario, plan, sensors)
     margin = math.inf
     if known and len(plan.agents) > 1:
         margin, conflicts = _spacing_rule(scenario, plan, graph)

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any, Literal, overload
 from feint.core.errors import FeintError
 from feint.core.params import PARAMS, Params
 from feint.planning.exact.model_files import CPSAT_FORMATS, MILP_FORMATS
+from feint.planning.fleet import require_one_type
 
 if TYPE_CHECKING:
     # the table itself imports neither NumPy nor the scenario schema: `feint plan --help` and
@@ -48,6 +49,9 @@ class Method:
     requires: tuple[str, ...] = ()
     #: suffixes ``--write-model`` may take (none for methods without a solver model)
     model_formats: tuple[str, ...] = ()
+    #: what it plans for of a mixed fleet (:data:`feint.planning.fleet.FEATURES`); a fleet
+    #: with any other feature is refused before it runs (:func:`solve`)
+    honours: frozenset[str] = frozenset()
 
     @property
     def params(self) -> type[Params]:
@@ -228,10 +232,13 @@ def solve(
     params: Params,
     graph: EnvironmentGraph | None = None,
 ) -> SolveResult:
-    """Run ``method`` with ready-made params."""
+    """Run ``method`` with ready-made params; a mixed fleet with a feature the method does
+    not honour (``Method.honours``) is refused at ``agents``
+    (:func:`feint.planning.fleet.require_one_type`)."""
     m = get_method(method)
     if not isinstance(params, m.params):
         raise FeintError("params", f"method {method!r} takes {m.params.__name__}")
+    require_one_type(scenario, m.name, m.honours)
     if graph is None:
         from feint.core.graph import build_graph
 

@@ -72,9 +72,10 @@ class MissionItem:
 def cruise_altitude(
     scenario: Scenario, agent: int, altitude: float | None = None, stack: float | None = None
 ) -> float:
-    """Agent ``agent``'s cruise altitude above home (m): ``altitude`` (else the scenario's
-    ``altitude.cruise`` for the agent, else :data:`ALTITUDE_M`) plus ``agent`` × ``stack``
-    (else the scenario's ``altitude.stack``, else :data:`STACK_M`).
+    """Agent ``agent``'s cruise altitude above home (m): ``altitude`` (else the agent's own:
+    its type's ``cruise``, else the scenario's ``altitude.cruise`` for it, else
+    :data:`ALTITUDE_M`) plus ``agent`` × ``stack`` (else the scenario's ``altitude.stack``,
+    else :data:`STACK_M`).
 
     Examples
     --------
@@ -86,10 +87,21 @@ def cruise_altitude(
     """
     own = scenario.altitude
     if altitude is None:
-        altitude = own.base(agent) if own else ALTITUDE_M
+        given = scenario.cruise_of(min(agent, len(scenario.agents) - 1))
+        altitude = given if given is not None else ALTITUDE_M
     if stack is None:
         stack = own.stack if own else STACK_M
     return altitude + agent * stack
+
+
+def vehicle_type(scenario: Scenario, agent: int, vehicle: str | None = None) -> str:
+    """The QGroundControl vehicle type (:data:`VEHICLES`) of agent ``agent``'s mission:
+    ``vehicle``, else the agent's own vehicle (``Scenario.vehicle_of``: a ``dubins`` vehicle
+    is a fixed wing), else :data:`DEFAULT_VEHICLE`."""
+    if vehicle is not None:
+        return vehicle
+    own = scenario.vehicle_of(min(agent, len(scenario.agents) - 1))
+    return "fixed-wing" if own is not None and own.model == "dubins" else DEFAULT_VEHICLE
 
 
 def mission_items(
@@ -165,11 +177,12 @@ def to_qgc(
     agent: int,
     altitude: float | None = None,
     stack: float | None = None,
-    vehicle: str = DEFAULT_VEHICLE,
+    vehicle: str | None = None,
 ) -> dict[str, Any]:
     """Agent ``agent``'s QGroundControl ``.plan`` (JSON, mission version 2): the items of
     :func:`mission_items` after home as SimpleItems, home as the planned home position; ArduPilot
-    firmware type, the ``vehicle`` type (:data:`VEHICLES`), the agent's speed as cruise speed."""
+    firmware type, the vehicle type (:func:`vehicle_type`: ``vehicle``, else the agent's own),
+    the agent's speed as cruise speed."""
     frame = frame_of(scenario, "autopilot missions")
     items = mission_items(scenario, plan, agent, frame, altitude, stack)
     speed = _speed(scenario, agent)
@@ -195,7 +208,7 @@ def to_qgc(
         "mission": {
             "version": 2,
             "firmwareType": 3,  # MAV_AUTOPILOT_ARDUPILOTMEGA
-            "vehicleType": VEHICLES[vehicle],
+            "vehicleType": VEHICLES[vehicle_type(scenario, agent, vehicle)],
             "cruiseSpeed": speed,
             "hoverSpeed": speed,
             "plannedHomePosition": [home.lat, home.lon, 0.0],
@@ -429,7 +442,7 @@ def export_plan(
     stem: str | None = None,
     altitude: float | None = None,
     stack: float | None = None,
-    vehicle: str = DEFAULT_VEHICLE,
+    vehicle: str | None = None,
 ) -> list[Path]:
     """Write the checked plan in ``fmt`` (:data:`FORMATS`) to ``out_dir`` as ``stem`` + suffix,
     or ``stem-<agent>`` + suffix for the per-agent missions (default stem: the scenario's name
@@ -443,7 +456,7 @@ def export_plan(
         raise FeintError("altitude", f"must be a finite number > 0, got {altitude!r}")
     if stack is not None and not (math.isfinite(stack) and stack >= 0):
         raise FeintError("stack", f"must be a finite number >= 0, got {stack!r}")
-    if vehicle not in VEHICLES:
+    if vehicle is not None and vehicle not in VEHICLES:
         raise FeintError("vehicle", f"must be one of {', '.join(VEHICLES)}, got {vehicle!r}")
     require_plan_of(scenario, plan, valid=True, doing="nothing exported")
     names = [a.name for a in plan.agents]
@@ -519,4 +532,5 @@ __all__: Sequence[str] = [
     "to_kml",
     "to_qgc",
     "to_wpl",
+    "vehicle_type",
 ]
