@@ -25,10 +25,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
-from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
+from feint._kernels._jit import njit
 from feint.core import tolerances
 from feint.core.tolerances import EPS_M, EPS_S, MAX_SITES
 
@@ -37,6 +36,7 @@ _INF = np.inf
 
 #: The length of the exempt tuple: MAX_SITES (x, y) pairs, the unused ones NaN.
 EXEMPT_LEN = 2 * MAX_SITES
+assert EXEMPT_LEN == 16, "exempt_tuple spells out 16 elements"
 
 
 @njit(cache=True, nogil=True)
@@ -46,16 +46,18 @@ def exempt_tuple(ex: np.ndarray) -> tuple[float, ...]:
     past the last site NaN. Scalars, not an array: numba reference-counts every array passed
     to a function, which cost more than the whole test in the hot loop; one size for every
     scenario, so that the kernels compile once. Rows that are NaN (:func:`exempt_rows`'s
-    padding) end the sites."""
+    padding) end the sites. The tuple is spelt out element by element, which both numba and
+    the pure twin (:mod:`feint._kernels._jit`) execute as it stands."""
     if ex.shape[0] > MAX_SITES:
         raise ValueError("more exempt points than MAX_SITES")
-    if ex.shape[0] == MAX_SITES:  # exempt_rows's (the annealer's, on every state): no copy
-        return to_fixed_tuple(ex.reshape(EXEMPT_LEN), EXEMPT_LEN)  # type: ignore[call-arg]
-    flat = np.full(EXEMPT_LEN, np.nan)
+    f = np.full(EXEMPT_LEN, np.nan)
     for k in range(ex.shape[0]):
-        flat[2 * k] = ex[k, 0]
-        flat[2 * k + 1] = ex[k, 1]
-    return to_fixed_tuple(flat, EXEMPT_LEN)  # type: ignore[call-arg]  # (a numba intrinsic)
+        f[2 * k] = ex[k, 0]
+        f[2 * k + 1] = ex[k, 1]
+    return (
+        f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7],
+        f[8], f[9], f[10], f[11], f[12], f[13], f[14], f[15],
+    )  # fmt: skip
 
 
 @njit(cache=True, nogil=True)
