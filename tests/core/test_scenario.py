@@ -24,6 +24,7 @@ BUNDLED = [
     "fig-2-13",
     "flight-field",
     "helsinki",
+    "mixed-fleet",
     "toy-game",
     "toy-hexagon",
     "urban-sample",

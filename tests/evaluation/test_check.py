@@ -406,3 +406,87 @@ def test_the_spacing_rule_compiles_only_for_big_plans_or_once_numba_is_loaded() 
     assert _spacing_kernel([(side + 3) // 2] * 2, numba_loaded=False) is pure
     assert _spacing_kernel([(side + 3) // 2 + 1] * 2, numba_loaded=False) is compiled
     assert _spacing_kernel([side // 2] * 5, numba_loaded=False) is compiled  # 10 agent pairs
+
+
+# ---------------------------------------------------------------------------------------------
+# A mixed fleet (thesis §5.2): each agent judged by its own type
+
+MIXED_CROSS = _cross_text().replace(
+    "agents: {count: 2, speed: 10, endurance: 200}",
+    """reference_sensor: camera
+agents:
+  - {type: fast, count: 1, speed: 10, endurance: 200, sensors: [camera]}
+  - {type: slow, count: 1, speed: 5, endurance: 150, sensors: [ir], launch: S, recovery: S}""",
+).replace("{node: N, loiter: 20}", "{node: N, loiter: 20, sensor: ir}")
+
+
+@pytest.fixture
+def mixed() -> Scenario:
+    return parse_scenario(MIXED_CROSS)
+
+
+def mixed_plan(sc: Scenario, feasible: bool = True):  # type: ignore[no-untyped-def]
+    """uav1 (fast, camera) touches S as uav2 launches there, then flies the reference; uav2
+    (slow, ir) flies S-C-N, loiters 50 s at N and returns to S, 130 s airborne."""
+    return make_plan(
+        sc,
+        [
+            [("H", 0, 0), ("S", 10, 10), ("H", 20, 20), ("W", 30, 55), ("C", 65, 65),
+             ("E", 75, 75), ("H", 75 + D, 75 + D)],
+            [("S", 10, 10), ("C", 30, 30), ("N", 50, 100), ("C", 120, 120), ("S", 140, 140)],
+        ],
+        feasible=feasible,
+    )  # fmt: skip
+
+
+def test_a_mixed_fleet_plan(mixed: Scenario) -> None:
+    """Each agent at its own speed and endurance, from its own site; they meet only at S,
+    uav2's launch site, which the spacing rule exempts as it does the source and target;
+    against a fleet that flies uav2 from H to H, S is no site: uav2 starts and ends at the
+    wrong node and the meeting at S breaks the spacing."""
+    report = check_plan(mixed, mixed_plan(mixed))
+    assert report.valid, report.violations
+    assert report.airborne == pytest.approx((75 + D, 130.0))
+    at_h = parse_scenario(MIXED_CROSS.replace(", launch: S, recovery: S", ""))
+    report = check_plan(at_h, mixed_plan(at_h, feasible=False))
+    assert set(kinds(report)) == {"source", "spacing", "target"}
+    assert "uav2" in str(report.violations[0]) and "not at H" in str(report.violations[0])
+
+
+def test_each_agent_by_its_own_speed_and_endurance(mixed: Scenario) -> None:
+    """uav2 (5 m/s) flying S-C in 10 s breaks its own speed; loitering 100 s at N its own
+    endurance of 150 s; uav1 flies the same legs at 10 m/s within its own."""
+    p = mixed_plan(mixed, feasible=False)
+    fast = [("S", 0, 0), ("C", 10, 10), ("N", 30, 130), ("C", 150, 150), ("S", 170, 170)]
+    bad = replace(p, agents=(p.agents[0], make_plan(mixed, [[], fast]).agents[1]))
+    report = check_plan(mixed, bad)
+    msgs = {v.kind: str(v) for v in report.violations}
+    assert set(msgs) >= {"speed", "endurance"}
+    assert "uav2" in msgs["speed"] and "speed 5 m/s" in msgs["speed"]
+    assert "uav2" in msgs["endurance"] and "endurance 150 s" in msgs["endurance"]
+
+
+def test_only_a_carrier_observes(mixed: Scenario) -> None:
+    """N requires ir: uav1 (camera) loitering there in uav2's stead does not count; the
+    reference requires the camera: uav2 flying W-C-E in uav1's stead does not count. Either
+    may fly over what it cannot observe."""
+    p = mixed_plan(mixed, feasible=False)
+    swapped = make_plan(
+        mixed,
+        [
+            [("H", 0, 0), ("S", 10, 10), ("C", 20, 20), ("N", 30, 80), ("C", 90, 90),
+             ("S", 100, 100), ("H", 110, 110)],
+            [("S", 10, 10), ("C", 30, 30), ("W", 50, 50), ("C", 70, 70), ("E", 90, 90),
+             ("C", 110, 110), ("S", 130, 130)],
+        ],
+        feasible=False,
+    )  # fmt: skip
+    msgs = [str(v) for v in check_plan(mixed, swapped).violations if v.kind != "spacing"]
+    assert "area: uav1: area of interest N requires sensor 'ir': visited only by uav1 " \
+        "without 'ir'" in msgs
+    assert any(
+        m.startswith("reference: uav2:") and "requires sensor 'camera': flown only by uav2 "
+        "without 'camera'" in m
+        for m in msgs
+    )
+    assert check_plan(mixed, replace(p, feasible=True)).valid  # fly-overs of C by both

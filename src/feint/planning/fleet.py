@@ -29,6 +29,22 @@ FEATURES: dict[str, str] = {
 }
 
 
+#: Every feature: the randomized generators (Algorithm 3.1 and the annealer) fly each agent at
+#: its own speed and endurance from its own launch to its own recovery site, and give what
+#: requires a sensor only to an agent carrying it (:class:`feint._kernels.problem.Problem`).
+ALL_FEATURES: frozenset[str] = frozenset(FEATURES)
+
+#: What the exact models (``milp``, ``cpsat``) honour: nothing until their models take the
+#: fleet's types; making them fleet-aware is lifting this one entry to :data:`ALL_FEATURES`.
+EXACT_HONOURS: frozenset[str] = frozenset()
+
+#: What the staged methods (Algorithms 2.1/2.2, exhaustive search) honour: their state is one
+#: agent template's moves from ``source`` to ``target`` (one speed, one endurance, no sensors),
+#: so only a vehicle of its own, which the flat plan does not depend on (each agent's vehicle
+#: is the exports' and ``feint fly``'s).
+STAGED_HONOURS: frozenset[str] = frozenset({"vehicles"})
+
+
 def fleet_features(scenario: Scenario) -> tuple[str, ...]:
     """The :data:`FEATURES` the scenario's fleet has, in their order: agents of different
     speeds, endurances or vehicles; an agent launching or recovering elsewhere than at
@@ -81,4 +97,11 @@ def require_one_type(scenario: Scenario, method: str, honours: Collection[str] =
         )
 
 
-__all__ = ["FEATURES", "fleet_features", "require_one_type"]
+__all__ = [
+    "ALL_FEATURES",
+    "EXACT_HONOURS",
+    "FEATURES",
+    "STAGED_HONOURS",
+    "fleet_features",
+    "require_one_type",
+]

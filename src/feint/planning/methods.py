@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any, Literal, overload
 from feint.core.errors import FeintError
 from feint.core.params import PARAMS, Params
 from feint.planning.exact.model_files import CPSAT_FORMATS, MILP_FORMATS
-from feint.planning.fleet import require_one_type
+from feint.planning.fleet import ALL_FEATURES, EXACT_HONOURS, STAGED_HONOURS, require_one_type
 
 if TYPE_CHECKING:
     # the table itself imports neither NumPy nor the scenario schema: `feint plan --help` and
@@ -84,6 +84,7 @@ METHODS: dict[str, Method] = {
             "flies every route in random order (score disclosure, the default), or Algorithm "
             "3.1 scored by eq. 3.1 as the thesis wrote it (score thesis)",
             "feint.planning.randomized:solve",
+            honours=ALL_FEATURES,
         ),
         Method(
             "milp",
@@ -91,6 +92,7 @@ METHODS: dict[str, Method] = {
             "feint.planning.exact.milp:solve",
             requires=("pyomo.environ", "highspy"),
             model_formats=MILP_FORMATS,
+            honours=EXACT_HONOURS,
         ),
         Method(
             "cpsat",
@@ -98,18 +100,21 @@ METHODS: dict[str, Method] = {
             "feint.planning.exact.cpsat:solve",
             requires=("ortools.sat.python.cp_model", "pyomo.environ", "highspy"),
             model_formats=CPSAT_FORMATS,
+            honours=EXACT_HONOURS,
         ),
         Method(
             "recursive",
             "Algorithm 2.2 band (or --variant wave: 2.1), thesis §2.3; N = 2, 3",
             "feint.planning.recursive:solve_recursive",
             requires=("pyomo.environ", "highspy"),
+            honours=STAGED_HONOURS,
         ),
         Method(
             "exhaustive",
             "all staged walk sets of a tiny instance: true min–max of totals",
             "feint.planning.exhaustive:solve",
             requires=("pyomo.environ", "highspy"),
+            honours=STAGED_HONOURS,
         ),
         Method(
             "game",

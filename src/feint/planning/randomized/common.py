@@ -58,6 +58,21 @@ def _cdf(dist: FragmentLengths) -> tuple[np.ndarray, np.ndarray]:
     return vals, cdf
 
 
+def _route_allowed(scenario: Scenario) -> np.ndarray:
+    """(R, N) bool: the agents that may fly route r's fragments, routes in
+    ``Scenario.routes`` order (the reference first): only carriers of ``reference_sensor``
+    on the reference (thesis §5.2), every agent on a deception route."""
+    rows = [
+        [
+            not (kind == "reference" and scenario.reference_sensor is not None)
+            or scenario.reference_sensor in agent.sensors
+            for agent in scenario.agents
+        ]
+        for kind, _ in scenario.routes()
+    ]
+    return np.array(rows, dtype=np.bool_).reshape(len(rows), scenario.agent_count)
+
+
 def problem_arguments(
     scenario: Scenario, graph: EnvironmentGraph
 ) -> tuple[np.ndarray, dict[str, Any]]:
@@ -102,6 +117,7 @@ def problem_arguments(
         "endurance": np.array([a.endurance for a in scenario.agents], dtype=np.float64),
         "launch": np.array([local[v] for v in launch], dtype=np.int64),
         "recovery": np.array([local[v] for v in recovery], dtype=np.int64),
+        "route_allowed": _route_allowed(scenario),
         "aoi_allowed": np.array(
             [
                 [area.sensor is None or area.sensor in agent.sensors for agent in scenario.agents]
