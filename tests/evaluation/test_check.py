@@ -411,13 +411,17 @@ def test_the_spacing_rule_compiles_only_for_big_plans_or_once_numba_is_loaded() 
 # ---------------------------------------------------------------------------------------------
 # A mixed fleet (thesis §5.2): each agent judged by its own type
 
-MIXED_CROSS = _cross_text().replace(
-    "agents: {count: 2, speed: 10, endurance: 200}",
-    """reference_sensor: camera
+MIXED_CROSS = (
+    _cross_text()
+    .replace(
+        "agents: {count: 2, speed: 10, endurance: 200}",
+        """reference_sensor: camera
 agents:
   - {type: fast, count: 1, speed: 10, endurance: 200, sensors: [camera]}
   - {type: slow, count: 1, speed: 5, endurance: 150, sensors: [ir], launch: S, recovery: S}""",
-).replace("{node: N, loiter: 20}", "{node: N, loiter: 20, sensor: ir}")
+    )
+    .replace("{node: N, loiter: 20}", "{node: N, loiter: 20, sensor: ir}")
+)
 
 
 @pytest.fixture
@@ -482,11 +486,13 @@ def test_only_a_carrier_observes(mixed: Scenario) -> None:
         feasible=False,
     )  # fmt: skip
     msgs = [str(v) for v in check_plan(mixed, swapped).violations if v.kind != "spacing"]
-    assert "area: uav1: area of interest N requires sensor 'ir': visited only by uav1 " \
+    assert (
+        "area: uav1: area of interest N requires sensor 'ir': visited only by uav1 "
         "without 'ir'" in msgs
+    )
     assert any(
-        m.startswith("reference: uav2:") and "requires sensor 'camera': flown only by uav2 "
-        "without 'camera'" in m
+        m.startswith("reference: uav2:")
+        and "requires sensor 'camera': flown only by uav2 without 'camera'" in m
         for m in msgs
     )
     assert check_plan(mixed, replace(p, feasible=True)).valid  # fly-overs of C by both

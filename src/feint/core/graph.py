@@ -203,7 +203,7 @@ class EnvironmentGraph:
         """The dense matrix of Problem 2 costs among ``nodes`` (in that order), for methods
         that work on small node sets (the staged recursion)."""
         order = list(nodes)
-        c = self.distance.among(order) / agent.speed
+        c: np.ndarray = self.distance.among(order) / agent.speed
         at = {v: p for p, v in enumerate(order)}
         for e, (kind, value) in self._cost_rule.items():
             i, j = tuple(e)
