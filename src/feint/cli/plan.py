@@ -94,9 +94,11 @@ def plan_cmd(
 
 
 def _summary(scenario: Scenario, result: SolveResult) -> None:
+    # each agent type's endurance once (a mixed fleet's differ)
+    endurance = " / ".join(f"{e:g}" for e in dict.fromkeys(a.endurance for a in scenario.agents))
     err.print(
         f"[bold]{scenario.name}[/]: method {result.method}, {len(scenario.agents)} agents, "
-        f"endurance {scenario.agents[0].endurance:g} s"
+        f"endurance {endurance} s"
     )
     for line in result.summary_lines():
         err.print(f"  {line}")

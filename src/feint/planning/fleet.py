@@ -4,9 +4,10 @@ and those with potential mission limitations").
 A scenario's fleet may differ from one type flying from ``source`` to ``target`` in the ways
 :data:`FEATURES` names. Every method either plans for such a fleet or refuses it in one line
 (exit 2): :func:`require_one_type`, called for every method by
-:func:`feint.planning.methods.solve` with the features the method's row of the method table
-says it honours (``Method.honours``). Agents that differ only in cruise altitude need nothing
-of a planner (the plan is flat; the exports give each agent its own altitude).
+:func:`feint.planning.methods.solve` (and by :func:`feint.planning.game.equilibrium.solve_game`,
+which ``feint game`` runs directly) with the features the method honours (:data:`LIMITS`).
+Agents that differ only in cruise altitude need nothing of a planner (the plan is flat; the
+exports give each agent its own altitude).
 """
 
 from __future__ import annotations
@@ -34,15 +35,34 @@ FEATURES: dict[str, str] = {
 #: requires a sensor only to an agent carrying it (:class:`feint._kernels.problem.Problem`).
 ALL_FEATURES: frozenset[str] = frozenset(FEATURES)
 
-#: What the exact models (``milp``, ``cpsat``) honour: nothing until their models take the
-#: fleet's types; making them fleet-aware is lifting this one entry to :data:`ALL_FEATURES`.
-EXACT_HONOURS: frozenset[str] = frozenset()
-
 #: What the staged methods (Algorithms 2.1/2.2, exhaustive search) honour: their state is one
 #: agent template's moves from ``source`` to ``target`` (one speed, one endurance, no sensors),
 #: so only a vehicle of its own, which the flat plan does not depend on (each agent's vehicle
 #: is the exports' and ``feint fly``'s).
 STAGED_HONOURS: frozenset[str] = frozenset({"vehicles"})
+
+#: What each method honours of a mixed fleet where it is not every feature
+#: (:data:`ALL_FEATURES`): :func:`honours`. One line per limit, so that a method whose model
+#: comes to take the fleet's types loses its limit by deleting its line.
+LIMITS: dict[str, frozenset[str]] = {
+    **dict.fromkeys(("milp", "cpsat"), frozenset()),  # the exact models: one agent type
+    "recursive": STAGED_HONOURS,
+    "exhaustive": STAGED_HONOURS,
+    "game": frozenset(),  # the game's strategies are walks of one agent type (thesis §3.2)
+}
+
+
+def honours(method: str) -> frozenset[str]:
+    """The :data:`FEATURES` ``method`` plans for: its :data:`LIMITS`, else every feature.
+
+    Examples
+    --------
+    >>> sorted(honours("recursive"))
+    ['vehicles']
+    >>> honours("randomized") == ALL_FEATURES
+    True
+    """
+    return LIMITS.get(method, ALL_FEATURES)
 
 
 def fleet_features(scenario: Scenario) -> tuple[str, ...]:
@@ -72,7 +92,9 @@ def fleet_features(scenario: Scenario) -> tuple[str, ...]:
     return tuple(f for f in FEATURES if found[f])
 
 
-def require_one_type(scenario: Scenario, method: str, honours: Collection[str] = ()) -> None:
+def require_one_type(
+    scenario: Scenario, method: str, honoured: Collection[str] | None = None
+) -> None:
     """Refuse a fleet with a feature (:func:`fleet_features`) that ``method`` does not honour.
 
     Parameters
@@ -81,15 +103,16 @@ def require_one_type(scenario: Scenario, method: str, honours: Collection[str] =
         The mission.
     method : str
         The method's name, for the message.
-    honours : collection of str
-        The :data:`FEATURES` the method plans for.
+    honoured : collection of str, optional
+        The :data:`FEATURES` the method plans for (default: :func:`honours`).
 
     Raises
     ------
     FeintError
         At ``agents``, naming the method and each feature it does not honour.
     """
-    missing = [FEATURES[f] for f in fleet_features(scenario) if f not in honours]
+    ok = honours(method) if honoured is None else honoured
+    missing = [FEATURES[f] for f in fleet_features(scenario) if f not in ok]
     if missing:
         raise FeintError(
             "agents",
@@ -99,9 +122,10 @@ def require_one_type(scenario: Scenario, method: str, honours: Collection[str] =
 
 __all__ = [
     "ALL_FEATURES",
-    "EXACT_HONOURS",
     "FEATURES",
+    "LIMITS",
     "STAGED_HONOURS",
     "fleet_features",
+    "honours",
     "require_one_type",
 ]

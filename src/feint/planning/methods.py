@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any, Literal, overload
 from feint.core.errors import FeintError
 from feint.core.params import PARAMS, Params
 from feint.planning.exact.model_files import CPSAT_FORMATS, MILP_FORMATS
-from feint.planning.fleet import ALL_FEATURES, EXACT_HONOURS, STAGED_HONOURS, require_one_type
+from feint.planning.fleet import require_one_type
 
 if TYPE_CHECKING:
     # the table itself imports neither NumPy nor the scenario schema: `feint plan --help` and
@@ -49,9 +49,6 @@ class Method:
     requires: tuple[str, ...] = ()
     #: suffixes ``--write-model`` may take (none for methods without a solver model)
     model_formats: tuple[str, ...] = ()
-    #: what it plans for of a mixed fleet (:data:`feint.planning.fleet.FEATURES`); a fleet
-    #: with any other feature is refused before it runs (:func:`solve`)
-    honours: frozenset[str] = frozenset()
 
     @property
     def params(self) -> type[Params]:
@@ -84,7 +81,6 @@ METHODS: dict[str, Method] = {
             "flies every route in random order (score disclosure, the default), or Algorithm "
             "3.1 scored by eq. 3.1 as the thesis wrote it (score thesis)",
             "feint.planning.randomized:solve",
-            honours=ALL_FEATURES,
         ),
         Method(
             "milp",
@@ -92,7 +88,6 @@ METHODS: dict[str, Method] = {
             "feint.planning.exact.milp:solve",
             requires=("pyomo.environ", "highspy"),
             model_formats=MILP_FORMATS,
-            honours=EXACT_HONOURS,
         ),
         Method(
             "cpsat",
@@ -100,21 +95,18 @@ METHODS: dict[str, Method] = {
             "feint.planning.exact.cpsat:solve",
             requires=("ortools.sat.python.cp_model", "pyomo.environ", "highspy"),
             model_formats=CPSAT_FORMATS,
-            honours=EXACT_HONOURS,
         ),
         Method(
             "recursive",
             "Algorithm 2.2 band (or --variant wave: 2.1), thesis §2.3; N = 2, 3",
             "feint.planning.recursive:solve_recursive",
             requires=("pyomo.environ", "highspy"),
-            honours=STAGED_HONOURS,
         ),
         Method(
             "exhaustive",
             "all staged walk sets of a tiny instance: true min–max of totals",
             "feint.planning.exhaustive:solve",
             requires=("pyomo.environ", "highspy"),
-            honours=STAGED_HONOURS,
         ),
         Method(
             "game",
@@ -237,13 +229,11 @@ def solve(
     params: Params,
     graph: EnvironmentGraph | None = None,
 ) -> SolveResult:
-    """Run ``method`` with ready-made params; a mixed fleet with a feature the method does
-    not honour (``Method.honours``) is refused at ``agents``
-    (:func:`feint.planning.fleet.require_one_type`)."""
+    """Run ``method`` with ready-made params."""
     m = get_method(method)
     if not isinstance(params, m.params):
         raise FeintError("params", f"method {method!r} takes {m.params.__name__}")
-    require_one_type(scenario, m.name, m.honours)
+    require_one_type(scenario, m.name)  # a mixed fleet the method does not plan for: exit 2
     if graph is None:
         from feint.core.graph import build_graph
 

@@ -43,6 +43,7 @@ from feint.core import clock
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph
 from feint.core.scenario import Scenario
+from feint.planning.fleet import require_one_type
 from feint.planning.game.errors import GameTimeLimit, GameTooLarge, InfeasibleGame
 from feint.planning.game.flights import Strategy, enumerate_strategies, game_size
 from feint.planning.game.model import (
@@ -235,8 +236,9 @@ def solve_game(
     Raises
     ------
     FeintError
-        Bad options (naming the parameter), a scenario with fewer than two routes, or a game
-        too large to enumerate (:class:`GameTooLarge`, saying its size).
+        Bad options (naming the parameter), a scenario with fewer than two routes, a mixed
+        fleet (at ``agents``: the game's flights are of one agent type), or a game too large
+        to enumerate (:class:`GameTooLarge`, saying its size).
     InfeasibleGame
         No route the fleet can fly (not a :class:`FeintError`: exit 4).
     GameTimeLimit
@@ -260,6 +262,7 @@ def solve_game(
     )
     if len(scenario.routes()) < 2:
         raise FeintError("scenario", "the game needs a reference and at least one deception route")
+    require_one_type(scenario, "game")
     if opts.observe != "auto":
         return _solve(scenario, opts, graph, t0)
     if len(scenario.agents) == 1 and opts.tmax is None:
