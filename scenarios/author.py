@@ -319,7 +319,7 @@ def mixed_fleet() -> tuple[Scenario, str]:
         streets,
         edge_length=e,
         extra_nodes={
-            "depot": (1500.0, -500.0),
+            "depot": (1250.0, -500.0),  # off Mill Lane: an exempt site on no street
             "a1": (750.0, 500.0),
             "a2": (2250.0, -500.0),
             "a3": (2250.0, 500.0),
@@ -382,10 +382,11 @@ A 3 km x 2 km district: the reference p_r is Main Road (12 edges of 250 m) from 
 m0 in the west to m12 in the east, North and South Road are the deception routes, three lanes
 join them. Three agent types: a fixed wing (20 m/s, endurance 60 min, a camera, cruise 120 m)
 launching at m0 and recovering at m12, and two multirotors (8 m/s, endurance 20 min, cruise
-40 m) launching and recovering at the depot south of Main Road, one with a thermal sensor and
-one with a camera. The reference requires the camera, the areas a1 and a2 the thermal sensor
-(only the one multirotor carries it: about 600 s of flight and loiter from the depot); a3 any
-agent. Spacing 30 s; the spacing rule exempts m0, m12 and the depot."""
+40 m) launching and recovering at the depot, on no street between Main and South Road, one
+with a thermal sensor and one with a camera. The reference requires the camera, the areas a1
+and a2 the thermal sensor (only the one multirotor carries it: about 600 s of flight and
+loiter from the depot); a3 any agent. Spacing 30 s; the spacing rule exempts m0, m12 and the
+depot."""
     return sc, header
 
 

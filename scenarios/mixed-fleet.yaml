@@ -3,10 +3,11 @@
 # m0 in the west to m12 in the east, North and South Road are the deception routes, three lanes
 # join them. Three agent types: a fixed wing (20 m/s, endurance 60 min, a camera, cruise 120 m)
 # launching at m0 and recovering at m12, and two multirotors (8 m/s, endurance 20 min, cruise
-# 40 m) launching and recovering at the depot south of Main Road, one with a thermal sensor and
-# one with a camera. The reference requires the camera, the areas a1 and a2 the thermal sensor
-# (only the one multirotor carries it: about 600 s of flight and loiter from the depot); a3 any
-# agent. Spacing 30 s; the spacing rule exempts m0, m12 and the depot.
+# 40 m) launching and recovering at the depot, on no street between Main and South Road, one
+# with a thermal sensor and one with a camera. The reference requires the camera, the areas a1
+# and a2 the thermal sensor (only the one multirotor carries it: about 600 s of flight and
+# loiter from the depot); a3 any agent. Spacing 30 s; the spacing rule exempts m0, m12 and the
+# depot.
 format: feint-scenario/1
 name: mixed-fleet
 description: 'A mixed fleet (thesis §5.2): a fixed wing and two multirotors, two sites'
@@ -71,7 +72,7 @@ nodes:
   e3: [3000, 250]
   e4: [3000, 500]
   e5: [3000, 750]
-  depot: [1500, -500]
+  depot: [1250, -500]
   a1: [750, 500]
   a2: [2250, -500]
   a3: [2250, 500]

@@ -88,15 +88,17 @@ def test_the_reference_sensor_reaches_the_generators(mixed: Scenario) -> None:
     assert np.array_equal(args["launch"][1:], args["recovery"][1:])  # the depot
 
 
+@pytest.mark.parametrize("score", ["disclosure", "thesis"])
 def test_the_default_plan_of_the_mixed_fleet(
-    mixed: Scenario, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    score: str, mixed: Scenario, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """``feint plan mixed-fleet`` (the default method, a fixed seed and an iteration limit)
-    writes a plan that ``feint check`` passes; a1 and a2, which require the thermal sensor,
-    are loitered at only by uav2, its one carrier; every agent flies from and to its own
-    sites."""
+    """``feint plan mixed-fleet`` (the default method, by the annealer or by Algorithm 3.1, a
+    fixed seed and an iteration limit) writes a plan that ``feint check`` passes; a1 and a2,
+    which require the thermal sensor, are loitered at only by uav2, its one carrier; every
+    agent flies from and to its own sites."""
     out = tmp_path / "plan.json"
-    argv = ["plan", "mixed-fleet", "--iterations", "20000", "--seed", "1", "--workers", "1"]
+    argv = ["plan", "mixed-fleet", "--score", score, "--iterations", "20000", "--seed", "1"]
+    argv += ["--workers", "1"]
     code, _, err = run_cli([*argv, "-o", str(out)], capsys)
     assert code == 0, err
     code, violations, summary = run_cli(["check", "mixed-fleet", str(out)], capsys)
