@@ -266,3 +266,69 @@ def test_the_scenario_altitude_block_sets_each_agents_cruise(
         for f in files
     ]
     assert [t["params"][6] for t in took] == [30.0, 50.0]
+
+
+@pytest.fixture(scope="module")
+def mixed() -> tuple[Scenario, Plan]:
+    sc = load_scenario("mixed-fleet")
+    res = run_plan(sc, "randomized", iterations=20_000, seed=1, workers=1)
+    assert res.plan is not None and res.plan.feasible
+    return sc, res.plan
+
+
+def test_each_agent_exported_with_its_own_altitude_and_vehicle(
+    mixed: tuple[Scenario, Plan], tmp_path: Path
+) -> None:
+    """mixed-fleet: the fixed wing (dubins, cruise 120 m) is a fixed-wing mission at 120 m
+    from m0 to m12, each multirotor (cruise 40 m) a multirotor mission at 40 m plus its
+    stack from and to the depot; GeoJSON and KML record each agent's type, vehicle and
+    altitude; --vehicle and --altitude still override every agent's. An agent that stays at
+    its site (launch = recovery) has a mission of home only."""
+    from feint.readwrite.export import (
+        MAV_CMD_NAV_LAND,
+        MAV_CMD_NAV_TAKEOFF,
+        agent_profile,
+        read_wpl,
+        to_qgc,
+    )
+
+    sc, p = mixed
+    frame = LocalFrame(sc.origin)  # type: ignore[arg-type]
+    want = [("wing", "fixed-wing", 120.0), ("quad-thermal", "multirotor", 50.0)]
+    want.append(("quad", "multirotor", 60.0))  # 40 m + the stack (10 m per agent index)
+    profiles = [agent_profile(sc, k) for k in range(3)]
+    assert [(q["type"], q["vehicle"], q["altitude"]) for q in profiles] == want
+    assert agent_profile(sc, 0, altitude=30.0, stack=0.0, vehicle="multirotor") == {
+        "type": "wing",
+        "vehicle": "multirotor",
+        "altitude": 30.0,
+    }
+    files = export_plan(sc, p, "wpl", tmp_path, stem="m")
+    for k, (ag, path) in enumerate(zip(p.agents, files, strict=True)):
+        items = read_wpl(path)
+        home = frame.to_local(items[0].lon, items[0].lat)
+        launch = sc.nodes[sc.launch_of(k)]
+        assert abs(float(home[0]) - launch[0]) < 0.1 and abs(float(home[1]) - launch[1]) < 0.1
+        mission = to_qgc(sc, p, k)["mission"]
+        assert mission["vehicleType"] == (1 if want[k][1] == "fixed-wing" else 2)
+        assert mission["cruiseSpeed"] == sc.agents[k].speed
+        if len(ag.waypoints) == 1:
+            assert len(items) == 1 and mission["items"] == []
+            continue
+        takeoff = next(i for i in items if i.command == MAV_CMD_NAV_TAKEOFF)
+        assert takeoff.alt == pytest.approx(want[k][2])
+        land = items[-1]
+        assert land.command == MAV_CMD_NAV_LAND
+        x, y = frame.to_local(land.lon, land.lat)
+        recovery = sc.nodes[sc.recovery_of(k)]
+        assert abs(float(x) - recovery[0]) < 0.1 and abs(float(y) - recovery[1]) < 0.1
+    paths = [f for f in to_geojson(sc, p)["features"] if f["properties"]["kind"] == "path"]
+    assert [
+        (f["properties"]["type"], f["properties"]["vehicle"], f["properties"]["altitude"])
+        for f in paths
+    ] == want
+    kml = to_kml(sc, p)
+    for kind, vehicle, altitude in want:
+        assert f'<Data name="type">\n          <value>{kind}</value>' in kml
+        assert f"<value>{vehicle}</value>" in kml and f"<value>{altitude!r}</value>" in kml
+    assert kml.count("<altitudeMode>relativeToGround</altitudeMode>") == 3

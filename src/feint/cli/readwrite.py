@@ -45,8 +45,9 @@ from feint.readwrite.osm.options import ImportOptions
     "--vehicle",
     type=click.Choice(list(VEHICLES)),
     default=None,
-    help="qgc: the vehicle type (a multirotor holds at waypoints); default each agent's own "
-    f"(a dubins vehicle is a fixed wing), else {DEFAULT_VEHICLE}.",
+    help="The vehicle type (qgc's vehicleType: a multirotor holds at waypoints; geojson, kml "
+    "record it); default each agent's own (a dubins vehicle is a fixed wing), else "
+    f"{DEFAULT_VEHICLE}.",
 )
 @click.option(
     "-o",

@@ -104,6 +104,32 @@ def vehicle_type(scenario: Scenario, agent: int, vehicle: str | None = None) -> 
     return "fixed-wing" if own is not None and own.model == "dubins" else DEFAULT_VEHICLE
 
 
+def agent_profile(
+    scenario: Scenario,
+    agent: int,
+    altitude: float | None = None,
+    stack: float | None = None,
+    vehicle: str | None = None,
+) -> dict[str, Any]:
+    """What the map exports (GeoJSON, KML) say of agent ``agent``, as its mission flies: its
+    ``type`` (the agent type's name, None for the unnamed type of a one-type file), its
+    ``vehicle`` type (:func:`vehicle_type`) and its cruise ``altitude`` above its launch site
+    (:func:`cruise_altitude`).
+
+    Examples
+    --------
+    >>> from feint.core.scenario import load_scenario
+    >>> agent_profile(load_scenario("mixed-fleet"), 0)
+    {'type': 'wing', 'vehicle': 'fixed-wing', 'altitude': 120.0}
+    """
+    own = scenario.agents[min(agent, len(scenario.agents) - 1)]
+    return {
+        "type": own.kind,
+        "vehicle": vehicle_type(scenario, agent, vehicle),
+        "altitude": cruise_altitude(scenario, agent, altitude, stack),
+    }
+
+
 def mission_items(
     scenario: Scenario,
     plan: Plan,
@@ -112,11 +138,12 @@ def mission_items(
     altitude: float | None = None,
     stack: float | None = None,
 ) -> list[MissionItem]:
-    """Agent ``agent``'s mission, home first: home at the source; DO_CHANGE_SPEED to the
+    """Agent ``agent``'s mission, home first: home at its launch site; DO_CHANGE_SPEED to the
     agent's speed; NAV_DELAY by the launch delay (if any); NAV_TAKEOFF to its altitude
     (:func:`cruise_altitude`); per later node NAV_WAYPOINT with the plan's wait as
     hold time, NAV_LOITER_TIME where the node is an area of interest with a wait; NAV_LAND at
-    the target."""
+    its recovery site. An agent that does not fly (its walk one waypoint, at a site that is
+    its launch and its recovery) has home only."""
     ag = plan.agents[agent]
     speed = _speed(scenario, agent)
     alt = cruise_altitude(scenario, agent, altitude, stack)
@@ -126,10 +153,10 @@ def mission_items(
         return []
     lons, lats = frame.to_lonlat([w.x for w in wps], [w.y for w in wps])
     first = wps[0]
-    items = [
-        _item(MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL, (0, 0, 0, 0), lats[0], lons[0]),
-        _item(MAV_CMD_DO_CHANGE_SPEED, MAV_FRAME_MISSION, (1, speed, -1, 0)),
-    ]
+    home = _item(MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL, (0, 0, 0, 0), lats[0], lons[0])
+    if len(wps) == 1:  # an agent whose walk is its launch site, which is its recovery site
+        return [home]
+    items = [home, _item(MAV_CMD_DO_CHANGE_SPEED, MAV_FRAME_MISSION, (1, speed, -1, 0))]
     if first.depart > 1e-9:
         items.append(_item(MAV_CMD_NAV_DELAY, MAV_FRAME_MISSION, (first.depart, -1, -1, -1)))
     items.append(
@@ -310,19 +337,27 @@ def timed_points(scenario: Scenario, plan: Plan, frame: LocalFrame | None) -> li
     return out
 
 
-def to_geojson(scenario: Scenario, plan: Plan) -> dict[str, Any]:
-    """A FeatureCollection: per agent a LineString of its walk, and a Point per waypoint with
-    ``agent``, ``index``, ``node``, ``arrive`` and ``depart`` (seconds) as properties."""
+def to_geojson(
+    scenario: Scenario,
+    plan: Plan,
+    altitude: float | None = None,
+    stack: float | None = None,
+    vehicle: str | None = None,
+) -> dict[str, Any]:
+    """A FeatureCollection: per agent a LineString of its walk with ``agent`` and its
+    :func:`agent_profile` (type, vehicle, cruise altitude) as properties, and a Point per
+    waypoint with ``agent``, ``index``, ``node``, ``arrive`` and ``depart`` (seconds)."""
     frame = frame_of(scenario, "GeoJSON coordinates")
     points = timed_points(scenario, plan, frame)
     features: list[dict[str, Any]] = []
-    for ag in plan.agents:
+    for k, ag in enumerate(plan.agents):
         mine = [p for p in points if p.agent == ag.name]
         features.append(
             {
                 "type": "Feature",
                 "geometry": {"type": "LineString", "coordinates": [[p.lon, p.lat] for p in mine]},
-                "properties": {"kind": "path", "agent": ag.name},
+                "properties": {"kind": "path", "agent": ag.name}
+                | agent_profile(scenario, k, altitude, stack, vehicle),
             }
         )
         features += [
@@ -382,38 +417,55 @@ def read_geojson(data: dict[str, Any] | str | Path, scenario: Scenario) -> list[
     return out
 
 
-def to_kml(scenario: Scenario, plan: Plan) -> str:
-    """KML 2.2: a Folder per agent with its walk as a LineString and a Placemark per waypoint
-    whose ExtendedData holds ``node``, ``arrive`` and ``depart`` (seconds)."""
+def to_kml(
+    scenario: Scenario,
+    plan: Plan,
+    altitude: float | None = None,
+    stack: float | None = None,
+    vehicle: str | None = None,
+) -> str:
+    """KML 2.2: a Folder per agent whose ExtendedData holds its :func:`agent_profile` (type,
+    vehicle, cruise altitude), with its walk as a LineString at its cruise altitude (relative to
+    the ground; launch and recovery on it) and a Placemark per waypoint whose ExtendedData holds
+    ``node``, ``arrive`` and ``depart`` (seconds)."""
     frame = frame_of(scenario, "KML coordinates")
     points = timed_points(scenario, plan, frame)
     ET.register_namespace("", KML_NS)
     kml = ET.Element(f"{{{KML_NS}}}kml")
     doc = ET.SubElement(kml, f"{{{KML_NS}}}Document")
     ET.SubElement(doc, f"{{{KML_NS}}}name").text = f"{scenario.name}: {plan.method}"
-    for ag in plan.agents:
+    for k, ag in enumerate(plan.agents):
         mine = [p for p in points if p.agent == ag.name]
+        profile = agent_profile(scenario, k, altitude, stack, vehicle)
         folder = ET.SubElement(doc, f"{{{KML_NS}}}Folder")
         ET.SubElement(folder, f"{{{KML_NS}}}name").text = ag.name
+        _kml_data(folder, {key: "" if v is None else v for key, v in profile.items()})
         path = ET.SubElement(folder, f"{{{KML_NS}}}Placemark")
         ET.SubElement(path, f"{{{KML_NS}}}name").text = f"{ag.name} path"
         line = ET.SubElement(path, f"{{{KML_NS}}}LineString")
+        ET.SubElement(line, f"{{{KML_NS}}}altitudeMode").text = "relativeToGround"
+        z = [0.0 if j in (0, len(mine) - 1) else profile["altitude"] for j in range(len(mine))]
         ET.SubElement(line, f"{{{KML_NS}}}coordinates").text = " ".join(
-            f"{p.lon!r},{p.lat!r},0" for p in mine
+            f"{p.lon!r},{p.lat!r},{h!r}" for p, h in zip(mine, z, strict=True)
         )
         for p in mine:
             pm = ET.SubElement(folder, f"{{{KML_NS}}}Placemark")
             ET.SubElement(pm, f"{{{KML_NS}}}name").text = f"{p.index}: {p.node}"
-            ext = ET.SubElement(pm, f"{{{KML_NS}}}ExtendedData")
-            for key, value in (("node", p.node), ("arrive", p.arrive), ("depart", p.depart)):
-                d = ET.SubElement(ext, f"{{{KML_NS}}}Data", name=key)
-                ET.SubElement(d, f"{{{KML_NS}}}value").text = (
-                    value if isinstance(value, str) else repr(value)
-                )
+            _kml_data(pm, {"node": p.node, "arrive": p.arrive, "depart": p.depart})
             pt = ET.SubElement(pm, f"{{{KML_NS}}}Point")
             ET.SubElement(pt, f"{{{KML_NS}}}coordinates").text = f"{p.lon!r},{p.lat!r},0"
     ET.indent(kml)
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(kml, encoding="unicode") + "\n"
+
+
+def _kml_data(parent: ET.Element, values: dict[str, Any]) -> None:
+    """An ExtendedData element of ``parent``: one Data per value (floats in full)."""
+    ext = ET.SubElement(parent, f"{{{KML_NS}}}ExtendedData")
+    for key, value in values.items():
+        d = ET.SubElement(ext, f"{{{KML_NS}}}Data", name=key)
+        ET.SubElement(d, f"{{{KML_NS}}}value").text = (
+            value if isinstance(value, str) else repr(value)
+        )
 
 
 CSV_COLUMNS = ["agent", "index", "node", "x", "y", "lon", "lat", "arrive", "depart"]
@@ -478,9 +530,10 @@ def export_plan(
         for k, name in enumerate(names):
             texts[f"{stem}-{name}"] = to_wpl(scenario, plan, k, altitude, stack)
     else:
+        profile = (altitude, stack, vehicle)
         texts[stem] = {
-            "geojson": lambda: json.dumps(to_geojson(scenario, plan), indent=1) + "\n",
-            "kml": lambda: to_kml(scenario, plan),
+            "geojson": lambda: json.dumps(to_geojson(scenario, plan, *profile), indent=1) + "\n",
+            "kml": lambda: to_kml(scenario, plan, *profile),
             "csv": lambda: to_csv(scenario, plan),
         }[fmt]()
     out = Path(out_dir)
@@ -521,6 +574,7 @@ __all__: Sequence[str] = [
     "VEHICLES",
     "MissionItem",
     "TimedPoint",
+    "agent_profile",
     "export_plan",
     "mission_items",
     "read_geojson",
