@@ -21,9 +21,10 @@ def test_version_and_lists(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(["--version"], capsys)
     assert code == 0 and "0.1.0" in out
     code, out, _ = run(["scenarios"], capsys)
-    assert code == 0 and out.count("\n") == 7 and "toy-hexagon" in out and "helsinki" in out
+    assert code == 0 and out.count("\n") == 8 and "toy-hexagon" in out and "helsinki" in out
     code, out, _ = run(["methods"], capsys)
     assert code == 0 and "randomized" in out and "game" in out
+    assert "milp" in out and "game" in out and "[one agent type]" in out.splitlines()[-1]
 
 
 def test_plan_then_check(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -115,9 +115,16 @@ def scenarios_cmd() -> None:
 
 @click.command("methods")
 def methods_cmd() -> None:
-    """List the planning methods."""
+    """List the planning methods, with what each plans for of a mixed fleet where it is not
+    everything (docs/formats.md §1)."""
+    from feint.planning.fleet import ALL_FEATURES, FEATURES, honours
     from feint.planning.methods import methods
 
     for name, m in methods().items():
         flag = "" if m.is_available() else " (solver not installed)"
+        ok = honours(name)
+        if not ok:
+            flag += " [one agent type]"
+        elif ok != ALL_FEATURES:
+            flag += f" [of a mixed fleet only {', '.join(FEATURES[f] for f in sorted(ok))}]"
         click.echo(f"{name:12s} {m.description}{flag}")
