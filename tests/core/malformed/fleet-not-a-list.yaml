@@ -1,0 +1,21 @@
+# expect: agents: expected a mapping (one agent type) or a list of agent types, got 3
+format: feint-scenario/1
+name: tiny
+nodes:
+  r0: [0, 0]
+  r1: [500, 0]
+  r2: [1000, 0]
+  d0: [0, 500]
+  d1: [500, 500]
+  a: [500, 250]
+streets:
+  - {nodes: [r0, r1, r2], military: true}
+  - {nodes: [d0, d1], military: true}
+  - {nodes: [r1, d1], military: false}
+reference: [r0, r1, r2]
+deception_routes:
+  - [d0, d1]
+areas_of_interest:
+  - {node: a, loiter: 60}
+agents: 3
+spacing: 60
