@@ -37,6 +37,7 @@ from feint._kernels.spacing import (
     _XMIN,
     _YMAX,
     _YMIN,
+    exempt_tuple,
     fill_pieces,
     piece_offsets,
     pieces_ok,
@@ -65,7 +66,7 @@ def _delay_of(
     b: int,
     delay: np.ndarray,
     spacing: float,
-    exs: tuple[float, float, float, float],
+    exs: tuple[float, ...],
     iv_lo: np.ndarray,
     iv_hi: np.ndarray,
 ) -> float:
@@ -113,7 +114,7 @@ def launch_delays(
     pc: np.ndarray,
     pstart: np.ndarray,
     spacing: float,
-    exs: tuple[float, float, float, float],
+    exs: tuple[float, ...],
     delay: np.ndarray,
     iv_lo: np.ndarray,
     iv_hi: np.ndarray,
@@ -169,7 +170,7 @@ def delay_launches(
     pstart = np.empty(start.shape[0], np.int64)
     cursor = np.empty(start.shape[0], np.int64)
     fill_pieces(x, y, arrive, depart, start, pc, pstart)
-    exs = (ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1])
+    exs = exempt_tuple(ex)
     if pieces_ok(pc, pstart, cursor, spacing, exs):
         return False
     cap = 4 * x.shape[0] + 16

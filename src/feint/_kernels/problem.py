@@ -18,7 +18,7 @@ from feint._kernels import correlation
 from feint._kernels import spacing as _spacing
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
 from feint._kernels.correlation import route_adjacency
-from feint._kernels.spacing import PIECE_COLS
+from feint._kernels.spacing import PIECE_COLS, exempt_tuple
 
 
 class Problem(NamedTuple):
@@ -44,7 +44,7 @@ class Problem(NamedTuple):
     # the local graph
     dist: np.ndarray  # (n, n) straight-line metres
     xy: np.ndarray  # (n, 2) metres
-    exempt: tuple[float, float, float, float]  # source x, y, target x, y (docs/formats.md §2)
+    exempt: tuple[float, ...]  # every launch and recovery site (spacing.exempt_tuple)
     # the agents and ΔT
     launch: np.ndarray  # (N,) each agent's launch site (local node)
     recovery: np.ndarray  # (N,) each agent's recovery site (local node)
@@ -296,8 +296,9 @@ def build_problem(
         The areas of interest (local nodes) and their loiter times.
     speed, endurance, launch, recovery : (N,) float64, float64, int64, int64
         Per agent: m/s, s, and its launch and recovery site (local nodes).
-    exempt : (2, 2) float64
-        Source and target coordinates (docs/formats.md §2).
+    exempt : (k, 2) float64
+        The coordinates of every launch and recovery site (docs/formats.md §2), k at most
+        ``MAX_SITES``.
     route_allowed, aoi_allowed : (R, N), (n_aoi, N) bool, optional
         The agents carrying the sensor each route and area requires (default: all; §5.2).
     delay : bool
@@ -320,11 +321,10 @@ def build_problem(
     max_elems = n_rn - n_routes + n_aoi + 1
     route_pos, route_s, route_len = _route_tables(route_nodes, route_off, route_cum, xy.shape[0])
     ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
-    ex = np.ascontiguousarray(exempt, f64)
     return Problem(
         dist=np.ascontiguousarray(dist, f64),
         xy=np.ascontiguousarray(xy, f64),
-        exempt=(float(ex[0, 0]), float(ex[0, 1]), float(ex[1, 0]), float(ex[1, 1])),
+        exempt=tuple(float(v) for v in exempt_tuple(np.ascontiguousarray(exempt, f64))),
         launch=np.ascontiguousarray(launch, i64),
         recovery=np.ascontiguousarray(recovery, i64),
         allowed=allowed,

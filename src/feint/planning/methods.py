@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any, Literal, overload
 from feint.core.errors import FeintError
 from feint.core.params import PARAMS, Params
 from feint.planning.exact.model_files import CPSAT_FORMATS, MILP_FORMATS
+from feint.planning.fleet import require_one_type
 
 if TYPE_CHECKING:
     # the table itself imports neither NumPy nor the scenario schema: `feint plan --help` and
@@ -232,6 +233,7 @@ def solve(
     m = get_method(method)
     if not isinstance(params, m.params):
         raise FeintError("params", f"method {method!r} takes {m.params.__name__}")
+    require_one_type(scenario, m.name)  # a mixed fleet the method does not plan for: exit 2
     if graph is None:
         from feint.core.graph import build_graph
 
