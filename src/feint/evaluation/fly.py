@@ -109,70 +109,43 @@ class FlownAgent:
     slips: tuple[float, ...] = ()
 
 
-def _cross_track(px: float, py: float, a: Waypoint, b: Waypoint) -> float:
-    dx, dy = b.x - a.x, b.y - a.y
-    n = math.hypot(dx, dy)
-    if n < 1e-12:
-        return math.hypot(px - a.x, py - a.y)
-    return abs((px - a.x) * dy - (py - a.y) * dx) / n
-
-
 def fly_agent(path: AgentPath, speed: float, vehicle: Vehicle) -> FlownAgent:
-    """Simulate one agent's waypoints (module docstring)."""
+    """Simulate one agent's waypoints (module docstring) with the one integrator,
+    :func:`feint._kernels.flight.fly_waypoints`."""
+    from feint._kernels.flight import fly_waypoints
+
     wps = path.waypoints
     if not wps:
         return FlownAgent(path.name, np.zeros((0, 3)), (), (), 0.0, 0.0, 0.0, True)
-    x, y, t = wps[0].x, wps[0].y, wps[0].arrive
-    rows = [(t, x, y)]
-    arrive = [wps[0].arrive]
-    depart = [wps[0].depart]
-    t = wps[0].depart  # the launch, as planned
-    heading = math.atan2(wps[1].y - y, wps[1].x - x) if len(wps) > 1 else 0.0
-    wx, wy = vehicle.wind
-    errs: list[float] = []
-    reached = True
-    for k in range(1, len(wps)):
-        a, b = wps[k - 1], wps[k]
-        leg = math.hypot(b.x - a.x, b.y - a.y) / speed
-        give_up = t + PATIENCE * leg + 60.0
-        while math.hypot(b.x - x, b.y - y) > vehicle.accept:
-            want = math.atan2(b.y - y, b.x - x)
-            turn = (want - heading + math.pi) % (2 * math.pi) - math.pi
-            step = vehicle.turn_rate * DT
-            heading += max(-step, min(step, turn))
-            x += (speed * math.cos(heading) + wx) * DT
-            y += (speed * math.sin(heading) + wy) * DT
-            t += DT
-            rows.append((t, x, y))
-            errs.append(_cross_track(x, y, a, b))
-            if t > give_up:
-                reached = False
-                break
-        if not reached:
-            break
-        arrive.append(t)
-        wait = b.depart - b.arrive
-        if wait > 0:
-            end = t + wait
-            while t < end - 1e-12:
-                dt = min(DT, end - t)
-                if vehicle.model == "dubins":  # cannot stop: circle at the turn rate
-                    heading += vehicle.turn_rate * dt
-                    x += (speed * math.cos(heading) + wx) * dt
-                    y += (speed * math.sin(heading) + wy) * dt
-                t += dt
-                rows.append((t, x, y))
-        depart.append(t)
+    waits = np.array([max(0.0, w.depart - w.arrive) for w in wps])
+    track, arr, dep, reached, max_cross, sum_cross, steps = fly_waypoints(
+        np.array([w.x for w in wps]),
+        np.array([w.y for w in wps]),
+        wps[0].arrive,
+        wps[0].depart,
+        waits,
+        speed,
+        vehicle.turn_rate,
+        vehicle.accept,
+        vehicle.wind[0],
+        vehicle.wind[1],
+        vehicle.model == "dubins",
+        DT,
+        PATIENCE,
+        True,
+    )
+    arrive = tuple(float(a) for a in arr[:reached])
+    depart = tuple(float(d) for d in dep[:reached])
     slips = [fa - w.arrive for fa, w in zip(arrive[1:], wps[1:], strict=False)]
     return FlownAgent(
         path.name,
-        np.array(rows),
-        tuple(arrive),
-        tuple(depart),
-        max(errs, default=0.0),
-        float(np.mean(errs)) if errs else 0.0,
+        track,
+        arrive,
+        depart,
+        max_cross,
+        sum_cross / steps if steps else 0.0,
         max(slips, default=0.0),
-        reached,
+        reached == len(wps),
         min(slips, default=0.0),
         tuple(slips),
     )
