@@ -49,12 +49,13 @@ import math
 import numpy as np
 from numba import njit
 
-from feint._kernels import correlation, problem, spacing, stream
+from feint._kernels import correlation, problem, spacing, stream, turns
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
 from feint._kernels.correlation import correlate
 from feint._kernels.problem import Problem
 from feint._kernels.spacing import spacing_ok
 from feint._kernels.stream import Rng, below32, seed_state, step, unit
+from feint._kernels.turns import leg_times
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -133,10 +134,12 @@ def lay_out(
     w_start: np.ndarray,
 ) -> tuple[int, float]:
     """The timed waypoints of a state (every agent launching from the source at t = 0 and
-    flying straight between consecutive waypoints), and the agents' excess over T_max summed
-    as shares of it. Tokens ``>= n_el`` are separators; the last one, ``n_el + N - 1``, parks
+    flying straight between consecutive waypoints, in its vehicle's time where it has one:
+    :func:`~feint._kernels.turns.leg_times`), and the agents' excess over T_max summed as
+    shares of it. Tokens ``>= n_el`` are separators; the last one, ``n_el + N - 1``, parks
     the elements after it (``parked[e]`` is set for them). Returns (waypoints, excess)."""
     dist = pb.dist
+    xy = pb.xy
     seq = pb.seq
     seq_wait = pb.seq_wait
     speed = pb.speed
@@ -160,6 +163,10 @@ def lay_out(
         w_dep[m] = 0.0
         m += 1
         t = 0.0
+        ti = pb.turn_of[ag]
+        tau = 0.0
+        psi = 0.0
+        w_last = 0
         while True:
             closing = q >= n_tok or (tok[q] >= n_el and tok[q] != park)
             if not closing and tok[q] == park:
@@ -183,13 +190,28 @@ def lay_out(
                 prev = w_node[m - 1]
                 if node == prev:
                     continue
-                t += dist[prev, node] / sp
+                if ti < 0:
+                    t += dist[prev, node] / sp
+                else:  # the vehicle's time (feint._kernels.turns)
+                    first = m - 1 == w_start[ag]
+                    before = w_node[m - 2] if not first else prev
+                    t, tau, psi = leg_times(
+                        pb.turn_tab, pb.turn_grid, ti, w_last, first, t, tau, psi,
+                        xy[prev, 0] - xy[before, 0], xy[prev, 1] - xy[before, 1],
+                        xy[node, 0] - xy[prev, 0], xy[node, 1] - xy[prev, 1], dist[prev, node],
+                        sp,
+                    )  # fmt: skip
+                    w_last = 0
                 w_node[m] = node
                 w_arr[m] = t
                 w_dep[m] = t
                 m += 1
             t += wait
             w_dep[m - 1] = t
+            if ti >= 0:
+                tau += wait
+                if wait > 0.0:
+                    w_last = pb.seq_turn_w[p0]
             q += 1
             if closing:
                 break
@@ -441,7 +463,7 @@ def anneal(
 # The cache
 
 #: The sources this module's compiled code depends on besides its own.
-SOURCES = dependency_sources(correlation, problem, spacing, stream)
+SOURCES = dependency_sources(correlation, problem, spacing, stream, turns)
 _DEPENDENCIES = source_fingerprint(*SOURCES)
 
 

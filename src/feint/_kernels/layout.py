@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from feint._kernels import problem
+from feint._kernels import problem, turns
 from feint._kernels import spacing as _spacing
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
 from feint._kernels.problem import Problem, Workspace
@@ -37,6 +37,7 @@ from feint._kernels.spacing import (
     piece_gap,
     pieces_ok,
 )
+from feint._kernels.turns import leg_times
 from feint.core import tolerances
 from feint.core.tolerances import EPS_M, EPS_S
 
@@ -72,6 +73,9 @@ def _launch(pb: Problem, ws: Workspace) -> None:
         st_t[ag] = 0.0
         st_q[ag] = 0
         st_p[ag] = ag * p_cap
+        ws.st_tau[ag] = 0.0
+        ws.st_psi[ag] = 0.0
+        ws.st_w[ag] = 0
         for a2 in range(n_agents):
             cursor[ag * n_agents + a2] = a2 * p_cap
 
@@ -197,6 +201,7 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
     seq_wait = pb.seq_wait
     cat_g0 = pb.cat_g0
     cat_g1 = pb.cat_g1
+    seq_turn_w = pb.seq_turn_w
     speed = pb.speed
     spacing = pb.spacing
     exs = pb.exempt
@@ -230,12 +235,26 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
         t = st_t[ag]
         p = st_p[ag]
         m_first = ag * max_wp
+        ti = pb.turn_of[ag]
+        tau = ws.st_tau[ag]
+        psi = ws.st_psi[ag]
+        w_last = ws.st_w[ag]
         for c in range(count):
             node = seq[p0 + c * dp]
             prev = w_node[m - 1]
             if node == prev:
                 continue
-            t += dist[prev, node] / sp
+            if ti < 0:
+                t += dist[prev, node] / sp
+            else:  # the vehicle's time (feint._kernels.turns)
+                first = m - 1 == m_first
+                t, tau, psi = leg_times(
+                    pb.turn_tab, pb.turn_grid, ti, w_last, first, t, tau, psi,
+                    0.0 if first else w_x[m - 1] - w_x[m - 2],
+                    0.0 if first else w_y[m - 1] - w_y[m - 2],
+                    xy[node, 0] - w_x[m - 1], xy[node, 1] - w_y[m - 1], dist[prev, node], sp,
+                )  # fmt: skip
+                w_last = 0
             w_node[m] = node
             w_x[m] = xy[node, 0]
             w_y[m] = xy[node, 1]
@@ -268,6 +287,14 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
         st_m[ag] = m
         st_t[ag] = t
         st_p[ag] = p
+        if ti >= 0:
+            ws.st_tau[ag] = tau + wait
+            ws.st_psi[ag] = psi
+            ws.st_w[ag] = seq_turn_w[p0] if wait > 0.0 else w_last
+            # the vehicle's turns may take it over the endurance that step 4 met in straight
+            # flights
+            if q == a_len[ag] and t > pb.endurance[ag]:
+                clash = True
     if clash:
         return False, 0
     return True, _close_up(ws, n_agents, max_wp)
@@ -315,7 +342,12 @@ def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
         w_arr[m] = 0.0
         w_dep[m] = 0.0
         m += 1
+        m_first = m - 1
         t = 0.0
+        ti = pb.turn_of[ag]
+        tau = 0.0
+        psi = 0.0
+        w_last = 0
         for q in range(a_len[ag] + 1):
             if q == a_len[ag]:  # the flight to the target
                 p0, dp, count, wait = to_target, 1, 1, 0.0
@@ -330,7 +362,18 @@ def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
                 prev = w_node[m - 1]
                 if node == prev:
                     continue
-                t += dist[prev, node] / sp
+                if ti < 0:
+                    t += dist[prev, node] / sp
+                else:  # the vehicle's time (feint._kernels.turns)
+                    first = m - 1 == m_first
+                    t, tau, psi = leg_times(
+                        pb.turn_tab, pb.turn_grid, ti, w_last, first, t, tau, psi,
+                        0.0 if first else w_x[m - 1] - w_x[m - 2],
+                        0.0 if first else w_y[m - 1] - w_y[m - 2],
+                        xy[node, 0] - w_x[m - 1], xy[node, 1] - w_y[m - 1], dist[prev, node],
+                        sp,
+                    )  # fmt: skip
+                    w_last = 0
                 w_node[m] = node
                 w_x[m] = xy[node, 0]
                 w_y[m] = xy[node, 1]
@@ -339,6 +382,13 @@ def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
                 m += 1
             t += wait
             w_dep[m - 1] = t
+            if ti >= 0:
+                tau += wait
+                if wait > 0.0:
+                    w_last = pb.seq_turn_w[p0]
+        # the vehicle's turns may take it over the endurance that step 4 met in straight flights
+        if ti >= 0 and t > pb.endurance[ag]:
+            return False, m
     w_start[n_agents] = m
     if pb.spacing > 0.0:
         fill_pieces(w_x, w_y, w_arr, w_dep, w_start, ws.pc, ws.pstart)
@@ -351,7 +401,7 @@ def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
 # The cache
 
 #: The sources this module's compiled code depends on besides its own.
-SOURCES = dependency_sources(problem, _spacing, tolerances)
+SOURCES = dependency_sources(problem, _spacing, tolerances, turns)
 _DEPENDENCIES = source_fingerprint(*SOURCES)
 
 

@@ -74,6 +74,13 @@ class Problem(NamedTuple):
     su: np.ndarray
     sv: np.ndarray
     route_len: np.ndarray
+    # the vehicles' leg times (feint._kernels.turns): agent ag flies turn table turn_of[ag],
+    # -1 for a point mass at full speed; the wait at seq index g reads wait table seq_turn_w[g]
+    # of a table that has it (a circling vehicle's), else 0
+    turn_tab: np.ndarray  # (T, waits, psi, alpha, z, 2)
+    turn_grid: np.ndarray  # (T, 4)
+    turn_of: np.ndarray  # (N,) int64
+    seq_turn_w: np.ndarray  # per seq index, int64
 
 
 class Workspace(NamedTuple):
@@ -107,6 +114,11 @@ class Workspace(NamedTuple):
     st_t: np.ndarray
     st_q: np.ndarray
     st_p: np.ndarray
+    # per agent flying a turn table: its flown time, its heading state and the wait table of
+    # its last waypoint (feint._kernels.turns.leg_times)
+    st_tau: np.ndarray
+    st_psi: np.ndarray
+    st_w: np.ndarray
     # in time order [ag * N + a2], the first piece of a2 to test for ag's next piece; whole,
     # the pieces_ok cursor
     cursor: np.ndarray
@@ -245,6 +257,10 @@ def build_problem(
     target: int,
     spacing: float,
     exempt: np.ndarray,
+    turn_tab: np.ndarray | None = None,
+    turn_grid: np.ndarray | None = None,
+    turn_of: np.ndarray | None = None,
+    aoi_turn_w: np.ndarray | None = None,
 ) -> Problem:
     """The :class:`Problem` of a scenario laid out on local nodes.
 
@@ -270,6 +286,10 @@ def build_problem(
         ΔT, seconds.
     exempt : (2, 2) float64
         Source and target coordinates (docs/formats.md §2).
+    turn_tab, turn_grid, turn_of, aoi_turn_w : optional
+        The vehicles' turn tables and their grid rows (:mod:`feint._kernels.turns`), each
+        agent's table (-1: a point mass) and each area's wait table; none: every agent a point
+        mass.
     """
     i64, f64 = np.int64, np.float64
     route_nodes = np.ascontiguousarray(route_nodes, i64)
@@ -288,6 +308,12 @@ def build_problem(
     route_pos, route_s, route_len = _route_tables(route_nodes, route_off, route_cum, xy.shape[0])
     ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
     ex = np.ascontiguousarray(exempt, f64)
+    if turn_tab is None or turn_grid is None or turn_of is None:
+        turn_tab, turn_grid = np.zeros((1, 1, 2, 2, 2, 2)), np.zeros((1, 4))
+        turn_of = np.full(n_agents, -1, i64)
+    seq_turn_w = np.zeros(seq.shape[0], i64)
+    if aoi_turn_w is not None:
+        seq_turn_w[n_rn : n_rn + n_aoi] = aoi_turn_w
     return Problem(
         dist=np.ascontiguousarray(dist, f64),
         xy=np.ascontiguousarray(xy, f64),
@@ -319,6 +345,10 @@ def build_problem(
         su=su,
         sv=sv,
         route_len=route_len,
+        turn_tab=np.ascontiguousarray(turn_tab, f64),
+        turn_grid=np.ascontiguousarray(turn_grid, f64),
+        turn_of=np.ascontiguousarray(turn_of, i64),
+        seq_turn_w=seq_turn_w,
     )
 
 
@@ -348,6 +378,9 @@ def make_workspace(pb: Problem) -> Workspace:
         st_t=np.zeros(n_agents),
         st_q=np.zeros(n_agents, np.int64),
         st_p=np.zeros(n_agents, np.int64),
+        st_tau=np.zeros(n_agents),
+        st_psi=np.zeros(n_agents),
+        st_w=np.zeros(n_agents, np.int64),
         cursor=np.zeros(max(n_agents * n_agents, n_agents + 1), np.int64),
         obs_s=np.zeros((n_routes, 2 * max_wp)),
         obs_t=np.zeros((n_routes, 2 * max_wp)),
