@@ -80,13 +80,13 @@ def _wind(ctx: click.Context, param: click.Parameter, value: str) -> tuple[float
     "--model",
     type=click.Choice(["point-mass", "dubins"]),
     default=None,
-    help="The scenario's agents.vehicle.model, else point-mass.",
+    help="For every agent; default each agent's vehicle model, else point-mass.",
 )
 @click.option(
-    "--turn-rate", type=float, default=None, help="Limit, deg/s (the scenario's, else 90)."
+    "--turn-rate", type=float, default=None, help="Limit, deg/s (each agent's vehicle's, else 90)."
 )
 @click.option(
-    "--accept", type=float, default=None, help="Waypoint radius, m (the scenario's, else 1)."
+    "--accept", type=float, default=None, help="Waypoint radius, m (each agent's vehicle's, else 1)."
 )
 @click.option(
     "--wind", default="0,0", show_default=True, callback=_wind, help="Wind east,north in m/s."
@@ -119,13 +119,17 @@ def fly_cmd(
     from feint.evaluation.fly import fly_plan, vehicle_for
 
     sc = load_scenario(scenario)
-    vehicle = vehicle_for(sc, model, turn_rate, accept, wind)  # type: ignore[arg-type]
     plan = read_plan(plan_file)
+    # each agent's own vehicle, with what the command line gives
+    vehicles = [
+        vehicle_for(sc, model, turn_rate, accept, wind, agent=k)  # type: ignore[arg-type]
+        for k in range(len(plan.agents))
+    ]
     if plot_file is not None:
         from feint.drawing.figures import image_format
 
         kind = image_format(plot_file, field="plot_file")  # refused before the flight
-    report = fly_plan(sc, plan, vehicle)
+    report = fly_plan(sc, plan, vehicles)
     if plot_file is not None:
         from feint.drawing.figures import write_figure
         from feint.drawing.plots import plot_flight

@@ -1,8 +1,10 @@
 """The flight check of thesis §4.2: can a real vehicle fly the plan's waypoints on time?
 
 The thesis flew its plans with two vehicles on a 9-m grid at 3.5 m/s (§4.2, Fig 4-2) and found the
-spacing dynamically realisable. :func:`fly_plan` simulates each agent following its waypoints with a
-kinematic vehicle: a unicycle at the agent's speed whose heading turns toward the next waypoint at
+spacing dynamically realisable. :func:`fly_plan` simulates each agent following its waypoints with its
+own kinematic vehicle (:func:`vehicle_for`), integrated by :func:`feint._kernels.flight.fly_waypoints`,
+the integrator the planners' leg times come from too (:mod:`feint.evaluation.timing`): a unicycle at
+the agent's speed whose heading turns toward the next waypoint at
 most at ``turn_rate`` (pure-pursuit guidance on the waypoint), pushed by an optional constant wind,
 reaching a waypoint within ``accept`` metres. At a wait a ``point-mass`` vehicle (a multirotor)
 holds its position; a ``dubins`` vehicle (a fixed wing) cannot stop and circles at its turn rate. A
@@ -11,7 +13,7 @@ planned duration from the flown arrival, so lateness carries on. The flown times
 then replace the plan's, and the one checker (:func:`feint.evaluation.check.check_plan`) says
 whether the endurance and the ΔT spacing still hold on the flown timing at the plan's shared points;
 and the flown tracks themselves are checked for ΔT: wherever two agents' tracks come within the
-acceptance radius of each other (or one integration step, if that is longer; off the launch and
+largest acceptance radius of each other (or one integration step, if that is longer; off the launch and
 recovery legs), their passes must be ΔT apart (:func:`track_spacing`).
 """
 
@@ -70,16 +72,19 @@ def vehicle_for(
     turn_rate: float | None = None,
     accept: float | None = None,
     wind: tuple[float, float] = (0.0, 0.0),
+    agent: int = 0,
 ) -> Vehicle:
-    """The vehicle to fly ``scenario`` with: each of ``model``, ``turn_rate`` (degrees per
-    second) and ``accept`` as given, else the scenario's ``agents.vehicle`` (a lateral
-    acceleration turned into a turn rate at the fleet's speed), else :class:`Vehicle`'s."""
+    """The vehicle to fly agent number ``agent`` (from 0) of ``scenario`` with: each of
+    ``model``, ``turn_rate`` (degrees per second) and ``accept`` as given, else the agent's own
+    ``vehicle`` or the scenario's ``agents.vehicle`` (a lateral acceleration turned into a turn
+    rate at the agent's speed), else :class:`Vehicle`'s."""
     base = Vehicle()
-    af = scenario.airframe
+    ag = scenario.agents[min(agent, len(scenario.agents) - 1)]
+    af = ag.vehicle if ag.vehicle is not None else scenario.airframe
     if model is None:
         model = cast(Model, af.model) if af is not None else base.model
     if turn_rate is None and af is not None:
-        turn_rate = af.turn_rate_at(scenario.agents[0].speed)
+        turn_rate = af.turn_rate_at(ag.speed)
     where = "accept"
     if accept is None:
         if af is not None and af.accept is not None:
@@ -88,6 +93,14 @@ def vehicle_for(
             accept = base.accept
     rate = base.turn_rate if turn_rate is None else math.radians(turn_rate)
     return Vehicle(model, rate, accept, wind, accept_from=where)
+
+
+def has_vehicle(scenario: Scenario, agent: int) -> bool:
+    """Whether agent number ``agent`` has a vehicle block (its own or the scenario's): the
+    planners time its legs with the vehicle (:mod:`feint.evaluation.timing`), else as a
+    point mass at full speed."""
+    ag = scenario.agents[min(agent, len(scenario.agents) - 1)]
+    return ag.vehicle is not None or scenario.airframe is not None
 
 
 @dataclass(frozen=True)
@@ -289,7 +302,9 @@ class FlightReport(Report):
         return parts
 
 
-def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> FlightReport:
+def fly_plan(
+    scenario: Scenario, plan: Plan, vehicle: Vehicle | Sequence[Vehicle] | None = None
+) -> FlightReport:
     """The flight check of thesis §4.2 on ``plan`` (module docstring).
 
     Parameters
@@ -298,9 +313,10 @@ def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> 
         The mission; its fleet's speeds and ΔT judge the flight.
     plan : Plan
         A valid plan of ``scenario``.
-    vehicle : Vehicle, optional
-        The kinematic vehicle (default :class:`Vehicle`; :func:`vehicle_for` gives the
-        scenario's own).
+    vehicle : Vehicle or sequence of Vehicle, optional
+        The kinematic vehicle of every agent, or one per agent of the plan; by default each
+        agent's own (:func:`vehicle_for`: the agent's vehicle, else the scenario's, else
+        :class:`Vehicle`).
 
     Returns
     -------
@@ -315,24 +331,30 @@ def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> 
         radius's source (``accept`` or ``agents.vehicle.accept``) for a radius of half the
         shortest leg or more.
     """
-    vehicle = vehicle or Vehicle()
+    n = len(plan.agents)
+    if vehicle is None:
+        vehicles = tuple(vehicle_for(scenario, agent=k) for k in range(n))
+    elif isinstance(vehicle, Vehicle):
+        vehicles = (vehicle,) * n
+    else:
+        vehicles = tuple(vehicle)
     require_plan_of(scenario, plan, valid=True, doing="nothing flown")
-    legs = [
-        math.hypot(b.x - a.x, b.y - a.y)
-        for p in plan.agents
-        for a, b in itertools.pairwise(p.waypoints)
-        if (a.x, a.y) != (b.x, b.y)
-    ]
-    if legs and vehicle.accept >= 0.5 * min(legs):
-        raise FeintError(
-            vehicle.accept_from,
-            f"{vehicle.accept:g} m is half the shortest leg ({min(legs):.3g} m) or more: "
-            "waypoints would count as reached before they are flown",
-        )
-    # the checker matches agents by position; so does the fleet's speed
+    for p, v in zip(plan.agents, vehicles, strict=True):
+        legs = [
+            math.hypot(b.x - a.x, b.y - a.y)
+            for a, b in itertools.pairwise(p.waypoints)
+            if (a.x, a.y) != (b.x, b.y)
+        ]
+        if legs and v.accept >= 0.5 * min(legs):
+            raise FeintError(
+                v.accept_from,
+                f"{v.accept:g} m is half the shortest leg ({min(legs):.3g} m) or more: "
+                "waypoints would count as reached before they are flown",
+            )
+    # the checker matches agents by position; so do the fleet's speeds
     flown_agents = tuple(
-        fly_agent(p, scenario.agents[min(k, len(scenario.agents) - 1)].speed, vehicle)
-        for k, p in enumerate(plan.agents)
+        fly_agent(p, scenario.agents[min(k, len(scenario.agents) - 1)].speed, v)
+        for k, (p, v) in enumerate(zip(plan.agents, vehicles, strict=True))
     )
     if not all(a.reached for a in flown_agents):
         missed = [a.name for a in flown_agents if not a.reached]
@@ -357,8 +379,9 @@ def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> 
         if v.kind in ("endurance", "spacing")
     ]
     # samples lie a step apart: two tracks crossing are always found within a step of each other
-    step = (max(a.speed for a in scenario.agents) + math.hypot(*vehicle.wind)) * DT
-    separation = max(vehicle.accept, step)
+    wind = max((math.hypot(*v.wind) for v in vehicles), default=0.0)
+    step = (max(a.speed for a in scenario.agents) + wind) * DT
+    separation = max([step, *(v.accept for v in vehicles)])
     gaps = tuple(track_spacing(flown_agents, separation))
     for pair in gaps:
         if pair.gap < scenario.spacing - 1e-6 and pair.at is not None:
@@ -379,6 +402,7 @@ __all__ = [
     "Vehicle",
     "fly_agent",
     "fly_plan",
+    "has_vehicle",
     "track_spacing",
     "vehicle_for",
 ]

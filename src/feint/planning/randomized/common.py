@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -24,6 +25,7 @@ from feint.core.params import RandomizedSearchParams, usable_cores
 from feint.core.plan import AgentPath, Plan, Waypoint
 from feint.core.result import Termination
 from feint.core.scenario import FragmentLengths, Scenario
+from feint.evaluation.timing import LegTiming, endurance_margins, fleet_timing, spacing_margin
 from feint.planning.finish import finalize_plan
 
 
@@ -82,6 +84,7 @@ def problem_arguments(
             cum.append(acc)
         off.append(len(route_nodes))
     rz = scenario.randomized
+    timings = fleet_timing(scenario)
     arguments = {
         "dist": dist,
         "xy": xy,
@@ -95,13 +98,45 @@ def problem_arguments(
         "aoi_nodes": np.array([local[i] for i in areas], dtype=np.int64),
         "aoi_loiter": np.array([t for _, t in graph.areas], dtype=np.float64),
         "speed": np.array([a.speed for a in scenario.agents], dtype=np.float64),
-        "endurance": np.array([a.endurance for a in scenario.agents], dtype=np.float64),
+        "endurance": np.array([a.endurance for a in scenario.agents], dtype=np.float64)
+        - endurance_margins(timings),
         "source": local[graph.source],
         "target": local[graph.target],
-        "spacing": scenario.spacing,
+        "spacing": scenario.spacing + (spacing_margin(timings) if scenario.spacing > 0 else 0.0),
         "exempt": graph.exempt_points(),
+        **turn_arguments(timings, [t for _, t in graph.areas]),
     }
     return nodes, arguments
+
+
+def turn_arguments(
+    timings: Sequence[LegTiming | None], loiters: Sequence[float]
+) -> dict[str, np.ndarray]:
+    """The keyword arguments of :func:`~feint._kernels.problem.build_problem` for the
+    vehicles' leg times (:mod:`feint.evaluation.timing`): every distinct timing's turn table
+    (padded to the most waits), each agent's table (-1: a point mass) and each area's wait
+    table; none when every agent is a point mass."""
+    distinct: list[LegTiming] = []
+    for t in timings:
+        if t is not None and all(t is not d for d in distinct):
+            distinct.append(t)
+    if not distinct:
+        return {}
+    n_w = max(t.table.shape[0] for t in distinct)
+    tabs = [
+        np.concatenate([t.table, np.repeat(t.table[:1], n_w - t.table.shape[0], axis=0)])
+        for t in distinct
+    ]
+    waits = next((t for t in distinct if t.table.shape[0] == n_w), distinct[0])
+    return {
+        "turn_tab": np.stack(tabs),
+        "turn_grid": np.stack([t.grid for t in distinct]),
+        "turn_of": np.array(
+            [-1 if t is None else next(k for k, d in enumerate(distinct) if d is t) for t in timings],
+            dtype=np.int64,
+        ),
+        "aoi_turn_w": np.array([waits.wait_index(w) for w in loiters], dtype=np.int64),
+    }
 
 
 def randomized_problem(
