@@ -239,7 +239,12 @@ def urban_sample() -> tuple[Scenario, str]:
         reference=reference,
         deception_routes=deception,
         areas_of_interest=[{"node": f"a{k}", "loiter": 120} for k in range(1, 7)],
-        agents={"count": 2, "speed": 13.5, "endurance": 4800},
+        agents={
+            "count": 2,
+            "speed": 13.5,
+            "endurance": 4800,
+            "vehicle": {"model": "point-mass", "turn_rate": 45, "accept": 5},
+        },
         spacing=60,
         costs={"reference": 2.0, "deception": -0.5},
         adjacency_radius=1100,
@@ -257,7 +262,9 @@ A general street grid (not a real city, as in the thesis): five avenues and seve
 south-west corner to the north-east one; six deception routes run along other military
 streets; six areas of interest (squares) need 120 s of loiter. 13.5 m/s, endurance
 T_max = 4800 s (80 min), spacing 60 s, two agents: the values of §3.4. Algorithm 3.1
-parameters as in §3.4: P_r = P_d = uniform over 4..6 edges, p_n = 0.6, T_c = 10 s."""
+parameters as in §3.4: P_r = P_d = uniform over 4..6 edges, p_n = 0.6, T_c = 10 s. The
+vehicle is this file's choice: a multirotor turning 45 deg/s (a 17-m turn radius at 13.5 m/s)
+that reaches a waypoint within 5 m, for feint fly and for the planners' leg times."""
     return sc, header
 
 
@@ -291,7 +298,12 @@ def flight_field() -> tuple[Scenario, str]:
         reference=route((0, 36), (108, 36)),
         deception_routes=[route((0, 0), (108, 0)), route((0, 72), (108, 72))],
         areas_of_interest=[{"node": "a1", "loiter": 10}, {"node": "a2", "loiter": 10}],
-        agents={"count": 2, "speed": 3.5, "endurance": 240},
+        agents={
+            "count": 2,
+            "speed": 3.5,
+            "endurance": 240,
+            "vehicle": {"model": "point-mass", "turn_rate": 90, "accept": 1},
+        },
         spacing=5,
         costs={"reference": 2.0, "deception": -0.5},
         adjacency_radius=40,
@@ -301,7 +313,9 @@ flight-field: thesis §4.2, Figs 4-2 to 4-6 — the flight-test field.
 A 108 m x 72 m field with three rows and four lanes, node spacing 9 m (the spacing the thesis
 found dynamically realisable), cruise 3.5 m/s, two vehicles. The middle row is the reference,
 the outer rows deception routes, two areas of interest with 10 s loiter. Endurance 240 s and
-spacing 5 s are this file's choice for the small field."""
+spacing 5 s are this file's choice for the small field, and so is the vehicle: a helicopter
+(§4.2's Xcell 60) turning 90 deg/s, a 2.2-m turn radius at 3.5 m/s, that reaches a waypoint
+within 1 m, for feint fly and for the planners' leg times."""
     return sc, header
 
 

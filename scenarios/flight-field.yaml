@@ -2,7 +2,9 @@
 # A 108 m x 72 m field with three rows and four lanes, node spacing 9 m (the spacing the thesis
 # found dynamically realisable), cruise 3.5 m/s, two vehicles. The middle row is the reference,
 # the outer rows deception routes, two areas of interest with 10 s loiter. Endurance 240 s and
-# spacing 5 s are this file's choice for the small field.
+# spacing 5 s are this file's choice for the small field, and so is the vehicle: a helicopter
+# (§4.2's Xcell 60) turning 90 deg/s, a 2.2-m turn radius at 3.5 m/s, that reaches a waypoint
+# within 1 m, for feint fly and for the planners' leg times.
 format: feint-scenario/1
 name: flight-field
 description: 'Flight-test field of thesis §4.2 (Fig 4-2): 9 m node spacing, 3.5 m/s'
@@ -114,6 +116,10 @@ agents:
   count: 2
   speed: 3.5
   endurance: 240
+  vehicle:
+    model: point-mass
+    turn_rate: 90
+    accept: 1
 spacing: 5
 costs:
   reference: 2

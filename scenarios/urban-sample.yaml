@@ -4,7 +4,9 @@
 # south-west corner to the north-east one; six deception routes run along other military
 # streets; six areas of interest (squares) need 120 s of loiter. 13.5 m/s, endurance
 # T_max = 4800 s (80 min), spacing 60 s, two agents: the values of §3.4. Algorithm 3.1
-# parameters as in §3.4: P_r = P_d = uniform over 4..6 edges, p_n = 0.6, T_c = 10 s.
+# parameters as in §3.4: P_r = P_d = uniform over 4..6 edges, p_n = 0.6, T_c = 10 s. The
+# vehicle is this file's choice: a multirotor turning 45 deg/s (a 17-m turn radius at 13.5 m/s)
+# that reaches a waypoint within 5 m, for feint fly and for the planners' leg times.
 format: feint-scenario/1
 name: urban-sample
 description: General urban sample of thesis Fig 3-11 at the scale of §4.1 (21.3 km)
@@ -238,6 +240,10 @@ agents:
   count: 2
   speed: 13.5
   endurance: 4800
+  vehicle:
+    model: point-mass
+    turn_rate: 45
+    accept: 5
 spacing: 60
 costs:
   reference: 2

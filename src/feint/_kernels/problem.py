@@ -257,10 +257,7 @@ def build_problem(
     target: int,
     spacing: float,
     exempt: np.ndarray,
-    turn_tab: np.ndarray | None = None,
-    turn_grid: np.ndarray | None = None,
-    turn_of: np.ndarray | None = None,
-    aoi_turn_w: np.ndarray | None = None,
+    turns: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> Problem:
     """The :class:`Problem` of a scenario laid out on local nodes.
 
@@ -286,10 +283,8 @@ def build_problem(
         ΔT, seconds.
     exempt : (2, 2) float64
         Source and target coordinates (docs/formats.md §2).
-    turn_tab, turn_grid, turn_of, aoi_turn_w : optional
-        The vehicles' turn tables and their grid rows (:mod:`feint._kernels.turns`), each
-        agent's table (-1: a point mass) and each area's wait table; none: every agent a point
-        mass.
+    turns : (turn_tab, turn_grid, turn_of, aoi_turn_w), optional
+        The vehicles' leg times (:func:`_turn_fields`); none: every agent a point mass.
     """
     i64, f64 = np.int64, np.float64
     route_nodes = np.ascontiguousarray(route_nodes, i64)
@@ -308,12 +303,7 @@ def build_problem(
     route_pos, route_s, route_len = _route_tables(route_nodes, route_off, route_cum, xy.shape[0])
     ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
     ex = np.ascontiguousarray(exempt, f64)
-    if turn_tab is None or turn_grid is None or turn_of is None:
-        turn_tab, turn_grid = np.zeros((1, 1, 2, 2, 2, 2)), np.zeros((1, 4))
-        turn_of = np.full(n_agents, -1, i64)
-    seq_turn_w = np.zeros(seq.shape[0], i64)
-    if aoi_turn_w is not None:
-        seq_turn_w[n_rn : n_rn + n_aoi] = aoi_turn_w
+    tf = _turn_fields(turns, n_agents, seq.shape[0], n_rn)
     return Problem(
         dist=np.ascontiguousarray(dist, f64),
         xy=np.ascontiguousarray(xy, f64),
@@ -345,10 +335,37 @@ def build_problem(
         su=su,
         sv=sv,
         route_len=route_len,
-        turn_tab=np.ascontiguousarray(turn_tab, f64),
-        turn_grid=np.ascontiguousarray(turn_grid, f64),
-        turn_of=np.ascontiguousarray(turn_of, i64),
-        seq_turn_w=seq_turn_w,
+        **dict(zip(TURN_FIELDS, tf, strict=True)),
+    )
+
+
+#: The leg-time fields of :class:`Problem`, in :func:`_turn_fields`'s order.
+TURN_FIELDS = ("turn_tab", "turn_grid", "turn_of", "seq_turn_w")
+
+
+def _turn_fields(
+    turns: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None,
+    n_agents: int,
+    n_seq: int,
+    n_rn: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The leg-time fields of :class:`Problem` from ``turns`` = (the vehicles' turn tables
+    and grid rows of :mod:`feint._kernels.turns`, each agent's table, -1 for a point mass, and
+    each area's wait table), or, without it, every agent a point mass (a dummy table); each
+    area's wait table goes to its seq index."""
+    if turns is None:
+        turn_tab, turn_grid = np.zeros((1, 1, 2, 2, 2, 2)), np.zeros((1, 4))
+        turn_of = np.full(n_agents, -1, np.int64)
+        aoi_turn_w = np.zeros(0, np.int64)
+    else:
+        turn_tab, turn_grid, turn_of, aoi_turn_w = turns
+    seq_turn_w = np.zeros(n_seq, np.int64)
+    seq_turn_w[n_rn : n_rn + aoi_turn_w.shape[0]] = aoi_turn_w
+    return (
+        np.ascontiguousarray(turn_tab, np.float64),
+        np.ascontiguousarray(turn_grid, np.float64),
+        np.ascontiguousarray(turn_of, np.int64),
+        seq_turn_w,
     )
 
 

@@ -43,8 +43,14 @@ _PSI_MAX, _L_MIN, _ACCEPT, _SPEED = range(4)
 
 @njit(cache=True, nogil=True)
 def _entered(
-    psi: float, wait: float, phase: float, speed: float, rate: float, accept: float,
-    circles: bool, dt: float,
+    psi: float,
+    wait: float,
+    phase: float,
+    speed: float,
+    rate: float,
+    accept: float,
+    circles: bool,
+    dt: float,
 ) -> tuple[float, float, float, float]:
     """The canonical vehicle after it enters the circle of b (the origin; the leg before it
     along +x) headed at ``psi``, ``phase`` of a step from its edge, and waits ``wait``:
@@ -53,7 +59,7 @@ def _entered(
     px = -s * math.cos(psi)
     py = -s * math.sin(psi)
     track = np.empty((1, 3))
-    px, py, heading, t, ok, track, n, mx, sm, st = pursue(
+    px, py, heading, t, _, track, n, _, _, _ = pursue(
         px, py, psi, 0.0, px, py, 0.0, 0.0, speed, rate, accept, 0.0, 0.0, dt, math.inf,
         True, False, track, 1, 0.0, 0.0, 0,
     )  # fmt: skip
@@ -65,8 +71,15 @@ def _entered(
 
 @njit(cache=True, nogil=True)
 def _canonical(
-    px: float, py: float, heading: float, theta: float, length: float, speed: float,
-    rate: float, accept: float, dt: float,
+    px: float,
+    py: float,
+    heading: float,
+    theta: float,
+    length: float,
+    speed: float,
+    rate: float,
+    accept: float,
+    dt: float,
 ) -> tuple[float, float, float, bool]:
     """The canonical leg from :func:`_entered`'s state to c, at ``length`` from b in the
     direction ``theta``. Returns (Δ, psi', largest cross-track error, reached)."""
@@ -75,7 +88,7 @@ def _canonical(
     track = np.empty((1, 3))
     # c inside the turning circle is orbited forever: a full circle over the leg is enough
     give_up = (length + 2.0 * math.pi * speed / rate + 4.0 * accept) / speed + 1.0
-    px, py, heading, t, ok, track, n, mx, sm, st = pursue(
+    px, py, heading, t, ok, track, _, mx, _, _ = pursue(
         px, py, heading, 0.0, 0.0, 0.0, cx, cy, speed, rate, accept, 0.0, 0.0, dt, give_up,
         True, False, track, 1, 0.0, 0.0, 0,
     )  # fmt: skip
@@ -118,7 +131,9 @@ def canonical_table(
                 )
                 for j in range(k_alpha):
                     # the first column just right of a reversal, which turns left (TIE)
-                    theta = psi + max(-math.pi + 2.0 * TIE, -math.pi + 2.0 * math.pi * j / (k_alpha - 1))
+                    theta = psi + max(
+                        -math.pi + 2.0 * TIE, -math.pi + 2.0 * math.pi * j / (k_alpha - 1)
+                    )
                     for k in range(k_z):
                         if bad[j, k]:
                             continue

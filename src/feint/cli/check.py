@@ -86,7 +86,10 @@ def _wind(ctx: click.Context, param: click.Parameter, value: str) -> tuple[float
     "--turn-rate", type=float, default=None, help="Limit, deg/s (each agent's vehicle's, else 90)."
 )
 @click.option(
-    "--accept", type=float, default=None, help="Waypoint radius, m (each agent's vehicle's, else 1)."
+    "--accept",
+    type=float,
+    default=None,
+    help="Waypoint radius, m (each agent's vehicle's, else 1).",
 )
 @click.option(
     "--wind", default="0,0", show_default=True, callback=_wind, help="Wind east,north in m/s."

@@ -1,19 +1,20 @@
 """The flight check of thesis §4.2: can a real vehicle fly the plan's waypoints on time?
 
-The thesis flew its plans with two vehicles on a 9-m grid at 3.5 m/s (§4.2, Fig 4-2) and found the
-spacing dynamically realisable. :func:`fly_plan` simulates each agent following its waypoints with its
-own kinematic vehicle (:func:`vehicle_for`), integrated by :func:`feint._kernels.flight.fly_waypoints`,
-the integrator the planners' leg times come from too (:mod:`feint.evaluation.timing`): a unicycle at
-the agent's speed whose heading turns toward the next waypoint at
-most at ``turn_rate`` (pure-pursuit guidance on the waypoint), pushed by an optional constant wind,
-reaching a waypoint within ``accept`` metres. At a wait a ``point-mass`` vehicle (a multirotor)
-holds its position; a ``dubins`` vehicle (a fixed wing) cannot stop and circles at its turn rate. A
-wait is flown as the exported mission flies it (:mod:`feint.readwrite.export`): a hold of the
-planned duration from the flown arrival, so lateness carries on. The flown times at each waypoint
-then replace the plan's, and the one checker (:func:`feint.evaluation.check.check_plan`) says
-whether the endurance and the ΔT spacing still hold on the flown timing at the plan's shared points;
-and the flown tracks themselves are checked for ΔT: wherever two agents' tracks come within the
-largest acceptance radius of each other (or one integration step, if that is longer; off the launch and
+The thesis flew its plans with two vehicles on a 9-m grid at 3.5 m/s (§4.2, Fig 4-2) and found
+the spacing dynamically realisable. :func:`fly_plan` simulates each agent following its waypoints
+with its own kinematic vehicle (:func:`vehicle_for`), integrated by
+:func:`feint._kernels.flight.fly_waypoints`, the integrator the planners' leg times come from too
+(:mod:`feint.evaluation.timing`): a unicycle at the agent's speed whose heading turns toward the
+next waypoint at most at ``turn_rate`` (pure-pursuit guidance on the waypoint), pushed by an
+optional constant wind, reaching a waypoint within ``accept`` metres; a waypoint straight behind
+is turned to on the left. At a wait a ``point-mass`` vehicle (a multirotor) holds its position; a
+``dubins`` vehicle (a fixed wing) cannot stop and circles at its turn rate. A wait is flown as
+the exported mission flies it (:mod:`feint.readwrite.export`): a hold of the planned duration
+from the flown arrival, so lateness carries on. The flown times at each waypoint then replace the
+plan's, and the one checker (:func:`feint.evaluation.check.check_plan`) says whether the
+endurance and the ΔT spacing still hold on the flown timing at the plan's shared points; and the
+flown tracks themselves are checked for ΔT: wherever two agents' tracks come within the largest
+acceptance radius of each other (or one integration step, if that is longer; off the launch and
 recovery legs), their passes must be ΔT apart (:func:`track_spacing`).
 """
 
@@ -29,7 +30,7 @@ from typing import Any, Literal, cast
 import numpy as np
 
 from feint.core.errors import FeintError
-from feint.core.plan import AgentPath, Plan, Waypoint
+from feint.core.plan import AgentPath, Plan
 from feint.core.report import Report, markdown_table
 from feint.core.scenario import Scenario
 from feint.evaluation.check import check_plan, require_plan_of

@@ -23,11 +23,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
 
+from feint.core.graph import EnvironmentGraph
+from feint.core.plan import AgentPath, schedule_walk
 from feint.core.scenario import Scenario
 from feint.evaluation.fly import DT, Vehicle, has_vehicle, vehicle_for
 
@@ -147,6 +149,49 @@ def fleet_timing(scenario: Scenario) -> tuple[LegTiming | None, ...]:
     return tuple(agent_timing(scenario, k) for k in range(len(scenario.agents)))
 
 
+def schedule_agent(
+    scenario: Scenario,
+    graph: EnvironmentGraph,
+    agent: int,
+    walk: Sequence[int],
+    loiter: Sequence[float] | None = None,
+    launch: float = 0.0,
+) -> AgentPath:
+    """The walk of agent number ``agent`` (graph node indices) timed by its vehicle
+    (:meth:`LegTiming.time_path`), leaving the first node at ``launch`` and waiting
+    ``loiter[k]`` at the k-th node, consecutive repeats merged; a point mass's at full speed
+    (:func:`feint.core.plan.schedule_walk`)."""
+    ag = scenario.agents[agent]
+    path = schedule_walk(graph, ag, ag.name, walk, loiter, launch)
+    timing = agent_timing(scenario, agent)
+    if timing is None or len(path.waypoints) < 2:
+        return path
+    wps = path.waypoints
+    arrive, depart, _ = timing.time_path(
+        np.array([(w.x, w.y) for w in wps]), [w.depart - w.arrive for w in wps], launch
+    )
+    return replace(
+        path,
+        waypoints=tuple(
+            replace(w, arrive=float(a), depart=float(d))
+            for w, a, d in zip(wps, arrive, depart, strict=True)
+        ),
+    )
+
+
+def airborne_with(scenario: Scenario, agent: int, path: AgentPath) -> float:
+    """The airborne time of agent number ``agent``'s path retimed by its vehicle (the path's
+    own for a point mass)."""
+    timing = agent_timing(scenario, agent)
+    wps = path.waypoints
+    if timing is None or len(wps) < 2:
+        return path.airborne
+    arrive, _, _ = timing.time_path(
+        np.array([(w.x, w.y) for w in wps]), [w.depart - w.arrive for w in wps], wps[0].depart
+    )
+    return float(arrive[-1] - wps[0].depart)
+
+
 def spacing_margin(timings: Sequence[LegTiming | None]) -> float:
     """Seconds the planners add to ΔT so that the flown tracks keep it: the two largest
     :attr:`LegTiming.spacing_share` of the fleet (two agents meet), 0 for point masses."""
@@ -162,8 +207,10 @@ def endurance_margins(timings: Sequence[LegTiming | None]) -> np.ndarray:
 __all__ = [
     "LegTiming",
     "agent_timing",
+    "airborne_with",
     "endurance_margins",
     "fleet_timing",
     "leg_timing",
+    "schedule_agent",
     "spacing_margin",
 ]

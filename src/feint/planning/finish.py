@@ -5,8 +5,9 @@
   ``metrics`` are set from their results, never by a method. Every plan any method returns passes
   through here.
 * :func:`finish` — for methods that plan walks launched together (the exact and the staged methods):
-  space them in time (Model 2.3, :func:`feint.planning.spacing.solve.space_plan`), finalize, then
-  derive the status and the gap from the checked plan.
+  space them in time (Model 2.3, :func:`feint.planning.spacing.solve.space_plan`; with the
+  vehicles' margin where agents have a vehicle block, widened while ``feint fly`` finds the flown
+  tracks too close), finalize, then derive the status and the gap from the checked plan.
 
 This module sits above both :mod:`feint.evaluation.check` and :mod:`feint.evaluation.metrics`, which
 do not import each other.
@@ -20,14 +21,17 @@ from dataclasses import dataclass, replace
 from typing import Any, TypeVar
 
 from feint.core import clock
+from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.params import Objective
 from feint.core.plan import Fleet, Plan
 from feint.core.result import SolveResult, Stats, Status, Termination, kept
 from feint.core.scenario import Scenario
 from feint.evaluation.check import CheckReport, check_plan
+from feint.evaluation.fly import fly_plan
 from feint.evaluation.metrics import plan_metrics, route_costs
-from feint.planning.spacing.solve import space_plan
+from feint.evaluation.timing import LegTiming, fleet_timing, spacing_margin
+from feint.planning.spacing.solve import SpacingResult, space_plan
 
 log = logging.getLogger(__name__)
 
@@ -77,10 +81,56 @@ class SpacedStats(Stats):
     spacing: dict[str, Any] | None = None
     launch_delays: list[float] | None = None
     violations: list[str] | None = None
+    #: where an agent has a vehicle block: whether its vehicles fly the plan keeping the
+    #: endurance and ΔT (``feint fly``)
+    flies: bool | None = None
+    #: where an agent has a vehicle block: the runs within the endurance its turns leave
+    #: (:func:`feint.planning.endurance.solve_in_rounds`)
+    endurance_rounds: int | None = None
 
 
 #: the record of the method :func:`finish` finishes
 T = TypeVar("T", bound=SpacedStats)
+#: Spacing rounds of :func:`_space_to_fly`: ΔT plus the vehicles' margin, then twice and
+#: three times the margin while the flown tracks break ΔT.
+FLY_ROUNDS = 3
+
+
+def _flies(scenario: Scenario, plan: Plan) -> bool:
+    """Whether the vehicles fly a valid plan keeping the endurance and ΔT (``feint fly``); a
+    leg too short for the acceptance radius is not flown as planned."""
+    try:
+        return fly_plan(scenario, plan).holds
+    except FeintError:
+        return False
+
+
+def _space_to_fly(
+    scenario: Scenario,
+    plan: Plan,
+    graph: EnvironmentGraph,
+    timings: tuple[LegTiming | None, ...],
+    time_limit: float | None,
+) -> tuple[SpacingResult, Plan, CheckReport, bool | None]:
+    """Space ``plan`` (Model 2.3) and check it; where an agent has a vehicle block, ΔT is kept
+    with the vehicles' margin (:func:`feint.evaluation.timing.spacing_margin`), and while the
+    vehicles do not fly the checked plan keeping ΔT (``feint fly``) it is spaced again with
+    a wider margin, up to :data:`FLY_ROUNDS` times; the first plan that flies, else the last
+    checked one, is kept. Returns the spacing, the plan, its check and whether it flies
+    (None for point masses)."""
+    margin = spacing_margin(timings) if scenario.spacing > 0 else 0.0
+    rounds = FLY_ROUNDS if any(t is not None for t in timings) else 1
+    start = clock.now()
+    for r in range(rounds):
+        left = None if time_limit is None else max(0.05, time_limit - (clock.now() - start))
+        spaced = space_plan(plan, graph, scenario.spacing + (r + 1) * margin, left)
+        final, report = finalize_plan(scenario, spaced.plan, graph)
+        if rounds == 1:
+            return spaced, final, report, None
+        flies = final.feasible and _flies(scenario, final)
+        if flies or not final.feasible:
+            break
+    return spaced, final, report, flies
 
 
 def finish(
@@ -128,9 +178,13 @@ def finish(
         ``optimal``/``feasible`` with the checked plan, or ``not_found`` with the checker's
         first violations in ``stats.violations`` and the plan kept as ``draft``.
     """
-    spaced = space_plan(plan, graph, scenario.spacing, time_limit)
-    final, report = finalize_plan(scenario, spaced.plan, graph)
+    timings = fleet_timing(scenario)
+    spaced, final, report, flies = _space_to_fly(scenario, plan, graph, timings, time_limit)
     value = plan_value(scenario, final, graph, objective)
+    if any(t is not None for t in timings) and objective == "time" and bound is not None:
+        # the model timed its legs as straight flights: its proof holds for the vehicle's
+        # times only where the plan's own value meets the bound
+        proven = proven and value - bound <= gap_limit * max(1e-9, abs(value)) + 1e-9
     status = Status.NOT_FOUND
     if final.feasible:
         status = Status.OPTIMAL if proven else Status.FEASIBLE
@@ -146,6 +200,7 @@ def finish(
     stats.gap_limit = gap_limit
     stats.spacing = spaced.info
     stats.launch_delays = list(spaced.delays)
+    stats.flies = flies
     if not report.rules_hold:
         stats.violations = [str(v) for v in report.violations[:5]]
         log.info("%s plan infeasible: %s", method, "; ".join(stats.violations))

@@ -228,7 +228,9 @@ def solve(
     params: Params,
     graph: EnvironmentGraph | None = None,
 ) -> SolveResult:
-    """Run ``method`` with ready-made params."""
+    """Run ``method`` with ready-made params. A method that times walks as straight flights
+    inside (every one but ``randomized``, whose kernels time legs by the vehicles) runs within
+    the endurance the vehicles' turns leave (:func:`feint.planning.endurance.solve_in_rounds`)."""
     m = get_method(method)
     if not isinstance(params, m.params):
         raise FeintError("params", f"method {method!r} takes {m.params.__name__}")
@@ -236,4 +238,8 @@ def solve(
         from feint.core.graph import build_graph
 
         graph = build_graph(scenario)
-    return m.solver()(scenario, params, graph)
+    if method == "randomized":
+        return m.solver()(scenario, params, graph)
+    from feint.planning.endurance import solve_in_rounds
+
+    return solve_in_rounds(scenario, params, graph, m.solver())

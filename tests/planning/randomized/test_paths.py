@@ -269,9 +269,10 @@ def test_a_seed_draws_the_same_candidates(
     assignment draws (two and three agents), both step-5 layouts (urban-sample N = 3 stays in
     time order, the others switch to whole layouts), and seven fragment lengths (the kernel's
     loop after its four fixed comparisons). A change that makes a seed draw other candidates
-    must raise STREAM and update these values."""
+    must raise STREAM and update these values. The fleets are point masses (no vehicle block):
+    a vehicle's leg times change the verdicts, not the draws."""
     name, agents, over, seed, iterations, chunk = case
-    sc = load_scenario(name).with_agent_count(agents)
+    sc = replace(load_scenario(name).with_agent_count(agents), airframe=None)
     if "spacing" in over:
         sc = replace(sc, spacing=over["spacing"])
     if "endurance" in over:

@@ -3,7 +3,8 @@
 A solution of a routing model is a set of arcs per agent. :func:`walks_from_arcs` rebuilds
 each agent's walk from the source (an Euler trail) and its detached cycles (subtours, Fig 2-19);
 :func:`patch_walk` splices the cycles a walk needs back into it; :func:`routes_to_plan` times
-the walks at full speed into a :class:`~feint.core.plan.Plan`. The staged methods
+the walks into a :class:`~feint.core.plan.Plan`, each leg in its vehicle's time
+(:mod:`feint.evaluation.timing`; a point mass at full speed). The staged methods
 (:mod:`feint.planning.recursive`) reuse :class:`Routes` and :func:`routes_to_plan`.
 """
 
@@ -19,8 +20,9 @@ import networkx as nx
 
 from feint.core.graph import EnvironmentGraph
 from feint.core.params import Objective
-from feint.core.plan import Plan, schedule_walk
+from feint.core.plan import Plan
 from feint.core.scenario import Agent, Scenario
+from feint.evaluation.timing import schedule_agent
 
 
 @dataclass(frozen=True)
@@ -159,10 +161,12 @@ def routes_to_plan(
     patch: bool = False,
     objective: Objective = "cost",
 ) -> Plan:
-    """Timed plan of a routing solution at full speed, launch 0, loiter at the assigned areas
-    (first visit; an area at the target on the last waypoint, where, like one at the source
-    on the first, its loiter is outside airborne time); with ``patch`` the detached cycles
-    are patched into the walks for ``objective`` (:func:`patch_walk`)."""
+    """Timed plan of a routing solution, launch 0, loiter at the assigned areas (first visit;
+    an area at the target on the last waypoint, where, like one at the source on the first,
+    its loiter is outside airborne time), each leg in its vehicle's time
+    (:func:`feint.evaluation.timing.schedule_agent`; a point mass at full speed); with
+    ``patch`` the detached cycles are patched into the walks for ``objective``
+    (:func:`patch_walk`)."""
     loiter = dict(graph.areas)
     reference = frozenset(
         frozenset((graph.index[u], graph.index[v])) for u, v in scenario.reference_edges
@@ -179,5 +183,5 @@ def routes_to_plan(
             at = [p for p, node in enumerate(walk) if node == v]
             if at:
                 waits[at[-1] if v == graph.target else at[0]] = loiter[v]
-        agents.append(schedule_walk(graph, ag, ag.name, walk, waits))
+        agents.append(schedule_agent(scenario, graph, k, walk, waits))
     return Plan(scenario.name, method, tuple(agents))

@@ -268,7 +268,8 @@ def _search(
                     continue
                 if found.first_feasible == 0:
                     found.first_feasible = r.run + 1
-                if found.best is None or r.energy < found.best.energy:
+                better = found.best is None or r.energy < found.best.energy
+                if better and prob.flies(r.node, r.arrive, r.depart, r.start):
                     found.best = r
                     found.improvements += 1
             if found.best is None and not found.strict:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -41,6 +41,8 @@ class RandomizedProblem:
     graph: EnvironmentGraph
     nodes: np.ndarray
     arrays: Problem
+    #: the scenario, for the flight of a candidate (:meth:`flies`)
+    scenario: Scenario | None = None
 
     @property
     def n_agents(self) -> int:
@@ -50,6 +52,25 @@ class RandomizedProblem:
     def max_waypoints(self) -> int:
         """The most waypoints a candidate can have: the size of the kernel's best-plan buffers."""
         return self.arrays.max_wp
+
+    def flies(
+        self, node: np.ndarray, arrive: np.ndarray, depart: np.ndarray, start: np.ndarray
+    ) -> bool:
+        """Whether the vehicles fly a kernel's candidate (graph node indices) keeping the
+        endurance and ΔT on the flown timing and tracks (:func:`~feint.evaluation.fly.fly_plan`,
+        what ``feint fly`` judges): the generators keep a best candidate only if it does. True
+        where no agent has a vehicle block (a point mass flies its plan as stated)."""
+        sc = self.scenario
+        if sc is None or self.arrays.turn_of.max() < 0:
+            return True
+        from feint.core.errors import FeintError
+        from feint.evaluation.fly import fly_plan
+
+        plan = plan_from_arrays(sc, self.graph, node, arrive, depart, start, seed=0)
+        try:
+            return fly_plan(sc, replace(plan, feasible=True)).holds
+        except FeintError:  # a leg too short for the acceptance radius: not flown as planned
+            return False
 
 
 def _cdf(dist: FragmentLengths) -> tuple[np.ndarray, np.ndarray]:
@@ -111,8 +132,8 @@ def problem_arguments(
 
 def turn_arguments(
     timings: Sequence[LegTiming | None], loiters: Sequence[float]
-) -> dict[str, np.ndarray]:
-    """The keyword arguments of :func:`~feint._kernels.problem.build_problem` for the
+) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+    """The keyword argument of :func:`~feint._kernels.problem.build_problem` for the
     vehicles' leg times (:mod:`feint.evaluation.timing`): every distinct timing's turn table
     (padded to the most waits), each agent's table (-1: a point mass) and each area's wait
     table; none when every agent is a point mass."""
@@ -128,14 +149,16 @@ def turn_arguments(
         for t in distinct
     ]
     waits = next((t for t in distinct if t.table.shape[0] == n_w), distinct[0])
+    turn_of = [
+        -1 if t is None else next(k for k, d in enumerate(distinct) if d is t) for t in timings
+    ]
     return {
-        "turn_tab": np.stack(tabs),
-        "turn_grid": np.stack([t.grid for t in distinct]),
-        "turn_of": np.array(
-            [-1 if t is None else next(k for k, d in enumerate(distinct) if d is t) for t in timings],
-            dtype=np.int64,
-        ),
-        "aoi_turn_w": np.array([waits.wait_index(w) for w in loiters], dtype=np.int64),
+        "turns": (
+            np.stack(tabs),
+            np.stack([t.grid for t in distinct]),
+            np.array(turn_of, dtype=np.int64),
+            np.array([waits.wait_index(w) for w in loiters], dtype=np.int64),
+        )
     }
 
 
@@ -146,7 +169,9 @@ def randomized_problem(
     scenario's, built when not given)."""
     graph = graph if graph is not None else build_graph(scenario)
     nodes, arguments = problem_arguments(scenario, graph)
-    return RandomizedProblem(graph=graph, nodes=nodes, arrays=build_problem(**arguments))
+    return RandomizedProblem(
+        graph=graph, nodes=nodes, arrays=build_problem(**arguments), scenario=scenario
+    )
 
 
 @dataclass(frozen=True)

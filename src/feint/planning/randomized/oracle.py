@@ -15,6 +15,8 @@ import random
 from dataclasses import replace
 from typing import Any
 
+import numpy as np
+
 from feint.core import clock
 from feint.core.graph import EnvironmentGraph, build_graph
 from feint.core.plan import AgentPath, Plan, Waypoint
@@ -22,6 +24,7 @@ from feint.core.result import SolveResult, Status, Termination
 from feint.core.scenario import FragmentLengths, Scenario
 from feint.evaluation.check import check_plan
 from feint.evaluation.metrics import correlations
+from feint.evaluation.timing import agent_timing, endurance_margins, fleet_timing, spacing_margin
 from feint.planning.finish import finalize_plan
 from feint.planning.randomized.paths import RandomizedStats
 
@@ -74,7 +77,8 @@ def lay_out(
     scenario: Scenario, candidate: list[list[tuple[str, Any]]], graph: EnvironmentGraph
 ) -> Plan:
     """Timed waypoints of a candidate (:func:`draw_candidate`): launch at 0, full speed, loiter
-    at areas of interest."""
+    at areas of interest (step 4's straight flights; :func:`in_vehicle_time` then times step
+    5's legs by the vehicles)."""
     loiter = {a.node: a.loiter for a in scenario.areas_of_interest}
     agents = []
     for agent, seq in zip(scenario.agents, candidate, strict=True):
@@ -102,6 +106,29 @@ def lay_out(
     return Plan(scenario.name, "randomized-oracle", tuple(agents))
 
 
+def in_vehicle_time(scenario: Scenario, plan: Plan) -> Plan:
+    """A laid-out candidate retimed by each agent's vehicle, as the kernel times its legs in
+    step 5 (:mod:`feint.evaluation.timing`); a point mass's as it is."""
+    return replace(plan, agents=tuple(_retimed(scenario, k, p) for k, p in enumerate(plan.agents)))
+
+
+def _retimed(scenario: Scenario, agent: int, path: AgentPath) -> AgentPath:
+    timing = agent_timing(scenario, agent)
+    wps = path.waypoints
+    if timing is None or len(wps) < 2:
+        return path
+    arrive, depart, _ = timing.time_path(
+        np.array([(w.x, w.y) for w in wps]), [w.depart - w.arrive for w in wps]
+    )
+    return replace(
+        path,
+        waypoints=tuple(
+            replace(w, arrive=float(a), depart=float(d))
+            for w, a, d in zip(wps, arrive, depart, strict=True)
+        ),
+    )
+
+
 def solve_randomized_oracle(
     scenario: Scenario,
     *,
@@ -125,16 +152,22 @@ def solve_randomized_oracle(
     best: Plan | None = None
     best_score = math.inf
     t0 = clock.now()
+    # the kernel's margins where agents have a vehicle block (feint.evaluation.timing)
+    timings = fleet_timing(scenario)
+    limits = [a.endurance - m for a, m in zip(scenario.agents, endurance_margins(timings))]
+    margin = spacing_margin(timings) if scenario.spacing > 0 else 0.0
+    spaced = replace(scenario, spacing=scenario.spacing + margin)
     for it in range(iterations):
         counters["candidates"] += 1
         per_agent = draw_candidate(scenario, rnd)
         plan = lay_out(scenario, per_agent, graph)
-        if any(
-            ap.airborne > ag.endurance for ap, ag in zip(plan.agents, scenario.agents, strict=True)
-        ):
+        if any(ap.airborne > t for ap, t in zip(plan.agents, limits, strict=True)):
             continue
         counters["met_endurance"] += 1
-        report = check_plan(scenario, plan, graph)
+        plan = in_vehicle_time(scenario, plan)
+        if any(ap.airborne > t for ap, t in zip(plan.agents, limits, strict=True)):
+            continue  # the turns take the agent over its endurance (the kernel's step 5)
+        report = check_plan(spaced, plan, graph)
         if any(v.kind == "spacing" for v in report.violations):
             continue
         counters["met_spacing"] += 1

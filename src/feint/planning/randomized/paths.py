@@ -114,9 +114,13 @@ def _run_one(
     )
     best.met_endurance += met_end
     best.met_spacing += met_spc
-    if m > 0 and score < best.score:
+    # the kernel numbers nodes locally; the plan is built on the graph's indices
+    if (
+        m > 0
+        and score < best.score
+        and prob.flies(prob.nodes[node[:m]], arrive[:m], depart[:m], start)
+    ):
         best.score, best.chunk = score, chunk
-        # the kernel numbers nodes locally; the plan is built on the graph's indices
         best.node = prob.nodes[node[:m]]
         best.arrive, best.depart, best.start = arrive[:m], depart[:m], start
     return ChunkStats(
