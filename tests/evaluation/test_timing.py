@@ -1,0 +1,126 @@
+"""feint.evaluation.timing: the vehicle's leg times that every planner and ``feint fly`` share,
+against the flight itself on turns of several angles and on a planned flight-field plan; a point
+mass keeps the straight flights' times exactly."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from feint.core.graph import build_graph
+from feint.core.plan import AgentPath, Waypoint, schedule_walk
+from feint.core.scenario import Airframe, load_scenario
+from feint.evaluation.check import check_plan
+from feint.evaluation.fly import Vehicle, fly_agent, fly_plan, vehicle_for
+from feint.evaluation.timing import (
+    LegTiming,
+    agent_timing,
+    airborne_with,
+    leg_timing,
+    schedule_agent,
+    spacing_margin,
+)
+from feint.planning.randomized.anneal import solve_deceptive
+
+
+def _path(xy: list[tuple[float, float]], waits: list[float], timing: LegTiming) -> AgentPath:
+    arrive, depart, _ = timing.time_path(np.array(xy), waits)
+    return AgentPath(
+        "a",
+        tuple(
+            Waypoint(f"n{k}", x, y, float(a), float(d))
+            for k, ((x, y), a, d) in enumerate(zip(xy, arrive, depart, strict=True))
+        ),
+    )
+
+
+@pytest.mark.parametrize("model", ["point-mass", "dubins"])
+@pytest.mark.parametrize("turn", [0.0, 30.0, 60.0, 90.0, 135.0, 180.0, -120.0])
+def test_the_model_times_a_turn_as_the_vehicle_flies_it(model: str, turn: float) -> None:
+    """A 20-m leg east, a turn of ``turn`` degrees, a 20-m leg and another turn back: the
+    stated arrivals lie within 1 s of the flown ones (here within 0.35 s: the acceptance
+    radius's share, 1 m at 3.5 m/s, and a step), none earlier than the straight flight allows,
+    and the turn costs the vehicle time the straight flight does not take (up to 2 s for a
+    reversal at 90°/s); a wait of 10 s after the turn too, for a vehicle that circles
+    through it."""
+    vehicle = Vehicle(model, math.radians(90.0), 1.0)  # type: ignore[arg-type]
+    timing = leg_timing(3.5, vehicle, (10.0,))
+    th = math.radians(turn)
+    b = (20.0, 0.0)
+    c = (b[0] + 20.0 * math.cos(th), b[1] + 20.0 * math.sin(th))
+    d = (c[0] + 20.0, c[1])
+    for waits in ([0.0, 0.0, 0.0, 0.0], [0.0, 10.0, 0.0, 0.0]):
+        path = _path([(0.0, 0.0), b, c, d], waits, timing)
+        flown = fly_agent(path, 3.5, vehicle)
+        assert flown.reached
+        assert max(abs(s) for s in flown.slips) < 0.35 + 0.05 * (model == "dubins")
+        straight = [0.0, 20 / 3.5, 40 / 3.5 + waits[1], 40 / 3.5 + waits[1] + math.dist(c, d) / 3.5]
+        assert all(w.arrive >= s - 1e-9 for w, s in zip(path.waypoints, straight, strict=True))
+    if abs(turn) >= 90:
+        assert path.waypoints[-1].arrive > straight[-1] + 0.3
+
+
+def test_a_reversal_costs_the_turn_and_the_margins_follow_the_vehicle() -> None:
+    """A reversal on a long leg costs about π/ω (2 s at 90°/s, less the corner's shortcut); the
+    endurance margin is a step plus a quarter of it; a slower turn costs more and asks for
+    wider margins; two agents meet, so the spacing margin is two agents' shares."""
+    quick = leg_timing(3.5, Vehicle(turn_rate=math.radians(90.0), accept=1.0))
+    slow = leg_timing(3.5, Vehicle(turn_rate=math.radians(45.0), accept=1.0))
+    assert 1.0 < quick.reversal < 2.2 < slow.reversal
+    assert quick.endurance_margin == pytest.approx(0.05 + 0.25 * quick.reversal)
+    assert slow.spacing_share > quick.spacing_share > 0
+    assert spacing_margin([quick, None, quick]) == pytest.approx(2 * quick.spacing_share)
+    assert spacing_margin([None, None]) == 0.0
+
+
+def test_a_point_mass_keeps_todays_times_exactly() -> None:
+    """Without a vehicle block an agent's walk is timed by straight flights at full speed, bit
+    for bit (:func:`feint.core.plan.schedule_walk`), and the randomized planner's legs too;
+    with one, no leg is flown faster than that."""
+    sc = dataclasses.replace(load_scenario("flight-field"), airframe=None)
+    g = build_graph(sc)
+    walk = [g.index[n] for n in ("row2-0", "row2-1", "row1-1", "row1-2", "row2-2", "row2-12")]
+    waits = [0.0, 0.0, 5.0, 0.0, 0.0, 0.0]
+    assert agent_timing(sc, 0) is None
+    assert schedule_agent(sc, g, 0, walk, waits) == schedule_walk(
+        g, sc.agents[0], "uav1", walk, waits
+    )
+    res = solve_deceptive(sc, seed=2, iterations=20_000, workers=1)
+    assert res.plan is not None
+    for ap in res.plan.agents:
+        for a, b in zip(ap.waypoints, ap.waypoints[1:], strict=False):
+            assert b.arrive - a.depart == pytest.approx(math.dist((a.x, a.y), (b.x, b.y)) / 3.5)
+    own = load_scenario("flight-field")
+    timed = schedule_agent(own, g, 0, walk, waits)
+    for a, b in zip(timed.waypoints, timed.waypoints[1:], strict=False):
+        assert b.arrive - a.depart >= math.dist((a.x, a.y), (b.x, b.y)) / 3.5 - 1e-12
+    assert airborne_with(own, 0, timed) == pytest.approx(timed.airborne)
+
+
+def test_a_planned_flight_field_plan_flies_as_stated() -> None:
+    """The default planner on flight-field (its vehicle block: 90°/s, 1 m; an iteration budget):
+    the plan is valid, its vehicles fly it keeping the endurance and ΔT on the flown timing and
+    tracks, and every stated arrival lies within 1 s of the flown one."""
+    sc = load_scenario("flight-field")
+    res = solve_deceptive(sc, seed=5, iterations=40_000, workers=1)
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+    report = fly_plan(sc, res.plan)
+    assert report.holds, report.violations
+    assert max(abs(s) for a in report.agents for s in a.slips) < 1.0
+
+
+def test_each_agent_flies_its_own_vehicle() -> None:
+    """An agent's own vehicle wins over the scenario's: its turn rate (a lateral acceleration
+    at its speed) and radius set its flight and its leg times."""
+    sc = load_scenario("flight-field")
+    own = Airframe("point-mass", lateral_acceleration=3.5 * math.radians(45.0), accept=0.5)
+    agents = (dataclasses.replace(sc.agents[0], vehicle=own), sc.agents[1])
+    mixed = dataclasses.replace(sc, agents=agents)
+    v0, v1 = vehicle_for(mixed, agent=0), vehicle_for(mixed, agent=1)
+    assert v0.turn_rate == pytest.approx(math.radians(45.0)) and v0.accept == 0.5
+    assert v1 == vehicle_for(sc)
+    t0, t1 = agent_timing(mixed, 0), agent_timing(mixed, 1)
+    assert t0 is not None and t1 is not None and t0.reversal > t1.reversal
