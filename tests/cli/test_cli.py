@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import re
 import subprocess
 import sys
@@ -10,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+import feint
 from tests.conftest import run_cli
 
 run = run_cli
@@ -233,3 +235,37 @@ def test_write_model(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None
     assert sorted(p.name for p in tmp_path.iterdir()) == ["m.lp", "m.mps", "m.pbtxt", "p.json"]
     head = (tmp_path / "m.mps").read_text().splitlines()
     assert any(line.startswith("NAME") and "model-2.2-cost-cuts" in line for line in head)
+
+
+_CHECK_RUNNER = """
+import sys
+from feint.cli import main
+try:
+    main(["check", "urban-sample", sys.argv[1]])
+except SystemExit as stop:
+    print("exit", stop.code, "numba" in sys.modules, "feint._kernels._pure_spacing" in sys.modules)
+"""
+
+
+def test_check_of_two_agents_does_not_load_numba(tmp_path: Path) -> None:
+    """feint check of a two-agent plan, in a fresh process, tests the spacing in plain Python
+    without importing numba: the golden urban plan is valid (exit 0), and with its second agent
+    replaced by the first flown 7.5 s later it breaks the 60-s spacing (exit 1)."""
+    golden = Path(__file__).parents[1] / "golden" / "anneal-urban.json"
+    data = json.loads(golden.read_text())
+    first = data["agents"][0]
+    late = [
+        {**w, "arrive": w["arrive"] + 7.5, "depart": w["depart"] + 7.5} for w in first["waypoints"]
+    ]
+    data["agents"][1] = {**first, "name": "uav2", "waypoints": late}
+    broken = tmp_path / "broken.json"
+    broken.write_text(json.dumps(data))
+    src = str(Path(feint.__file__).parents[1])
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([src, os.environ.get("PYTHONPATH", "")])}
+    for plan, code in ((golden, 0), (broken, 1)):
+        proc = subprocess.run(
+            [sys.executable, "-c", _CHECK_RUNNER, str(plan)],
+            capture_output=True, text=True, env=env, check=True,
+        )  # fmt: skip
+        assert proc.stdout.splitlines()[-1] == f"exit {code} False True", proc.stderr
+        assert ("spacing: uav1: and uav2 share" in proc.stdout) == (code == 1)

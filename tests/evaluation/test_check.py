@@ -390,3 +390,19 @@ def test_the_report_lists_the_rule_families_in_order_and_renders_itself(cross: S
     valid = check_plan(cross, valid_plan(cross))
     assert valid.lines() == []
     assert valid.summary() == "valid: 0 violations; airborne [52.4, 72.4] s; spacing margin 33.82 s"
+
+
+def test_the_spacing_rule_compiles_only_for_big_plans_or_once_numba_is_loaded() -> None:
+    """A plan of few piece pairs is checked by the pure twin unless numba is loaded already; a
+    plan of more than PURE_SPACING_MAX_PAIRS pairs by the compiled kernel (the pair count, not
+    a clock, decides)."""
+    import feint._kernels.spacing as compiled
+    from feint.evaluation.check import PURE_SPACING_MAX_PAIRS, _spacing_kernel
+
+    pure = _spacing_kernel([65, 54], numba_loaded=False)
+    assert pure.__name__ == "feint._kernels._pure_spacing"
+    assert _spacing_kernel([65, 54], numba_loaded=True) is compiled
+    side = math.isqrt(PURE_SPACING_MAX_PAIRS)  # pieces per agent: 2 n - 3 for n waypoints
+    assert _spacing_kernel([(side + 3) // 2] * 2, numba_loaded=False) is pure
+    assert _spacing_kernel([(side + 3) // 2 + 1] * 2, numba_loaded=False) is compiled
+    assert _spacing_kernel([side // 2] * 5, numba_loaded=False) is compiled  # 10 agent pairs

@@ -74,7 +74,8 @@ KERNELS = Path(feint._kernels.__file__).parent
 
 def _imported_modules(path: Path) -> set[str]:
     """The feint modules a source file imports from (a name imported from a package is taken
-    for the submodule it names, when it is one), the cache helper left out."""
+    for the submodule it names, when it is one), the helpers that build and cache the kernels
+    left out: no kernel inlines their code."""
     found: set[str] = set()
     for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("feint"):
@@ -88,7 +89,7 @@ def _imported_modules(path: Path) -> set[str]:
                     found.add(node.module)
         elif isinstance(node, ast.Import):
             found |= {a.name for a in node.names if a.name.startswith("feint")}
-    return found - {"feint._kernels._cache"}
+    return found - {"feint._kernels._cache", "feint._kernels._jit"}
 
 
 @pytest.mark.parametrize(

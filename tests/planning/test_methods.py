@@ -155,14 +155,16 @@ def test_every_randomized_field_reaches_its_code() -> None:
     """Each field of ``RandomizedSearchParams``, given through :func:`plan`, changes what runs
     or is refused: ``seed`` the plan, ``iterations`` the candidates drawn, ``time_limit`` the
     termination (on an injected clock), ``workers`` the threads recorded, ``score`` the
-    generator and so the record's type, ``progress`` gets called."""
+    generator and so the record's type, ``spacing`` whether a candidate that breaks ΔT is
+    delayed or dropped, ``progress`` gets called."""
     from feint.core import clock
+    from feint.core.instances import corridor_instance
     from feint.core.params import RandomizedSearchParams
     from feint.planning.randomized.anneal import DeceptiveStats
     from feint.planning.randomized.paths import RandomizedStats
 
     assert set(RandomizedSearchParams.names()) == {
-        "seed", "time_limit", "iterations", "workers", "score", "progress"
+        "seed", "time_limit", "iterations", "workers", "score", "spacing", "progress"
     }  # fmt: skip
     sc = load_scenario("urban-sample")
     a, b = (plan(sc, "randomized", score="thesis", iterations=3000, seed=s) for s in (1, 2))
@@ -183,6 +185,16 @@ def test_every_randomized_field_reaches_its_code() -> None:
     assert seen and seen[-1] == pytest.approx(1.0)
     with pytest.raises(FeintError, match=r"^score: must be"):
         plan(sc, "randomized", score="both")
+    corridor = corridor_instance(agents=2)
+    for score in ("thesis", "disclosure"):
+        spaced = {
+            rule: plan(corridor, "randomized", score=score, iterations=3000, spacing=rule)
+            for rule in ("delay", "reject")
+        }
+        assert spaced["reject"].stats is not None and spaced["reject"].stats.delayed == 0
+        assert spaced["delay"].stats is not None and spaced["delay"].stats.delayed > 0
+    with pytest.raises(FeintError, match=r"^spacing: must be"):
+        plan(sc, "randomized", spacing="ignore")
 
 
 def test_every_game_field_reaches_its_code() -> None:

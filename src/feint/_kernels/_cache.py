@@ -21,8 +21,6 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from numba.core.dispatcher import Dispatcher
-
 
 def source_fingerprint(*paths: str | None) -> int:
     """A 63-bit fingerprint of the contents of the files ``paths`` (a module's ``__file__``)."""
@@ -53,10 +51,14 @@ def drop_stale_cache(
     fingerprint of its dependencies — gives another value than ``fingerprint``.
 
     ``Dispatcher.recompile`` empties a function's cache index and recompiles what it has
-    loaded (``built_with`` itself); the others compile afresh when first called.
+    loaded (``built_with`` itself); the others compile afresh when first called. numba is
+    imported only then: a pure twin (:func:`feint._kernels._jit.pure_twin`), whose
+    ``built_with`` is plain Python, always gives the current fingerprint and never needs it.
     """
     if built_with() == fingerprint:
         return
+    from numba.core.dispatcher import Dispatcher
+
     for obj in list(namespace.values()):
         if isinstance(obj, Dispatcher) and obj.py_func.__module__ == namespace["__name__"]:
             obj.recompile()

@@ -30,10 +30,16 @@ the one implementation of the metric), plus
   scored at its worst (|ρ_r| = 1, skew 1). Leaving a route out can lower eq. 3.1 by at most its
   length share, so parking costs more than it can gain and pays only when T_max forces it.
 
+With a single route — the reference and no deception route — there is nothing to hide: the
+observer knows the route, and disorder would only lengthen the flights. The eq. 3.1 and timing
+terms are then replaced by the longest flight as a share of the longest endurance, Problem 1's
+min–max airborne time (thesis §2.2).
+
 Accepted states within endurance that improve on the run's best and are plans — every route
 flown, or with ``strict`` the reference and every area — are laid out and tested for ΔT spacing
-(:func:`~feint._kernels.spacing.spacing_ok`, the checker's rule); the best one that passes is
-the run's plan.
+(:func:`~feint._kernels.spacing.spacing_ok`, the checker's rule). With ``pb.delay`` a state
+that breaks ΔT gets the launch delays that keep it (:func:`~feint._kernels.delays.delay_launches`)
+and is scored again with them; without, it is passed over. The best such plan is the run's.
 
 Without ``strict``, the fragmenting, the moves, the energy and the test of a plan treat every
 route alike, so the plans a run returns have the same law whichever route is the reference
@@ -49,9 +55,10 @@ import math
 import numpy as np
 from numba import njit
 
-from feint._kernels import correlation, problem, spacing, stream, turns
+from feint._kernels import correlation, delays, problem, spacing, stream, turns
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
 from feint._kernels.correlation import correlate
+from feint._kernels.delays import delay_launches
 from feint._kernels.problem import Problem
 from feint._kernels.spacing import spacing_ok
 from feint._kernels.stream import Rng, below32, seed_state, step, unit
@@ -127,26 +134,28 @@ def lay_out(
     flip: np.ndarray,
     el_g0: np.ndarray,
     el_g1: np.ndarray,
+    el_route: np.ndarray,
     parked: np.ndarray,
     w_node: np.ndarray,
     w_arr: np.ndarray,
     w_dep: np.ndarray,
     w_start: np.ndarray,
 ) -> tuple[int, float]:
-    """The timed waypoints of a state (every agent launching from the source at t = 0 and
-    flying straight between consecutive waypoints, in its vehicle's time where it has one:
-    :func:`~feint._kernels.turns.leg_times`), and the agents' excess over T_max summed as
-    shares of it. Tokens ``>= n_el`` are separators; the last one, ``n_el + N - 1``, parks
-    the elements after it (``parked[e]`` is set for them). Returns (waypoints, excess)."""
+    """The timed waypoints of a state (every agent launching from its launch site at t = 0 and
+    flying straight between consecutive waypoints to its recovery site, in its vehicle's time
+    where it has one: :func:`~feint._kernels.turns.leg_times`), and the agents' excess over
+    T_max summed as shares of it, plus one for every element an agent holds without the sensor
+    it requires (``pb.allowed``; ``el_route[e]`` is element e's route, -1 for an area). Tokens
+    ``>= n_el`` are separators; the last one, ``n_el + N - 1``, parks the elements after it
+    (``parked[e]`` is set for them). Returns (waypoints, excess)."""
     dist = pb.dist
     xy = pb.xy
     seq = pb.seq
     seq_wait = pb.seq_wait
     speed = pb.speed
     endurance = pb.endurance
-    source = pb.source
-    to_target = seq.shape[0] - 1
     n_agents = speed.shape[0]
+    to_target = seq.shape[0] - n_agents  # agent ag's recovery: seq[to_target + ag]
     n_tok = tok.shape[0]
     park = n_el + n_agents - 1
     m = 0
@@ -158,7 +167,7 @@ def lay_out(
     for ag in range(n_agents):
         w_start[ag] = m
         sp = speed[ag]
-        w_node[m] = source
+        w_node[m] = pb.launch[ag]
         w_arr[m] = 0.0
         w_dep[m] = 0.0
         m += 1
@@ -177,10 +186,13 @@ def lay_out(
                 parked[tok[q]] = True
                 q += 1
                 continue
-            if closing:  # an agent's separator or the end: fly to the target
-                p0, dp, count, wait = to_target, 1, 1, 0.0
+            if closing:  # an agent's separator or the end: fly to its recovery site
+                p0, dp, count, wait = to_target + ag, 1, 1, 0.0
             else:
                 e = tok[q]
+                r = el_route[e]
+                if not pb.allowed[e if r < 0 else pb.cat_base[r], ag]:
+                    excess += 1.0
                 g0 = el_g0[e]
                 g1 = el_g1[e]
                 count, wait = g1 - g0 + 1, seq_wait[g0]
@@ -309,6 +321,65 @@ def _score_buffers(pb: Problem) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.
     )  # fmt: skip
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _route_terms(
+    pb: Problem,
+    dropped: np.ndarray,
+    rho: np.ndarray,
+    cnt: np.ndarray,
+    obs_t: np.ndarray,
+    w_arr: np.ndarray,
+    w_start: np.ndarray,
+) -> tuple[float, float, float]:
+    """The energy's route terms of a scored layout (module docstring): the largest |ρ_r|, the
+    length of the routes with a parked fragment, and the L_r-weighted timing skew, a route
+    with a parked fragment counted at its worst in both, so that parking never pays."""
+    mission_end = 1e-300
+    for ag in range(w_start.shape[0] - 1):
+        mission_end = max(mission_end, w_arr[w_start[ag + 1] - 1])
+    worst = 0.0
+    lost = 0.0
+    skew = 0.0
+    for r in range(pb.route_len.shape[0]):
+        if dropped[r]:
+            lost += pb.route_len[r]
+            worst = 1.0
+            skew += pb.route_len[r]
+            continue
+        worst = max(worst, 1.0 if math.isnan(rho[r]) else abs(rho[r]))
+        c = cnt[r]
+        if c > 0:
+            mean_t = 0.0
+            for k in range(c):
+                mean_t += obs_t[r, k]
+            skew += pb.route_len[r] * abs(2.0 * mean_t / (c * mission_end) - 1.0)
+    return worst, lost, skew
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _keeps_spacing(
+    pb: Problem,
+    m: int,
+    w_node: np.ndarray,
+    w_x: np.ndarray,
+    w_y: np.ndarray,
+    w_arr: np.ndarray,
+    w_dep: np.ndarray,
+    w_start: np.ndarray,
+    ex: np.ndarray,
+    delay: np.ndarray,
+) -> tuple[bool, bool]:
+    """(keeps ΔT, by launch delays) of a laid-out plan of ``m`` waypoints: with ``pb.delay``
+    always kept, the delays shifting its times in place; else the checker's test."""
+    for c in range(m):
+        w_x[c] = pb.xy[w_node[c], 0]
+        w_y[c] = pb.xy[w_node[c], 1]
+    x, y, arr, dep = w_x[:m], w_y[:m], w_arr[:m], w_dep[:m]
+    if pb.delay:
+        return True, delay_launches(x, y, arr, dep, w_start, pb.spacing, ex, delay)
+    return spacing_ok(x, y, arr, dep, w_start, pb.spacing, ex), False
+
+
 @njit(cache=True, nogil=True)
 def anneal(
     seed: int,
@@ -328,7 +399,7 @@ def anneal(
     best_arrive: np.ndarray,
     best_depart: np.ndarray,
     best_start: np.ndarray,
-) -> tuple[float, int, int, int, int]:
+) -> tuple[float, int, int, int, int, int]:
     """One seeded annealing run (module docstring) on ``pb``.
 
     The run's best plan within T_max and ΔT is written to ``best_*`` (graph-local nodes, times)
@@ -336,10 +407,11 @@ def anneal(
 
     Returns
     -------
-    (energy, waypoints, within_endurance, spacing_tests, spacing_passes)
+    (energy, waypoints, within_endurance, spacing_tests, spacing_passes, delayed)
         ``energy`` of the best feasible state (+inf if none), the number of waypoints written
         (0 if nothing was copied), how many accepted states were feasible but for ΔT, how many
-        improving ones were tested for ΔT and how many passed.
+        improving ones were tested for ΔT, how many passed and how many of those passed by
+        launch delays.
     """
     st = seed_state(seed)
     rng = (st[0], st[1], st[2], st[3])
@@ -365,10 +437,17 @@ def anneal(
     obs_s, obs_t, cnt, rho = _score_buffers(pb)
     ex = np.empty((2, 2))
     ex[0, 0], ex[0, 1], ex[1, 0], ex[1, 1] = pb.exempt
+    delay = np.zeros(n_agents)
+    longest_endurance = max(float(pb.endurance.max()), 1e-300)
 
-    def energy_of() -> tuple[float, bool, int]:  # closure over the buffers
-        """(energy, within T_max with nothing mandatory parked, waypoints)."""
-        m, over = lay_out(pb, tok, n_el, flip, el_g0, el_g1, parked, w_node, w_arr, w_dep, w_start)
+    def energy_of(lay: bool, m: int, over: float) -> tuple[float, bool, int, float]:
+        """(energy, within T_max with nothing mandatory parked, waypoints, excess over T_max)
+        of the state, laid out anew (``lay``) or as the buffers hold it with ``m`` waypoints
+        and ``over`` (a closure over the buffers)."""
+        if lay:
+            m, over = lay_out(
+                pb, tok, n_el, flip, el_g0, el_g1, el_route, parked, w_node, w_arr, w_dep, w_start
+            )
         total = correlate(
             w_node, w_arr, w_dep, w_start, pb.ptr, pb.nb, pb.rr, pb.su, pb.sv,
             pb.route_len, obs_s, obs_t, cnt, rho,
@@ -386,41 +465,25 @@ def anneal(
                     mandatory += 1
                 else:
                     dropped[r] = True
-        mission_end = 1e-300
-        for ag in range(n_agents):
-            mission_end = max(mission_end, w_arr[w_start[ag + 1] - 1])
-        worst = 0.0
-        lost = 0.0
-        skew = 0.0
-        for r in range(n_routes):
-            if dropped[r]:  # scored at its worst too, so that parking never pays in ρ or timing
-                lost += pb.route_len[r]
-                worst = 1.0
-                skew += pb.route_len[r]
-                continue
-            worst = max(worst, 1.0 if math.isnan(rho[r]) else abs(rho[r]))
-            c = cnt[r]
-            if c > 0:
-                mean_t = 0.0
-                for k in range(c):
-                    mean_t += obs_t[r, k]
-                skew += pb.route_len[r] * abs(2.0 * mean_t / (c * mission_end) - 1.0)
-        value = (
-            total
-            + w_max * worst
-            + w_time * skew / total_len
-            + w_over * (over + mandatory)
-            + w_drop * lost / total_len
-        )
+        worst, lost, skew = _route_terms(pb, dropped, rho, cnt, obs_t, w_arr, w_start)
+        if n_routes == 1:  # nothing to hide (module docstring): the longest flight
+            longest = 0.0
+            for ag in range(n_agents):
+                longest = max(longest, w_arr[w_start[ag + 1] - 1] - w_dep[w_start[ag]])
+            deceive = longest / longest_endurance
+        else:
+            deceive = total + w_max * worst + w_time * skew / total_len
+        value = deceive + w_over * (over + mandatory) + w_drop * lost / total_len
         feasible = over == 0.0 and mandatory == 0 and (strict or lost == 0.0)
-        return value, feasible, m
+        return value, feasible, m, over
 
-    energy, ok, m = energy_of()
+    energy, ok, m, over = energy_of(True, 0, 0.0)
     best = np.inf
     best_len = 0
     within = 0
     tests = 0
     passes = 0
+    delayed = 0
     ratio = (t_end / t_start) ** (1.0 / max(moves - 1, 1))
     temp = t_start
     for _ in range(moves):
@@ -431,7 +494,7 @@ def anneal(
         i, rng = _below(rng, n_tok)
         j, rng = _below(rng, n_tok)
         _move(tok, flip, kind, i, j, n_aoi, n_el)
-        new_e, new_ok, m = energy_of()
+        new_e, new_ok, m, over = energy_of(True, 0, 0.0)
         delta = new_e - energy
         r, rng = _next(rng)
         if delta <= 0.0 or unit(r) < math.exp(-delta / temp):
@@ -440,13 +503,18 @@ def anneal(
                 within += 1
                 if energy < best:
                     tests += 1
-                    for c in range(m):
-                        w_x[c] = pb.xy[w_node[c], 0]
-                        w_y[c] = pb.xy[w_node[c], 1]
-                    if spacing_ok(w_x[:m], w_y[:m], w_arr[:m], w_dep[:m], w_start, pb.spacing, ex):
+                    kept, moved = _keeps_spacing(
+                        pb, m, w_node, w_x, w_y, w_arr, w_dep, w_start, ex, delay
+                    )
+                    value = energy
+                    if moved:
+                        delayed += 1
+                        value = energy_of(False, m, over)[0]  # scored with its delays
+                    if kept:
                         passes += 1
-                        best = energy
-                        if energy < copy_below:
+                    if kept and value < best:
+                        best = value
+                        if value < copy_below:
                             best_node[:m] = w_node[:m]
                             best_arrive[:m] = w_arr[:m]
                             best_depart[:m] = w_dep[:m]
@@ -456,14 +524,14 @@ def anneal(
             tok[:] = old_tok
             flip[:] = old_flip
         temp *= ratio
-    return best, best_len, within, tests, passes
+    return best, best_len, within, tests, passes, delayed
 
 
 # ---------------------------------------------------------------------------------------------
 # The cache
 
 #: The sources this module's compiled code depends on besides its own.
-SOURCES = dependency_sources(correlation, problem, spacing, stream, turns)
+SOURCES = dependency_sources(correlation, delays, problem, spacing, stream, turns)
 _DEPENDENCIES = source_fingerprint(*SOURCES)
 
 

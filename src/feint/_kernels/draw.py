@@ -125,11 +125,13 @@ def order_within_endurance(pb: Problem, ws: Workspace, n_el: int, rng: Rng) -> t
 
     Agent ag's positions of a forward Fisher–Yates over all elements (each draw among those
     not yet taken) and each element's orientation (bit 31 of the same output, into
-    ``ws.e_flip``). The airborne distance adds up straight E2 flights from the source to the
-    first element, between elements and from the last one to the target, the fragments'
-    street edges and the loiters (scaled by speed), and the candidate is dropped as soon as an
-    agent is over its endurance, before the next agent's draws. Returns whether every agent
-    is within endurance, and the generator's state.
+    ``ws.e_flip``). The airborne distance adds up straight E2 flights from the agent's launch
+    site to the first element, between elements and from the last one to its recovery site,
+    the fragments' street edges and the loiters (scaled by speed), and the candidate is dropped
+    as soon as an agent is over its endurance, or holds an element whose sensor it does not
+    carry (``pb.allowed``, thesis §5.2's mixed fleet), before the next agent's draws. Returns
+    whether every agent is within endurance and carries what its elements need, and the
+    generator's state.
     """
     s0, s1, s2, s3 = rng
     perm = ws.perm
@@ -141,11 +143,10 @@ def order_within_endurance(pb: Problem, ws: Workspace, n_el: int, rng: Rng) -> t
     cat_wait = pb.cat_wait
     speed = pb.speed
     endurance = pb.endurance
-    source = pb.source
-    target = pb.target
+    allowed = pb.allowed
     ok = True
     for ag in range(speed.shape[0]):
-        pos = source
+        pos = pb.launch[ag]
         sp = speed[ag]
         limit = endurance[ag] * sp
         d_acc = 0.0
@@ -157,13 +158,15 @@ def order_within_endurance(pb: Problem, ws: Workspace, n_el: int, rng: Rng) -> t
             perm[q] = e
             f = np.int64((x_ >> _U64(31)) & _U64(1))
             e_flip[e] = f == 1
+            if not allowed[e, ag]:
+                return False, (s0, s1, s2, s3)
             o = 2 * e + f
             d_acc += dist[pos, cat_io[2 * o]] + cat_len[e] + cat_wait[e] * sp
             pos = cat_io[2 * o + 1]
             if d_acc > limit:
                 break
         # stricter than the checker by its 1e-6 s slack
-        if d_acc > limit or (d_acc + dist[pos, target]) / sp > endurance[ag]:
+        if d_acc > limit or (d_acc + dist[pos, pb.recovery[ag]]) / sp > endurance[ag]:
             ok = False
             break
     return ok, (s0, s1, s2, s3)

@@ -15,9 +15,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from feint._kernels import problem, turns
+from feint._kernels import delays, problem, turns
 from feint._kernels import spacing as _spacing
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
+from feint._kernels.delays import launch_delays, shift_agents
 from feint._kernels.problem import Problem, Workspace
 from feint._kernels.spacing import (
     _INF,
@@ -59,11 +60,11 @@ def _launch(pb: Problem, ws: Workspace) -> None:
     cursor = ws.cursor
     p_cap = ws.p_cap
     xy = pb.xy
-    source = pb.source
     max_wp = pb.max_wp
     n_agents = pb.speed.shape[0]
     for ag in range(n_agents):
         m0 = ag * max_wp
+        source = pb.launch[ag]
         w_node[m0] = source
         w_x[m0] = xy[source, 0]
         w_y[m0] = xy[source, 1]
@@ -207,7 +208,7 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
     exs = pb.exempt
     max_wp = pb.max_wp
     n_agents = speed.shape[0]
-    to_target = seq.shape[0] - 1
+    to_target = seq.shape[0] - n_agents  # agent ag's recovery: seq[to_target + ag]
     test_spacing = spacing > 0.0 and n_agents > 1
     _launch(pb, ws)
     left = n_agents
@@ -220,8 +221,8 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
                 t_lo = st_t[a2]
                 ag = a2
         q = st_q[ag]
-        if q == a_len[ag]:  # the flight to the target
-            p0, dp, count, wait = to_target, 1, 1, 0.0
+        if q == a_len[ag]:  # the flight to its recovery site
+            p0, dp, count, wait = to_target + ag, 1, 1, 0.0
             left -= 1
         else:
             e = perm[a_start[ag] + q]
@@ -301,16 +302,17 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
 
 
 @njit(cache=True, nogil=True, inline="always")
-def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
+def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int, bool]:
     """Step 5b of Algorithm 3.1 (thesis §3.3.2, the ΔT test), for when most candidates pass
-    it: the timed waypoints (every agent launching at t = 0 from the source) laid out one
-    agent after the other, then the spacing test of docs/formats.md §2 on the whole candidate
-    (:func:`fill_pieces` and :func:`pieces_ok`, the body of
-    :func:`~feint._kernels.spacing.spacing_ok`).
+    it or when ΔT is kept by timing: the timed waypoints (every agent launching at t = 0 from
+    the source) laid out one agent after the other, then the spacing test of docs/formats.md
+    §2 on the whole candidate (:func:`fill_pieces` and :func:`pieces_ok`, the body of
+    :func:`~feint._kernels.spacing.spacing_ok`). With ``pb.delay`` a candidate that breaks ΔT
+    gets the launch delays that keep it (:func:`~feint._kernels.delays.launch_delays`, in
+    ``ws.delay``) instead of being rejected.
 
     A loop of its own, lighter than :func:`spaced_in_time_order`'s without its tests. The same
-    verdicts as it. Returns (no conflict, number of
-    waypoints).
+    verdicts as it when ``pb.delay`` is off. Returns (keeps ΔT, number of waypoints, delayed).
     """
     perm = ws.perm
     e_flip = ws.e_flip
@@ -329,13 +331,13 @@ def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
     cat_g0 = pb.cat_g0
     cat_g1 = pb.cat_g1
     speed = pb.speed
-    source = pb.source
     n_agents = speed.shape[0]
-    to_target = seq.shape[0] - 1
+    to_target = seq.shape[0] - n_agents  # agent ag's recovery: seq[to_target + ag]
     m = 0
     for ag in range(n_agents):
         w_start[ag] = m
         sp = speed[ag]
+        source = pb.launch[ag]
         w_node[m] = source
         w_x[m] = xy[source, 0]
         w_y[m] = xy[source, 1]
@@ -349,8 +351,8 @@ def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
         psi = 0.0
         w_last = 0
         for q in range(a_len[ag] + 1):
-            if q == a_len[ag]:  # the flight to the target
-                p0, dp, count, wait = to_target, 1, 1, 0.0
+            if q == a_len[ag]:  # the flight to its recovery site
+                p0, dp, count, wait = to_target + ag, 1, 1, 0.0
             else:
                 e = perm[a_start[ag] + q]
                 g0 = cat_g0[e]
@@ -388,20 +390,24 @@ def spaced_whole(pb: Problem, ws: Workspace) -> tuple[bool, int]:
                     w_last = pb.seq_turn_w[p0]
         # the vehicle's turns may take it over the endurance that step 4 met in straight flights
         if ti >= 0 and t > pb.endurance[ag]:
-            return False, m
+            return False, m, False
     w_start[n_agents] = m
     if pb.spacing > 0.0:
         fill_pieces(w_x, w_y, w_arr, w_dep, w_start, ws.pc, ws.pstart)
         if not pieces_ok(ws.pc, ws.pstart, ws.cursor, pb.spacing, pb.exempt):
-            return False, m
-    return True, m
+            if not pb.delay:
+                return False, m, False
+            launch_delays(ws.pc, ws.pstart, pb.spacing, pb.exempt, ws.delay, ws.iv_lo, ws.iv_hi)
+            shift_agents(w_arr, w_dep, w_start, ws.delay)
+            return True, m, True
+    return True, m, False
 
 
 # ---------------------------------------------------------------------------------------------
 # The cache
 
 #: The sources this module's compiled code depends on besides its own.
-SOURCES = dependency_sources(problem, _spacing, tolerances, turns)
+SOURCES = dependency_sources(delays, problem, _spacing, tolerances, turns)
 _DEPENDENCIES = source_fingerprint(*SOURCES)
 
 

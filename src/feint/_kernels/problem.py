@@ -28,12 +28,14 @@ class Problem(NamedTuple):
 
     Built once per search by :func:`build_problem` and never written by the kernel, so chunks
     running on several threads share it. Nodes are numbered *locally*: only those a candidate
-    can visit (the routes', the areas of interest, the source and the target), 0..n-1.
+    can visit (the routes', the areas of interest, the agents' launch and recovery sites),
+    0..n-1.
 
     Every element a candidate can hold — an area of interest or a fragment — has an id in a
     catalogue fixed per problem: the areas 0..n_aoi-1, then, for each route r, start edge k
     and length index i, the fragment ``cat_base[r] + k * n_len + i`` (cut at the route's end).
-    Element e passes the nodes ``seq[cat_g0[e] .. cat_g1[e]]`` (forward); ``cat_io[2 o]`` and
+    Element e passes the nodes ``seq[cat_g0[e] .. cat_g1[e]]`` (forward), and agent a's flight
+    to its recovery site the node ``seq[seq.shape[0] - N + a]``; ``cat_io[2 o]`` and
     ``cat_io[2 o + 1]``, o = 2 e + f, are its entry and exit nodes flown forward (f = 0) or
     reversed (f = 1), ``cat_len[e]`` its internal length and ``cat_wait[e]`` its loiter.
     Drawing an element then costs one store, and laying it out needs no branch on its kind.
@@ -42,13 +44,15 @@ class Problem(NamedTuple):
     # the local graph
     dist: np.ndarray  # (n, n) straight-line metres
     xy: np.ndarray  # (n, 2) metres
-    source: int
-    target: int
     exempt: tuple[float, float, float, float]  # source x, y, target x, y (docs/formats.md §2)
     # the agents and ΔT
+    launch: np.ndarray  # (N,) each agent's launch site (local node)
+    recovery: np.ndarray  # (N,) each agent's recovery site (local node)
     speed: np.ndarray  # (N,) m/s
     endurance: np.ndarray  # (N,) T_max, s
+    allowed: np.ndarray  # (n_cat, N) bool: agent a carries the sensor element e requires
     spacing: float  # ΔT, s
+    delay: bool  # ΔT kept by launch delays (:mod:`~feint._kernels.delays`), else by rejection
     # steps 1-2: the routes (0 = the reference when has_reference) and P_r, P_d, p_n
     has_reference: bool
     p_n: float
@@ -58,7 +62,7 @@ class Problem(NamedTuple):
     lengths: np.ndarray  # (2, n_len) int64: the fragment lengths, in edges
     # the catalogue
     n_aoi: int
-    seq: np.ndarray  # (n_rn + n_aoi + 1,) the routes' nodes, the areas', the target
+    seq: np.ndarray  # (n_rn + n_aoi + N,) the routes' nodes, the areas', each agent's recovery
     seq_wait: np.ndarray  # per seq index: loiter, s (0 on a route)
     cat_base: np.ndarray  # (R + 1,)
     cat_g0: np.ndarray
@@ -122,6 +126,11 @@ class Workspace(NamedTuple):
     # in time order [ag * N + a2], the first piece of a2 to test for ag's next piece; whole,
     # the pieces_ok cursor
     cursor: np.ndarray
+    # spacing by timing (:func:`~feint._kernels.delays.launch_delays`): each agent's launch
+    # delay, and the intervals of delay that would break ΔT
+    delay: np.ndarray
+    iv_lo: np.ndarray
+    iv_hi: np.ndarray
     # eq. 3.1: each route's observations, their count, ρ_r
     obs_s: np.ndarray
     obs_t: np.ndarray
@@ -182,19 +191,39 @@ def _sequence(
     route_cum: np.ndarray,
     aoi_nodes: np.ndarray,
     aoi_loiter: np.ndarray,
-    target: int,
+    recovery: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The nodes an element passes, ``seq`` of :class:`Problem`: the routes' nodes (a
-    fragment's), one node per area of interest after them, and the target last; with, per seq
-    index, its distance along its route (0 for an area) and its loiter (0 on a route)."""
+    fragment's), one node per area of interest after them, and each agent's recovery site
+    last; with, per seq index, its distance along its route (0 for an area) and its loiter (0
+    on a route)."""
     n_rn = route_nodes.shape[0]
     n_aoi = aoi_nodes.shape[0]
-    seq = np.concatenate([route_nodes, aoi_nodes, np.array([target], np.int64)])
-    seq_cum = np.zeros(n_rn + n_aoi + 1)
+    n = n_rn + n_aoi + recovery.shape[0]
+    seq = np.concatenate([route_nodes, aoi_nodes, recovery.astype(np.int64)])
+    seq_cum = np.zeros(n)
     seq_cum[:n_rn] = route_cum
-    seq_wait = np.zeros(n_rn + n_aoi + 1)
+    seq_wait = np.zeros(n)
     seq_wait[n_rn : n_rn + n_aoi] = aoi_loiter
     return seq, seq_cum, seq_wait
+
+
+def _allowed(
+    cat_base: np.ndarray,
+    n_aoi: int,
+    n_agents: int,
+    route_allowed: np.ndarray | None,
+    aoi_allowed: np.ndarray | None,
+) -> np.ndarray:
+    """``allowed`` of :class:`Problem`: per catalogue element, the agents that carry the
+    sensor it requires — an area's own, a fragment's its route's."""
+    allowed = np.ones((int(cat_base[-1]), n_agents), np.bool_)
+    if aoi_allowed is not None:
+        allowed[:n_aoi] = aoi_allowed
+    if route_allowed is not None:
+        for r in range(cat_base.shape[0] - 1):
+            allowed[cat_base[r] : cat_base[r + 1]] = route_allowed[r]
+    return allowed
 
 
 def _length_tables(
@@ -253,10 +282,13 @@ def build_problem(
     aoi_loiter: np.ndarray,
     speed: np.ndarray,
     endurance: np.ndarray,
-    source: int,
-    target: int,
+    launch: np.ndarray,
+    recovery: np.ndarray,
     spacing: float,
     exempt: np.ndarray,
+    route_allowed: np.ndarray | None = None,
+    aoi_allowed: np.ndarray | None = None,
+    delay: bool = True,
     turns: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> Problem:
     """The :class:`Problem` of a scenario laid out on local nodes.
@@ -271,18 +303,18 @@ def build_problem(
         at distances ``route_cum[...]`` along it.
     reference_lengths, deception_lengths : (lengths, cdf)
         P_r and P_d: fragment lengths in edges and their cumulative probabilities (last 1.0).
-    p_n : float
-        Probability of selecting each deception route.
+    p_n, spacing : float
+        Probability of selecting each deception route; ΔT, seconds.
     aoi_nodes, aoi_loiter
         The areas of interest (local nodes) and their loiter times.
-    speed, endurance : (N,) float64
-        Per agent.
-    source, target : int
-        Local nodes.
-    spacing : float
-        ΔT, seconds.
+    speed, endurance, launch, recovery : (N,) float64, float64, int64, int64
+        Per agent: m/s, s, and its launch and recovery site (local nodes).
     exempt : (2, 2) float64
         Source and target coordinates (docs/formats.md §2).
+    route_allowed, aoi_allowed : (R, N), (n_aoi, N) bool, optional
+        The agents carrying the sensor each route and area requires (default: all; §5.2).
+    delay : bool
+        Keep ΔT by launch delays (:mod:`~feint._kernels.delays`), else by rejection (step 5).
     turns : (turn_tab, turn_grid, turn_of, aoi_turn_w), optional
         The vehicles' leg times (:func:`_turn_fields`); none: every agent a point mass.
     """
@@ -294,11 +326,12 @@ def build_problem(
     n_routes = route_off.shape[0] - 1
     n_rn = route_nodes.shape[0]
     n_aoi = aoi_nodes.shape[0]
-    seq, seq_cum, seq_wait = _sequence(route_nodes, route_cum, aoi_nodes, aoi_loiter, target)
+    n_agents = speed.shape[0]
+    seq, seq_cum, seq_wait = _sequence(route_nodes, route_cum, aoi_nodes, aoi_loiter, recovery)
     thresholds, lengths = _length_tables(reference_lengths, deception_lengths)
     n_len = lengths.shape[1]
     cat = _catalogue(route_off, lengths, has_reference, seq, seq_cum, seq_wait, n_aoi)
-    n_agents = speed.shape[0]
+    allowed = _allowed(cat[0], n_aoi, n_agents, route_allowed, aoi_allowed)
     max_elems = n_rn - n_routes + n_aoi + 1
     route_pos, route_s, route_len = _route_tables(route_nodes, route_off, route_cum, xy.shape[0])
     ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
@@ -307,12 +340,14 @@ def build_problem(
     return Problem(
         dist=np.ascontiguousarray(dist, f64),
         xy=np.ascontiguousarray(xy, f64),
-        source=int(source),
-        target=int(target),
         exempt=(float(ex[0, 0]), float(ex[0, 1]), float(ex[1, 0]), float(ex[1, 1])),
+        launch=np.ascontiguousarray(launch, i64),
+        recovery=np.ascontiguousarray(recovery, i64),
+        allowed=allowed,
         speed=np.ascontiguousarray(speed, f64),
         endurance=np.ascontiguousarray(endurance, f64),
         spacing=float(spacing),
+        delay=bool(delay),
         has_reference=bool(has_reference),
         p_n=float(p_n),
         route_off=route_off,
@@ -399,6 +434,9 @@ def make_workspace(pb: Problem) -> Workspace:
         st_psi=np.zeros(n_agents),
         st_w=np.zeros(n_agents, np.int64),
         cursor=np.zeros(max(n_agents * n_agents, n_agents + 1), np.int64),
+        delay=np.zeros(n_agents),
+        iv_lo=np.zeros(4 * n_w + 16),
+        iv_hi=np.zeros(4 * n_w + 16),
         obs_s=np.zeros((n_routes, 2 * max_wp)),
         obs_t=np.zeros((n_routes, 2 * max_wp)),
         cnt=np.zeros(n_routes, np.int64),

@@ -124,7 +124,7 @@ def run_chunk(
     best_depart: np.ndarray,
     best_start: np.ndarray,
     records: np.ndarray,
-) -> tuple[int, int, int, int, int, float, int]:
+) -> tuple[int, int, int, int, int, int, float, int]:
     """Run one seeded stream of Algorithm 3.1 (thesis §3.3.2) on ``pb``: ``iterations``
     candidates, each drawn, tested against T_max and ΔT and scored by eq. 3.1.
 
@@ -138,13 +138,17 @@ def run_chunk(
     unless more than ``INTERLEAVE_BELOW`` of those that met T_max so far (``prior_*``: in
     earlier chunks of the same worker) also met ΔT, where whole layouts tested once
     (:func:`~feint._kernels.layout.spaced_whole`) are cheaper; both give the same verdicts and
-    draw nothing at random.
+    draw nothing at random. With ``pb.delay`` every candidate within T_max is laid out whole
+    and kept by launch delays where it breaks ΔT (:mod:`~feint._kernels.delays`).
 
     Returns
     -------
-    (candidates, met_endurance, met_spacing, first_feasible, n_records, best_score, best_len)
-        ``first_feasible`` is the 0-based index of the first feasible candidate, -1 if none;
-        ``best_len`` the number of waypoints written (0 if nothing was copied).
+    (candidates, met_endurance, met_spacing, delayed, first_feasible, n_records, best_score,
+    best_len)
+        ``met_spacing`` counts the candidates that keep ΔT, ``delayed`` those of them that keep
+        it by launch delays; ``first_feasible`` is the 0-based index of the first feasible
+        candidate, -1 if none; ``best_len`` the number of waypoints written (0 if nothing was
+        copied).
     """
     st = seed_state(seed)
     rng = (st[0], st[1], st[2], st[3])
@@ -154,6 +158,7 @@ def run_chunk(
     ws = _borrowed(buffers)
     met_end = 0
     met_spc = 0
+    delayed = 0
     first = -1
     n_rec = 0
     chunk_best = np.inf
@@ -165,13 +170,18 @@ def run_chunk(
         if not ok:
             continue
         met_end += 1
-        if met_spc + prior_spacing <= INTERLEAVE_BELOW * (met_end + prior_endurance):
+        if not prob.delay and (
+            met_spc + prior_spacing <= INTERLEAVE_BELOW * (met_end + prior_endurance)
+        ):
             ok, m = spaced_in_time_order(prob, ws)
+            was_delayed = False
         else:
-            ok, m = spaced_whole(prob, ws)
+            ok, m, was_delayed = spaced_whole(prob, ws)
         if not ok:
             continue
         met_spc += 1
+        if was_delayed:
+            delayed += 1
         if first < 0:
             first = it
         score = score_candidate(prob, ws)
@@ -186,7 +196,7 @@ def run_chunk(
                 best_start[:] = ws.w_start
                 best_len = m
     _keep_alive(buffers)  # ws borrows its arrays
-    return iterations, met_end, met_spc, first, n_rec, chunk_best, best_len
+    return iterations, met_end, met_spc, delayed, first, n_rec, chunk_best, best_len
 
 
 # ---------------------------------------------------------------------------------------------

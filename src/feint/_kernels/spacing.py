@@ -25,9 +25,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
+from feint._kernels._jit import njit
 from feint.core import tolerances
 from feint.core.tolerances import EPS_M, EPS_S
 

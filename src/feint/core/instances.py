@@ -42,3 +42,50 @@ def euclidean_instance(n: int, *, agents: int = 1, seed: int = 0, far: bool = Fa
         "adjacency_radius": None,
     }
     return scenario_from_dict(raw)
+
+
+def corridor_instance(
+    rows: int = 20,
+    cols: int = 20,
+    *,
+    street: int = 20,
+    agents: int = 2,
+    spacing: float = 10.0,
+    endurance: float = 600.0,
+) -> Scenario:
+    """A plain corridor: a ``rows`` × ``cols`` street grid 100 m apart (thesis §2.2's E1, E2
+    within 150 m), its middle row's first ``street`` nodes a military street that is the
+    reference route, no deception route and no area of interest; ``agents`` at 10 m/s with
+    ``endurance`` seconds, ΔT ``spacing``. Every agent must fly the one street, so ΔT can be
+    kept only by timing — the case Algorithm 3.1's reject-only step 5 cannot plan.
+
+    >>> sc = corridor_instance()
+    >>> len(sc.nodes), len(sc.reference_route), sc.agent_count
+    (400, 20, 2)
+    """
+    if street > cols:
+        raise ValueError(f"street of {street} nodes is longer than a row of {cols}")
+    mid = rows // 2
+    name_of = [[f"n{r}-{c}" for c in range(cols)] for r in range(rows)]
+    nodes = {name_of[r][c]: [100.0 * c, 100.0 * r] for r in range(rows) for c in range(cols)}
+    reference = name_of[mid][:street]
+    streets: list[dict[str, object]] = [{"nodes": reference, "military": True}]
+    for r in range(rows):
+        rest = name_of[r][street - 1 :] if r == mid else name_of[r]
+        if len(rest) > 1:
+            streets.append({"nodes": rest})
+    streets += [{"nodes": [name_of[r][c] for r in range(rows)]} for c in range(cols)]
+    raw = {
+        "format": FORMAT,
+        "name": f"corridor-{rows}x{cols}-{agents}",
+        "description": f"{rows}x{cols} grid, one military street of {street} nodes, no decoy",
+        "nodes": nodes,
+        "streets": streets,
+        "reference": reference,
+        "source": reference[0],
+        "target": reference[-1],
+        "agents": {"count": agents, "speed": 10, "endurance": endurance},
+        "spacing": spacing,
+        "adjacency_radius": 150,
+    }
+    return scenario_from_dict(raw)

@@ -23,6 +23,7 @@ Objective = Literal["time", "cost"]
 Subtours = Literal["cuts", "flow", "none"]
 Variant = Literal["band", "wave"]
 Score = Literal["disclosure", "thesis"]
+SpacingRule = Literal["delay", "reject"]
 GameObserve = Literal["auto", "passes", "set"]
 ProgressFn = Callable[[float], None]
 
@@ -164,6 +165,13 @@ class RandomizedSearchParams(Params):
         "them; thesis runs Algorithm 3.1 scored by eq. 3.1 as the thesis wrote it, p_n as the "
         "scenario gives it.",
         choices=("disclosure", "thesis"),
+    )
+    spacing: SpacingRule = option(
+        "delay",
+        "How the generators keep ΔT: delay (default) gives a candidate that breaks it the "
+        "launch delays of Model 2.3 (thesis §2.4); reject throws it away, as Algorithm 3.1's "
+        "step 5 does (the factor study's rule).",
+        choices=("delay", "reject"),
     )
     progress: ProgressFn | None = field(default=None, compare=False, metadata={"cli": False})
 
@@ -326,6 +334,7 @@ __all__ = [
     "Params",
     "RandomizedSearchParams",
     "RecursiveParams",
+    "SpacingRule",
     "Subtours",
     "Variant",
     "cli_fields",

@@ -10,7 +10,10 @@ from __future__ import annotations
 
 import itertools
 import math
+import sys
+from collections.abc import Sequence
 from dataclasses import dataclass
+from types import ModuleType
 from typing import Any
 
 from feint.core.arrays import plan_arrays
@@ -260,20 +263,49 @@ def _coverage_rules(scenario: Scenario, plan: Plan) -> list[Violation]:
     return out
 
 
+#: The most piece pairs the spacing rule tests in plain Python (:func:`_spacing_kernel`): the
+#: pure twin's cost grows with the pairs, numba's start does not, and at this count the twin,
+#: even where every pair's bounding boxes meet, still costs well under numba's start
+#: (``benchmarks/bench_cli.py``).
+PURE_SPACING_MAX_PAIRS = 30_000
+
+
+def _spacing_kernel(waypoints: Sequence[int], numba_loaded: bool) -> ModuleType:
+    """The module of :func:`feint._kernels.spacing.spacing_conflicts` to check a plan whose
+    agents have ``waypoints`` waypoints each: the compiled kernel when numba is loaded already
+    (``numba_loaded``) or the agents' pieces form more than :data:`PURE_SPACING_MAX_PAIRS`
+    pairs, else its pure twin (:func:`feint._kernels._jit.pure_twin`), the same source run in
+    plain Python, which spares a short command numba's start. Both give the same numbers.
+
+    Examples
+    --------
+    >>> _spacing_kernel([65, 54], numba_loaded=False).__name__
+    'feint._kernels._pure_spacing'
+    """
+    pieces = [max(2 * n - 3, 0) for n in waypoints]  # a move per leg, a wait between legs
+    pairs = sum(p * q for p, q in itertools.combinations(pieces, 2))
+    if numba_loaded or pairs > PURE_SPACING_MAX_PAIRS:
+        import feint._kernels.spacing
+
+        return feint._kernels.spacing
+    from feint._kernels._jit import pure_twin
+
+    return pure_twin("feint._kernels.spacing")
+
+
 def _spacing_rule(
     scenario: Scenario, plan: Plan, graph: EnvironmentGraph
 ) -> tuple[float, list[Violation]]:
     """``spacing``: wherever two agents' paths share a point off the launch and recovery site,
     their times there differ by at least ΔT (the kernel
-    :func:`feint._kernels.spacing.spacing_conflicts`); with the smallest such gap, infinite
-    where no two agents fly. The kernel is loaded only then: numba's start costs more than
-    the whole check of a one-agent plan."""
+    :func:`feint._kernels.spacing.spacing_conflicts`, compiled or in plain Python as
+    :func:`_spacing_kernel` picks); with the smallest such gap, infinite where no two agents
+    fly."""
     if sum(1 for a in plan.agents if a.waypoints) < 2:
         return math.inf, []
-    from feint._kernels.spacing import spacing_conflicts
-
+    kernel = _spacing_kernel([len(a.waypoints) for a in plan.agents], "numba" in sys.modules)
     arr = plan_arrays(plan, graph)
-    margin, conflicts = spacing_conflicts(
+    margin, conflicts = kernel.spacing_conflicts(
         arr.x, arr.y, arr.arrive, arr.depart, arr.start, scenario.spacing, graph.exempt_points()
     )
     out = [

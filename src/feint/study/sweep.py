@@ -250,7 +250,7 @@ def run_batch(spec: SweepSpec, batch: Sequence[Execution]) -> list[dict[str, Any
             kw = {"time_limit": t_c or 10.0}
         seed = execution_seed(spec, ex.index)
         t0 = clock.now()
-        res = solve_randomized(sc, seed=seed, workers=1, graph=graph, **kw)
+        res = solve_randomized(sc, seed=seed, workers=1, spacing="reject", graph=graph, **kw)
         wall = clock.now() - t0
         assert isinstance(res.stats, RandomizedStats)
         c = res.stats.counters

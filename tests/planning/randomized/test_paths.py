@@ -152,7 +152,7 @@ def test_kernel_and_oracle_sample_the_same_distribution(
         sc = replace(sc, randomized=rz)
     n_oracle = 4000
     oracle = solve_randomized_oracle(sc, seed=1, iterations=n_oracle)
-    kernel = solve_randomized(sc, seed=1, iterations=400_000, workers=2)
+    kernel = solve_randomized(sc, seed=1, iterations=400_000, workers=2, spacing="reject")
     for key in ("met_endurance", "met_spacing"):
         p_o = oracle.stats.counters[key] / n_oracle
         p_k = kernel.stats.counters[key] / kernel.stats.counters["candidates"]
@@ -206,7 +206,7 @@ def test_time_ordered_and_whole_layouts_agree(agents: int, spacing: float) -> No
     the two must agree too."""
     sc = load_scenario("urban-sample").with_agent_count(agents)
     sc = replace(sc, spacing=spacing, agents=tuple(replace(a, endurance=6000.0) for a in sc.agents))
-    prob = randomized_problem(sc)
+    prob = randomized_problem(sc, spacing="reject")
     runs = {}
     priors = {"time order": (10**12, 0), "whole": (1, 10**9), "switching": (0, 0)}
     for mode, prior in priors.items():
@@ -281,7 +281,9 @@ def test_a_seed_draws_the_same_candidates(
         wide = FragmentLengths.uniform(*over["lengths"])
         rz = replace(sc.randomized, reference_fragment_edges=wide, deception_fragment_edges=wide)
         sc = replace(sc, randomized=rz)
-    res = solve_randomized(sc, seed=seed, iterations=iterations, workers=1, chunk_size=chunk)
+    res = solve_randomized(
+        sc, seed=seed, iterations=iterations, workers=1, chunk_size=chunk, spacing="reject"
+    )
     assert STREAM == 4
     assert res.plan is not None
     c = res.stats.counters

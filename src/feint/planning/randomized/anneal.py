@@ -45,6 +45,7 @@ from feint._kernels.deceptive import anneal
 from feint.core import clock
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
+from feint.core.params import SpacingRule
 from feint.core.plan import Plan
 from feint.core.result import SolveResult, Stats, Status
 from feint.core.scenario import Scenario
@@ -114,6 +115,8 @@ class DeceptiveStats(Stats):
         T_max, nothing mandatory parked.
     spacing_passes : int
         [``met_spacing``] Of those, the ones that improved on their run's best and kept ΔT.
+    delayed : int
+        Of those, the ones that kept it by launch delays (``spacing="delay"``).
     first_feasible_run : int
         [``first_feasible``] The 1-based index of the first run with a plan (0: none).
     improvements : int
@@ -156,6 +159,7 @@ class DeceptiveStats(Stats):
     routes: int = 0
     routes_flown: int = 0
     dropped_routes: list[str] = field(default_factory=list)
+    delayed: int = 0
 
     def headline(self) -> list[str]:
         """``key value`` of each :data:`HEADLINE` field under its plan-file key, so that the
@@ -175,6 +179,7 @@ class _Run:
     moves: int
     within: int
     passes: int
+    delayed: int = 0
 
 
 def _one_run(
@@ -186,13 +191,14 @@ def _one_run(
     arrive = np.zeros(cap)
     depart = np.zeros(cap)
     start = np.zeros(prob.n_agents + 1, np.int64)
-    energy, m, within, _tests, passes = anneal(
+    energy, m, within, _tests, passes, delayed = anneal(
         run_seed(seed, run), pb, MIN_FRAGMENTS, mean, moves, T_START, T_END,
         W_OVER, W_MAX, W_DROP, W_TIME, strict, math.inf, node, arrive, depart, start,
     )  # fmt: skip
     return _Run(
-        run, energy, prob.nodes[node[:m]], arrive[:m], depart[:m], start, moves, within, passes
-    )
+        run, energy, prob.nodes[node[:m]], arrive[:m], depart[:m], start, moves, within, passes,
+        delayed,
+    )  # fmt: skip
 
 
 def _mean_edges(scenario: Scenario) -> float:
@@ -291,6 +297,7 @@ def _stats_of(found: _Search, workers: int, routes: int) -> DeceptiveStats:
         states=sum(r.moves for r in found.runs),
         accepted_within_endurance=sum(r.within for r in found.runs),
         spacing_passes=sum(r.passes for r in found.runs),
+        delayed=sum(r.delayed for r in found.runs),
         first_feasible_run=found.first_feasible,
         improvements=found.improvements,
         workers=workers,
@@ -309,6 +316,7 @@ def solve_deceptive(
     time_limit: float | None = None,
     workers: int | None = None,
     moves: int = MOVES,
+    spacing: SpacingRule = "delay",
     progress: Callable[[float], None] | None = None,
     graph: EnvironmentGraph | None = None,
 ) -> SolveResult[DeceptiveStats]:
@@ -329,6 +337,9 @@ def solve_deceptive(
         cores).
     moves : int
         Moves of one annealing run.
+    spacing : {"delay", "reject"}
+        How a plan that breaks ΔT is handled: given launch delays (Model 2.3, thesis §2.4;
+        :mod:`feint._kernels.delays`) and scored with them, or passed over.
     progress : callable, optional
         Called with the fraction of the budget spent after each round of runs.
     graph : EnvironmentGraph, optional
@@ -359,7 +370,7 @@ def solve_deceptive(
         scenario, seed=seed, iterations=iterations, time_limit=time_limit, workers=workers
     )
     graph = graph if graph is not None else build_graph(scenario)
-    prob = randomized_problem(scenario, graph)
+    prob = randomized_problem(scenario, graph, spacing)
     mean = _mean_edges(scenario)
     # compile (or load from numba's cache) outside the budget
     _one_run(prob, 0, 0, 2, mean, False)

@@ -20,8 +20,9 @@ import numpy as np
 
 from feint._kernels.problem import Problem, build_problem
 from feint.core import clock
+from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
-from feint.core.params import RandomizedSearchParams, usable_cores
+from feint.core.params import RandomizedSearchParams, SpacingRule, usable_cores
 from feint.core.plan import AgentPath, Plan, Waypoint
 from feint.core.result import Termination
 from feint.core.scenario import FragmentLengths, Scenario
@@ -87,7 +88,10 @@ def problem_arguments(
     :func:`~feint._kernels.problem.build_problem` for them."""
     routes = [[graph.index[nid] for nid in r] for _, r in scenario.routes()]
     areas = [i for i, _ in graph.areas]
-    ends = (graph.source, graph.target)
+    n_agents = scenario.agent_count
+    launch = [graph.index[scenario.launch_of(k)] for k in range(n_agents)]
+    recovery = [graph.index[scenario.recovery_of(k)] for k in range(n_agents)]
+    ends = (graph.source, graph.target, *launch, *recovery)
     nodes = np.unique(np.array([*itertools.chain(*routes), *areas, *ends], np.int64))
     local = {int(v): k for k, v in enumerate(nodes)}
     # the same formula as build_graph's, so that the distances (and the draws) are bit-identical
@@ -121,8 +125,15 @@ def problem_arguments(
         "speed": np.array([a.speed for a in scenario.agents], dtype=np.float64),
         "endurance": np.array([a.endurance for a in scenario.agents], dtype=np.float64)
         - endurance_margins(timings),
-        "source": local[graph.source],
-        "target": local[graph.target],
+        "launch": np.array([local[v] for v in launch], dtype=np.int64),
+        "recovery": np.array([local[v] for v in recovery], dtype=np.int64),
+        "aoi_allowed": np.array(
+            [
+                [area.sensor is None or area.sensor in agent.sensors for agent in scenario.agents]
+                for area in scenario.areas_of_interest
+            ],
+            dtype=np.bool_,
+        ).reshape(len(areas), n_agents),
         "spacing": scenario.spacing + (spacing_margin(timings) if scenario.spacing > 0 else 0.0),
         "exempt": graph.exempt_points(),
         **turn_arguments(timings, [t for _, t in graph.areas]),
@@ -163,15 +174,17 @@ def turn_arguments(
 
 
 def randomized_problem(
-    scenario: Scenario, graph: EnvironmentGraph | None = None
+    scenario: Scenario, graph: EnvironmentGraph | None = None, spacing: SpacingRule = "delay"
 ) -> RandomizedProblem:
     """Lay a scenario out on arrays for the kernels, over its local nodes (``graph``: the
-    scenario's, built when not given)."""
+    scenario's, built when not given), keeping ΔT by launch delays or by rejection
+    (``spacing``, :class:`~feint.core.params.RandomizedSearchParams`)."""
+    if spacing not in ("delay", "reject"):
+        raise FeintError("spacing", f"must be delay or reject, got {spacing!r}")
     graph = graph if graph is not None else build_graph(scenario)
     nodes, arguments = problem_arguments(scenario, graph)
-    return RandomizedProblem(
-        graph=graph, nodes=nodes, arrays=build_problem(**arguments), scenario=scenario
-    )
+    arrays = build_problem(**arguments, delay=spacing == "delay")
+    return RandomizedProblem(graph=graph, nodes=nodes, arrays=arrays, scenario=scenario)
 
 
 @dataclass(frozen=True)

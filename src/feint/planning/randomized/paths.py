@@ -31,6 +31,7 @@ from feint._kernels.randomized import run_chunk
 from feint.core import clock
 from feint.core.errors import FeintError
 from feint.core.graph import EnvironmentGraph, build_graph
+from feint.core.params import SpacingRule
 from feint.core.result import SolveResult, Stats, Status
 from feint.core.scenario import Scenario
 from feint.planning.randomized.common import (
@@ -88,6 +89,7 @@ class ChunkStats:
     met_spacing: int
     first_feasible: int
     records: tuple[float, ...]
+    delayed: int = 0
 
 
 def _run_one(
@@ -99,7 +101,7 @@ def _run_one(
     depart = np.zeros(cap)
     start = np.zeros(prob.n_agents + 1, np.int64)
     records = np.zeros(_RECORDS)
-    n, met_end, met_spc, first, n_rec, score, m = run_chunk(
+    n, met_end, met_spc, delayed, first, n_rec, score, m = run_chunk(
         chunk_seed(seed, chunk),
         iterations,
         prob.arrays,
@@ -124,7 +126,7 @@ def _run_one(
         best.node = prob.nodes[node[:m]]
         best.arrive, best.depart, best.start = arrive[:m], depart[:m], start
     return ChunkStats(
-        chunk, n, met_end, met_spc, first, tuple(records[: min(n_rec, _RECORDS)].tolist())
+        chunk, n, met_end, met_spc, first, tuple(records[: min(n_rec, _RECORDS)].tolist()), delayed
     )
 
 
@@ -151,6 +153,9 @@ class RandomizedStats(Stats):
         C_Tmax, of them within every agent's endurance.
     met_spacing : int
         C_ΔT, of those also keeping the temporal spacing: the feasible candidates.
+    delayed : int
+        Of those, the ones that keep it by launch delays (``spacing="delay"``); with
+        ``spacing="reject"`` none, and C_ΔT is the thesis's count.
     first_feasible : int
         C_c, the 1-based index of the first feasible candidate in chunk order (0: none).
     improvements : int
@@ -173,6 +178,7 @@ class RandomizedStats(Stats):
     first_feasible: int = 0
     improvements: int = 0
     correlation: float = 1.0
+    delayed: int = 0
     workers: int | None = None
     chunk_size: int | None = None
     chunks: list[ChunkStats] = dataclasses.field(
@@ -244,6 +250,7 @@ def solve_randomized(
     time_limit: float | None = None,
     workers: int | None = None,
     chunk_size: int = CHUNK_SIZE,
+    spacing: SpacingRule = "delay",
     progress: Callable[[float], None] | None = None,
     graph: EnvironmentGraph | None = None,
 ) -> SolveResult[RandomizedStats]:
@@ -262,6 +269,9 @@ def solve_randomized(
         CPU cores the search may use, one thread each running chunks (default: all cores).
     chunk_size : int
         Candidates per chunk (module docstring).
+    spacing : {"delay", "reject"}
+        How a candidate that breaks ΔT is handled: given launch delays (Model 2.3, thesis
+        §2.4; :mod:`feint._kernels.delays`) or thrown away, as step 5 of Algorithm 3.1 does.
     progress : callable, optional
         Called with the fraction of the budget spent after each chunk.
     graph : EnvironmentGraph, optional
@@ -291,7 +301,7 @@ def solve_randomized(
     if isinstance(chunk_size, bool) or chunk_size < 1:
         raise FeintError("chunk_size", f"must be >= 1, got {chunk_size!r}")
     graph = graph if graph is not None else build_graph(scenario)
-    prob = randomized_problem(scenario, graph)
+    prob = randomized_problem(scenario, graph, spacing)
     _warm_up(prob)
     chunks, bests, wall = _search(prob, seed, budget, chunk_size, progress)
 
@@ -344,6 +354,7 @@ def merge_counters(stats: list[ChunkStats], chunk_size: int) -> dict[str, Any]:
         "candidates": sum(s.candidates for s in stats),
         "met_endurance": sum(s.met_endurance for s in stats),
         "met_spacing": sum(s.met_spacing for s in stats),
+        "delayed": sum(s.delayed for s in stats),
         "first_feasible": first,
         "improvements": improvements,
         "correlation": best if math.isfinite(best) else 1.0,
