@@ -14,7 +14,7 @@ from feint.core.graph import build_graph
 from feint.core.plan import AgentPath, Waypoint, schedule_walk
 from feint.core.scenario import Airframe, load_scenario
 from feint.evaluation.check import check_plan
-from feint.evaluation.fly import Vehicle, fly_agent, fly_plan, vehicle_for
+from feint.evaluation.fly import DT, Vehicle, fly_agent, fly_plan, vehicle_for
 from feint.evaluation.timing import (
     LegTiming,
     agent_timing,
@@ -37,30 +37,64 @@ def _path(xy: list[tuple[float, float]], waits: list[float], timing: LegTiming) 
     )
 
 
-@pytest.mark.parametrize("model", ["point-mass", "dubins"])
-@pytest.mark.parametrize("turn", [0.0, 30.0, 60.0, 90.0, 135.0, 180.0, -120.0])
-def test_the_model_times_a_turn_as_the_vehicle_flies_it(model: str, turn: float) -> None:
-    """A 20-m leg east, a turn of ``turn`` degrees, a 20-m leg and another turn back: the
-    stated arrivals lie within 1 s of the flown ones (here within 0.35 s: the acceptance
-    radius's share, 1 m at 3.5 m/s, and a step), none earlier than the straight flight allows,
-    and the turn costs the vehicle time the straight flight does not take (up to 2 s for a
-    reversal at 90°/s); a wait of 10 s after the turn too, for a vehicle that circles
-    through it."""
-    vehicle = Vehicle(model, math.radians(90.0), 1.0)  # type: ignore[arg-type]
-    timing = leg_timing(3.5, vehicle, (10.0,))
+def _turn_and_back(turn: float) -> list[tuple[float, float]]:
+    """A 20-m leg east, a turn of ``turn`` degrees, a 20-m leg and a turn back east."""
     th = math.radians(turn)
     b = (20.0, 0.0)
     c = (b[0] + 20.0 * math.cos(th), b[1] + 20.0 * math.sin(th))
-    d = (c[0] + 20.0, c[1])
-    for waits in ([0.0, 0.0, 0.0, 0.0], [0.0, 10.0, 0.0, 0.0]):
-        path = _path([(0.0, 0.0), b, c, d], waits, timing)
-        flown = fly_agent(path, 3.5, vehicle)
-        assert flown.reached
-        assert max(abs(s) for s in flown.slips) < 0.35 + 0.05 * (model == "dubins")
-        straight = [0.0, 20 / 3.5, 40 / 3.5 + waits[1], 40 / 3.5 + waits[1] + math.dist(c, d) / 3.5]
-        assert all(w.arrive >= s - 1e-9 for w, s in zip(path.waypoints, straight, strict=True))
-    if abs(turn) >= 90:
+    return [(0.0, 0.0), b, c, (c[0] + 20.0, c[1])]
+
+
+@pytest.mark.parametrize(
+    ("model", "wait"), [("point-mass", 0.0), ("point-mass", 10.0), ("dubins", 0.0)]
+)
+@pytest.mark.parametrize("turn", [0.0, 30.0, 60.0, 90.0, 135.0, 180.0, -120.0])
+def test_the_model_times_a_turn_as_the_vehicle_flies_it(
+    model: str, wait: float, turn: float
+) -> None:
+    """A 20-m leg east, a turn of ``turn`` degrees, a 20-m leg and another turn back, with
+    ``wait`` seconds held after the first leg: the stated arrivals lie within 1 s of the flown
+    ones (here within 0.35 s: the acceptance radius's share, 1 m at 3.5 m/s, and a step), none
+    earlier than the straight flight allows, and a turn wider than a right angle costs the
+    vehicle time the straight flight does not take (up to 2 s for a reversal at 90°/s; up to a
+    right angle the corner that the acceptance radius cuts pays for the turn)."""
+    vehicle = Vehicle(model, math.radians(90.0), 1.0)  # type: ignore[arg-type]
+    timing = leg_timing(3.5, vehicle, (10.0,))
+    xy = _turn_and_back(turn)
+    waits = [0.0, wait, 0.0, 0.0]
+    path = _path(xy, waits, timing)
+    flown = fly_agent(path, 3.5, vehicle)
+    assert flown.reached
+    assert max(abs(s) for s in flown.slips) < 0.35 + 0.05 * (model == "dubins")
+    straight = [0.0, 20 / 3.5, 40 / 3.5 + wait, 40 / 3.5 + wait + math.dist(xy[2], xy[3]) / 3.5]
+    assert all(w.arrive >= s - 1e-9 for w, s in zip(path.waypoints, straight, strict=True))
+    if abs(turn) > 90:
         assert path.waypoints[-1].arrive > straight[-1] + 0.3
+
+
+@pytest.mark.parametrize("turn", [0.0, 30.0, 60.0, 90.0, 135.0, 180.0, -120.0])
+def test_a_circling_vehicle_after_a_wait_is_early_by_at_most_its_circle(turn: float) -> None:
+    """A fixed wing (dubins) circles through a 10-s wait and leaves its circle anywhere on it:
+    the model knows where (its own table for the wait; its flown times within 0.1 s of the
+    flight's), the stated times are never beaten by more than the circle's diameter and the
+    acceptance radii at either end of the leg flown at speed (2/ω + 2 accept/v: the most the
+    circle can bring the vehicle nearer the next waypoint, while the plan may state no leg
+    faster than the straight flight) and are never late by more than 0.4 s; the spacing margin
+    covers that early pass."""
+    omega = math.radians(90.0)
+    vehicle = Vehicle("dubins", omega, 1.0)
+    timing = leg_timing(3.5, vehicle, (10.0,))
+    xy = _turn_and_back(turn)
+    waits = [0.0, 10.0, 0.0, 0.0]
+    _, _, model = timing.time_path(np.array(xy), waits)
+    path = _path(xy, waits, timing)
+    flown = fly_agent(path, 3.5, vehicle)
+    assert flown.reached
+    assert max(abs(f - m) for f, m in zip(flown.arrive, model, strict=True)) < 0.1
+    assert max(flown.slips) < 0.4
+    early = 2.0 / omega + 2.0 * vehicle.accept / 3.5 + DT
+    assert min(flown.slips) > -early
+    assert timing.spacing_share > early
 
 
 def test_a_reversal_costs_the_turn_and_the_margins_follow_the_vehicle() -> None:
