@@ -12,7 +12,7 @@ from typing import Any
 #: name → (scenario, method, options)
 CASES: dict[str, tuple[str, str, dict[str, Any]]] = {
     # the randomized plans are the same on any number of workers, but record the number
-    "anneal-urban": ("urban-sample", "randomized", {"seed": 3, "iterations": 4000, "workers": 2}),
+    "anneal-urban": ("urban-sample", "randomized", {"seed": 3, "iterations": 8000, "workers": 2}),
     "thesis-urban": (
         "urban-sample",
         "randomized",
