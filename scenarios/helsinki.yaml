@@ -13,8 +13,9 @@
 #     --endurance 600 --spacing 20 -o helsinki.yaml
 # Tertiary streets count as military here: the extract's primary and secondary roads alone
 # admit no second alternative route between the ends. Two agents at 13.5 m/s (§3.4). Added to
-# the import: cruise at 60 m, stacked 10 m per agent, and a multirotor turning 180 deg/s that
-# reaches a waypoint within 3 m (for feint export and feint fly).
+# the import: cruise at 60 m, stacked 10 m per agent, and a multirotor turning 45 deg/s (a 17-m
+# turn radius at 13.5 m/s, about 1.1 g, as urban-sample's) that reaches a waypoint within 3 m,
+# for feint export, feint fly and the planners' leg times.
 format: feint-scenario/1
 name: helsinki
 description: 'OpenStreetMap streets of Helsinki.osm.pbf: 219 nodes, reference 1415 m, 2 deception routes,
@@ -752,7 +753,7 @@ agents:
   endurance: 600
   vehicle:
     model: point-mass
-    turn_rate: 180
+    turn_rate: 45
     accept: 3
 spacing: 20
 costs:
