@@ -31,7 +31,7 @@ import numpy as np
 from feint.core.graph import EnvironmentGraph
 from feint.core.plan import AgentPath, schedule_walk
 from feint.core.scenario import Scenario
-from feint.evaluation.fly import DT, Vehicle, has_vehicle, vehicle_for
+from feint.evaluation.fly import DT, FlightReport, Vehicle, has_vehicle, vehicle_for
 
 #: The turn table's grid: headings at entry within ±PSI_MAX on K_PSI points, K_ALPHA turns
 #: over the full circle, K_Z leg lengths, each entry the mean over PHASES entries into the
@@ -41,6 +41,9 @@ K_PSI, K_ALPHA, K_Z, PHASES = 17, 73, 9, 4
 #: Share of the vehicle's longest turn (a reversal) that the endurance margin allows for the
 #: model's error, besides one integration step.
 TURN_ERROR = 0.25
+#: The most (s) a plan's stated arrival may lie from the flown one for the generators to keep
+#: it (:func:`flown_as_stated`): the stated times are the times the vehicle flies, within this.
+STATED_SLIP = 1.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -192,6 +195,15 @@ def airborne_with(scenario: Scenario, agent: int, path: AgentPath) -> float:
     return float(arrive[-1] - wps[0].depart)
 
 
+def flown_as_stated(report: FlightReport) -> bool:
+    """Whether a flight (:func:`~feint.evaluation.fly.fly_plan`) keeps the endurance and ΔT on
+    the flown timing and tracks and reaches every waypoint within :data:`STATED_SLIP` of its
+    stated arrival. The second holds by the timing model but for early arrivals that add up:
+    a corner cut inside an acceptance circle gains on the straight flight, which the plan may
+    not state faster (docs/modelling.md, turn-aware timing)."""
+    return report.holds and all(abs(s) <= STATED_SLIP for a in report.agents for s in a.slips)
+
+
 def spacing_margin(timings: Sequence[LegTiming | None]) -> float:
     """Seconds the planners add to ΔT so that the flown tracks keep it: the two largest
     :attr:`LegTiming.spacing_share` of the fleet (two agents meet), 0 for point masses."""
@@ -210,6 +222,7 @@ __all__ = [
     "airborne_with",
     "endurance_margins",
     "fleet_timing",
+    "flown_as_stated",
     "leg_timing",
     "schedule_agent",
     "spacing_margin",

@@ -26,7 +26,13 @@ from feint.core.params import RandomizedSearchParams, SpacingRule, usable_cores
 from feint.core.plan import AgentPath, Plan, Waypoint
 from feint.core.result import Termination
 from feint.core.scenario import FragmentLengths, Scenario
-from feint.evaluation.timing import LegTiming, endurance_margins, fleet_timing, spacing_margin
+from feint.evaluation.timing import (
+    LegTiming,
+    endurance_margins,
+    fleet_timing,
+    flown_as_stated,
+    spacing_margin,
+)
 from feint.planning.finish import finalize_plan
 
 
@@ -59,8 +65,11 @@ class RandomizedProblem:
     ) -> bool:
         """Whether the vehicles fly a kernel's candidate (graph node indices) keeping the
         endurance and ΔT on the flown timing and tracks (:func:`~feint.evaluation.fly.fly_plan`,
-        what ``feint fly`` judges): the generators keep a best candidate only if it does. True
-        where no agent has a vehicle block (a point mass flies its plan as stated)."""
+        what ``feint fly`` judges) and at its stated times within
+        :data:`~feint.evaluation.timing.STATED_SLIP`
+        (:func:`~feint.evaluation.timing.flown_as_stated`): the generators keep a best
+        candidate only if they do. True where no agent has a vehicle block (a point mass flies
+        its plan as stated)."""
         sc = self.scenario
         if sc is None or self.arrays.turn_of.max() < 0:
             return True
@@ -69,7 +78,7 @@ class RandomizedProblem:
 
         plan = plan_from_arrays(sc, self.graph, node, arrive, depart, start, seed=0)
         try:
-            return fly_plan(sc, replace(plan, feasible=True)).holds
+            return flown_as_stated(fly_plan(sc, replace(plan, feasible=True)))
         except FeintError:  # a leg too short for the acceptance radius: not flown as planned
             return False
 
