@@ -313,10 +313,9 @@ def build_problem(
         Source and target coordinates (docs/formats.md §2).
     route_allowed, aoi_allowed : (R, N), (n_aoi, N) bool, optional
         The agents carrying the sensor each route and area requires (default: all; §5.2).
-    delay : bool
-        Keep ΔT by launch delays (:mod:`~feint._kernels.delays`), else by rejection (step 5).
-    turns : (turn_tab, turn_grid, turn_of, aoi_turn_w), optional
-        The vehicles' leg times (:func:`_turn_fields`); none: every agent a point mass.
+    delay, turns : bool, (turn_tab, turn_grid, turn_of, aoi_turn_w) or None
+        Keep ΔT by launch delays (:mod:`~feint._kernels.delays`), else by rejection (step 5);
+        the vehicles' leg times (:func:`_turn_fields`; none: every agent a point mass).
     """
     i64, f64 = np.int64, np.float64
     route_nodes = np.ascontiguousarray(route_nodes, i64)
@@ -357,12 +356,7 @@ def build_problem(
         n_aoi=int(n_aoi),
         seq=seq,
         seq_wait=seq_wait,
-        cat_base=cat[0],
-        cat_g0=cat[1],
-        cat_g1=cat[2],
-        cat_io=cat[3],
-        cat_len=cat[4],
-        cat_wait=cat[5],
+        **dict(zip(CAT_FIELDS, cat, strict=True)),
         max_wp=int(n_rn + 2 * max_elems + 2 * n_agents + 2),
         ptr=ptr,
         nb=nb,
@@ -374,6 +368,8 @@ def build_problem(
     )
 
 
+#: The catalogue fields of :class:`Problem`, in :func:`_catalogue`'s order.
+CAT_FIELDS = ("cat_base", "cat_g0", "cat_g1", "cat_io", "cat_len", "cat_wait")
 #: The leg-time fields of :class:`Problem`, in :func:`_turn_fields`'s order.
 TURN_FIELDS = ("turn_tab", "turn_grid", "turn_of", "seq_turn_w")
 
