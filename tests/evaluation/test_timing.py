@@ -16,9 +16,11 @@ from feint.core.scenario import Airframe, load_scenario
 from feint.evaluation.check import check_plan
 from feint.evaluation.fly import DT, Vehicle, fly_agent, fly_plan, vehicle_for
 from feint.evaluation.timing import (
+    STATED_SLIP,
     LegTiming,
     agent_timing,
     airborne_with,
+    flown_as_stated,
     leg_timing,
     schedule_agent,
     spacing_margin,
@@ -158,3 +160,16 @@ def test_each_agent_flies_its_own_vehicle() -> None:
     assert v1 == vehicle_for(sc)
     t0, t1 = agent_timing(mixed, 0), agent_timing(mixed, 1)
     assert t0 is not None and t1 is not None and t0.reversal > t1.reversal
+
+
+def test_the_generators_keep_only_plans_flown_at_their_stated_times() -> None:
+    """On helsinki (a 45°/s multirotor, 3 m), seed 3 with an iteration budget, the best
+    candidate by score is flown up to 1.24 s early (the corners cut on a run of gentle turns
+    add up, and the plan may not state a leg faster than the straight flight): the annealer
+    keeps another, which holds and is flown within 1 s of every stated arrival."""
+    sc = load_scenario("helsinki")
+    res = solve_deceptive(sc, seed=3, iterations=200_000, workers=1)
+    assert res.plan is not None and check_plan(sc, res.plan).valid
+    report = fly_plan(sc, res.plan)
+    assert flown_as_stated(report)
+    assert report.holds and max(abs(s) for a in report.agents for s in a.slips) <= STATED_SLIP
