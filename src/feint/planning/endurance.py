@@ -73,7 +73,8 @@ def solve_in_rounds(
     rounds = 0
     while rounds < ROUNDS and min(limits) > 0:
         rounds += 1
-        res = solve(_with_endurances(scenario, limits), _left(params, started), graph)
+        run_params = params if rounds == 1 else _left(params, started)
+        res = solve(_with_endurances(scenario, limits), run_params, graph)
         first = first or res
         plan = res.plan if res.plan is not None else res.draft
         if res.status.has_plan or res.status == Status.INFEASIBLE or plan is None:

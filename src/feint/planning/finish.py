@@ -122,7 +122,9 @@ def _space_to_fly(
     rounds = FLY_ROUNDS if any(t is not None for t in timings) else 1
     start = clock.now()
     for r in range(rounds):
-        left = None if time_limit is None else max(0.05, time_limit - (clock.now() - start))
+        left = time_limit  # the first round has it all; a later one what is left
+        if r > 0 and time_limit is not None:
+            left = max(0.05, time_limit - (clock.now() - start))
         spaced = space_plan(plan, graph, scenario.spacing + (r + 1) * margin, left)
         final, report = finalize_plan(scenario, spaced.plan, graph)
         if rounds == 1:
