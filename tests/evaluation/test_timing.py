@@ -173,3 +173,28 @@ def test_the_generators_keep_only_plans_flown_at_their_stated_times() -> None:
     report = fly_plan(sc, res.plan)
     assert flown_as_stated(report)
     assert report.holds and max(abs(s) for a in report.agents for s in a.slips) <= STATED_SLIP
+
+
+def test_an_exact_method_states_the_vehicles_times_and_flies_them() -> None:
+    """The staged recursion on Fig 2-13 (airborne time) times its walks as straight flights
+    inside; with a slow-turning vehicle block (10°/s, 1 m) its plan states each agent's walk in
+    the vehicle's time (:func:`schedule_agent`), later than the point mass's, within the
+    endurance the turns leave (one run), and is flown within 1 s of it, keeping the endurance;
+    without the block nothing of this runs."""
+    from feint.planning.methods import plan
+
+    sc = load_scenario("fig-2-13")
+    point = plan(sc, "recursive", objective="time")
+    assert point.stats.endurance_rounds is None and point.stats.flies is None
+    slow = dataclasses.replace(sc, airframe=Airframe("point-mass", turn_rate=10.0, accept=1.0))
+    res = plan(slow, "recursive", objective="time")
+    assert res.plan is not None and check_plan(slow, res.plan).valid
+    assert res.objective > point.objective + 0.05
+    assert res.stats.endurance_rounds == 1 and res.stats.flies is True
+    g = build_graph(slow)
+    for k, ap in enumerate(res.plan.agents):
+        walk = [g.index[w.node] for w in ap.waypoints]
+        waits = [w.depart - w.arrive for w in ap.waypoints]
+        assert schedule_agent(slow, g, k, walk, waits, ap.waypoints[0].depart) == ap
+    report = fly_plan(slow, res.plan)
+    assert flown_as_stated(report)
