@@ -24,7 +24,13 @@ from feint.core.result import SolveResult, Status, Termination
 from feint.core.scenario import FragmentLengths, Scenario
 from feint.evaluation.check import check_plan
 from feint.evaluation.metrics import correlations
-from feint.evaluation.timing import agent_timing, endurance_margins, fleet_timing, spacing_margin
+from feint.evaluation.timing import (
+    agent_timing,
+    endurance_margins,
+    fleet_timing,
+    flown_as_stated,
+    spacing_margin,
+)
 from feint.planning.finish import finalize_plan
 from feint.planning.randomized.paths import RandomizedStats
 
@@ -129,6 +135,18 @@ def _retimed(scenario: Scenario, agent: int, path: AgentPath) -> AgentPath:
     )
 
 
+def _flies_as_stated(scenario: Scenario, plan: Plan) -> bool:
+    """The kernel's test of a best candidate (:meth:`~.common.RandomizedProblem.flies`): its
+    vehicles fly it keeping the endurance and ΔT, at its stated times within 1 s."""
+    from feint.core.errors import FeintError
+    from feint.evaluation.fly import fly_plan
+
+    try:
+        return flown_as_stated(fly_plan(scenario, replace(plan, feasible=True)))
+    except FeintError:  # a leg too short for the acceptance radius: not flown as planned
+        return False
+
+
 def solve_randomized_oracle(
     scenario: Scenario,
     *,
@@ -157,6 +175,7 @@ def solve_randomized_oracle(
     limits = [a.endurance - m for a, m in zip(scenario.agents, endurance_margins(timings))]
     margin = spacing_margin(timings) if scenario.spacing > 0 else 0.0
     spaced = replace(scenario, spacing=scenario.spacing + margin)
+    vehicles = None if all(t is None for t in timings) else timings
     for it in range(iterations):
         counters["candidates"] += 1
         per_agent = draw_candidate(scenario, rnd)
@@ -174,7 +193,7 @@ def solve_randomized_oracle(
         if not counters["first_feasible"]:
             counters["first_feasible"] = it + 1
         score, _ = correlations(scenario, plan, graph)
-        if score < best_score:
+        if score < best_score and (vehicles is None or _flies_as_stated(scenario, plan)):
             best_score, best = score, plan
             counters["improvements"] += 1
     if best is not None:
