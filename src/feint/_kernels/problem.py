@@ -78,6 +78,13 @@ class Problem(NamedTuple):
     su: np.ndarray
     sv: np.ndarray
     route_len: np.ndarray
+    # the vehicles' leg times (feint._kernels.turns): agent ag flies turn table turn_of[ag],
+    # -1 for a point mass at full speed; the wait at seq index g reads wait table seq_turn_w[g]
+    # of a table that has it (a circling vehicle's), else 0
+    turn_tab: np.ndarray  # (T, waits, psi, alpha, z, 2)
+    turn_grid: np.ndarray  # (T, 4)
+    turn_of: np.ndarray  # (N,) int64
+    seq_turn_w: np.ndarray  # per seq index, int64
 
 
 class Workspace(NamedTuple):
@@ -111,6 +118,11 @@ class Workspace(NamedTuple):
     st_t: np.ndarray
     st_q: np.ndarray
     st_p: np.ndarray
+    # per agent flying a turn table: its flown time, its heading state and the wait table of
+    # its last waypoint (feint._kernels.turns.leg_times)
+    st_tau: np.ndarray
+    st_psi: np.ndarray
+    st_w: np.ndarray
     # in time order [ag * N + a2], the first piece of a2 to test for ag's next piece; whole,
     # the pieces_ok cursor
     cursor: np.ndarray
@@ -277,6 +289,7 @@ def build_problem(
     route_allowed: np.ndarray | None = None,
     aoi_allowed: np.ndarray | None = None,
     delay: bool = True,
+    turns: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> Problem:
     """The :class:`Problem` of a scenario laid out on local nodes.
 
@@ -301,8 +314,9 @@ def build_problem(
         ``MAX_SITES``.
     route_allowed, aoi_allowed : (R, N), (n_aoi, N) bool, optional
         The agents carrying the sensor each route and area requires (default: all; §5.2).
-    delay : bool
-        Keep ΔT by launch delays (:mod:`~feint._kernels.delays`), else by rejection (step 5).
+    delay, turns : bool, (turn_tab, turn_grid, turn_of, aoi_turn_w) or None
+        Keep ΔT by launch delays (:mod:`~feint._kernels.delays`), else by rejection (step 5);
+        the vehicles' leg times (:func:`_turn_fields`; none: every agent a point mass).
     """
     i64, f64 = np.int64, np.float64
     route_nodes = np.ascontiguousarray(route_nodes, i64)
@@ -321,6 +335,7 @@ def build_problem(
     max_elems = n_rn - n_routes + n_aoi + 1
     route_pos, route_s, route_len = _route_tables(route_nodes, route_off, route_cum, xy.shape[0])
     ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
+    tf = _turn_fields(turns, n_agents, seq.shape[0], n_rn)
     return Problem(
         dist=np.ascontiguousarray(dist, f64),
         xy=np.ascontiguousarray(xy, f64),
@@ -341,12 +356,7 @@ def build_problem(
         n_aoi=int(n_aoi),
         seq=seq,
         seq_wait=seq_wait,
-        cat_base=cat[0],
-        cat_g0=cat[1],
-        cat_g1=cat[2],
-        cat_io=cat[3],
-        cat_len=cat[4],
-        cat_wait=cat[5],
+        **dict(zip(CAT_FIELDS, cat, strict=True)),
         max_wp=int(n_rn + 2 * max_elems + 2 * n_agents + 2),
         ptr=ptr,
         nb=nb,
@@ -354,6 +364,39 @@ def build_problem(
         su=su,
         sv=sv,
         route_len=route_len,
+        **dict(zip(TURN_FIELDS, tf, strict=True)),
+    )
+
+
+#: The catalogue fields of :class:`Problem`, in :func:`_catalogue`'s order.
+CAT_FIELDS = ("cat_base", "cat_g0", "cat_g1", "cat_io", "cat_len", "cat_wait")
+#: The leg-time fields of :class:`Problem`, in :func:`_turn_fields`'s order.
+TURN_FIELDS = ("turn_tab", "turn_grid", "turn_of", "seq_turn_w")
+
+
+def _turn_fields(
+    turns: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None,
+    n_agents: int,
+    n_seq: int,
+    n_rn: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The leg-time fields of :class:`Problem` from ``turns`` = (the vehicles' turn tables
+    and grid rows of :mod:`feint._kernels.turns`, each agent's table, -1 for a point mass, and
+    each area's wait table), or, without it, every agent a point mass (a dummy table); each
+    area's wait table goes to its seq index."""
+    if turns is None:
+        turn_tab, turn_grid = np.zeros((1, 1, 2, 2, 2, 2)), np.zeros((1, 4))
+        turn_of = np.full(n_agents, -1, np.int64)
+        aoi_turn_w = np.zeros(0, np.int64)
+    else:
+        turn_tab, turn_grid, turn_of, aoi_turn_w = turns
+    seq_turn_w = np.zeros(n_seq, np.int64)
+    seq_turn_w[n_rn : n_rn + aoi_turn_w.shape[0]] = aoi_turn_w
+    return (
+        np.ascontiguousarray(turn_tab, np.float64),
+        np.ascontiguousarray(turn_grid, np.float64),
+        np.ascontiguousarray(turn_of, np.int64),
+        seq_turn_w,
     )
 
 
@@ -383,6 +426,9 @@ def make_workspace(pb: Problem) -> Workspace:
         st_t=np.zeros(n_agents),
         st_q=np.zeros(n_agents, np.int64),
         st_p=np.zeros(n_agents, np.int64),
+        st_tau=np.zeros(n_agents),
+        st_psi=np.zeros(n_agents),
+        st_w=np.zeros(n_agents, np.int64),
         cursor=np.zeros(max(n_agents * n_agents, n_agents + 1), np.int64),
         delay=np.zeros(n_agents),
         iv_lo=np.zeros(4 * n_w + 16),

@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -25,6 +26,13 @@ from feint.core.params import RandomizedSearchParams, SpacingRule, usable_cores
 from feint.core.plan import AgentPath, Plan, Waypoint
 from feint.core.result import Termination
 from feint.core.scenario import FragmentLengths, Scenario
+from feint.evaluation.timing import (
+    LegTiming,
+    endurance_margins,
+    fleet_timing,
+    flown_as_stated,
+    spacing_margin,
+)
 from feint.planning.finish import finalize_plan
 
 
@@ -40,6 +48,8 @@ class RandomizedProblem:
     graph: EnvironmentGraph
     nodes: np.ndarray
     arrays: Problem
+    #: the scenario, for the flight of a candidate (:meth:`flies`)
+    scenario: Scenario | None = None
 
     @property
     def n_agents(self) -> int:
@@ -49,6 +59,28 @@ class RandomizedProblem:
     def max_waypoints(self) -> int:
         """The most waypoints a candidate can have: the size of the kernel's best-plan buffers."""
         return self.arrays.max_wp
+
+    def flies(
+        self, node: np.ndarray, arrive: np.ndarray, depart: np.ndarray, start: np.ndarray
+    ) -> bool:
+        """Whether the vehicles fly a kernel's candidate (graph node indices) keeping the
+        endurance and ΔT on the flown timing and tracks (:func:`~feint.evaluation.fly.fly_plan`,
+        what ``feint fly`` judges) and at its stated times within
+        :data:`~feint.evaluation.timing.STATED_SLIP`
+        (:func:`~feint.evaluation.timing.flown_as_stated`): the generators keep a best
+        candidate only if they do. True where no agent has a vehicle block (a point mass flies
+        its plan as stated)."""
+        sc = self.scenario
+        if sc is None or self.arrays.turn_of.max() < 0:
+            return True
+        from feint.core.errors import FeintError
+        from feint.evaluation.fly import fly_plan
+
+        plan = plan_from_arrays(sc, self.graph, node, arrive, depart, start, seed=0)
+        try:
+            return flown_as_stated(fly_plan(sc, replace(plan, feasible=True)))
+        except FeintError:  # a leg too short for the acceptance radius: not flown as planned
+            return False
 
 
 def _cdf(dist: FragmentLengths) -> tuple[np.ndarray, np.ndarray]:
@@ -101,6 +133,7 @@ def problem_arguments(
             cum.append(acc)
         off.append(len(route_nodes))
     rz = scenario.randomized
+    timings = fleet_timing(scenario)
     arguments = {
         "dist": dist,
         "xy": xy,
@@ -114,7 +147,8 @@ def problem_arguments(
         "aoi_nodes": np.array([local[i] for i in areas], dtype=np.int64),
         "aoi_loiter": np.array([t for _, t in graph.areas], dtype=np.float64),
         "speed": np.array([a.speed for a in scenario.agents], dtype=np.float64),
-        "endurance": np.array([a.endurance for a in scenario.agents], dtype=np.float64),
+        "endurance": np.array([a.endurance for a in scenario.agents], dtype=np.float64)
+        - endurance_margins(timings),
         "launch": np.array([local[v] for v in launch], dtype=np.int64),
         "recovery": np.array([local[v] for v in recovery], dtype=np.int64),
         "route_allowed": _route_allowed(scenario),
@@ -125,10 +159,43 @@ def problem_arguments(
             ],
             dtype=np.bool_,
         ).reshape(len(areas), n_agents),
-        "spacing": scenario.spacing,
+        "spacing": scenario.spacing + (spacing_margin(timings) if scenario.spacing > 0 else 0.0),
         "exempt": graph.exempt_points(),
+        **turn_arguments(timings, [t for _, t in graph.areas]),
     }
     return nodes, arguments
+
+
+def turn_arguments(
+    timings: Sequence[LegTiming | None], loiters: Sequence[float]
+) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+    """The keyword argument of :func:`~feint._kernels.problem.build_problem` for the
+    vehicles' leg times (:mod:`feint.evaluation.timing`): every distinct timing's turn table
+    (padded to the most waits), each agent's table (-1: a point mass) and each area's wait
+    table; none when every agent is a point mass."""
+    distinct: list[LegTiming] = []
+    for t in timings:
+        if t is not None and all(t is not d for d in distinct):
+            distinct.append(t)
+    if not distinct:
+        return {}
+    n_w = max(t.table.shape[0] for t in distinct)
+    tabs = [
+        np.concatenate([t.table, np.repeat(t.table[:1], n_w - t.table.shape[0], axis=0)])
+        for t in distinct
+    ]
+    waits = next((t for t in distinct if t.table.shape[0] == n_w), distinct[0])
+    turn_of = [
+        -1 if t is None else next(k for k, d in enumerate(distinct) if d is t) for t in timings
+    ]
+    return {
+        "turns": (
+            np.stack(tabs),
+            np.stack([t.grid for t in distinct]),
+            np.array(turn_of, dtype=np.int64),
+            np.array([waits.wait_index(w) for w in loiters], dtype=np.int64),
+        )
+    }
 
 
 def randomized_problem(
@@ -142,7 +209,7 @@ def randomized_problem(
     graph = graph if graph is not None else build_graph(scenario)
     nodes, arguments = problem_arguments(scenario, graph)
     arrays = build_problem(**arguments, delay=spacing == "delay")
-    return RandomizedProblem(graph=graph, nodes=nodes, arrays=arrays)
+    return RandomizedProblem(graph=graph, nodes=nodes, arrays=arrays, scenario=scenario)
 
 
 @dataclass(frozen=True)
