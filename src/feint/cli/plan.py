@@ -26,7 +26,8 @@ if TYPE_CHECKING:
     show_default=True,
     help="; ".join(f"{name}: {m.description}" for name, m in METHODS.items()) + ".",
 )
-@click.option("--agents", "agents", type=int, default=None, help="Override agents.count.")
+# (not called "agents": an error at the scenario's field ``agents`` is not this flag's)
+@click.option("--agents", "agent_count", type=int, default=None, help="Override agents.count.")
 @method_options
 @click.option(
     "-o",
@@ -46,7 +47,7 @@ def plan_cmd(
     /,
     scenario: str,
     method: str,
-    agents: int | None,
+    agent_count: int | None,
     output: str | None,
     progress: bool | None,
     **given: Any,
@@ -62,8 +63,8 @@ def plan_cmd(
     from feint.planning.methods import plan as run_plan
 
     sc = load_scenario(scenario)
-    if agents is not None:
-        sc = sc.with_agent_count(agents)
+    if agent_count is not None:
+        sc = sc.with_agent_count(agent_count)
     options = {
         name: value
         for name, value in given.items()
@@ -93,9 +94,11 @@ def plan_cmd(
 
 
 def _summary(scenario: Scenario, result: SolveResult) -> None:
+    # each agent type's endurance once (a mixed fleet's differ)
+    endurance = " / ".join(f"{e:g}" for e in dict.fromkeys(a.endurance for a in scenario.agents))
     err.print(
         f"[bold]{scenario.name}[/]: method {result.method}, {len(scenario.agents)} agents, "
-        f"endurance {scenario.agents[0].endurance:g} s"
+        f"endurance {endurance} s"
     )
     for line in result.summary_lines():
         err.print(f"  {line}")
@@ -112,9 +115,16 @@ def scenarios_cmd() -> None:
 
 @click.command("methods")
 def methods_cmd() -> None:
-    """List the planning methods."""
+    """List the planning methods, with what each plans for of a mixed fleet where it is not
+    everything (docs/formats.md §1)."""
+    from feint.planning.fleet import ALL_FEATURES, FEATURES, honours
     from feint.planning.methods import methods
 
     for name, m in methods().items():
         flag = "" if m.is_available() else " (solver not installed)"
+        ok = honours(name)
+        if not ok:
+            flag += " [one agent type]"
+        elif ok != ALL_FEATURES:
+            flag += f" [of a mixed fleet only {', '.join(FEATURES[f] for f in sorted(ok))}]"
         click.echo(f"{name:12s} {m.description}{flag}")

@@ -1,16 +1,19 @@
 """The flight check of thesis §4.2: can a real vehicle fly the plan's waypoints on time?
 
-The thesis flew its plans with two vehicles on a 9-m grid at 3.5 m/s (§4.2, Fig 4-2) and found the
-spacing dynamically realisable. :func:`fly_plan` simulates each agent following its waypoints with a
-kinematic vehicle: a unicycle at the agent's speed whose heading turns toward the next waypoint at
-most at ``turn_rate`` (pure-pursuit guidance on the waypoint), pushed by an optional constant wind,
-reaching a waypoint within ``accept`` metres. At a wait a ``point-mass`` vehicle (a multirotor)
-holds its position; a ``dubins`` vehicle (a fixed wing) cannot stop and circles at its turn rate. A
-wait is flown as the exported mission flies it (:mod:`feint.readwrite.export`): a hold of the
-planned duration from the flown arrival, so lateness carries on. The flown times at each waypoint
-then replace the plan's, and the one checker (:func:`feint.evaluation.check.check_plan`) says
-whether the endurance and the ΔT spacing still hold on the flown timing at the plan's shared points;
-and the flown tracks themselves are checked for ΔT: wherever two agents' tracks come within the
+The thesis flew its plans with two vehicles on a 9-m grid at 3.5 m/s (§4.2, Fig 4-2) and found
+the spacing dynamically realisable. :func:`fly_plan` simulates each agent following its waypoints
+with its own kinematic vehicle (:func:`vehicle_for`), integrated by
+:func:`feint._kernels.flight.fly_waypoints`, the integrator the planners' leg times come from too
+(:mod:`feint.evaluation.timing`): a unicycle at the agent's speed whose heading turns toward the
+next waypoint at most at ``turn_rate`` (pure-pursuit guidance on the waypoint), pushed by an
+optional constant wind, reaching a waypoint within ``accept`` metres; a waypoint straight behind
+is turned to on the left. At a wait a ``point-mass`` vehicle (a multirotor) holds its position; a
+``dubins`` vehicle (a fixed wing) cannot stop and circles at its turn rate. A wait is flown as
+the exported mission flies it (:mod:`feint.readwrite.export`): a hold of the planned duration
+from the flown arrival, so lateness carries on. The flown times at each waypoint then replace the
+plan's, and the one checker (:func:`feint.evaluation.check.check_plan`) says whether the
+endurance and the ΔT spacing still hold on the flown timing at the plan's shared points; and the
+flown tracks themselves are checked for ΔT: wherever two agents' tracks come within the largest
 acceptance radius of each other (or one integration step, if that is longer; off the launch and
 recovery legs), their passes must be ΔT apart (:func:`track_spacing`).
 """
@@ -27,7 +30,7 @@ from typing import Any, Literal, cast
 import numpy as np
 
 from feint.core.errors import FeintError
-from feint.core.plan import AgentPath, Plan, Waypoint
+from feint.core.plan import AgentPath, Plan
 from feint.core.report import Report, markdown_table
 from feint.core.scenario import Scenario
 from feint.evaluation.check import check_plan, require_plan_of
@@ -70,16 +73,19 @@ def vehicle_for(
     turn_rate: float | None = None,
     accept: float | None = None,
     wind: tuple[float, float] = (0.0, 0.0),
+    agent: int = 0,
 ) -> Vehicle:
-    """The vehicle to fly ``scenario`` with: each of ``model``, ``turn_rate`` (degrees per
-    second) and ``accept`` as given, else the scenario's ``agents.vehicle`` (a lateral
-    acceleration turned into a turn rate at the fleet's speed), else :class:`Vehicle`'s."""
+    """The vehicle to fly agent number ``agent`` (from 0) of ``scenario`` with: each of
+    ``model``, ``turn_rate`` (degrees per second) and ``accept`` as given, else the agent's own
+    ``vehicle`` or the scenario's ``agents.vehicle`` (a lateral acceleration turned into a turn
+    rate at the agent's speed), else :class:`Vehicle`'s."""
     base = Vehicle()
-    af = scenario.airframe
+    ag = scenario.agents[min(agent, len(scenario.agents) - 1)]
+    af = ag.vehicle if ag.vehicle is not None else scenario.airframe
     if model is None:
         model = cast(Model, af.model) if af is not None else base.model
     if turn_rate is None and af is not None:
-        turn_rate = af.turn_rate_at(scenario.agents[0].speed)
+        turn_rate = af.turn_rate_at(ag.speed)
     where = "accept"
     if accept is None:
         if af is not None and af.accept is not None:
@@ -88,6 +94,14 @@ def vehicle_for(
             accept = base.accept
     rate = base.turn_rate if turn_rate is None else math.radians(turn_rate)
     return Vehicle(model, rate, accept, wind, accept_from=where)
+
+
+def has_vehicle(scenario: Scenario, agent: int) -> bool:
+    """Whether agent number ``agent`` has a vehicle block (its own or the scenario's): the
+    planners time its legs with the vehicle (:mod:`feint.evaluation.timing`), else as a
+    point mass at full speed."""
+    ag = scenario.agents[min(agent, len(scenario.agents) - 1)]
+    return ag.vehicle is not None or scenario.airframe is not None
 
 
 @dataclass(frozen=True)
@@ -109,70 +123,43 @@ class FlownAgent:
     slips: tuple[float, ...] = ()
 
 
-def _cross_track(px: float, py: float, a: Waypoint, b: Waypoint) -> float:
-    dx, dy = b.x - a.x, b.y - a.y
-    n = math.hypot(dx, dy)
-    if n < 1e-12:
-        return math.hypot(px - a.x, py - a.y)
-    return abs((px - a.x) * dy - (py - a.y) * dx) / n
-
-
 def fly_agent(path: AgentPath, speed: float, vehicle: Vehicle) -> FlownAgent:
-    """Simulate one agent's waypoints (module docstring)."""
+    """Simulate one agent's waypoints (module docstring) with the one integrator,
+    :func:`feint._kernels.flight.fly_waypoints`."""
+    from feint._kernels.flight import fly_waypoints
+
     wps = path.waypoints
     if not wps:
         return FlownAgent(path.name, np.zeros((0, 3)), (), (), 0.0, 0.0, 0.0, True)
-    x, y, t = wps[0].x, wps[0].y, wps[0].arrive
-    rows = [(t, x, y)]
-    arrive = [wps[0].arrive]
-    depart = [wps[0].depart]
-    t = wps[0].depart  # the launch, as planned
-    heading = math.atan2(wps[1].y - y, wps[1].x - x) if len(wps) > 1 else 0.0
-    wx, wy = vehicle.wind
-    errs: list[float] = []
-    reached = True
-    for k in range(1, len(wps)):
-        a, b = wps[k - 1], wps[k]
-        leg = math.hypot(b.x - a.x, b.y - a.y) / speed
-        give_up = t + PATIENCE * leg + 60.0
-        while math.hypot(b.x - x, b.y - y) > vehicle.accept:
-            want = math.atan2(b.y - y, b.x - x)
-            turn = (want - heading + math.pi) % (2 * math.pi) - math.pi
-            step = vehicle.turn_rate * DT
-            heading += max(-step, min(step, turn))
-            x += (speed * math.cos(heading) + wx) * DT
-            y += (speed * math.sin(heading) + wy) * DT
-            t += DT
-            rows.append((t, x, y))
-            errs.append(_cross_track(x, y, a, b))
-            if t > give_up:
-                reached = False
-                break
-        if not reached:
-            break
-        arrive.append(t)
-        wait = b.depart - b.arrive
-        if wait > 0:
-            end = t + wait
-            while t < end - 1e-12:
-                dt = min(DT, end - t)
-                if vehicle.model == "dubins":  # cannot stop: circle at the turn rate
-                    heading += vehicle.turn_rate * dt
-                    x += (speed * math.cos(heading) + wx) * dt
-                    y += (speed * math.sin(heading) + wy) * dt
-                t += dt
-                rows.append((t, x, y))
-        depart.append(t)
+    waits = np.array([max(0.0, w.depart - w.arrive) for w in wps])
+    track, arr, dep, reached, max_cross, sum_cross, steps = fly_waypoints(
+        np.array([w.x for w in wps]),
+        np.array([w.y for w in wps]),
+        wps[0].arrive,
+        wps[0].depart,
+        waits,
+        speed,
+        vehicle.turn_rate,
+        vehicle.accept,
+        vehicle.wind[0],
+        vehicle.wind[1],
+        vehicle.model == "dubins",
+        DT,
+        PATIENCE,
+        True,
+    )
+    arrive = tuple(float(a) for a in arr[:reached])
+    depart = tuple(float(d) for d in dep[:reached])
     slips = [fa - w.arrive for fa, w in zip(arrive[1:], wps[1:], strict=False)]
     return FlownAgent(
         path.name,
-        np.array(rows),
-        tuple(arrive),
-        tuple(depart),
-        max(errs, default=0.0),
-        float(np.mean(errs)) if errs else 0.0,
+        track,
+        arrive,
+        depart,
+        max_cross,
+        sum_cross / steps if steps else 0.0,
         max(slips, default=0.0),
-        reached,
+        reached == len(wps),
         min(slips, default=0.0),
         tuple(slips),
     )
@@ -316,7 +303,9 @@ class FlightReport(Report):
         return parts
 
 
-def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> FlightReport:
+def fly_plan(
+    scenario: Scenario, plan: Plan, vehicle: Vehicle | Sequence[Vehicle] | None = None
+) -> FlightReport:
     """The flight check of thesis §4.2 on ``plan`` (module docstring).
 
     Parameters
@@ -325,9 +314,10 @@ def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> 
         The mission; its fleet's speeds and ΔT judge the flight.
     plan : Plan
         A valid plan of ``scenario``.
-    vehicle : Vehicle, optional
-        The kinematic vehicle (default :class:`Vehicle`; :func:`vehicle_for` gives the
-        scenario's own).
+    vehicle : Vehicle or sequence of Vehicle, optional
+        The kinematic vehicle of every agent, or one per agent of the plan; by default each
+        agent's own (:func:`vehicle_for`: the agent's vehicle, else the scenario's, else
+        :class:`Vehicle`).
 
     Returns
     -------
@@ -342,24 +332,30 @@ def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> 
         radius's source (``accept`` or ``agents.vehicle.accept``) for a radius of half the
         shortest leg or more.
     """
-    vehicle = vehicle or Vehicle()
+    n = len(plan.agents)
+    if vehicle is None:
+        vehicles = tuple(vehicle_for(scenario, agent=k) for k in range(n))
+    elif isinstance(vehicle, Vehicle):
+        vehicles = (vehicle,) * n
+    else:
+        vehicles = tuple(vehicle)
     require_plan_of(scenario, plan, valid=True, doing="nothing flown")
-    legs = [
-        math.hypot(b.x - a.x, b.y - a.y)
-        for p in plan.agents
-        for a, b in itertools.pairwise(p.waypoints)
-        if (a.x, a.y) != (b.x, b.y)
-    ]
-    if legs and vehicle.accept >= 0.5 * min(legs):
-        raise FeintError(
-            vehicle.accept_from,
-            f"{vehicle.accept:g} m is half the shortest leg ({min(legs):.3g} m) or more: "
-            "waypoints would count as reached before they are flown",
-        )
-    # the checker matches agents by position; so does the fleet's speed
+    for p, v in zip(plan.agents, vehicles, strict=True):
+        legs = [
+            math.hypot(b.x - a.x, b.y - a.y)
+            for a, b in itertools.pairwise(p.waypoints)
+            if (a.x, a.y) != (b.x, b.y)
+        ]
+        if legs and v.accept >= 0.5 * min(legs):
+            raise FeintError(
+                v.accept_from,
+                f"{v.accept:g} m is half the shortest leg ({min(legs):.3g} m) or more: "
+                "waypoints would count as reached before they are flown",
+            )
+    # the checker matches agents by position; so do the fleet's speeds
     flown_agents = tuple(
-        fly_agent(p, scenario.agents[min(k, len(scenario.agents) - 1)].speed, vehicle)
-        for k, p in enumerate(plan.agents)
+        fly_agent(p, scenario.agents[min(k, len(scenario.agents) - 1)].speed, v)
+        for k, (p, v) in enumerate(zip(plan.agents, vehicles, strict=True))
     )
     if not all(a.reached for a in flown_agents):
         missed = [a.name for a in flown_agents if not a.reached]
@@ -384,8 +380,9 @@ def fly_plan(scenario: Scenario, plan: Plan, vehicle: Vehicle | None = None) -> 
         if v.kind in ("endurance", "spacing")
     ]
     # samples lie a step apart: two tracks crossing are always found within a step of each other
-    step = (max(a.speed for a in scenario.agents) + math.hypot(*vehicle.wind)) * DT
-    separation = max(vehicle.accept, step)
+    wind = max((math.hypot(*v.wind) for v in vehicles), default=0.0)
+    step = (max(a.speed for a in scenario.agents) + wind) * DT
+    separation = max([step, *(v.accept for v in vehicles)])
     gaps = tuple(track_spacing(flown_agents, separation))
     for pair in gaps:
         if pair.gap < scenario.spacing - 1e-6 and pair.at is not None:
@@ -406,6 +403,7 @@ __all__ = [
     "Vehicle",
     "fly_agent",
     "fly_plan",
+    "has_vehicle",
     "track_spacing",
     "vehicle_for",
 ]

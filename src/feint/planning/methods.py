@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any, Literal, overload
 from feint.core.errors import FeintError
 from feint.core.params import PARAMS, Params
 from feint.planning.exact.model_files import CPSAT_FORMATS, MILP_FORMATS
+from feint.planning.fleet import require_one_type
 
 if TYPE_CHECKING:
     # the table itself imports neither NumPy nor the scenario schema: `feint plan --help` and
@@ -228,12 +229,19 @@ def solve(
     params: Params,
     graph: EnvironmentGraph | None = None,
 ) -> SolveResult:
-    """Run ``method`` with ready-made params."""
+    """Run ``method`` with ready-made params. A method that times walks as straight flights
+    inside (every one but ``randomized``, whose kernels time legs by the vehicles) runs within
+    the endurance the vehicles' turns leave (:func:`feint.planning.endurance.solve_in_rounds`)."""
     m = get_method(method)
     if not isinstance(params, m.params):
         raise FeintError("params", f"method {method!r} takes {m.params.__name__}")
+    require_one_type(scenario, m.name)  # a mixed fleet the method does not plan for: exit 2
     if graph is None:
         from feint.core.graph import build_graph
 
         graph = build_graph(scenario)
-    return m.solver()(scenario, params, graph)
+    if method == "randomized":
+        return m.solver()(scenario, params, graph)
+    from feint.planning.endurance import solve_in_rounds
+
+    return solve_in_rounds(scenario, params, graph, m.solver())
