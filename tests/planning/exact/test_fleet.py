@@ -6,7 +6,6 @@ area requiring a sensor is loitered at by an agent carrying it."""
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import math
 from dataclasses import replace
@@ -69,10 +68,6 @@ def small_fleet() -> Scenario:
     return replace(sc, agents=agents, areas_of_interest=areas)
 
 
-#: Whether the data model lets the reference require a sensor (``Scenario.reference_sensor``)
-HAS_REFERENCE_SENSOR = "reference_sensor" in {f.name for f in dataclasses.fields(Scenario)}
-
-
 def brute_force(sc: Scenario, objective: str) -> float:
     """The min–max optimum by enumeration: every assignment of the required elements (the
     reference edge in either direction, each area of interest) to the agents whose service
@@ -86,7 +81,7 @@ def brute_force(sc: Scenario, objective: str) -> float:
 
     ((u, v),) = sc.reference_edges
     elements: list[tuple[list[tuple[str, str]], float, str | None]] = [
-        ([(u, v), (v, u)], 0.0, getattr(sc, "reference_sensor", None))
+        ([(u, v), (v, u)], 0.0, sc.reference_sensor)
     ]
     elements += [([(a.node, a.node)], a.loiter, a.sensor) for a in sc.areas_of_interest]
 
@@ -126,7 +121,7 @@ def assert_fleet_rules(sc: Scenario, plan: Plan) -> None:
         assert ap.name == sc.agents[k].name
         assert (ap.waypoints[0].node, ap.waypoints[-1].node) == (sc.launch_of(k), sc.recovery_of(k))
         assert ap.waypoints[-1].arrive - ap.waypoints[0].depart <= sc.agents[k].endurance + 1e-6
-    sensor = getattr(sc, "reference_sensor", None)
+    sensor = sc.reference_sensor
     if sensor is not None:
         ((u, v),) = sc.reference_edges
         by = {
@@ -232,14 +227,13 @@ def test_with_a_warm_start_the_optimum_is_the_same(method: str, start: str) -> N
     assert_fleet_rules(sc, res.plan)
 
 
-@pytest.mark.skipif(not HAS_REFERENCE_SENSOR, reason="the data model has no reference_sensor")
 @pytest.mark.parametrize(("method", "options"), EXACT)
 def test_a_reference_requiring_a_sensor_is_flown_by_a_carrier(
     method: str, options: dict[str, object]
 ) -> None:
     """When the reference requires the infrared sensor, only the slow agent's pass counts: the
     optimum moves, and each method proves the enumeration's."""
-    sc = replace(small_fleet(), reference_sensor="ir")  # type: ignore[call-arg]
+    sc = replace(small_fleet(), reference_sensor="ir")
     expected = brute_force(sc, "time")
     assert expected > brute_force(small_fleet(), "time") + 1e-6
     res = run(method, sc, "time", warm_start="none", **options)

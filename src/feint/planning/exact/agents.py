@@ -48,9 +48,8 @@ def carries(agent: Agent, sensor: str | None) -> bool:
 
 def reference_sensor(scenario: Scenario) -> str | None:
     """The sensor an agent must carry for its pass over a reference edge to count: the
-    scenario's ``reference_sensor`` where its data model has one, else None (any agent)."""
-    sensor = getattr(scenario, "reference_sensor", None)
-    return sensor if isinstance(sensor, str) else None
+    scenario's ``reference_sensor``, or None (any agent's pass counts)."""
+    return scenario.reference_sensor
 
 
 def reference_coverers(scenario: Scenario) -> tuple[int, ...] | None:
