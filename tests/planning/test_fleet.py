@@ -1,6 +1,7 @@
 """What each method plans for of a mixed fleet (thesis §5.2, :mod:`feint.planning.fleet`): the
 randomized generators honour it all, the others refuse what they do not honour in one line
-(exit 2), and the bundled mixed-fleet scenario gets a valid plan from the default method."""
+(exit 2), and the bundled mixed-fleet scenario gets a valid plan from every method that plans
+for it."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ import pytest
 from feint.core.errors import FeintError
 from feint.core.graph import build_graph
 from feint.core.parts import Airframe
-from feint.core.plan import read_plan
+from feint.core.plan import Plan, read_plan
 from feint.core.scenario import Scenario, load_scenario
 from feint.evaluation.check import check_plan
 from feint.planning.fleet import (
@@ -24,6 +25,7 @@ from feint.planning.fleet import (
     honours,
     require_one_type,
 )
+from feint.planning.methods import plan
 from feint.planning.randomized.common import problem_arguments
 from tests.conftest import run_cli
 
@@ -103,7 +105,30 @@ def test_the_default_plan_of_the_mixed_fleet(
     assert code == 0, err
     code, violations, summary = run_cli(["check", "mixed-fleet", str(out)], capsys)
     assert code == 0 and violations == "" and summary.startswith("valid"), violations
-    plan = read_plan(out)
+    assert_served_by_carriers(mixed, read_plan(out))
+
+
+@pytest.mark.parametrize(
+    ("method", "budget"),
+    [
+        ("cpsat", {"work_limit": 1.0, "workers": 1}),
+        pytest.param("milp", {"node_limit": 1}, marks=pytest.mark.slow),
+    ],
+)
+def test_the_exact_methods_plan_for_the_mixed_fleet(
+    method: str, budget: dict[str, float], mixed: Scenario
+) -> None:
+    """MILP and CP-SAT plan for the bundled mixed fleet under a deterministic budget (node or
+    work limit): each agent's own speed, endurance, sites and sensors, a plan the checker
+    passes. (The MILP's root cut rounds make it a slow test.)"""
+    res = plan(mixed, method, **budget)
+    assert res.plan is not None and str(res.status) in ("feasible", "optimal")
+    assert_served_by_carriers(mixed, res.plan)
+
+
+def assert_served_by_carriers(mixed: Scenario, plan: Plan) -> None:
+    """The plan passes the checker; a1 and a2, which require the thermal sensor, are loitered
+    at only by uav2, its one carrier; every agent flies from and to its own sites."""
     assert check_plan(mixed, plan).valid
     loiter = {a.node: a.loiter for a in mixed.areas_of_interest if a.sensor == "thermal"}
     held = {

@@ -45,7 +45,6 @@ STAGED_HONOURS: frozenset[str] = frozenset({"vehicles"})
 #: (:data:`ALL_FEATURES`): :func:`honours`. One line per limit, so that a method whose model
 #: comes to take the fleet's types loses its limit by deleting its line.
 LIMITS: dict[str, frozenset[str]] = {
-    **dict.fromkeys(("milp", "cpsat"), frozenset()),  # the exact models: one agent type
     "recursive": STAGED_HONOURS,
     "exhaustive": STAGED_HONOURS,
     "game": frozenset(),  # the game's strategies are walks of one agent type (thesis §3.2)
