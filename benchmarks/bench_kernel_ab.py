@@ -26,18 +26,50 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 
-#: case → (scenario, agents, options, candidates)
+#: case → (scenario, agents, options, candidates). ``point_mass`` drops the scenario's vehicle
+#: block, so that both trees time the same point mass and the ratio is the kernels' own; the
+#: cases with the vehicle show what timing legs by its turns costs (a baseline without a
+#: vehicle block times a point mass).
 CASES: dict[str, tuple[str, int, dict[str, object], int]] = {
-    "Algorithm 3.1, urban-sample, N = 2": ("urban-sample", 2, {"score": "thesis"}, 5_000_000),
-    "Algorithm 3.1, urban-sample, N = 3": ("urban-sample", 3, {"score": "thesis"}, 1_000_000),
-    "annealer, urban-sample, N = 2": ("urban-sample", 2, {"score": "disclosure"}, 200_000),
+    "Algorithm 3.1, urban-sample, N = 2": (
+        "urban-sample",
+        2,
+        {"score": "thesis", "point_mass": True},
+        5_000_000,
+    ),
+    "Algorithm 3.1, urban-sample, N = 3": (
+        "urban-sample",
+        3,
+        {"score": "thesis", "point_mass": True},
+        1_000_000,
+    ),
+    "annealer, urban-sample, N = 2": (
+        "urban-sample",
+        2,
+        {"score": "disclosure", "point_mass": True},
+        200_000,
+    ),
+    "Algorithm 3.1, urban-sample with its vehicle, N = 2": (
+        "urban-sample",
+        2,
+        {"score": "thesis"},
+        5_000_000,
+    ),
+    "annealer, urban-sample with its vehicle, N = 2": (
+        "urban-sample",
+        2,
+        {"score": "disclosure"},
+        200_000,
+    ),
 }
 
 CHILD = """
-import json, sys, time
+import dataclasses, json, sys, time
 import feint
 name, agents, options, n = json.loads(sys.argv[1])
 sc = feint.load_scenario(name).with_agent_count(agents)
+if options.pop("point_mass", False) and getattr(sc, "airframe", None) is not None:
+    sc = dataclasses.replace(sc, airframe=None)
 feint.plan(sc, "randomized", iterations=max(1000, n // 50), seed=1, workers=1, **options)
 t0 = time.perf_counter()
 out = feint.plan(sc, "randomized", iterations=n, seed=2, workers=1, **options)
