@@ -38,13 +38,16 @@ def _cross_track(px: float, py: float, ax: float, ay: float, bx: float, by: floa
 
 
 @njit(cache=True, nogil=True)
-def _grown(track: np.ndarray, n: int) -> np.ndarray:
-    """``track`` with room for at least one more row after row ``n``."""
-    if n < track.shape[0]:
-        return track
-    out = np.empty((2 * track.shape[0] + 16, 3))
-    out[:n] = track[:n]
-    return out
+def _recorded(track: np.ndarray, n: int, t: float, px: float, py: float) -> np.ndarray:
+    """``track`` with row ``n`` set to (t, x, y), grown where it has no room for it."""
+    if n >= track.shape[0]:
+        out = np.empty((2 * track.shape[0] + 16, 3))
+        out[:n] = track[:n]
+        track = out
+    track[n, 0] = t
+    track[n, 1] = px
+    track[n, 2] = py
+    return track
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -102,10 +105,7 @@ def pursue(
         py += (speed * math.sin(heading) + wind_y) * dt
         t += dt
         if record:
-            track = _grown(track, n)
-            track[n, 0] = t
-            track[n, 1] = px
-            track[n, 2] = py
+            track = _recorded(track, n, t, px, py)
             n += 1
         e = _cross_track(px, py, ax, ay, bx, by)
         max_cross = max(max_cross, e)
@@ -144,10 +144,7 @@ def hold(
             py += (speed * math.sin(heading) + wind_y) * h
         t += h
         if record:
-            track = _grown(track, n)
-            track[n, 0] = t
-            track[n, 1] = px
-            track[n, 2] = py
+            track = _recorded(track, n, t, px, py)
             n += 1
     return px, py, heading, t, track, n
 

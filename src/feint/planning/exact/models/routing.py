@@ -263,6 +263,12 @@ def define_visit_constraints(m: pyo.ConcreteModel, d: RoutingData) -> None:
         return m.y[i, k] <= sum(m.x[a, b, k] for a, b in d.in_arcs(i))
 
     m.visit = pyo.Constraint(m.V, m.K, rule=rule)
+    define_leave_from_site(m, d)
+
+
+def define_leave_from_site(m: pyo.ConcreteModel, d: RoutingData) -> None:
+    """y_s_kk ≥ y_ik for an agent k whose launch and recovery node are one (s_k = t_k): it
+    visits a node only if it leaves its site. Shared by the directed and undirected models."""
     if any(not d.path(k) for k in d.agents):
 
         def from_site(m: pyo.ConcreteModel, i: int, k: int) -> object:

@@ -154,14 +154,7 @@ def define_degree_constraints(m: pyo.ConcreteModel, e: EdgeData, caps: list[int]
             x_vars(m, e, pairs[r][2])[pairs[r][0]] <= 2 * m.y[pairs[r][1], pairs[r][2]]
         ),
     )
-    if any(not d.path(k) for k in d.agents):
-
-        def from_site(m: pyo.ConcreteModel, i: int, k: int) -> object:
-            if d.path(k):
-                return pyo.Constraint.Skip
-            return m.y[d.start(k), k] >= m.y[i, k]
-
-        m.visit_source = pyo.Constraint(m.V, m.K, rule=from_site)
+    routing.define_leave_from_site(m, d)
 
 
 def define_reference_constraints(m: pyo.ConcreteModel, e: EdgeData) -> None:
