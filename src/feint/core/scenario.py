@@ -191,6 +191,13 @@ class Scenario:
             self, agents=tuple(replace(a, endurance=float(endurance)) for a in self.agents)
         )
 
+    def with_point_masses(self) -> Scenario:
+        """The same mission with no vehicle block: every agent a point mass flying straight
+        legs at its speed, as the thesis times Algorithm 3.1 (§3.3.2; docs/formats.md §8)."""
+        return replace(
+            self, airframe=None, agents=tuple(replace(a, vehicle=None) for a in self.agents)
+        )
+
     def routes(self) -> list[tuple[str, tuple[str, ...]]]:
         """Observed routes of docs/formats.md §3: ``reference`` then ``deception-1``, … in file
         order."""

@@ -214,13 +214,18 @@ def apply_factors(sc: Scenario, factors: dict[str, float]) -> Scenario:
 
 @functools.lru_cache(maxsize=8)
 def _parsed_scenario(ref: str, stamp: int) -> Scenario:
-    return load_scenario(ref)
+    return load_scenario(ref).with_point_masses()
 
 
 def base_scenario(ref: str) -> Scenario:
     """The sweep's scenario, parsed once per process (and again if its file changes), not
     once per batch: with batches of short executions, parsing the YAML for every batch would
-    cost more than the work outside the timed solves."""
+    cost more than the work outside the timed solves.
+
+    Its agents are point masses (:meth:`~feint.core.scenario.Scenario.with_point_masses`):
+    the sweep is thesis §4.1's experiment on Algorithm 3.1 as written, which times straight
+    legs and rejects a candidate that breaks ΔT (``spacing="reject"``), so a vehicle block in
+    the scenario does not move its tables."""
     path = Path(ref)
     return _parsed_scenario(ref, path.stat().st_mtime_ns if path.is_file() else 0)
 
