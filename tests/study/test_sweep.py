@@ -63,10 +63,10 @@ def test_the_quick_study_keeps_its_rows() -> None:
     """The factor study is thesis §4.1's experiment on Algorithm 3.1 as written: point masses
     and reject-only spacing, whatever vehicle block or spacing default the scenario and the
     planner have. The quick study's rows (but for their wall times) stay those of
-    ``tests/golden/factor-study-quick.json``, so its tables do not move."""
+    ``tests/study/factor-study-quick-rows.json``, so its tables do not move."""
     spec = load_sweep(QUICK)
     rows = run_batch(spec, list(executions(spec)))
-    expected = json.loads((ROOT / "tests" / "golden" / "factor-study-quick.json").read_text())
+    expected = json.loads((ROOT / "tests" / "study" / "factor-study-quick-rows.json").read_text())
     assert load_scenario("urban-sample").airframe is not None  # the vehicle block is ignored
     assert [{k: v for k, v in r.items() if k != "wall_s"} for r in rows] == expected
 
