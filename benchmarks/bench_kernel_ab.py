@@ -26,36 +26,38 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 
-#: case → (scenario, agents, options, candidates). ``point_mass`` drops the scenario's vehicle
-#: block, so that both trees time the same point mass and the ratio is the kernels' own; the
-#: cases with the vehicle show what timing legs by its turns costs (a baseline without a
-#: vehicle block times a point mass).
+#: case → (scenario, agents, options, candidates). ``like_baseline`` runs the baseline's rules
+#: in both trees: the scenario's vehicle block dropped (a point mass) and a candidate that
+#: breaks ΔT thrown away (``spacing="reject"`` where the tree has it), so both trees draw and
+#: test the same candidates and the ratio is the kernels' own (target ≥ 0.97). The other cases
+#: run the defaults (urban-sample's vehicle, launch delays): the rate a user gets, against a
+#: baseline that does less per candidate.
 CASES: dict[str, tuple[str, int, dict[str, object], int]] = {
     "Algorithm 3.1, urban-sample, N = 2": (
         "urban-sample",
         2,
-        {"score": "thesis", "point_mass": True},
+        {"score": "thesis", "like_baseline": True},
         5_000_000,
     ),
     "Algorithm 3.1, urban-sample, N = 3": (
         "urban-sample",
         3,
-        {"score": "thesis", "point_mass": True},
+        {"score": "thesis", "like_baseline": True},
         1_000_000,
     ),
     "annealer, urban-sample, N = 2": (
         "urban-sample",
         2,
-        {"score": "disclosure", "point_mass": True},
+        {"score": "disclosure", "like_baseline": True},
         200_000,
     ),
-    "Algorithm 3.1, urban-sample with its vehicle, N = 2": (
+    "Algorithm 3.1, urban-sample, N = 2, defaults": (
         "urban-sample",
         2,
         {"score": "thesis"},
         5_000_000,
     ),
-    "annealer, urban-sample with its vehicle, N = 2": (
+    "annealer, urban-sample, N = 2, defaults": (
         "urban-sample",
         2,
         {"score": "disclosure"},
@@ -68,8 +70,11 @@ import dataclasses, json, sys, time
 import feint
 name, agents, options, n = json.loads(sys.argv[1])
 sc = feint.load_scenario(name).with_agent_count(agents)
-if options.pop("point_mass", False) and getattr(sc, "airframe", None) is not None:
-    sc = dataclasses.replace(sc, airframe=None)
+if options.pop("like_baseline", False):
+    if getattr(sc, "airframe", None) is not None:
+        sc = dataclasses.replace(sc, airframe=None)
+    if "spacing" in feint.RandomizedSearchParams.__dataclass_fields__:
+        options["spacing"] = "reject"
 feint.plan(sc, "randomized", iterations=max(1000, n // 50), seed=1, workers=1, **options)
 t0 = time.perf_counter()
 out = feint.plan(sc, "randomized", iterations=n, seed=2, workers=1, **options)
