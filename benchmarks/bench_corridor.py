@@ -69,8 +69,10 @@ def main() -> None:
                 rows.append(row)
                 print(json.dumps(row), flush=True)
     opts.out.write_text(json.dumps(rows, indent=1) + "\n")
-    print("\n| nodes | N | default: exit, wall, RSS, longest flight | MILP optimum | ratio | "
-          "--spacing reject |")
+    print(
+        "\n| nodes | N | default: exit, wall, RSS, longest flight | MILP optimum | ratio | "
+        "--spacing reject |"
+    )
     print("|---|---|---|---|---|---|")
     for row in rows:
         d, rj = row["default"], row["reject"]

@@ -16,7 +16,15 @@ from feint.core.graph import build_graph
 from feint.core.plan import Plan
 from feint.core.report import Report
 from feint.core.scenario import Scenario, load_scenario
-from feint.evaluation.observers import LearnedAdversary, plan_passes, swap_reference
+from feint.evaluation.observers import (
+    LearnedAdversary,
+    _logit,
+    _posterior,
+    _route_scale,
+    plan_passes,
+    route_features,
+    swap_reference,
+)
 from feint.planning.game.report import GameSummary
 from feint.study.ambush import evaluate, wilson_interval
 from feint.study.ambush_report import EvaluationReport, GameSkipped
@@ -94,24 +102,49 @@ def test_learned_adversary_detects_a_planted_leak() -> None:
 
 def test_no_leak_stays_at_chance() -> None:
     """Against a planner that treats every route alike, the static adversaries score exactly
-    chance and the learned one's interval holds chance: per-route standardisation keeps it from
-    keying on what a route is, which would make it name one route always."""
+    chance and the learned one's interval holds chance."""
     sc = load_scenario("flight-field")
     report = evaluate(sc, plans=12, train=5, planner=fair_planner, seed=0)
     learned = report.score_of("learned")
     assert report.score_of("coverage").success == pytest.approx(1 / 3)
     assert report.score_of("order").success == pytest.approx(1 / 3)
     assert learned.low <= 1 / 3 <= learned.high
-    assert learned.entropy_bits > 0.5
+
+
+def _training(planner: Any, per: int) -> list[tuple[Any, int]]:
+    sc = load_scenario("flight-field")
     graph = build_graph(sc)
-    training = [
-        (plan_passes(sc, fair_planner(swap_reference(sc, h), 100 * h + k), graph), h)
+    return [
+        (plan_passes(sc, planner(swap_reference(sc, h), 100 * h + k), graph), h)
         for h in range(3)
-        for k in range(5)
+        for k in range(per)
     ]
+
+
+@pytest.mark.parametrize("per", [5, 30])
+def test_learned_adversary_bets_only_on_what_held_out_plans_confirm(per: int) -> None:
+    """On plans with no tell, the fitted odds predict held-out plans worse than the uniform
+    guess (held-out loss >= log 3), so the adversary is uniform: every route tied. Its model,
+    kept without that check, would still name several routes — per-route standardisation keeps
+    it from keying on what a route is — but by noise."""
+    training = _training(fair_planner, per)
     model = LearnedAdversary.fit(training)
+    assert model.model is None and model.held_out >= math.log(3)
+    sc = load_scenario("flight-field")
+    graph = build_graph(sc)
     tests = [plan_passes(sc, fair_planner(sc, 1000 + k), graph) for k in range(12)]
-    assert len({int(np.argmax(model.posterior(p))) for p in tests}) > 1
+    assert all(np.allclose(model.posterior(p), 1 / 3) for p in tests)
+    mean, scale = _route_scale(np.stack([route_features(p) for p, _ in training]))
+    refs = np.array([h for _, h in training])
+    raw = _logit(np.stack([route_features(p) for p, _ in training]), refs, mean, scale, 0)
+    named = {int(np.argmax(_posterior(raw, (route_features(p) - mean) / scale))) for p in tests}
+    assert len(named) > 1
+
+
+def test_learned_adversary_keeps_a_confirmed_tell() -> None:
+    """The planted leak predicts held-out plans almost surely: the model is kept."""
+    model = LearnedAdversary.fit(_training(leaky_planner, 6))
+    assert model.model is not None and model.held_out < 0.1
 
 
 def test_rows_reproducible_by_seed_and_resume_skips(tmp_path: Path) -> None:

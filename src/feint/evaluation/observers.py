@@ -68,6 +68,8 @@ FEATURES = (
     "spread",
     "agents_seen",
 )
+#: Folds of the cross-validations: the learned adversary's held-out check and ``balanced``.
+FOLDS = 5
 # relative tolerance for ties between adversary scores
 _TIE = 1e-9
 
@@ -416,12 +418,24 @@ class LearnedAdversary:
     length, where it lies): under balanced hypotheses those carry no information, and a model
     keying on them would name the same route on every plan. No route identity or length is fed.
 
+    The model is kept only where it predicts held-out plans better than the uniform guess: the
+    mean negative log-likelihood of the held-out plans' references under its posterior
+    (``FOLDS``-fold, stratified by hypothesis) below log |R|; with fewer than two training plans
+    of some hypothesis it is kept unchecked. A model fitted on plans that carry no tell
+    still has odds that differ by route — noise, shaped by each route's feature distribution —
+    and its top guess then falls on some routes more often than on others whichever is the
+    reference; naming the scenario's own reference more often than chance that way is luck, not
+    disclosure. The adversary that knows the method bets only on what it can confirm, and is
+    otherwise uniform (every route tied).
+
     Build with :meth:`fit`; with no usable training plan it is uniform.
     """
 
     mean: np.ndarray
     scale: np.ndarray
     model: Any | None
+    #: Held-out mean negative log-likelihood of the reference (NaN where not validated).
+    held_out: float = math.nan
 
     @classmethod
     def fit(cls, training: Sequence[tuple[Passes, int]], seed: int | None = 0) -> LearnedAdversary:
@@ -438,31 +452,70 @@ class LearnedAdversary:
         if not training:
             return cls(np.zeros(0), np.zeros(0), None)
         feats = np.stack([route_features(p) for p, _ in training])  # (n, R, F)
-        mean = feats.mean(axis=0)
-        scale = feats.std(axis=0)
-        scale[scale < 1e-12] = 1.0
-        x = ((feats - mean) / scale).reshape(-1, feats.shape[2])
-        labels = np.zeros(feats.shape[:2], dtype=np.int64)
-        for k, (_, h) in enumerate(training):
-            labels[k, h] = 1
-        y = labels.ravel()
-        if y.min() == y.max():
+        refs = np.array([h for _, h in training], dtype=np.int64)
+        mean, scale = _route_scale(feats)
+        model = _logit(feats, refs, mean, scale, seed)
+        if model is None:
             return cls(mean, scale, None)
-        from sklearn.linear_model import LogisticRegression  # type: ignore[import-untyped]
-
-        model = LogisticRegression(C=1.0, max_iter=1000, random_state=seed)
-        model.fit(x, y)
-        return cls(mean, scale, model)
+        # stratified folds: the j-th plan of each hypothesis in fold j % folds, so that every
+        # fitting part has every hypothesis; fewer than two plans of one: not validated, kept
+        folds = min(FOLDS, int(np.bincount(refs)[np.unique(refs)].min()))
+        rank = np.zeros(len(refs), dtype=np.int64)
+        for h in np.unique(refs):
+            rank[refs == h] = np.arange(int((refs == h).sum()))
+        loss: list[float] = []
+        for f in range(folds if folds >= 2 else 0):
+            held = rank % folds == f
+            m_f, s_f = _route_scale(feats[~held])
+            fold_model = _logit(feats[~held], refs[~held], m_f, s_f, seed)
+            for x, h in zip(feats[held], refs[held], strict=True):
+                post = _posterior(fold_model, (x - m_f) / s_f)
+                loss.append(-math.log(max(float(post[h]), 1e-300)))
+        held_out = float(np.mean(loss)) if loss else math.nan
+        if held_out >= math.log(feats.shape[1]):
+            return cls(mean, scale, None, held_out)
+        return cls(mean, scale, model, held_out)
 
     def posterior(self, seen: Passes, q: float = 1.0) -> np.ndarray:
         """The posterior over R on one plan's seen passes."""
         n = len(seen.names)
         if self.model is None or n == 0:
             return np.full(n, 1.0 / max(n, 1))
-        x = (route_features(seen) - self.mean) / self.scale
-        logit = self.model.decision_function(x)
-        w = np.exp(logit - logit.max())
-        return np.asarray(w / w.sum())
+        return _posterior(self.model, (route_features(seen) - self.mean) / self.scale)
+
+
+def _route_scale(feats: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per-route mean and standard deviation of ``feats`` (n, R, F) over its plans."""
+    scale = feats.std(axis=0)
+    scale[scale < 1e-12] = 1.0
+    return feats.mean(axis=0), scale
+
+
+def _logit(
+    feats: np.ndarray, refs: np.ndarray, mean: np.ndarray, scale: np.ndarray, seed: int | None
+) -> Any | None:
+    """The logistic regression of :class:`LearnedAdversary` on standardised ``feats`` with
+    reference ``refs[k]`` in plan k; None when the rows carry one label only."""
+    labels = np.zeros(feats.shape[:2], dtype=np.int64)
+    labels[np.arange(len(refs)), refs] = 1
+    y = labels.ravel()
+    if y.size == 0 or y.min() == y.max():
+        return None
+    from sklearn.linear_model import LogisticRegression  # type: ignore[import-untyped]
+
+    model = LogisticRegression(C=1.0, max_iter=1000, random_state=seed)
+    model.fit(((feats - mean) / scale).reshape(-1, feats.shape[2]), y)
+    return model
+
+
+def _posterior(model: Any | None, x: np.ndarray) -> np.ndarray:
+    """The posterior over R of one plan's standardised features ``x`` (R, F): the odds
+    normalised; uniform without a model."""
+    if model is None:
+        return np.full(x.shape[0], 1.0 / max(x.shape[0], 1))
+    logit = model.decision_function(x)
+    w = np.exp(logit - logit.max())
+    return np.asarray(w / w.sum())
 
 
 def seen_key(seen: Passes) -> tuple[tuple[int, int], ...]:

@@ -44,6 +44,7 @@ from feint.core.plan import Plan, plan_from_dict
 from feint.core.scenario import Scenario, scenario_to_dict
 from feint.evaluation.observers import (
     ADVERSARIES,
+    FOLDS,
     STATIC_ADVERSARIES,
     BayesAdversary,
     LearnedAdversary,
@@ -79,8 +80,6 @@ log = logging.getLogger(__name__)
 #: plans, enough for the logistic regression's ten coefficients.
 DEFAULT_TRAIN = 30
 DEFAULT_PLANS = 100
-#: Folds of the cross-validation behind ``balanced``.
-FOLDS = 5
 #: Seconds for deciding the game's flights beside a report.
 GAME_TIME_S = 60.0
 #: z of the two-sided 95 % interval.
