@@ -55,7 +55,8 @@ import math
 import numpy as np
 from numba import njit
 
-from feint._kernels import correlation, delays, problem, spacing, stream, turns
+from feint._kernels import _borrow, correlation, delays, problem, spacing, stream, turns
+from feint._kernels._borrow import borrowed
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
 from feint._kernels.correlation import correlate
 from feint._kernels.delays import delay_launches
@@ -190,9 +191,10 @@ def lay_out(
                 p0, dp, count, wait = to_target + ag, 1, 1, 0.0
             else:
                 e = tok[q]
-                r = el_route[e]
-                if not pb.allowed[e if r < 0 else pb.cat_base[r], ag]:
-                    excess += 1.0
+                if pb.restricted:
+                    r = el_route[e]
+                    if not pb.allowed[e if r < 0 else pb.cat_base[r], ag]:
+                        excess += 1.0
                 g0 = el_g0[e]
                 g1 = el_g1[e]
                 count, wait = g1 - g0 + 1, seq_wait[g0]
@@ -415,6 +417,9 @@ def anneal(
     """
     st = seed_state(seed)
     rng = (st[0], st[1], st[2], st[3])
+    # a borrowed copy (feint._kernels._borrow): lay_out takes it on every move, which would
+    # otherwise count references on each of its arrays
+    pb = borrowed(pb)
     n_agents = pb.speed.shape[0]
     n_routes = pb.route_len.shape[0]
     n_rn = pb.route_off[n_routes]
@@ -530,7 +535,7 @@ def anneal(
 # The cache
 
 #: The sources this module's compiled code depends on besides its own.
-SOURCES = dependency_sources(correlation, delays, problem, spacing, stream, turns)
+SOURCES = dependency_sources(_borrow, correlation, delays, problem, spacing, stream, turns)
 _DEPENDENCIES = source_fingerprint(*SOURCES)
 
 

@@ -144,6 +144,7 @@ def order_within_endurance(pb: Problem, ws: Workspace, n_el: int, rng: Rng) -> t
     speed = pb.speed
     endurance = pb.endurance
     allowed = pb.allowed
+    restricted = pb.restricted
     ok = True
     for ag in range(speed.shape[0]):
         pos = pb.launch[ag]
@@ -158,7 +159,7 @@ def order_within_endurance(pb: Problem, ws: Workspace, n_el: int, rng: Rng) -> t
             perm[q] = e
             f = np.int64((x_ >> _U64(31)) & _U64(1))
             e_flip[e] = f == 1
-            if not allowed[e, ag]:
+            if restricted and not allowed[e, ag]:
                 return False, (s0, s1, s2, s3)
             o = 2 * e + f
             d_acc += dist[pos, cat_io[2 * o]] + cat_len[e] + cat_wait[e] * sp

@@ -237,9 +237,13 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
         p = st_p[ag]
         m_first = ag * max_wp
         ti = pb.turn_of[ag]
-        tau = ws.st_tau[ag]
-        psi = ws.st_psi[ag]
-        w_last = ws.st_w[ag]
+        tau = 0.0
+        psi = 0.0
+        w_last = 0
+        if ti >= 0:
+            tau = ws.st_tau[ag]
+            psi = ws.st_psi[ag]
+            w_last = ws.st_w[ag]
         for c in range(count):
             node = seq[p0 + c * dp]
             prev = w_node[m - 1]

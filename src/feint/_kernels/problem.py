@@ -51,6 +51,7 @@ class Problem(NamedTuple):
     speed: np.ndarray  # (N,) m/s
     endurance: np.ndarray  # (N,) T_max, s
     allowed: np.ndarray  # (n_cat, N) bool: agent a carries the sensor element e requires
+    restricted: bool  # some element is not allowed to some agent (else no test of allowed)
     spacing: float  # ΔT, s
     delay: bool  # ΔT kept by launch delays (:mod:`~feint._kernels.delays`), else by rejection
     # steps 1-2: the routes (0 = the reference when has_reference) and P_r, P_d, p_n
@@ -343,6 +344,7 @@ def build_problem(
         launch=np.ascontiguousarray(launch, i64),
         recovery=np.ascontiguousarray(recovery, i64),
         allowed=allowed,
+        restricted=not bool(allowed.all()),
         speed=np.ascontiguousarray(speed, f64),
         endurance=np.ascontiguousarray(endurance, f64),
         spacing=float(spacing),

@@ -36,7 +36,7 @@ inlined or not (an atomic operation each), and cannot always prove those counts 
 step functions are inlined into :func:`run_chunk` and take their arrays out of the
 :class:`~feint._kernels.problem.Problem` and the chunk's
 :class:`~feint._kernels.problem.Workspace` once per candidate, so :func:`run_chunk` hands them
-*borrowed* copies of both (:func:`_borrowed`: the same arrays with no reference held), on which
+*borrowed* copies of both (:func:`borrowed`: the same arrays with no reference held), on which
 numba's counting is a no-op the compiler removes: the hot loop counts no references at all.
 Helpers called more often than once per candidate take scalars, as
 :func:`~feint._kernels.spacing.piece_gap` does, or borrowed arrays.
@@ -44,14 +44,11 @@ Helpers called more often than once per candidate take scalars, as
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any, TypeVar, cast
-
 import numpy as np
-from numba import njit, types
-from numba.extending import intrinsic
+from numba import njit
 
-from feint._kernels import correlation, draw, layout, problem, stream
+from feint._kernels import _borrow, correlation, draw, layout, problem, stream
+from feint._kernels._borrow import borrowed, keep_alive
 from feint._kernels._cache import dependency_sources, drop_stale_cache, source_fingerprint
 from feint._kernels.correlation import correlate
 from feint._kernels.draw import assign_elements, draw_elements, order_within_endurance
@@ -62,43 +59,6 @@ from feint._kernels.stream import seed_state
 #: Share of the candidates meeting T_max that also meet ΔT below which :func:`run_chunk` lays
 #: a candidate out in time order, testing spacing piece by piece (cheaper when most fail ΔT).
 INTERLEAVE_BELOW = 0.35
-
-
-def _borrowed_typing(typingctx: Any, tup: Any) -> Any:
-    if not isinstance(tup, types.BaseTuple):
-        return None
-    members: Any = tup  # its member types
-    arrays = [i for i, ty in enumerate(members) if isinstance(ty, types.Array)]
-
-    def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
-        out = args[0]
-        for i in arrays:
-            ary = context.make_array(members[i])(context, builder, builder.extract_value(out, i))
-            ary.meminfo = ary.meminfo.type(None)  # the null pointer
-            out = builder.insert_value(out, ary._getvalue(), i)
-        return out
-
-    return tup(tup), codegen
-
-
-def _keep_alive_typing(typingctx: Any, obj: Any) -> Any:
-    def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
-        return context.get_dummy_value()
-
-    return types.none(obj), codegen
-
-
-_T = TypeVar("_T")
-
-#: ``_borrowed(tup)``: ``tup`` (a tuple) with each of its arrays replaced by the same array
-#: holding no reference (a null meminfo), for code that would otherwise count references on
-#: every use. Valid only while the arrays it borrows from live: :func:`run_chunk` borrows from
-#: its argument (which its caller holds) and from its workspace (kept to the end by
-#: :func:`_keep_alive`).
-_borrowed = cast(Callable[[_T], _T], intrinsic(_borrowed_typing))
-#: ``_keep_alive(obj)``: a use of ``obj`` that does nothing: numba releases a value after its
-#: last use, and the arrays of a :func:`_borrowed` copy must outlive the copy.
-_keep_alive = cast(Callable[[object], None], intrinsic(_keep_alive_typing))
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -154,8 +114,8 @@ def run_chunk(
     rng = (st[0], st[1], st[2], st[3])
     buffers = make_workspace(pb)
     # borrowed copies: the step functions count no references on them (module docstring)
-    prob = _borrowed(pb)
-    ws = _borrowed(buffers)
+    prob = borrowed(pb)
+    ws = borrowed(buffers)
     met_end = 0
     met_spc = 0
     delayed = 0
@@ -195,7 +155,7 @@ def run_chunk(
                 best_depart[:m] = ws.w_dep[:m]
                 best_start[:] = ws.w_start
                 best_len = m
-    _keep_alive(buffers)  # ws borrows its arrays
+    keep_alive(buffers)  # ws borrows its arrays
     return iterations, met_end, met_spc, delayed, first, n_rec, chunk_best, best_len
 
 
@@ -203,7 +163,7 @@ def run_chunk(
 # The cache
 
 #: The sources this module's compiled code depends on besides its own.
-SOURCES = dependency_sources(correlation, draw, layout, problem, stream)
+SOURCES = dependency_sources(_borrow, correlation, draw, layout, problem, stream)
 _DEPENDENCIES = source_fingerprint(*SOURCES)
 
 
