@@ -109,7 +109,7 @@ def _delay_of(
     return _smallest_free(iv_lo, iv_hi, n)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True)
 def launch_delays(
     pc: np.ndarray,
     pstart: np.ndarray,
@@ -120,7 +120,8 @@ def launch_delays(
     iv_hi: np.ndarray,
 ) -> float:
     """Every agent's launch delay (``delay``, one per agent) for pieces laid out at zero delay
-    by :func:`~feint._kernels.spacing.fill_pieces`; returns the largest."""
+    by :func:`~feint._kernels.spacing.fill_pieces`; returns the largest. A call, not inlined:
+    the generators need it for few candidates, and inlined its body weighs on their loops."""
     n_agents = pstart.shape[0] - 1
     most = 0.0
     delay[0] = 0.0

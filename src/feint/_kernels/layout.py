@@ -74,9 +74,6 @@ def _launch(pb: Problem, ws: Workspace) -> None:
         st_t[ag] = 0.0
         st_q[ag] = 0
         st_p[ag] = ag * p_cap
-        ws.st_tau[ag] = 0.0
-        ws.st_psi[ag] = 0.0
-        ws.st_w[ag] = 0
         for a2 in range(n_agents):
             cursor[ag * n_agents + a2] = a2 * p_cap
 
@@ -178,8 +175,10 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
     first conflict in time instead of after its full layout. Every pair of pieces is tested
     once, when the later of the two is laid out; each agent lays out into its own region of
     the waypoint and piece buffers, and the waypoints of a candidate that passes are then
-    moved down to be contiguous. The same verdicts as :func:`spaced_whole`. Returns (no
-    conflict, number of waypoints).
+    moved down to be contiguous. The same verdicts as :func:`spaced_whole`. Point masses only
+    (``not pb.timed``): a vehicle's leg times are :func:`spaced_whole`'s, and leaving them out
+    keeps this loop, the hot one when most candidates fail ΔT, as tight as the thesis's timing
+    allows. Returns (no conflict, number of waypoints).
     """
     perm = ws.perm
     e_flip = ws.e_flip
@@ -202,7 +201,6 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
     seq_wait = pb.seq_wait
     cat_g0 = pb.cat_g0
     cat_g1 = pb.cat_g1
-    seq_turn_w = pb.seq_turn_w
     speed = pb.speed
     spacing = pb.spacing
     exs = pb.exempt
@@ -236,30 +234,12 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
         t = st_t[ag]
         p = st_p[ag]
         m_first = ag * max_wp
-        ti = pb.turn_of[ag]
-        tau = 0.0
-        psi = 0.0
-        w_last = 0
-        if ti >= 0:
-            tau = ws.st_tau[ag]
-            psi = ws.st_psi[ag]
-            w_last = ws.st_w[ag]
         for c in range(count):
             node = seq[p0 + c * dp]
             prev = w_node[m - 1]
             if node == prev:
                 continue
-            if ti < 0:
-                t += dist[prev, node] / sp
-            else:  # the vehicle's time (feint._kernels.turns)
-                first = m - 1 == m_first
-                t, tau, psi = leg_times(
-                    pb.turn_tab, pb.turn_grid, ti, w_last, first, t, tau, psi,
-                    0.0 if first else w_x[m - 1] - w_x[m - 2],
-                    0.0 if first else w_y[m - 1] - w_y[m - 2],
-                    xy[node, 0] - w_x[m - 1], xy[node, 1] - w_y[m - 1], dist[prev, node], sp,
-                )  # fmt: skip
-                w_last = 0
+            t += dist[prev, node] / sp
             w_node[m] = node
             w_x[m] = xy[node, 0]
             w_y[m] = xy[node, 1]
@@ -292,14 +272,6 @@ def spaced_in_time_order(pb: Problem, ws: Workspace) -> tuple[bool, int]:
         st_m[ag] = m
         st_t[ag] = t
         st_p[ag] = p
-        if ti >= 0:
-            ws.st_tau[ag] = tau + wait
-            ws.st_psi[ag] = psi
-            ws.st_w[ag] = seq_turn_w[p0] if wait > 0.0 else w_last
-            # the vehicle's turns may take it over the endurance that step 4 met in straight
-            # flights
-            if q == a_len[ag] and t > pb.endurance[ag]:
-                clash = True
     if clash:
         return False, 0
     return True, _close_up(ws, n_agents, max_wp)

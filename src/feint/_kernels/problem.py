@@ -86,6 +86,7 @@ class Problem(NamedTuple):
     turn_grid: np.ndarray  # (T, 4)
     turn_of: np.ndarray  # (N,) int64
     seq_turn_w: np.ndarray  # per seq index, int64
+    timed: bool  # some agent flies a turn table (else every agent a point mass)
 
 
 class Workspace(NamedTuple):
@@ -119,11 +120,6 @@ class Workspace(NamedTuple):
     st_t: np.ndarray
     st_q: np.ndarray
     st_p: np.ndarray
-    # per agent flying a turn table: its flown time, its heading state and the wait table of
-    # its last waypoint (feint._kernels.turns.leg_times)
-    st_tau: np.ndarray
-    st_psi: np.ndarray
-    st_w: np.ndarray
     # in time order [ag * N + a2], the first piece of a2 to test for ag's next piece; whole,
     # the pieces_ok cursor
     cursor: np.ndarray
@@ -360,13 +356,10 @@ def build_problem(
         seq_wait=seq_wait,
         **dict(zip(CAT_FIELDS, cat, strict=True)),
         max_wp=int(n_rn + 2 * max_elems + 2 * n_agents + 2),
-        ptr=ptr,
-        nb=nb,
-        rr=rr,
-        su=su,
-        sv=sv,
+        **dict(zip(("ptr", "nb", "rr", "su", "sv"), (ptr, nb, rr, su, sv), strict=True)),
         route_len=route_len,
         **dict(zip(TURN_FIELDS, tf, strict=True)),
+        timed=bool((tf[2] >= 0).any()),
     )
 
 
@@ -428,9 +421,6 @@ def make_workspace(pb: Problem) -> Workspace:
         st_t=np.zeros(n_agents),
         st_q=np.zeros(n_agents, np.int64),
         st_p=np.zeros(n_agents, np.int64),
-        st_tau=np.zeros(n_agents),
-        st_psi=np.zeros(n_agents),
-        st_w=np.zeros(n_agents, np.int64),
         cursor=np.zeros(max(n_agents * n_agents, n_agents + 1), np.int64),
         delay=np.zeros(n_agents),
         iv_lo=np.zeros(4 * n_w + 16),

@@ -99,7 +99,9 @@ def run_chunk(
     earlier chunks of the same worker) also met ΔT, where whole layouts tested once
     (:func:`~feint._kernels.layout.spaced_whole`) are cheaper; both give the same verdicts and
     draw nothing at random. With ``pb.delay`` every candidate within T_max is laid out whole
-    and kept by launch delays where it breaks ΔT (:mod:`~feint._kernels.delays`).
+    and kept by launch delays where it breaks ΔT (:mod:`~feint._kernels.delays`), and so is
+    every candidate of a fleet with a vehicle (``pb.timed``: its leg times are the whole
+    layout's).
 
     Returns
     -------
@@ -130,7 +132,7 @@ def run_chunk(
         if not ok:
             continue
         met_end += 1
-        if not prob.delay and (
+        if (not prob.delay and not prob.timed) and (
             met_spc + prior_spacing <= INTERLEAVE_BELOW * (met_end + prior_endurance)
         ):
             ok, m = spaced_in_time_order(prob, ws)

@@ -72,16 +72,26 @@ def exempt_rows(exs: tuple[float, ...]) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True, inline="always")
+def _at(px: float, py: float, sx: float, sy: float) -> bool:
+    """(px, py) within EPS_M of (sx, sy); never at a NaN site."""
+    return abs(px - sx) <= EPS_M and abs(py - sy) <= EPS_M
+
+
+@njit(cache=True, nogil=True, inline="always")
 def _exempt(px: float, py: float, ex: tuple[float, ...]) -> bool:
-    """True where (px, py) is within EPS_M of an exempt point of ``ex`` (:func:`exempt_tuple`);
-    the scan stops at the first NaN pair, so one site costs what it always did."""
-    for k in range(MAX_SITES):
-        sx = ex[2 * k]
-        if sx != sx:
-            return False
-        if abs(px - sx) <= EPS_M and abs(py - ex[2 * k + 1]) <= EPS_M:
-            return True
-    return False
+    """True where (px, py) is within EPS_M of an exempt point of ``ex`` (:func:`exempt_tuple`).
+    Spelt out with constant indices: a tuple indexed by a loop variable is copied to memory on
+    every call, and this runs at every point two pieces share; a NaN pair is never met, and the
+    test stops after two sites where the third is NaN (one launch and one recovery site)."""
+    if _at(px, py, ex[0], ex[1]) or _at(px, py, ex[2], ex[3]):
+        return True
+    if ex[4] != ex[4]:
+        return False
+    return (
+        _at(px, py, ex[4], ex[5]) or _at(px, py, ex[6], ex[7]) or _at(px, py, ex[8], ex[9])
+        or _at(px, py, ex[10], ex[11]) or _at(px, py, ex[12], ex[13])
+        or _at(px, py, ex[14], ex[15])
+    )  # fmt: skip
 
 
 @njit(cache=True, nogil=True, inline="always")
