@@ -1,15 +1,17 @@
 """Kernel A/B: the randomized generators' rate (candidates per second) in this tree against a
 baseline revision, in one run.
 
-Each round runs every case once per tree, in a fresh process each (``PYTHONPATH`` at the
-tree's ``src``; the baseline is a git worktree under the system's temporary folder), the trees
-in alternating order; within a process a short warm-up run compiles or loads the kernels, then
-one timed run of a fixed candidate budget on one worker. The figure per case is the median over
-rounds of the rate ratio of the round (this tree ÷ baseline).
+Per case, one process per tree (``PYTHONPATH`` at the tree's ``src``; the baseline is a git
+worktree under the system's temporary folder), both pinned to one core where ``taskset``
+exists and kept alive: a short warm-up run compiles or loads the kernels, then the two
+processes take turns, one timed run of a fixed candidate budget on one worker each, the trees
+in alternating order. The figure per case is the median over rounds of the rate ratio of the
+round (this tree ÷ baseline): the two trees of a round run seconds apart on the same core, so
+the machine's drift, up to ±25 % within an hour here, cancels in the ratio.
 
 Target: every ratio at least 0.97.
 
-Usage: ``python benchmarks/bench_kernel_ab.py [--baseline 24c7706] [--rounds 11]``; writes
+Usage: ``python benchmarks/bench_kernel_ab.py [--baseline 24c7706] [--rounds 12]``; writes
 ``benchmarks/results/kernel-ab-REV.json`` and prints a Markdown table.
 """
 
@@ -18,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -76,11 +79,11 @@ if options.pop("like_baseline", False):
     if "spacing" in feint.RandomizedSearchParams.__dataclass_fields__:
         options["spacing"] = "reject"
 feint.plan(sc, "randomized", iterations=max(1000, n // 50), seed=1, workers=1, **options)
-t0 = time.perf_counter()
-out = feint.plan(sc, "randomized", iterations=n, seed=2, workers=1, **options)
-wall = time.perf_counter() - t0
-print(json.dumps({"candidates": n, "wall_s": wall, "rate": n / wall,
-                  "file": feint.__file__}))
+print(json.dumps({"file": feint.__file__}), flush=True)
+for _ in sys.stdin:  # one timed run per line
+    t0 = time.perf_counter()
+    out = feint.plan(sc, "randomized", iterations=n, seed=2, workers=1, **options)
+    print(json.dumps({"rate": n / (time.perf_counter() - t0)}), flush=True)
 """
 
 
@@ -91,32 +94,55 @@ def worktree(rev: str) -> Path:
     return path / "src"
 
 
-def run(src: Path, case: tuple[str, int, dict[str, object], int]) -> float:
-    env = dict(os.environ, PYTHONPATH=str(src))
-    proc = subprocess.run(
-        [sys.executable, "-c", CHILD, json.dumps(case)],
-        env=env,
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    out = json.loads(proc.stdout.strip().splitlines()[-1])
-    assert Path(out["file"]).resolve().is_relative_to(src.resolve()), out["file"]
-    return float(out["rate"])
+class Child:
+    """A tree's process for one case: warmed up, then one timed run per :meth:`rate`."""
+
+    def __init__(self, src: Path, case: tuple[str, int, dict[str, object], int]) -> None:
+        pin = ["taskset", "-c", "0"] if shutil.which("taskset") else []
+        self.proc = subprocess.Popen(
+            [*pin, sys.executable, "-c", CHILD, json.dumps(case)],
+            env=dict(os.environ, PYTHONPATH=str(src)),
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        file = json.loads(self._line())["file"]
+        assert Path(file).resolve().is_relative_to(src.resolve()), file
+
+    def _line(self) -> str:
+        assert self.proc.stdout is not None
+        line = self.proc.stdout.readline()
+        if not line:
+            raise RuntimeError(f"the child exited with {self.proc.wait()}")
+        return line
+
+    def rate(self) -> float:
+        assert self.proc.stdin is not None
+        self.proc.stdin.write("run\n")
+        self.proc.stdin.flush()
+        return float(json.loads(self._line())["rate"])
+
+    def close(self) -> None:
+        assert self.proc.stdin is not None
+        self.proc.stdin.close()
+        self.proc.wait()
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--baseline", default="24c7706")
-    ap.add_argument("--rounds", type=int, default=11)
+    ap.add_argument("--rounds", type=int, default=12)
     args = ap.parse_args()
     trees = {"baseline": worktree(args.baseline), "new": REPO / "src"}
     results: dict[str, dict[str, list[float]]] = {c: {"baseline": [], "new": []} for c in CASES}
-    for r in range(args.rounds):
-        order = list(trees) if r % 2 == 0 else list(reversed(trees))
-        for case, spec in CASES.items():
+    for case, spec in CASES.items():
+        children = {tree: Child(src, spec) for tree, src in trees.items()}
+        for r in range(args.rounds):
+            order = list(trees) if r % 2 == 0 else list(reversed(trees))
             for tree in order:
-                results[case][tree].append(run(trees[tree], spec))
+                results[case][tree].append(children[tree].rate())
+        for child in children.values():
+            child.close()
     table = {}
     for case, per in results.items():
         ratios = [n / b for n, b in zip(per["new"], per["baseline"], strict=True)]

@@ -202,7 +202,7 @@ def turn_leg(
     return d_out, p_out
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def leg_times(
     tab: np.ndarray,
     grid: np.ndarray,
@@ -224,8 +224,8 @@ def leg_times(
     leaving at stated time ``t`` and flown time ``tau``. Returns the stated and flown arrivals
     and the state at the arrival: the stated time never gains on the straight flight at
     ``speed`` (the plan's speed rule), the flown one takes the vehicle's time. Scalars but the
-    tables. A call, not inlined: inlined, its body weighs on the point-mass loops of the
-    layouts it sits in (their registers), which is where the generators spend their time."""
+    tables, as the generators' layouts inline it (a call per leg would cost the annealer much
+    of its rate with a vehicle); the time-ordered layout, the point masses' hot loop, has none."""
     straight = d / speed
     if first:
         tau += (d - grid[ti, _ACCEPT]) / speed
