@@ -29,15 +29,7 @@ import numpy as np
 from feint.core.graph import build_graph
 from feint.core.plan import plan_from_dict
 from feint.core.scenario import load_scenario
-from feint.evaluation.observers import (
-    FEATURES,
-    LearnedAdversary,
-    _logit,
-    _posterior,
-    _route_scale,
-    plan_passes,
-    route_features,
-)
+from feint.evaluation.observers import FEATURES, LearnedAdversary, plan_passes, route_features
 
 SHUFFLES = 1000
 
@@ -82,14 +74,14 @@ def main() -> None:
     total = (null.sum(axis=1) >= observed.sum()).mean()
     print(f"| all | {observed.sum():.2f} | {total:.3f} |\n")
     routes = feats.shape[1]
-    fitted = LearnedAdversary.fit([(passes[k], int(refs[k])) for k in np.flatnonzero(train)])
+    training = [(passes[k], int(refs[k])) for k in np.flatnonzero(train)]
+    fitted = LearnedAdversary.fit(training)
     print(
         f"- held-out loss {fitted.held_out:.4f} vs log |R| {math.log(routes):.4f}: model "
         f"{'kept' if fitted.model is not None else 'dropped (uniform)'}"
     )
-    mean, scale = _route_scale(feats[train])
-    raw = _logit(feats[train], refs[train], mean, scale, 0)
-    named = np.array([int(np.argmax(_posterior(raw, (f - mean) / scale))) for f in feats])
+    raw = LearnedAdversary.fit(training, check=False)
+    named = np.array([int(np.argmax(raw.posterior(p))) for p in passes])
     test = np.bincount(named[~train], minlength=routes) / max(int((~train).sum()), 1)
     decoy = [float((named[train & (refs != r)] == r).mean()) for r in range(routes)]
     print(

@@ -16,15 +16,7 @@ from feint.core.graph import build_graph
 from feint.core.plan import Plan
 from feint.core.report import Report
 from feint.core.scenario import Scenario, load_scenario
-from feint.evaluation.observers import (
-    LearnedAdversary,
-    _logit,
-    _posterior,
-    _route_scale,
-    plan_passes,
-    route_features,
-    swap_reference,
-)
+from feint.evaluation.observers import LearnedAdversary, plan_passes, swap_reference
 from feint.planning.game.report import GameSummary
 from feint.study.ambush import evaluate, wilson_interval
 from feint.study.ambush_report import EvaluationReport, GameSkipped
@@ -134,11 +126,9 @@ def test_learned_adversary_bets_only_on_what_held_out_plans_confirm(per: int) ->
     graph = build_graph(sc)
     tests = [plan_passes(sc, fair_planner(sc, 1000 + k), graph) for k in range(12)]
     assert all(np.allclose(model.posterior(p), 1 / 3) for p in tests)
-    mean, scale = _route_scale(np.stack([route_features(p) for p, _ in training]))
-    refs = np.array([h for _, h in training])
-    raw = _logit(np.stack([route_features(p) for p, _ in training]), refs, mean, scale, 0)
-    named = {int(np.argmax(_posterior(raw, (route_features(p) - mean) / scale))) for p in tests}
-    assert len(named) > 1
+    raw = LearnedAdversary.fit(training, check=False)
+    assert raw.model is not None
+    assert len({int(np.argmax(raw.posterior(p))) for p in tests}) > 1
 
 
 def test_learned_adversary_keeps_a_confirmed_tell() -> None:

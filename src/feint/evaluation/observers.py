@@ -438,7 +438,9 @@ class LearnedAdversary:
     held_out: float = math.nan
 
     @classmethod
-    def fit(cls, training: Sequence[tuple[Passes, int]], seed: int | None = 0) -> LearnedAdversary:
+    def fit(
+        cls, training: Sequence[tuple[Passes, int]], seed: int | None = 0, check: bool = True
+    ) -> LearnedAdversary:
         """Fit on ``(seen passes, index of the hypothesis' reference)`` pairs.
 
         Parameters
@@ -448,6 +450,9 @@ class LearnedAdversary:
             the index of the route that was the reference when it was planned.
         seed : int or None
             Seed of the classifier (``random_state``).
+        check : bool
+            Keep the model only where it beats the uniform guess on held-out plans (the class
+            docstring); False keeps it unchecked, to see what it would name.
         """
         if not training:
             return cls(np.zeros(0), np.zeros(0), None)
@@ -455,8 +460,8 @@ class LearnedAdversary:
         refs = np.array([h for _, h in training], dtype=np.int64)
         mean, scale = _route_scale(feats)
         model = _logit(feats, refs, mean, scale, seed)
-        if model is None:
-            return cls(mean, scale, None)
+        if model is None or not check:
+            return cls(mean, scale, model)
         # stratified folds: the j-th plan of each hypothesis in fold j % folds, so that every
         # fitting part has every hypothesis; fewer than two plans of one: not validated, kept
         folds = min(FOLDS, int(np.bincount(refs)[np.unique(refs)].min()))
