@@ -7,7 +7,7 @@ exists and kept alive: a short warm-up run compiles or loads the kernels, then t
 processes take turns, one timed run of a fixed candidate budget on one worker each, the trees
 in alternating order. The figure per case is the median over rounds of the rate ratio of the
 round (this tree ÷ baseline): the two trees of a round run seconds apart on the same core, so
-the machine's drift, up to ±25 % within an hour here, cancels in the ratio.
+the machine's drift cancels in the ratio.
 
 Target: every ratio at least 0.97.
 

@@ -131,6 +131,16 @@ def test_learned_adversary_bets_only_on_what_held_out_plans_confirm(per: int) ->
     assert len({int(np.argmax(raw.posterior(p))) for p in tests}) > 1
 
 
+def test_a_hypothesis_with_one_plan_does_not_turn_the_check_off() -> None:
+    """Hypothesis 2 with a single training plan stays in every fitting part; the others are
+    validated, and the tell-less model is dropped as with full training."""
+    training = _training(fair_planner, 5)
+    thin = [t for t in training if t[1] != 2] + [next(t for t in training if t[1] == 2)]
+    model = LearnedAdversary.fit(thin)
+    assert math.isfinite(model.held_out) and model.model is None
+    assert math.isnan(LearnedAdversary.fit(_training(fair_planner, 1)).held_out)
+
+
 def test_learned_adversary_keeps_a_confirmed_tell() -> None:
     """The planted leak predicts held-out plans almost surely: the model is kept."""
     model = LearnedAdversary.fit(_training(leaky_planner, 6))

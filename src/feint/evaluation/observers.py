@@ -420,13 +420,13 @@ class LearnedAdversary:
 
     The model is kept only where it predicts held-out plans better than the uniform guess: the
     mean negative log-likelihood of the held-out plans' references under its posterior
-    (``FOLDS``-fold, stratified by hypothesis) below log |R|; with fewer than two training plans
-    of some hypothesis it is kept unchecked. A model fitted on plans that carry no tell
-    still has odds that differ by route — noise, shaped by each route's feature distribution —
-    and its top guess then falls on some routes more often than on others whichever is the
-    reference; naming the scenario's own reference more often than chance that way is luck, not
-    disclosure. The adversary that knows the method bets only on what it can confirm, and is
-    otherwise uniform (every route tied).
+    (``FOLDS``-fold, stratified by hypothesis, over the hypotheses with two training plans or
+    more); where no hypothesis has two, it is kept unchecked. A model fitted on plans that carry
+    no tell still has odds that differ by route — noise, shaped by each route's feature
+    distribution — and its top guess then falls on some routes more often than on others
+    whichever is the reference; naming the scenario's own reference more often than chance that
+    way is luck, not disclosure. The adversary that knows the method bets only on what it can
+    confirm, and is otherwise uniform (every route tied).
 
     Build with :meth:`fit`; with no usable training plan it is uniform.
     """
@@ -462,15 +462,18 @@ class LearnedAdversary:
         model = _logit(feats, refs, mean, scale, seed)
         if model is None or not check:
             return cls(mean, scale, model)
-        # stratified folds: the j-th plan of each hypothesis in fold j % folds, so that every
-        # fitting part has every hypothesis; fewer than two plans of one: not validated, kept
-        folds = min(FOLDS, int(np.bincount(refs)[np.unique(refs)].min()))
-        rank = np.zeros(len(refs), dtype=np.int64)
-        for h in np.unique(refs):
-            rank[refs == h] = np.arange(int((refs == h).sum()))
+        # stratified folds over the hypotheses with two plans or more: the j-th plan of each in
+        # fold j % folds, a hypothesis with one plan always in the fitting part, so that every
+        # fitting part has every hypothesis; no hypothesis with two: not validated, kept
+        counts = np.bincount(refs)
+        several = counts[counts >= 2]
+        folds = min(FOLDS, int(several.min())) if several.size else 0
+        rank = np.full(len(refs), -1, dtype=np.int64)
+        for h in np.flatnonzero(counts >= 2):
+            rank[refs == h] = np.arange(int(counts[h]))
         loss: list[float] = []
         for f in range(folds if folds >= 2 else 0):
-            held = rank % folds == f
+            held = (rank >= 0) & (rank % folds == f)
             m_f, s_f = _route_scale(feats[~held])
             fold_model = _logit(feats[~held], refs[~held], m_f, s_f, seed)
             for x, h in zip(feats[held], refs[held], strict=True):

@@ -203,10 +203,11 @@ def test_time_ordered_and_whole_layouts_agree(agents: int, spacing: float) -> No
     """Step 5's two layouts — agents in time order with each piece tested as it comes, or
     whole candidates tested once — give the same verdicts, the same first feasible candidate
     and the same best plan; the kernel switches between them on the pass rate, so any mix of
-    the two must agree too."""
-    sc = load_scenario("urban-sample").with_agent_count(agents)
+    the two must agree too. Point masses: a fleet with a vehicle is always laid out whole."""
+    sc = load_scenario("urban-sample").with_agent_count(agents).with_point_masses()
     sc = replace(sc, spacing=spacing, agents=tuple(replace(a, endurance=6000.0) for a in sc.agents))
     prob = randomized_problem(sc, spacing="reject")
+    assert not prob.arrays.timed
     runs = {}
     priors = {"time order": (10**12, 0), "whole": (1, 10**9), "switching": (0, 0)}
     for mode, prior in priors.items():
