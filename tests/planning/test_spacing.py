@@ -68,3 +68,37 @@ def test_spacing_without_delays_in_time_launches_one_after_another(
     assert spaced.delays == pytest.approx((0.0, 52.36 + cross.spacing), abs=1e-3)
     report = check_plan(cross, replace(spaced.plan, feasible=True))
     assert not [v for v in report.violations if v.kind == "spacing"]
+
+
+def test_a_time_limited_point_that_breaks_its_rows_launches_one_after_another(
+    cross: Scenario, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A solve stopped by its limit may hand back a "feasible" point that breaks the rows it
+    was given (here: no delays at all). It is not trusted: the agents launch in turn, and the
+    plan keeps the spacing."""
+    from types import SimpleNamespace
+
+    import pyomo.contrib.solver.solvers.highs as highs_mod
+    from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
+
+    class StoppedEarly:
+        def solve(self, *args: object, **kw: object) -> SimpleNamespace:
+            return SimpleNamespace(
+                termination_condition=TerminationCondition.maxTimeLimit,
+                solution_status=SolutionStatus.feasible,
+                solution_loader=SimpleNamespace(load_vars=lambda: None),  # d stays unset: 0
+            )
+
+    monkeypatch.setattr(highs_mod, "Highs", StoppedEarly)
+    p = make_plan(
+        cross,
+        [
+            [("H", 0, 0), ("W", 10, 10), ("C", 20, 20), ("E", 30, 30), ("H", 52.36, 52.36)],
+            [("H", 0, 0), ("S", 15, 15), ("C", 25, 25), ("N", 35, 55), ("H", 77.36, 77.36)],
+        ],
+        feasible=False,
+    )
+    spaced = space_plan(p, build_graph(cross), cross.spacing, time_limit=0.5)
+    assert spaced.info["status"] == "sequential"
+    report = check_plan(cross, replace(spaced.plan, feasible=True))
+    assert not [v for v in report.violations if v.kind == "spacing"]

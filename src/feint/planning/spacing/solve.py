@@ -82,8 +82,9 @@ def space_plan(
 
     horizon = spacing_horizon([a.airborne for a in plan.agents], spacing)
     big_m = horizon + spacing + max(max(abs(c[2]), abs(c[3])) for c in conflicts)
-    # a margin above the solver's feasibility tolerance, so its delays pass the checker
-    model = build_spacing_model(n, spacing + 1e-4, horizon, big_m)
+    # a margin above the solver's tolerances, so its delays pass the checker: a binary within
+    # HiGHS's integrality tolerance (1e-6) of 0 or 1 relaxes a disjunction by up to 1e-6 big-M
+    model = build_spacing_model(n, spacing + 1e-4 + 2e-6 * big_m, horizon, big_m)
     solver = Highs()
     added: set[int] = set()
     budget = SPACING_TIME_LIMIT if time_limit is None else time_limit
@@ -102,25 +103,22 @@ def space_plan(
         )
         info["rounds"] += 1
         optimal = res.termination_condition == TerminationCondition.convergenceCriteriaSatisfied
-        if not optimal and res.solution_status not in (
-            SolutionStatus.feasible,
-            SolutionStatus.optimal,
-        ):
-            # no delays found in time: launch each agent spacing after the previous one lands,
+        found = optimal or res.solution_status in (SolutionStatus.feasible, SolutionStatus.optimal)
+        if found:
+            res.solution_loader.load_vars()
+            delays = [max(0.0, float(model.d[k].value or 0.0)) for k in range(n)]
+            pending = _violated(conflicts, delays, spacing)
+            if optimal and any(q in added for q in pending):
+                raise RuntimeError("spacing model returned delays that break a modelled conflict")
+        if not found or any(q in added for q in pending):
+            # no delays found in time (a solve stopped by its limit may hand back a point that
+            # breaks its own rows): launch each agent spacing after the previous one lands,
             # which separates every shared point (the model's horizon H)
-            delays, acc = [], 0.0
-            for a in plan.agents:
-                delays.append(acc)
-                acc += a.airborne + spacing
+            delays = _sequential(plan, spacing)
             info["status"] = "sequential"
             break
-        res.solution_loader.load_vars()
-        delays = [max(0.0, float(model.d[k].value or 0.0)) for k in range(n)]
         if not optimal:
             info["status"] = "time_limit"
-        pending = _violated(conflicts, delays, spacing)
-        if any(q in added for q in pending):
-            raise RuntimeError("spacing model returned delays that break a modelled conflict")
     info["conflicts"] = len(added)
     info["max_delay"] = max(delays)
     info["wall_s"] = clock.now() - t0
@@ -128,3 +126,13 @@ def space_plan(
         plan, agents=tuple(shift_agent(a, d) for a, d in zip(plan.agents, delays, strict=True))
     )
     return SpacingResult(shifted, tuple(delays), info)
+
+
+def _sequential(plan: Plan, spacing: float) -> list[float]:
+    """Launch delays that fly the agents one after another, each ``spacing`` after the previous
+    one lands: every shared point separated, whatever the conflicts."""
+    delays, acc = [], 0.0
+    for a in plan.agents:
+        delays.append(acc)
+        acc += a.airborne + spacing
+    return delays
