@@ -331,7 +331,7 @@ def build_problem(
     allowed = _allowed(cat[0], n_aoi, n_agents, route_allowed, aoi_allowed)
     max_elems = n_rn - n_routes + n_aoi + 1
     route_pos, route_s, route_len = _route_tables(route_nodes, route_off, route_cum, xy.shape[0])
-    ptr, nb, rr, su, sv = route_adjacency(route_pos, route_s)
+    adjacency = route_adjacency(route_pos, route_s)
     tf = _turn_fields(turns, n_agents, seq.shape[0], n_rn)
     return Problem(
         dist=np.ascontiguousarray(dist, f64),
@@ -356,7 +356,7 @@ def build_problem(
         seq_wait=seq_wait,
         **dict(zip(CAT_FIELDS, cat, strict=True)),
         max_wp=int(n_rn + 2 * max_elems + 2 * n_agents + 2),
-        **dict(zip(("ptr", "nb", "rr", "su", "sv"), (ptr, nb, rr, su, sv), strict=True)),
+        **dict(zip(ADJACENCY_FIELDS, adjacency, strict=True)),
         route_len=route_len,
         **dict(zip(TURN_FIELDS, tf, strict=True)),
         timed=bool((tf[2] >= 0).any()),
@@ -365,6 +365,9 @@ def build_problem(
 
 #: The catalogue fields of :class:`Problem`, in :func:`_catalogue`'s order.
 CAT_FIELDS = ("cat_base", "cat_g0", "cat_g1", "cat_io", "cat_len", "cat_wait")
+#: The route-adjacency fields of :class:`Problem`, in
+#: :func:`~feint._kernels.correlation.route_adjacency`'s order.
+ADJACENCY_FIELDS = ("ptr", "nb", "rr", "su", "sv")
 #: The leg-time fields of :class:`Problem`, in :func:`_turn_fields`'s order.
 TURN_FIELDS = ("turn_tab", "turn_grid", "turn_of", "seq_turn_w")
 
